@@ -1,0 +1,207 @@
+#include "core/channel_io.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/csv.h"
+#include "core/error.h"
+
+namespace trackride {
+namespace {
+
+constexpr const char* kChannelArtefact = "trackride.channel";
+constexpr int kFormatVersion = 1;
+
+Json ReadJsonFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError({.file = path.string()}, "expected a readable JSON file");
+  try {
+    return Json::parse(in);
+  } catch (const Json::parse_error& e) {
+    throw InputError({.file = path.string()}, std::string("expected valid JSON: ") + e.what());
+  }
+}
+
+// Reads a required member of an artefact, with a clear message when it is absent or mistyped.
+template <typename T>
+T Member(const Json& j, const char* key, const std::string& file) {
+  if (!j.contains(key)) throw InputError({.file = file, .field = key}, "expected this member");
+  try {
+    return j.at(key).get<T>();
+  } catch (const Json::exception&) {
+    throw InputError({.file = file, .field = key}, "has the wrong type");
+  }
+}
+
+}  // namespace
+
+std::size_t Channel::total_samples() const {
+  std::size_t n = 0;
+  for (const Segment& s : segments) n += s.values.size();
+  return n;
+}
+
+Json ToJson(const SurveyInfo& s) {
+  Json j{{"colliery", s.colliery}, {"road", s.road}, {"date", s.date}, {"gauge_m", s.gauge_m}};
+  if (!s.bed.empty()) j["bed"] = s.bed;
+  return j;
+}
+
+SurveyInfo SurveyInfoFromJson(const Json& j, const std::string& file) {
+  SurveyInfo s;
+  s.colliery = Member<std::string>(j, "colliery", file);
+  s.road = Member<std::string>(j, "road", file);
+  s.date = Member<std::string>(j, "date", file);
+  s.gauge_m = Member<double>(j, "gauge_m", file);
+  if (j.contains("bed")) s.bed = Member<std::string>(j, "bed", file);
+  return s;
+}
+
+std::string WriteChannelArtefact(const std::filesystem::path& dir, const ChannelArtefact& a) {
+  const Channel& c = a.channel;
+  const std::string stem = SafeFileStem(c.name);
+  const std::string csv_name = stem + ".csv";
+
+  std::string csv;
+  csv.reserve(40 * c.total_samples() + 64);
+  csv += "distance_m," + c.value_column() + ",segment\n";
+  Json segments = Json::array();
+  for (std::size_t k = 0; k < c.segments.size(); ++k) {
+    const Segment& s = c.segments[k];
+    const std::string seg = "," + std::to_string(k) + "\n";
+    for (std::size_t i = 0; i < s.values.size(); ++i) {
+      AppendDouble(csv, s.start_m + static_cast<double>(i) * c.spacing_m);
+      csv += ',';
+      AppendDouble(csv, s.values[i]);
+      csv += seg;
+    }
+    segments.push_back({{"index", k},
+                        {"start_m", s.start_m},
+                        {"samples", s.values.size()},
+                        {"length_m", static_cast<double>(s.values.size()) * c.spacing_m}});
+  }
+  Json gaps = Json::array();
+  for (const Gap& g : c.gaps) {
+    gaps.push_back({{"start_m", g.start_m},
+                    {"end_m", g.end_m},
+                    {"samples", g.samples},
+                    {"interpolated", g.interpolated}});
+  }
+  Json channel{{"name", c.name},
+               {"quantity", std::string(QuantityName(c.quantity))},
+               {"instrument", std::string(InstrumentName(c.instrument))},
+               {"format", c.format},
+               {"source_axis", c.source_axis},
+               {"value_column", c.value_column()},
+               {"value_unit", std::string(SiUnitName(c.value_dimension()))},
+               {"distance_unit", "m"},
+               {"spacing_m", c.spacing_m}};
+  if (c.half_base_m) channel["half_base_m"] = *c.half_base_m;
+  if (c.speed_mps) channel["speed_mps"] = *c.speed_mps;
+  Json j{{"artefact", kChannelArtefact},
+         {"format_version", kFormatVersion},
+         {"survey", ToJson(a.survey)},
+         {"channel", channel},
+         {"csv", csv_name},
+         {"samples", c.total_samples()},
+         {"segments", segments},
+         {"gaps", gaps},
+         {"report", a.report.is_null() ? Json::object() : a.report},
+         {"provenance", a.provenance}};
+  WriteFileAtomically(dir / csv_name, csv);
+  WriteFileAtomically(dir / (stem + ".json"), j.dump(2) + "\n");
+  return stem;
+}
+
+ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
+  const std::string file = json_path.string();
+  const Json j = ReadJsonFile(json_path);
+  if (!j.is_object() || j.value("artefact", "") != kChannelArtefact) {
+    throw InputError({.file = file, .field = "artefact"},
+                     std::string("expected \"") + kChannelArtefact + "\" (is this an ingest output?)");
+  }
+  ChannelArtefact a;
+  a.survey = SurveyInfoFromJson(Member<Json>(j, "survey", file), file);
+  const Json ch = Member<Json>(j, "channel", file);
+  Channel& c = a.channel;
+  c.name = Member<std::string>(ch, "name", file);
+  const auto q = ParseQuantity(Member<std::string>(ch, "quantity", file));
+  const auto ins = ParseInstrument(Member<std::string>(ch, "instrument", file));
+  if (!q) throw InputError({.file = file, .field = "channel.quantity"}, "expected " + AllQuantityNames());
+  if (!ins) throw InputError({.file = file, .field = "channel.instrument"}, "expected " + AllInstrumentNames());
+  c.quantity = *q;
+  c.instrument = *ins;
+  c.format = Member<std::string>(ch, "format", file);
+  c.source_axis = Member<std::string>(ch, "source_axis", file);
+  c.spacing_m = Member<double>(ch, "spacing_m", file);
+  if (!(c.spacing_m > 0)) throw InputError({.file = file, .field = "channel.spacing_m"}, "expected > 0");
+  if (ch.contains("half_base_m")) c.half_base_m = Member<double>(ch, "half_base_m", file);
+  if (ch.contains("speed_mps")) c.speed_mps = Member<double>(ch, "speed_mps", file);
+  for (const Json& g : Member<Json>(j, "gaps", file)) {
+    c.gaps.push_back({Member<double>(g, "start_m", file), Member<double>(g, "end_m", file),
+                      Member<std::int64_t>(g, "samples", file), Member<bool>(g, "interpolated", file)});
+  }
+  a.report = j.value("report", Json::object());
+  a.provenance = j.value("provenance", Json::object());
+
+  const std::filesystem::path csv_path = json_path.parent_path() / Member<std::string>(j, "csv", file);
+  const CsvColumns cols = ReadCsvColumns(csv_path, csv_path.string(), {c.value_column(), "segment"});
+  const Json segs = Member<Json>(j, "segments", file);
+  c.segments.resize(segs.size());
+  for (std::size_t k = 0; k < segs.size(); ++k) {
+    c.segments[k].start_m = Member<double>(segs[k], "start_m", file);
+    c.segments[k].values.reserve(Member<std::size_t>(segs[k], "samples", file));
+  }
+  for (std::size_t r = 0; r < cols.rows(); ++r) {
+    const double seg = cols.values[1][r];
+    const double v = cols.values[0][r];
+    if (IsMissing(v) || IsMissing(seg) || seg < 0 || seg >= static_cast<double>(segs.size()) ||
+        seg != std::floor(seg)) {
+      throw InputError({.file = csv_path.string(), .line = cols.LineOfRow(r)},
+                       "expected a value and a segment index listed in " + file);
+    }
+    c.segments[static_cast<std::size_t>(seg)].values.push_back(v);
+  }
+  for (std::size_t k = 0; k < segs.size(); ++k) {
+    if (c.segments[k].values.size() != Member<std::size_t>(segs[k], "samples", file)) {
+      throw InputError({.file = csv_path.string(), .field = "segment " + std::to_string(k)},
+                       "expected as many samples as " + file + " lists");
+    }
+  }
+  return a;
+}
+
+void WriteStageIndex(const std::filesystem::path& dir, const StageIndex& index) {
+  Json j{{"artefact", "trackride.stage_index"},
+         {"format_version", kFormatVersion},
+         {"stage", index.stage},
+         {"survey", ToJson(index.survey)},
+         {"items", index.items},
+         {"provenance", index.provenance}};
+  WriteFileAtomically(dir / "index.json", j.dump(2) + "\n");
+}
+
+StageIndex ReadStageIndex(const std::filesystem::path& dir, const std::string& expected_stage) {
+  const std::filesystem::path path = dir / "index.json";
+  const std::string file = path.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw InputError({.file = dir.string()},
+                     "expected a stage output folder with an index.json" +
+                         (expected_stage.empty() ? std::string() : " (from trackride " + expected_stage + ")"));
+  }
+  const Json j = ReadJsonFile(path);
+  StageIndex index;
+  index.stage = Member<std::string>(j, "stage", file);
+  if (!expected_stage.empty() && index.stage != expected_stage) {
+    throw InputError({.file = file, .field = "stage"},
+                     "expected output of trackride " + expected_stage + ", found " + index.stage);
+  }
+  index.survey = SurveyInfoFromJson(Member<Json>(j, "survey", file), file);
+  index.items = Member<std::vector<std::string>>(j, "items", file);
+  index.provenance = j.value("provenance", Json::object());
+  return index;
+}
+
+}  // namespace trackride

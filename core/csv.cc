@@ -1,0 +1,254 @@
+#include "core/csv.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string_view>
+
+#include "core/artefact.h"
+#include "core/error.h"
+
+namespace trackride {
+namespace {
+
+constexpr std::size_t kMaxLineBytes = std::size_t{1} << 24;  // 16 MiB: no survey row is longer
+
+std::string_view Trim(std::string_view s) {
+  std::size_t b = 0, e = s.size();
+  while (b < e && (s[b] == ' ' || s[b] == '\t')) ++b;
+  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t')) --e;
+  if (e - b >= 2 && s[b] == '"' && s[e - 1] == '"') {
+    ++b;
+    --e;
+  }
+  return s.substr(b, e - b);
+}
+
+std::string Printable(std::string_view s) {
+  std::string out;
+  for (char c : s.substr(0, 40)) out += (static_cast<unsigned char>(c) < 0x20) ? '?' : c;
+  if (s.size() > 40) out += "...";
+  return out;
+}
+
+struct FileCloser {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
+
+class Parser {
+ public:
+  Parser(const std::string& display_name, const std::vector<std::string>& columns,
+         const CsvReadOptions& options, CsvColumns& out)
+      : name_(display_name), requested_(columns), options_(options), out_(out) {}
+
+  // Handles one line without its '\n' (and '\r', removed by the caller).
+  void Line(std::string_view line) {
+    ++line_no_;
+    if (line_no_ == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.empty() || line.front() == '#' || Trim(line).empty()) {
+      skipped_ = true;
+      return;
+    }
+    if (out_.header_line == 0) {
+      Header(line);
+      return;
+    }
+    Row(line);
+  }
+
+  void Finish() {
+    if (out_.header_line == 0) {
+      throw InputError({.file = name_},
+                       line_no_ == 0 ? "expected a CSV file with a header row, found an empty file"
+                                     : "expected a header row naming the columns, found only "
+                                       "comments and blank lines");
+    }
+    if (out_.rows() == 0) {
+      throw InputError({.file = name_, .line = out_.header_line},
+                       "expected at least one data row after the header");
+    }
+  }
+
+  std::int64_t line_no() const { return line_no_; }
+
+ private:
+  void Header(std::string_view line) {
+    out_.header_line = line_no_;
+    std::vector<std::string> fields;
+    std::size_t pos = 0;
+    while (true) {
+      const std::size_t end = line.find(options_.delimiter, pos);
+      fields.emplace_back(Trim(line.substr(pos, end == std::string_view::npos ? end : end - pos)));
+      if (end == std::string_view::npos) break;
+      pos = end + 1;
+    }
+    n_fields_ = fields.size();
+    std::string all;
+    for (const std::string& f : fields) all += (all.empty() ? "" : ", ") + f;
+    slot_of_field_.assign(n_fields_, -1);
+    for (std::size_t c = 0; c < requested_.size(); ++c) {
+      const auto hits = std::count(fields.begin(), fields.end(), requested_[c]);
+      if (hits == 0) {
+        throw InputError({.file = name_, .line = line_no_, .field = "column \"" + requested_[c] + "\""},
+                         "expected this column in the header; the header has: " + all);
+      }
+      if (hits > 1) {
+        throw InputError({.file = name_, .line = line_no_, .field = "column \"" + requested_[c] + "\""},
+                         "expected one column of this name, found " + std::to_string(hits));
+      }
+      const auto idx = std::find(fields.begin(), fields.end(), requested_[c]) - fields.begin();
+      slot_of_field_[idx] = static_cast<int>(c);
+      out_.field_index[c] = static_cast<int>(idx) + 1;
+    }
+    skipped_ = true;
+  }
+
+  void Row(std::string_view line) {
+    const std::size_t row = out_.values.front().size();
+    if (skipped_) {
+      out_.line_runs.emplace_back(row, line_no_);
+      skipped_ = false;
+    }
+    std::size_t field = 0, pos = 0;
+    const char* data = line.data();
+    const std::size_t n = line.size();
+    while (true) {
+      const void* hit = std::memchr(data + pos, options_.delimiter, n - pos);
+      const std::size_t end = hit ? static_cast<const char*>(hit) - data : n;
+      if (field < n_fields_ && slot_of_field_[field] >= 0) {
+        Value(slot_of_field_[field], static_cast<int>(field), line.substr(pos, end - pos));
+      }
+      ++field;
+      if (!hit) break;
+      pos = end + 1;
+    }
+    if (field != n_fields_) {
+      throw InputError({.file = name_, .line = line_no_},
+                       "malformed row: expected " + std::to_string(n_fields_) +
+                           " fields as in the header, found " + std::to_string(field));
+    }
+  }
+
+  void Value(int slot, int field, std::string_view text) {
+    std::string_view s = text;
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+    if (s.empty() || s == "NA") {
+      out_.values[slot].push_back(kMissing);
+      return;
+    }
+    const char* first = s.data();
+    if (*first == '+') ++first;
+    double v = 0;
+    const auto [ptr, ec] = std::from_chars(first, s.data() + s.size(), v);
+    if (ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v)) {
+      if (ec == std::errc::result_out_of_range) {
+        Bad(slot, field, "expected a finite number, got \"" + Printable(s) + "\" (out of range)");
+      }
+      const bool non_finite = ec == std::errc() && ptr == s.data() + s.size();
+      Bad(slot, field,
+          non_finite ? "expected a finite number or an empty field for a missing value, got \"" +
+                           Printable(s) + "\""
+                     : "expected a number, got \"" + Printable(s) + "\"");
+    }
+    out_.values[slot].push_back(v);
+  }
+
+  [[noreturn]] void Bad(int slot, int field, const std::string& problem) {
+    throw InputError(
+        {.file = name_, .line = line_no_, .column = field + 1, .field = "column \"" + requested_[slot] + "\""},
+        problem);
+  }
+
+  const std::string& name_;
+  const std::vector<std::string>& requested_;
+  const CsvReadOptions& options_;
+  CsvColumns& out_;
+  std::int64_t line_no_ = 0;
+  std::size_t n_fields_ = 0;
+  std::vector<int> slot_of_field_;  // field index -> requested column, or -1
+  bool skipped_ = true;
+};
+
+}  // namespace
+
+std::int64_t CsvColumns::LineOfRow(std::size_t row) const {
+  auto it = std::upper_bound(line_runs.begin(), line_runs.end(), row,
+                             [](std::size_t r, const auto& run) { return r < run.first; });
+  if (it == line_runs.begin()) return 0;
+  --it;
+  return it->second + static_cast<std::int64_t>(row - it->first);
+}
+
+CsvColumns ReadCsvColumns(const std::filesystem::path& path, const std::string& display_name,
+                          const std::vector<std::string>& columns, const CsvReadOptions& options) {
+  CsvColumns out;
+  out.names = columns;
+  out.field_index.assign(columns.size(), 0);
+  out.values.resize(columns.size());
+
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw InputError({.file = display_name}, "expected a readable data file, found none");
+  }
+  std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "rb"));
+  if (!file) throw InputError({.file = display_name}, "expected a readable data file");
+  out.bytes = std::filesystem::file_size(path, ec);
+
+  std::unique_ptr<Sha256> hash;
+  if (options.hash) hash = std::make_unique<Sha256>();
+  Parser parser(display_name, columns, options, out);
+
+  std::vector<char> buf(std::max<std::size_t>(options.chunk_bytes, 4096));
+  std::size_t kept = 0;  // bytes of an unfinished line carried at the front of buf
+  std::uint64_t consumed = 0;
+  bool reserved = false;
+  while (true) {
+    if (kept == buf.size()) {
+      if (buf.size() >= kMaxLineBytes) {
+        throw InputError({.file = display_name, .line = parser.line_no() + 1},
+                         "expected lines shorter than 16 MiB (is this a text file?)");
+      }
+      buf.resize(buf.size() * 2);
+    }
+    const std::size_t got = std::fread(buf.data() + kept, 1, buf.size() - kept, file.get());
+    if (got == 0 && std::ferror(file.get())) {
+      throw InputError({.file = display_name}, "read error");
+    }
+    if (hash && got > 0) hash->Update(buf.data() + kept, got);
+    const std::size_t avail = kept + got;
+    const bool eof = got == 0;
+    std::size_t start = 0;
+    while (start < avail) {
+      const void* nl = std::memchr(buf.data() + start, '\n', avail - start);
+      if (nl == nullptr) break;
+      const std::size_t end = static_cast<const char*>(nl) - buf.data();
+      parser.Line(std::string_view(buf.data() + start, end - start));
+      start = end + 1;
+    }
+    if (eof) {
+      if (start < avail) parser.Line(std::string_view(buf.data() + start, avail - start));
+      break;
+    }
+    consumed += start;
+    // Size the columns once from the first chunk's bytes per row, so that a large file is
+    // not copied by repeated vector growth (peak memory stays near the parsed doubles).
+    if (!reserved && out.rows() > 0 && consumed > 0 && out.bytes > consumed) {
+      const double bytes_per_row = static_cast<double>(consumed) / static_cast<double>(out.rows());
+      const auto estimate = static_cast<std::size_t>(1.05 * static_cast<double>(out.bytes) / bytes_per_row) + 16;
+      for (auto& col : out.values) col.reserve(estimate);
+      reserved = true;
+    }
+    kept = avail - start;
+    std::memmove(buf.data(), buf.data() + start, kept);
+  }
+  parser.Finish();
+  if (hash) out.sha256 = hash->HexDigest();
+  return out;
+}
+
+}  // namespace trackride

@@ -1,0 +1,49 @@
+// Errors and exit codes shared by every trackride stage and subcommand.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace trackride {
+
+// Process exit codes, used by every subcommand (documented in README.md).
+enum class ExitCode : int {
+  kOk = 0,            // success
+  kUsage = 1,         // bad command line: unknown option, missing argument
+  kBadInput = 2,      // bad input data or option value: an InputError
+  kPartialBatch = 3,  // a batch finished but some of its items failed
+  kInternal = 4,      // a bug in trackride (an unexpected exception): please report it
+};
+
+// Where a piece of bad input is. Every member is optional: an empty file or field, or a
+// zero line or column, is left out of the message.
+struct InputLocation {
+  std::string file;       // path as the user gave it (or relative to the survey folder)
+  std::int64_t line = 0;  // 1-based line in `file`
+  int column = 0;         // 1-based column (CSV field index, or TOML character column)
+  std::string field;      // manifest key, CSV column name or command-line option
+};
+
+// Bad input data: a malformed file, an impossible value, an option out of range.
+// what() is one line: "FILE:LINE:COLUMN: FIELD: expected ...".
+class InputError : public std::runtime_error {
+ public:
+  InputError(InputLocation where, const std::string& problem);
+
+  const InputLocation& where() const { return where_; }
+  // The problem alone, without the location prefix.
+  const std::string& problem() const { return problem_; }
+
+ private:
+  InputLocation where_;
+  std::string problem_;
+};
+
+// Shorthand for an error about an option or setting that has no file: field only.
+InputError OptionError(const std::string& option, const std::string& problem);
+
+// Formats a location as "file:line:column: field: " (parts that are unknown are omitted).
+std::string FormatLocation(const InputLocation& where);
+
+}  // namespace trackride

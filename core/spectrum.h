@@ -1,0 +1,33 @@
+// A one-sided power spectral density with its conventions and statistical quality: what
+// spectral (trackride psd) produces, inversion (trackride invert) corrects and fit reads.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/channel.h"
+#include "core/track.h"
+
+namespace trackride {
+
+enum class FrequencyUnit { kCyclesPerMetre, kHertz };
+
+struct Spectrum {
+  std::string name;  // channel name
+  Quantity quantity = Quantity::kCrossLevel;
+  Instrument instrument = Instrument::kDirect;
+  // What the density is of: "measured" (the instrument's signal, in value_unit) or "track"
+  // (the track quantity after inversion, in m).
+  std::string domain = "measured";
+  std::string value_unit;  // SI unit of the signal: "rad", "m", "m/s2"
+  FrequencyUnit frequency_unit = FrequencyUnit::kCyclesPerMetre;
+
+  std::vector<double> frequency;  // bin centres, ascending [cycles/m or Hz]
+  std::vector<double> density;    // one-sided PSD [value_unit^2 per frequency unit]
+  std::vector<double> dof;        // equivalent degrees of freedom nu of each bin
+  std::vector<std::uint8_t> masked;  // 1 where the bin must not be used (e.g. an instrument zero)
+  double bin_width = 0;           // frequency resolution [frequency unit]
+};
+
+}  // namespace trackride

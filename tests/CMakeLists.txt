@@ -1,0 +1,19 @@
+# One GoogleTest binary per stage, discovered by CTest. Test data written by tests goes to
+# the build tree; inputs the tests read live beside them or in samples/.
+function(trackride_add_test_binary name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    TRACKRIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TRACKRIDE_BINARY="$<TARGET_FILE:trackride>")
+  trackride_target_defaults(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(ingest)
+add_subdirectory(synth)
+add_subdirectory(spectral)
+add_subdirectory(inversion)
+add_subdirectory(fit)
+add_subdirectory(vehicle_response)

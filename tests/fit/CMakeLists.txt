@@ -1,0 +1,1 @@
+# Tests of fit: placeholder until its owner adds them.

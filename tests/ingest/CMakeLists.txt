@@ -1,0 +1,1 @@
+# Tests of ingest: placeholder until its owner adds them.

@@ -1,0 +1,1 @@
+# Tests of inversion: placeholder until its owner adds them.

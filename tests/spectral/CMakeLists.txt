@@ -1,0 +1,1 @@
+# Tests of spectral: placeholder until its owner adds them.

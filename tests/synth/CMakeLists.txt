@@ -1,0 +1,1 @@
+# Tests of synth: placeholder until its owner adds them.

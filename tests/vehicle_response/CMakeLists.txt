@@ -1,0 +1,1 @@
+# Tests of vehicle_response: placeholder until its owner adds them.
