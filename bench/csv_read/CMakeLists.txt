@@ -1,0 +1,1 @@
+# Benchmark csv_read: placeholder until its owner adds it.

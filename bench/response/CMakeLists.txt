@@ -1,0 +1,1 @@
+# Benchmark response: placeholder until its owner adds it.

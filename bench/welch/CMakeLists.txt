@@ -1,0 +1,1 @@
+# Benchmark welch: placeholder until its owner adds it.
