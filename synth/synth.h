@@ -30,6 +30,10 @@ struct IrregularityOptions {
   double omega_min_cpm = 0;  // lowest component (>= 1/L)
   double omega_max_cpm = 0;  // highest component
   std::uint64_t seed = 1;
+  // false: exact amplitudes a_k (the generator). true: each a_k is also scaled by an
+  // independent Rayleigh variate sqrt(E), E ~ Exp(1), i.e. a stationary Gaussian process,
+  // whose periodogram ordinates at Omega_k are S(Omega_k) * chi2_2 / 2 (for statistics tests).
+  bool random_amplitudes = false;
 };
 
 // How an instrument sees the track (domain brief section 2; b = half_base_m).
