@@ -28,6 +28,12 @@ struct Spectrum {
   std::vector<double> dof;        // equivalent degrees of freedom nu of each bin
   std::vector<std::uint8_t> masked;  // 1 where the bin must not be used (e.g. an instrument zero)
   double bin_width = 0;           // frequency resolution [frequency unit]
+
+  // Added by spectral: chi-square confidence limits of each bin's density (same unit as
+  // density; empty if not computed), density * nu / chi2_nu(1 -+ (1 - level)/2).
+  double confidence_level = 0.95;
+  std::vector<double> lower;  // lower limit of the true density at confidence_level
+  std::vector<double> upper;  // upper limit
 };
 
 }  // namespace trackride

@@ -1,3 +1,3 @@
-# Placeholder until the stage library lands; its owner replaces this file.
-add_library(trackride_ingest INTERFACE)
-target_link_libraries(trackride_ingest INTERFACE trackride_core)
+add_library(trackride_ingest ingest.cc manifest.cc resample.cc)
+target_link_libraries(trackride_ingest PUBLIC trackride_core PRIVATE tomlplusplus::tomlplusplus)
+trackride_target_defaults(trackride_ingest)

@@ -1,0 +1,74 @@
+// trackride ingest: a survey run's channels onto uniform distance grids in SI units.
+#include <iostream>
+
+#include "app/cli.h"
+#include "core/units.h"
+#include "ingest/ingest.h"
+
+namespace trackride::app {
+namespace {
+
+int RunIngest(const std::vector<std::string>& args) {
+  return RunGuarded("ingest", [&] {
+    CommandLine cl("ingest", "SURVEY_DIR_OR_TOML --out DIR [options]",
+                   "Reads a survey run (a folder with survey.toml, or the survey.toml itself) and\n"
+                   "writes each channel on a uniform distance grid in SI units: DIR/<channel>.csv\n"
+                   "(distance_m, value, segment), DIR/<channel>.json (metadata, what was merged,\n"
+                   "interpolated or split, provenance) and DIR/index.json. Formats: docs/formats.md.");
+    ingest::IngestOptions defaults;
+    cl.options.add_options()
+        ("survey", po::value<std::string>()->required(), "survey folder or its survey.toml")
+        ("out", po::value<std::string>()->required(), "output folder (created if missing)")
+        ("resample", po::value<std::string>()->default_value("linear"),
+         "how charts are resampled onto the grid: linear | pchip (monotone cubic)")
+        ("max-gap-samples", po::value<int>()->default_value(defaults.max_gap_samples),
+         "longest run of missing samples (grid steps) filled by linear interpolation; a longer "
+         "one splits the record into segments [samples]")
+        ("min-points", po::value<int>()->default_value(defaults.min_points),
+         "fewest samples a segment needs for a spectrum; shorter segments are kept and flagged, "
+         "a channel with none this long is an error [samples]")
+        ("no-magnitude-check", "accept values beyond the plausibility limits of docs/formats.md");
+    cl.positional.add("survey", 1);
+    if (!cl.Parse(args)) return 0;
+
+    ingest::IngestOptions options;
+    const std::string resample = cl.values["resample"].as<std::string>();
+    if (resample == "linear") {
+      options.resample = ingest::ResampleMethod::kLinear;
+    } else if (resample == "pchip") {
+      options.resample = ingest::ResampleMethod::kPchip;
+    } else {
+      throw OptionError("--resample", "expected linear | pchip, got \"" + resample + "\"");
+    }
+    options.max_gap_samples = cl.values["max-gap-samples"].as<int>();
+    options.min_points = cl.values["min-points"].as<int>();
+    options.check_magnitudes = cl.values.count("no-magnitude-check") == 0;
+
+    const auto result = ingest::IngestSurvey(cl.values["survey"].as<std::string>(), options);
+    const std::filesystem::path out = cl.values["out"].as<std::string>();
+    ingest::WriteIngestOutput(result, options, out);
+
+    const SurveyInfo& s = result.survey.info;
+    std::cout << s.colliery << " / " << s.road << " (" << s.date << "), gauge " << s.gauge_m << " m\n";
+    for (const auto& ch : result.channels) {
+      const Channel& c = ch.channel;
+      std::cout << "  " << c.name << ": " << QuantityName(c.quantity) << " by "
+                << InstrumentName(c.instrument) << ", " << c.total_samples() << " samples at "
+                << FormatDouble(c.spacing_m) << " m in " << c.segments.size() << " segment(s)";
+      if (ch.report.duplicates_merged > 0) std::cout << ", " << ch.report.duplicates_merged << " duplicates merged";
+      if (ch.report.interpolated_samples > 0) std::cout << ", " << ch.report.interpolated_samples << " samples interpolated";
+      if (!ch.report.short_segments.empty()) {
+        std::cout << ", " << ch.report.short_segments.size() << " segment(s) below --min-points";
+      }
+      std::cout << '\n';
+    }
+    std::cout << "wrote " << result.channels.size() << " channel(s) to " << out.string() << "/\n";
+    return 0;
+  });
+}
+
+const bool kRegistered = RegisterCommand(
+    {"ingest", "read a survey run onto uniform distance grids in SI units", 10, RunIngest});
+
+}  // namespace
+}  // namespace trackride::app

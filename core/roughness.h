@@ -1,0 +1,131 @@
+// The roughness fit of a track spectrum (thesis eq 3.32-3.33) with its statistical quality:
+// what fit (trackride fit) produces and the criteria and report stages read from
+// "fits.json". Layout in docs/formats.md ("fits.json"); method in docs/fit.md.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/artefact.h"
+#include "core/channel.h"
+#include "core/track.h"
+
+namespace trackride {
+
+// kPower:  S(Omega) = A / Omega^n                                        (eq 3.32)
+// kBroken: S(Omega) = A / Omega^2 below Omega_c, A Omega_c^2 / Omega^4 above  (eq 3.33)
+// Omega in cycles/m; S one-sided in m^2/(cycles/m); A in m^2 (cycles/m)^(n-1) (n = 2 for
+// kBroken: A is the coefficient of the low-frequency branch).
+enum class RoughnessLaw { kPower, kBroken };
+std::string_view RoughnessLawName(RoughnessLaw law);  // "power" | "broken"
+
+// How the exponent n was obtained.
+enum class ExponentMode {
+  kFixed,     // given by the user (2, 3 or 4)
+  kFree,      // continuous maximum-likelihood estimate
+  kSelected,  // the most likely of {2, 3, 4}; A and its interval are then conditional on n
+};
+std::string_view ExponentModeName(ExponentMode m);  // "fixed" | "free" | "selected"
+
+// The fitted spectrum, relative to A: S(Omega) / A  [(cycles/m)^-n].
+double RoughnessShape(RoughnessLaw law, double n, double break_cpm, double omega_cpm);
+
+// How well the fitted law describes the bins: under the model the ratios r_k = S_k / S(Omega_k)
+// are chi2_nu_k / nu_k.
+struct GoodnessOfFit {
+  // Mean of nu_k (r_k - 1)^2 / 2 over the bins: 1 under the model (Var r_k = 2 / nu_k);
+  // above 1 when the law misses structure or the bins scatter more than their dof say.
+  double dispersion_index = 0;
+  // Kolmogorov-Smirnov distance between u_k = F_chi2(nu_k)(nu_k r_k) and the uniform
+  // distribution, and its asymptotic p-value (conservative: parameters were fitted).
+  double ks_statistic = 0;
+  double ks_p_value = 0;
+  // Lag-1 autocorrelation of (r_k - 1) across adjacent bins: near 0 for independent bins;
+  // clearly positive for a tapered (e.g. Hann) estimate, whose interval is then too narrow
+  // unless bin_variance_inflation is set.
+  double residual_lag1_correlation = 0;
+  // Fraction of bins outside the central 90 % of chi2_nu / nu (0.10 expected).
+  double fraction_outside_90 = 0;
+};
+
+// A comparison of a fit with a reference track, as the ratio of roughness coefficients.
+// The reference is reduced to the fit's law over the fit's bins: A_ref = weighted mean of
+// S_ref(Omega_k) / shape(Omega_k) (the fit's own estimator applied to the reference curve);
+// comparable only if S_ref / shape varies by at most a stated factor over the bins.
+struct ReferenceComparison {
+  std::string id;        // e.g. "thesis-cross-level-newly-laid"
+  std::string label;     // human text
+  std::string citation;  // where the value comes from
+  std::string file;      // reference data file name (data/references/...)
+  bool confirmed = true;  // false: value recalled, not read from a primary source
+  bool estimate = false;  // the reference value is itself an estimate (e.g. thesis lateral)
+  bool comparable = false;
+  std::string reason;      // why not comparable (empty if comparable)
+  double shape_spread = 0;  // max/min of S_ref / shape over the bins
+  double a_reference = 0;   // [same unit as the fit's A]; 0 if not comparable
+  double ratio = 0;         // A_fit / A_reference; 0 if not comparable
+};
+
+struct RoughnessFit {
+  Quantity quantity = Quantity::kCrossLevel;
+  std::string channel;  // channel name of the spectrum fitted (or of the cross-level source)
+  std::string source;   // spectrum artefact file it was fitted from, relative to the input
+  // true when the entry was not fitted from a measurement of its own quantity (lateral
+  // alignment estimated from cross-level, thesis section 3.4).
+  bool estimated = false;
+  std::string estimated_from;       // e.g. "cross_level" (empty unless estimated)
+  double estimate_factor = 0;       // A multiplier applied (100 in the thesis); 0 unless estimated
+
+  RoughnessLaw law = RoughnessLaw::kPower;
+  std::string method;  // e.g. "whittle_ml"; docs/fit.md
+  ExponentMode exponent_mode = ExponentMode::kFixed;
+  double n = 2;                                 // exponent (2 for kBroken)
+  std::optional<std::array<double, 2>> n_ci95;  // profile-likelihood interval (kFree only)
+  double a = 0;                                 // [m^2 (cycles/m)^(n-1)]
+  std::array<double, 2> a_ci95{0, 0};
+  std::string a_ci_method;  // "exact_chi2_pooled_dof" | "profile_likelihood" | ...
+  std::optional<double> break_cpm;              // Omega_c (kBroken)
+  std::optional<std::array<double, 2>> break_ci95;  // if fitted
+  bool break_fitted = false;
+
+  std::array<double, 2> band_cpm{0, 0};  // requested band [cycles/m]
+  std::array<double, 2> bins_cpm{0, 0};  // lowest and highest bin centre used [cycles/m]
+  std::int64_t bins = 0;                 // unmasked bins used
+  double dof = 0;                        // sum of the bins' degrees of freedom
+  double bin_variance_inflation = 1;     // pooled dof = dof / this (docs/fit.md)
+  double log_likelihood = 0;             // Whittle log-likelihood at the estimate (no constant)
+  // Selection among {2, 3, 4}: log-likelihood of each (kSelected; empty otherwise).
+  std::vector<std::pair<int, double>> candidate_log_likelihood;
+
+  GoodnessOfFit goodness;
+  std::vector<ReferenceComparison> comparisons;
+  std::vector<std::string> notes;  // caveats that travel with the number
+
+  // "m^2 (cycles/m)^1" style unit of A for this n.
+  std::string AUnit() const;
+  // One or two lines: quantity, A [unit] (95 % CI), n, band, bins, dof, fit quality.
+  std::string BriefReport() const;
+};
+
+// The fit stage's artefact "fits.json".
+struct FitsArtefact {
+  SurveyInfo survey;
+  std::vector<RoughnessFit> fits;
+  std::vector<std::string> warnings;
+  Json provenance;  // ToJson(Provenance)
+};
+
+inline constexpr char kFitsFileName[] = "fits.json";
+
+Json ToJson(const RoughnessFit& f);
+RoughnessFit RoughnessFitFromJson(const Json& j, const std::string& file);
+// Writes "<dir>/fits.json" atomically (reproducible bytes); returns the file name.
+std::string WriteFitsArtefact(const std::filesystem::path& dir, const FitsArtefact& a);
+// Reads a fits.json; numbers read back bit-identical. Throws InputError naming the field.
+FitsArtefact ReadFitsArtefact(const std::filesystem::path& json_path);
+
+}  // namespace trackride

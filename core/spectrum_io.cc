@@ -1,0 +1,313 @@
+#include "core/spectrum_io.h"
+
+#include <cmath>
+#include <fstream>
+
+#include "core/channel_io.h"
+#include "core/csv.h"
+#include "core/error.h"
+
+namespace trackride {
+namespace {
+
+constexpr const char* kSpectrumArtefact = "trackride.spectrum";
+constexpr int kFormatVersion = 1;
+
+Json ReadJson(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError({.file = path.string()}, "expected a readable JSON file");
+  try {
+    return Json::parse(in);
+  } catch (const Json::parse_error& e) {
+    throw InputError({.file = path.string()}, std::string("expected valid JSON: ") + e.what());
+  }
+}
+
+template <typename T>
+T Get(const Json& j, const char* key, const std::string& file, const std::string& prefix = "") {
+  if (!j.is_object() || !j.contains(key)) {
+    throw InputError({.file = file, .field = prefix + key}, "expected this member");
+  }
+  try {
+    return j.at(key).get<T>();
+  } catch (const Json::exception&) {
+    throw InputError({.file = file, .field = prefix + key}, "has the wrong type");
+  }
+}
+
+// A value that could not be computed (NaN, e.g. an inverted density at a masked bin) is
+// written as an empty field, never as a number.
+void AppendValue(std::string& out, double v) {
+  if (std::isfinite(v)) AppendDouble(out, v);
+}
+
+std::string SquaredUnit(const std::string& u) {
+  if (u.find('/') != std::string::npos) return "(" + u + ")^2";
+  return u + "^2";
+}
+
+// Names of the standard CSV columns, in file order.
+std::vector<std::string> StandardColumns(const Spectrum& s, bool with_limits) {
+  std::vector<std::string> c{FrequencyColumnName(s.frequency_unit), "density", "dof"};
+  if (with_limits) {
+    c.push_back("lower");
+    c.push_back("upper");
+  }
+  c.push_back("masked");
+  return c;
+}
+
+void CheckSizes(const SpectrumArtefact& a) {
+  const Spectrum& s = a.spectrum;
+  const std::size_t n = s.frequency.size();
+  const bool limits = !s.lower.empty() || !s.upper.empty();
+  bool ok = s.density.size() == n && s.dof.size() == n && s.masked.size() == n;
+  if (limits) ok = ok && s.lower.size() == n && s.upper.size() == n;
+  for (const SpectrumColumn& c : a.extra_columns) ok = ok && c.values.size() == n && !c.name.empty();
+  if (!ok) throw std::logic_error("WriteSpectrumArtefact: per-bin vectors of unequal length");
+}
+
+}  // namespace
+
+std::string FrequencyUnitName(FrequencyUnit f) {
+  return f == FrequencyUnit::kCyclesPerMetre ? "cycles/m" : "Hz";
+}
+
+std::string FrequencyColumnName(FrequencyUnit f) {
+  return f == FrequencyUnit::kCyclesPerMetre ? "frequency_cpm" : "frequency_hz";
+}
+
+std::string DensityUnitName(const std::string& value_unit, FrequencyUnit f) {
+  return SquaredUnit(value_unit) + (f == FrequencyUnit::kCyclesPerMetre ? "/(cycles/m)" : "/Hz");
+}
+
+std::string WriteSpectrumArtefact(const std::filesystem::path& dir, const SpectrumArtefact& a) {
+  CheckSizes(a);
+  const Spectrum& s = a.spectrum;
+  const Channel& c = a.channel;
+  const std::string stem = SafeFileStem(s.name.empty() ? c.name : s.name);
+  const std::string csv_name = stem + ".psd.csv";
+  const std::string json_name = stem + ".psd.json";
+  const bool limits = !s.lower.empty();
+  const std::size_t n = s.frequency.size();
+
+  const std::string density_unit = DensityUnitName(s.value_unit, s.frequency_unit);
+  Json columns = Json::array();
+  columns.push_back({{"name", FrequencyColumnName(s.frequency_unit)},
+                     {"unit", FrequencyUnitName(s.frequency_unit)}});
+  columns.push_back({{"name", "density"}, {"unit", density_unit}});
+  columns.push_back({{"name", "dof"}, {"unit", "1"}});
+  if (limits) {
+    columns.push_back({{"name", "lower"}, {"unit", density_unit}});
+    columns.push_back({{"name", "upper"}, {"unit", density_unit}});
+  }
+  columns.push_back({{"name", "masked"}, {"unit", "0|1"}});
+  for (const SpectrumColumn& e : a.extra_columns) {
+    columns.push_back({{"name", e.name}, {"unit", e.unit}});
+  }
+
+  std::string csv;
+  csv.reserve(32 * (6 + a.extra_columns.size()) * (n + 1));
+  bool first = true;
+  for (const Json& col : columns) {
+    if (!first) csv += ',';
+    csv += col["name"].get<std::string>();
+    first = false;
+  }
+  csv += '\n';
+  std::size_t masked_count = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    AppendDouble(csv, s.frequency[k]);
+    csv += ',';
+    AppendValue(csv, s.density[k]);
+    csv += ',';
+    AppendDouble(csv, s.dof[k]);
+    if (limits) {
+      csv += ',';
+      AppendValue(csv, s.lower[k]);
+      csv += ',';
+      AppendValue(csv, s.upper[k]);
+    }
+    csv += s.masked[k] ? ",1" : ",0";
+    masked_count += s.masked[k] ? 1 : 0;
+    for (const SpectrumColumn& e : a.extra_columns) {
+      csv += ',';
+      AppendValue(csv, e.values[k]);
+    }
+    csv += '\n';
+  }
+
+  Json segments = Json::array();
+  for (const Segment& seg : c.segments) {
+    segments.push_back({{"start_m", seg.start_m}, {"samples", seg.values.size()}});
+  }
+  Json channel{{"name", c.name},
+               {"quantity", std::string(QuantityName(c.quantity))},
+               {"instrument", std::string(InstrumentName(c.instrument))},
+               {"format", c.format},
+               {"source_axis", c.source_axis},
+               {"spacing_m", c.spacing_m}};
+  if (c.half_base_m) channel["half_base_m"] = *c.half_base_m;
+  if (c.speed_mps) channel["speed_mps"] = *c.speed_mps;
+  channel["segments"] = segments;
+
+  Json spectrum{{"name", s.name},
+                {"quantity", std::string(QuantityName(s.quantity))},
+                {"instrument", std::string(InstrumentName(s.instrument))},
+                {"domain", s.domain},
+                {"one_sided", true},
+                {"value_unit", s.value_unit},
+                {"frequency_unit", FrequencyUnitName(s.frequency_unit)},
+                {"density_unit", density_unit},
+                {"bins", n},
+                {"bin_width", s.bin_width},
+                {"masked_bins", masked_count}};
+  if (limits) spectrum["confidence_level"] = s.confidence_level;
+
+  Json j{{"artefact", kSpectrumArtefact},
+         {"format_version", kFormatVersion},
+         {"survey", ToJson(a.survey)},
+         {"channel", channel},
+         {"spectrum", spectrum},
+         {"csv", csv_name},
+         {"columns", columns},
+         {"estimation", a.estimation.is_null() ? Json::object() : a.estimation},
+         {"provenance", a.provenance.is_null() ? Json::object() : a.provenance}};
+  WriteFileAtomically(dir / csv_name, csv);
+  WriteFileAtomically(dir / json_name, j.dump(2) + "\n");
+  return json_name;
+}
+
+SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
+  const std::string file = json_path.string();
+  const Json j = ReadJson(json_path);
+  if (!j.is_object() || j.value("artefact", "") != kSpectrumArtefact) {
+    throw InputError({.file = file, .field = "artefact"},
+                     std::string("expected \"") + kSpectrumArtefact +
+                         "\" (is this an output of trackride psd or invert?)");
+  }
+  if (Get<int>(j, "format_version", file) != kFormatVersion) {
+    throw InputError({.file = file, .field = "format_version"},
+                     "expected " + std::to_string(kFormatVersion));
+  }
+  SpectrumArtefact a;
+  a.survey = SurveyInfoFromJson(Get<Json>(j, "survey", file), file);
+
+  const Json ch = Get<Json>(j, "channel", file);
+  Channel& c = a.channel;
+  c.name = Get<std::string>(ch, "name", file, "channel.");
+  const auto cq = ParseQuantity(Get<std::string>(ch, "quantity", file, "channel."));
+  const auto ci = ParseInstrument(Get<std::string>(ch, "instrument", file, "channel."));
+  if (!cq) throw InputError({.file = file, .field = "channel.quantity"}, "expected " + AllQuantityNames());
+  if (!ci) throw InputError({.file = file, .field = "channel.instrument"}, "expected " + AllInstrumentNames());
+  c.quantity = *cq;
+  c.instrument = *ci;
+  c.format = Get<std::string>(ch, "format", file, "channel.");
+  c.source_axis = Get<std::string>(ch, "source_axis", file, "channel.");
+  c.spacing_m = Get<double>(ch, "spacing_m", file, "channel.");
+  if (ch.contains("half_base_m")) c.half_base_m = Get<double>(ch, "half_base_m", file, "channel.");
+  if (ch.contains("speed_mps")) c.speed_mps = Get<double>(ch, "speed_mps", file, "channel.");
+  if (ch.contains("segments")) {
+    for (const Json& seg : ch.at("segments")) {
+      c.segments.push_back({Get<double>(seg, "start_m", file, "channel.segments."), {}});
+    }
+  }
+
+  const Json sp = Get<Json>(j, "spectrum", file);
+  Spectrum& s = a.spectrum;
+  s.name = Get<std::string>(sp, "name", file, "spectrum.");
+  const auto q = ParseQuantity(Get<std::string>(sp, "quantity", file, "spectrum."));
+  const auto ins = ParseInstrument(Get<std::string>(sp, "instrument", file, "spectrum."));
+  if (!q) throw InputError({.file = file, .field = "spectrum.quantity"}, "expected " + AllQuantityNames());
+  if (!ins) throw InputError({.file = file, .field = "spectrum.instrument"}, "expected " + AllInstrumentNames());
+  s.quantity = *q;
+  s.instrument = *ins;
+  s.domain = Get<std::string>(sp, "domain", file, "spectrum.");
+  if (s.domain != "measured" && s.domain != "track") {
+    throw InputError({.file = file, .field = "spectrum.domain"}, "expected \"measured\" or \"track\"");
+  }
+  s.value_unit = Get<std::string>(sp, "value_unit", file, "spectrum.");
+  const std::string fu = Get<std::string>(sp, "frequency_unit", file, "spectrum.");
+  if (fu == "cycles/m") {
+    s.frequency_unit = FrequencyUnit::kCyclesPerMetre;
+  } else if (fu == "Hz") {
+    s.frequency_unit = FrequencyUnit::kHertz;
+  } else {
+    throw InputError({.file = file, .field = "spectrum.frequency_unit"}, "expected \"cycles/m\" or \"Hz\"");
+  }
+  s.bin_width = Get<double>(sp, "bin_width", file, "spectrum.");
+  if (!(s.bin_width > 0)) throw InputError({.file = file, .field = "spectrum.bin_width"}, "expected > 0");
+  const auto bins = Get<std::size_t>(sp, "bins", file, "spectrum.");
+  if (sp.contains("confidence_level")) s.confidence_level = Get<double>(sp, "confidence_level", file, "spectrum.");
+  a.estimation = j.value("estimation", Json::object());
+  a.provenance = j.value("provenance", Json::object());
+
+  // The columns the JSON lists, standard ones first; extra ones become extra_columns.
+  std::vector<std::string> names;
+  std::vector<std::string> units;
+  for (const Json& col : Get<Json>(j, "columns", file)) {
+    names.push_back(Get<std::string>(col, "name", file, "columns."));
+    units.push_back(Get<std::string>(col, "unit", file, "columns."));
+  }
+  const bool limits = names.size() >= 5 && names[3] == "lower" && names[4] == "upper";
+  const std::vector<std::string> standard = StandardColumns(s, limits);
+  for (std::size_t i = 0; i < standard.size(); ++i) {
+    if (i >= names.size() || names[i] != standard[i]) {
+      throw InputError({.file = file, .field = "columns"},
+                       "expected the standard columns first: " + standard[i] + " at position " +
+                           std::to_string(i + 1));
+    }
+  }
+
+  const std::filesystem::path csv_path = json_path.parent_path() / Get<std::string>(j, "csv", file);
+  const std::string csv_file = csv_path.string();
+  const CsvColumns cols = ReadCsvColumns(csv_path, csv_file, names);
+  if (cols.rows() != bins) {
+    throw InputError({.file = csv_file}, "expected " + std::to_string(bins) + " rows as " + file +
+                                             " lists, found " + std::to_string(cols.rows()));
+  }
+  for (std::size_t col = 0; col < names.size(); ++col) {
+    for (std::size_t r = 0; r < bins; ++r) {
+      if (IsMissing(cols.values[col][r])) {
+        throw InputError({.file = csv_file, .line = cols.LineOfRow(r), .column = cols.field_index[col],
+                          .field = names[col]},
+                         "expected a number");
+      }
+    }
+  }
+  s.frequency = cols.values[0];
+  s.density = cols.values[1];
+  s.dof = cols.values[2];
+  std::size_t next = 3;
+  if (limits) {
+    s.lower = cols.values[3];
+    s.upper = cols.values[4];
+    next = 5;
+  }
+  const std::vector<double>& m = cols.values[next];
+  s.masked.resize(bins);
+  for (std::size_t r = 0; r < bins; ++r) {
+    if (m[r] != 0 && m[r] != 1) {
+      throw InputError({.file = csv_file, .line = cols.LineOfRow(r), .column = cols.field_index[next],
+                        .field = "masked"},
+                       "expected 0 or 1");
+    }
+    s.masked[r] = m[r] == 1 ? 1 : 0;
+    if (r > 0 && !(s.frequency[r] > s.frequency[r - 1])) {
+      throw InputError({.file = csv_file, .line = cols.LineOfRow(r), .column = cols.field_index[0],
+                        .field = names[0]},
+                       "expected frequencies in ascending order");
+    }
+    if (!(s.dof[r] > 0)) {
+      throw InputError({.file = csv_file, .line = cols.LineOfRow(r), .column = cols.field_index[2],
+                        .field = "dof"},
+                       "expected degrees of freedom > 0");
+    }
+  }
+  for (std::size_t col = next + 1; col < names.size(); ++col) {
+    a.extra_columns.push_back({names[col], units[col], cols.values[col]});
+  }
+  return a;
+}
+
+}  // namespace trackride

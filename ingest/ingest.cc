@@ -1,0 +1,325 @@
+#include "ingest/ingest.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/csv.h"
+#include "core/error.h"
+#include "ingest/resample.h"
+
+namespace trackride::ingest {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The largest magnitude a reading can have on any track, by instrument (docs/formats.md
+// "Plausibility limits"). A value beyond it is a unit or digitising mistake.
+struct Limit {
+  double max_abs_si;
+  const char* what;
+};
+
+Limit MagnitudeLimit(Instrument i, Quantity q, double gauge_m) {
+  constexpr double kMaxRoll_rad = 10.0 * kPi / 180.0;
+  switch (i) {
+    case Instrument::kTilt: return {kMaxRoll_rad, "a roll angle within 10 deg"};
+    case Instrument::kGradient: return {std::atan(1.0 / 3.0), "a gradient no steeper than 1 in 3"};
+    case Instrument::kMidChord: return {0.1, "a versine within 0.1 m"};
+    case Instrument::kAxleAccelerometer:
+      return {100 * kStandardGravity_mps2, "an axle acceleration within 100 g"};
+    case Instrument::kDirect:
+      switch (q) {
+        case Quantity::kCrossLevel:
+          return {gauge_m * std::tan(kMaxRoll_rad), "a cross-level within gauge x tan(10 deg)"};
+        case Quantity::kGauge: return {0.1, "a gauge deviation within 0.1 m"};
+        case Quantity::kVerticalProfile:
+        case Quantity::kLateralAlignment: return {0.5, "an irregularity within 0.5 m"};
+      }
+  }
+  return {INFINITY, ""};
+}
+
+// The rows of a channel file, in SI: x as distance in m, y in the instrument's SI unit.
+struct Rows {
+  std::vector<double> x_m, y;
+  CsvColumns csv;  // for line numbers (its value columns are moved out)
+};
+
+Rows ReadRows(const Survey& survey, const ChannelSpec& spec, const IngestOptions& options) {
+  const std::string file = spec.file_display;
+  CsvReadOptions csv_options;
+  csv_options.delimiter = spec.delimiter;
+  std::vector<std::string> columns{spec.x.column, spec.y.column};
+  if (spec.x.column == spec.y.column) {
+    throw InputError({.file = survey.manifest_display, .line = spec.manifest_line, .field = "channel.y.column"},
+                     "expected x and y to name different columns");
+  }
+  Rows rows;
+  rows.csv = ReadCsvColumns(spec.file, file, columns, csv_options);
+  rows.x_m = std::move(rows.csv.values[0]);
+  rows.y = std::move(rows.csv.values[1]);
+  const double x_scale = spec.x.unit.dimension == Dimension::kTime
+                             ? spec.x.unit.to_si * MphToMps(*spec.speed_mph)
+                             : spec.x.unit.to_si;
+  const Limit limit = MagnitudeLimit(spec.instrument, spec.quantity, survey.info.gauge_m);
+  const bool chart = spec.format == "chart";
+  for (std::size_t r = 0; r < rows.x_m.size(); ++r) {
+    auto where = [&](int slot) {
+      return InputLocation{.file = file,
+                           .line = rows.csv.LineOfRow(r),
+                           .column = rows.csv.field_index[slot],
+                           .field = "column \"" + columns[slot] + "\""};
+    };
+    if (IsMissing(rows.x_m[r])) {
+      throw InputError(where(0), "expected a distance or time; the x column may not be missing");
+    }
+    if (chart && IsMissing(rows.y[r])) {
+      throw InputError(where(1), "expected a value: a digitised chart point needs both x and y "
+                                 "(leave the point out instead)");
+    }
+    rows.x_m[r] *= x_scale;
+    if (IsMissing(rows.y[r])) continue;
+    const double v = rows.y[r] * spec.y.unit.to_si;
+    if (options.check_magnitudes && std::abs(v) > limit.max_abs_si) {
+      throw InputError(where(1), "expected " + std::string(limit.what) + " (no track has more), got " +
+                                     FormatDouble(rows.y[r]) + " " + std::string(spec.y.unit.name));
+    }
+    rows.y[r] = v;
+  }
+  return rows;
+}
+
+void IngestChart(Rows& rows, const ChannelSpec& spec, const IngestOptions& options,
+                 IngestedChannel& out) {
+  Channel& c = out.channel;
+  ChannelReport& report = out.report;
+  for (std::size_t i = 1; i < rows.x_m.size(); ++i) {
+    if (rows.x_m[i] < rows.x_m[i - 1]) report.was_sorted = false;
+  }
+  Points p{std::move(rows.x_m), std::move(rows.y)};
+  report.duplicates_merged = SortAndMerge(p);
+  const double median = MedianSpacing(p.x);
+  if (p.x.size() < 2 || !(median > 0)) {
+    throw InputError({.file = spec.file_display},
+                     "expected a chart of at least 2 distinct points, found " + std::to_string(p.x.size()));
+  }
+  c.spacing_m = spec.spacing_m.value_or(median);
+  const double span = p.x.back() - p.x.front();
+  if (span / c.spacing_m > 50.0 * static_cast<double>(p.x.size()) + 1e6) {
+    throw InputError({.field = "channel \"" + spec.name + "\": spacing_m"},
+                     "expected a grid comparable to the digitised points (median spacing " +
+                         FormatDouble(median) + " m); " + FormatDouble(c.spacing_m) + " m would make " +
+                         FormatDouble(std::floor(span / c.spacing_m)) + " samples");
+  }
+  const double max_hole = (options.max_gap_samples + 1) * c.spacing_m;
+  const auto pieces = SplitAtHoles(p.x, max_hole);
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    const auto [begin, end] = pieces[k];
+    if (k > 0) {
+      const double before = p.x[begin - 1], after = p.x[begin];
+      c.gaps.push_back({before, after,
+                        static_cast<std::int64_t>(std::ceil((after - before) / c.spacing_m)) - 1, false});
+    }
+    Points piece{{p.x.begin() + begin, p.x.begin() + end}, {p.y.begin() + begin, p.y.begin() + end}};
+    for (std::size_t i = 1; i < piece.x.size(); ++i) {
+      const double hole = piece.x[i] - piece.x[i - 1];
+      if (hole > 2 * c.spacing_m) {
+        const auto missing = static_cast<std::int64_t>(std::ceil(hole / c.spacing_m)) - 1;
+        c.gaps.push_back({piece.x[i - 1], piece.x[i], missing, true});
+        report.interpolated_samples += missing;
+      }
+    }
+    if (piece.x.size() < 2) {
+      // A lone point between two long holes cannot be resampled; it stays a one-sample segment.
+      c.segments.push_back({piece.x.front(), {piece.y.front()}});
+      continue;
+    }
+    const bool pchip = options.resample == ResampleMethod::kPchip && piece.x.size() >= 4;
+    c.segments.push_back({piece.x.front(), ResampleUniform(piece, c.spacing_m, pchip)});
+  }
+}
+
+void IngestLogged(Rows& rows, const ChannelSpec& spec, const IngestOptions& options,
+                  IngestedChannel& out) {
+  Channel& c = out.channel;
+  ChannelReport& report = out.report;
+  const std::string axis = spec.x.unit.dimension == Dimension::kTime ? "time" : "distance";
+  const std::size_t n = rows.x_m.size();
+  for (std::size_t r = 1; r < n; ++r) {
+    if (!(rows.x_m[r] > rows.x_m[r - 1])) {
+      throw InputError({.file = spec.file_display,
+                        .line = rows.csv.LineOfRow(r),
+                        .column = rows.csv.field_index[0],
+                        .field = "column \"" + spec.x.column + "\""},
+                       "expected a strictly increasing " + axis + " axis in a logged record");
+    }
+  }
+  if (n < 2) {
+    throw InputError({.file = spec.file_display}, "expected a logged record of at least 2 rows");
+  }
+  // Each row's sample index from the median step; every step must be a whole number of
+  // sample steps (a jump of k steps means k - 1 rows are missing).
+  const double rough_step = MedianSpacing(rows.x_m);
+  std::vector<std::int64_t> index(n, 0);
+  for (std::size_t r = 1; r < n; ++r) {
+    const double steps = (rows.x_m[r] - rows.x_m[r - 1]) / rough_step;
+    const double whole = std::round(steps);
+    if (whole < 1 || std::abs(steps - whole) > 0.1) {
+      throw InputError({.file = spec.file_display,
+                        .line = rows.csv.LineOfRow(r),
+                        .column = rows.csv.field_index[0],
+                        .field = "column \"" + spec.x.column + "\""},
+                       "expected uniform samples: this step is " + FormatDouble(steps) +
+                           " times the record's sample step (a whole number, within 0.1, is "
+                           "expected of a logged record; digitised points belong in format = \"chart\")");
+    }
+    index[r] = index[r - 1] + static_cast<std::int64_t>(whole);
+  }
+  // The step over the whole record is exact to rounding, unlike a single difference.
+  const double step = (rows.x_m[n - 1] - rows.x_m[0]) / static_cast<double>(index[n - 1]);
+  const double x0 = rows.x_m[0];
+  c.spacing_m = step;
+  for (double v : rows.y) report.missing_values += IsMissing(v) ? 1 : 0;
+
+  // A block is a run of rows whose missing rows are few enough to interpolate.
+  auto x_at = [&](std::int64_t i) { return x0 + static_cast<double>(i) * step; };
+  std::vector<double> block{rows.y[0]};
+  std::int64_t block_start = 0;
+  auto finish_block = [&] {
+    FilledSeries f = FillAndSplit(block, x_at(block_start), step, options.max_gap_samples, c.gaps);
+    report.interpolated_samples += f.interpolated;
+    report.trimmed_samples += f.trimmed;
+    for (Segment& seg : f.segments) c.segments.push_back(std::move(seg));
+  };
+  for (std::size_t r = 1; r < n; ++r) {
+    const std::int64_t missing_rows = index[r] - index[r - 1] - 1;
+    if (missing_rows > options.max_gap_samples) {
+      finish_block();
+      c.gaps.push_back({x_at(index[r - 1] + 1), x_at(index[r] - 1), missing_rows, false});
+      block.assign(1, rows.y[r]);
+      block_start = index[r];
+      continue;
+    }
+    block.insert(block.end(), static_cast<std::size_t>(missing_rows), kMissing);
+    block.push_back(rows.y[r]);
+  }
+  finish_block();
+  std::sort(c.gaps.begin(), c.gaps.end(), [](const Gap& a, const Gap& b) { return a.start_m < b.start_m; });
+  if (c.segments.empty()) {
+    throw InputError({.file = spec.file_display, .field = "column \"" + spec.y.column + "\""},
+                     "expected at least one value; every value of the record is missing");
+  }
+}
+
+}  // namespace
+
+std::string_view ResampleMethodName(ResampleMethod m) {
+  return m == ResampleMethod::kPchip ? "pchip" : "linear";
+}
+
+void IngestOptions::Validate() const {
+  if (max_gap_samples < 0 || max_gap_samples > 1000) {
+    throw OptionError("--max-gap-samples", "expected 0 to 1000 samples, got " + std::to_string(max_gap_samples));
+  }
+  if (min_points < 8) {
+    throw OptionError("--min-points", "expected at least 8 points, got " + std::to_string(min_points));
+  }
+}
+
+Json IngestOptions::ToJson() const {
+  return Json{{"resample", std::string(ResampleMethodName(resample))},
+              {"max_gap_samples", max_gap_samples},
+              {"min_points", min_points},
+              {"check_magnitudes", check_magnitudes}};
+}
+
+Json ChannelReport::ToJson() const {
+  return Json{{"rows_read", rows_read},
+              {"was_sorted", was_sorted},
+              {"duplicates_merged", duplicates_merged},
+              {"missing_values", missing_values},
+              {"interpolated_samples", interpolated_samples},
+              {"trimmed_samples", trimmed_samples},
+              {"segments_below_min_points", short_segments}};
+}
+
+IngestedChannel IngestChannel(const Survey& survey, const ChannelSpec& spec,
+                              const IngestOptions& options) {
+  IngestedChannel out;
+  Channel& c = out.channel;
+  c.name = spec.name;
+  c.quantity = spec.quantity;
+  c.instrument = spec.instrument;
+  c.format = spec.format;
+  c.source_axis = spec.x.unit.dimension == Dimension::kTime ? "time" : "distance";
+  c.half_base_m = spec.half_base_m;
+  if (spec.speed_mph) c.speed_mps = MphToMps(*spec.speed_mph);
+
+  Rows rows = ReadRows(survey, spec, options);
+  out.input = {spec.file_relative, rows.csv.sha256};
+  out.report.rows_read = static_cast<std::int64_t>(rows.x_m.size());
+  if (spec.format == "chart") {
+    IngestChart(rows, spec, options, out);
+  } else {
+    IngestLogged(rows, spec, options, out);
+  }
+
+  std::size_t longest = 0;
+  for (std::size_t k = 0; k < c.segments.size(); ++k) {
+    longest = std::max(longest, c.segments[k].values.size());
+    if (c.segments[k].values.size() < static_cast<std::size_t>(options.min_points)) {
+      out.report.short_segments.push_back(k);
+    }
+  }
+  if (longest < static_cast<std::size_t>(options.min_points)) {
+    throw InputError({.file = spec.file_display},
+                     "expected at least " + std::to_string(options.min_points) +
+                         " samples in a segment for a spectrum estimate (--min-points); the longest has " +
+                         std::to_string(longest) + " at " + FormatDouble(c.spacing_m) + " m spacing");
+  }
+  return out;
+}
+
+IngestResult IngestSurvey(const fs::path& path, const IngestOptions& options) {
+  options.Validate();
+  IngestResult result;
+  result.survey = ReadManifest(path);
+  result.manifest_sha256 = Sha256File(result.survey.manifest);
+  for (const ChannelSpec& spec : result.survey.channels) {
+    result.channels.push_back(IngestChannel(result.survey, spec, options));
+  }
+  return result;
+}
+
+std::vector<std::string> WriteIngestOutput(const IngestResult& result, const IngestOptions& options,
+                                           const fs::path& out_dir) {
+  EnsureOutputDir(out_dir);
+  // Channel names map to file stems; two names with the same stem would overwrite each other.
+  std::vector<std::string> stems;
+  for (const IngestedChannel& ch : result.channels) {
+    const std::string stem = SafeFileStem(ch.channel.name);
+    if (std::find(stems.begin(), stems.end(), stem) != stems.end() || stem == "index") {
+      throw InputError({.file = result.survey.manifest_display, .field = "channel.name"},
+                       "expected channel names that give distinct file names; \"" + ch.channel.name +
+                           "\" gives \"" + stem + "\" like another (or the reserved \"index\")");
+    }
+    stems.push_back(stem);
+  }
+  const InputFile manifest{"survey.toml", result.manifest_sha256};
+  std::vector<std::string> items;
+  Provenance index_provenance{"ingest", options.ToJson(), {manifest}};
+  for (const IngestedChannel& ch : result.channels) {
+    const auto spec = std::find_if(result.survey.channels.begin(), result.survey.channels.end(),
+                                   [&](const ChannelSpec& s) { return s.name == ch.channel.name; });
+    Json opts = options.ToJson();
+    opts["manifest_channel"] = spec->as_written;
+    ChannelArtefact a{result.survey.info, ch.channel, ch.report.ToJson(),
+                      ToJson(Provenance{"ingest", opts, {manifest, ch.input}})};
+    items.push_back(WriteChannelArtefact(out_dir, a) + ".json");
+    index_provenance.inputs.push_back(ch.input);
+  }
+  WriteStageIndex(out_dir, {"ingest", result.survey.info, items, ToJson(index_provenance)});
+  return items;
+}
+
+}  // namespace trackride::ingest

@@ -1,0 +1,131 @@
+#include "ingest/resample.h"
+
+#include <algorithm>
+// clang-format off
+// Boost 1.74 pchip.hpp calls isnan unqualified; fpclassify.hpp declares boost::math::isnan.
+#include <boost/math/special_functions/fpclassify.hpp>
+#include <boost/math/interpolators/pchip.hpp>
+// clang-format on
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace trackride::ingest {
+
+std::int64_t SortAndMerge(Points& p) {
+  const std::size_t n = p.x.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return p.x[a] < p.x[b]; });
+  Points out;
+  out.x.reserve(n);
+  out.y.reserve(n);
+  std::int64_t merged = 0;
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i;
+    double sum = 0;
+    while (j < n && p.x[order[j]] == p.x[order[i]]) sum += p.y[order[j++]];
+    out.x.push_back(p.x[order[i]]);
+    out.y.push_back(sum / static_cast<double>(j - i));
+    merged += static_cast<std::int64_t>(j - i - 1);
+    i = j;
+  }
+  p = std::move(out);
+  return merged;
+}
+
+double MedianSpacing(const std::vector<double>& sorted_x) {
+  std::vector<double> d;
+  d.reserve(sorted_x.size());
+  for (std::size_t i = 1; i < sorted_x.size(); ++i) d.push_back(sorted_x[i] - sorted_x[i - 1]);
+  if (d.empty()) return 0;
+  const std::size_t mid = d.size() / 2;
+  std::nth_element(d.begin(), d.begin() + mid, d.end());
+  if (d.size() % 2 == 1) return d[mid];
+  const double upper = d[mid];
+  return 0.5 * (upper + *std::max_element(d.begin(), d.begin() + mid));
+}
+
+std::vector<double> ResampleUniform(const Points& p, double spacing, bool pchip) {
+  if (p.x.size() < (pchip ? 4u : 2u) || !(spacing > 0)) {
+    throw std::logic_error("ResampleUniform: needs sorted points and a positive spacing");
+  }
+  const double x0 = p.x.front();
+  // The small allowance keeps the last grid point when the span is a whole number of steps
+  // up to rounding of the inputs (e.g. 92.16 / 0.36).
+  const auto n =
+      static_cast<std::size_t>(std::floor((p.x.back() - x0) / spacing * (1 + 1e-12) + 1e-9)) + 1;
+  std::vector<double> out(n);
+  if (pchip) {
+    std::vector<double> x = p.x, y = p.y;
+    const double x_last = x.back();
+    auto spline = boost::math::interpolators::pchip<std::vector<double>>(std::move(x), std::move(y));
+    for (std::size_t k = 0; k < n; ++k) {
+      out[k] = spline(std::min(x0 + static_cast<double>(k) * spacing, x_last));
+    }
+    return out;
+  }
+  std::size_t j = 0;  // p.x[j] <= xk < p.x[j+1]
+  for (std::size_t k = 0; k < n; ++k) {
+    const double xk = std::min(x0 + static_cast<double>(k) * spacing, p.x.back());
+    while (j + 2 < p.x.size() && p.x[j + 1] <= xk) ++j;
+    const double t = (xk - p.x[j]) / (p.x[j + 1] - p.x[j]);
+    out[k] = p.y[j] + t * (p.y[j + 1] - p.y[j]);
+  }
+  return out;
+}
+
+std::vector<std::pair<std::size_t, std::size_t>> SplitAtHoles(const std::vector<double>& x,
+                                                              double max_hole) {
+  std::vector<std::pair<std::size_t, std::size_t>> pieces;
+  std::size_t begin = 0;
+  for (std::size_t i = 1; i < x.size(); ++i) {
+    if (x[i] - x[i - 1] > max_hole) {
+      pieces.emplace_back(begin, i);
+      begin = i;
+    }
+  }
+  if (!x.empty()) pieces.emplace_back(begin, x.size());
+  return pieces;
+}
+
+FilledSeries FillAndSplit(const std::vector<double>& values, double x0, double step, int max_gap,
+                          std::vector<Gap>& gaps) {
+  FilledSeries out;
+  const std::size_t n = values.size();
+  std::size_t first = 0, last = n;
+  while (first < n && std::isnan(values[first])) ++first;
+  while (last > first && std::isnan(values[last - 1])) --last;
+  out.trimmed = static_cast<std::int64_t>(n - (last - first));
+  if (first == last) return out;
+
+  auto x_of = [&](std::size_t i) { return x0 + static_cast<double>(i) * step; };
+  Segment current{x_of(first), {}};
+  for (std::size_t i = first; i < last;) {
+    if (!std::isnan(values[i])) {
+      current.values.push_back(values[i++]);
+      continue;
+    }
+    std::size_t j = i;
+    while (std::isnan(values[j])) ++j;  // values[last - 1] is not NaN, so j < last
+    const auto run = static_cast<std::int64_t>(j - i);
+    gaps.push_back({x_of(i), x_of(j - 1), run, run <= max_gap});
+    if (run <= max_gap) {
+      const double before = values[i - 1], after = values[j];
+      for (std::size_t k = i; k < j; ++k) {
+        const double t = static_cast<double>(k - i + 1) / static_cast<double>(run + 1);
+        current.values.push_back(before + t * (after - before));
+      }
+      out.interpolated += run;
+    } else {
+      out.segments.push_back(std::move(current));
+      current = Segment{x_of(j), {}};
+    }
+    i = j;
+  }
+  out.segments.push_back(std::move(current));
+  return out;
+}
+
+}  // namespace trackride::ingest

@@ -1,0 +1,44 @@
+// The numerical steps of ingest, as pure functions on plain arrays (tested exactly).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/channel.h"
+
+namespace trackride::ingest {
+
+struct Points {
+  std::vector<double> x;
+  std::vector<double> y;
+};
+
+// Sorts points by x (stable) and replaces each set of points with equal x by one point
+// whose y is their mean. Returns how many points were merged away.
+std::int64_t SortAndMerge(Points& p);
+
+// Median of the positive differences of sorted, distinct x.
+double MedianSpacing(const std::vector<double>& sorted_x);
+
+// Resamples sorted, distinct points onto x_k = x.front() + k * spacing, k = 0 .. floor(
+// (x.back() - x.front()) / spacing), by piecewise-linear (pchip = false) or monotone cubic
+// Hermite (pchip = true) interpolation. Requires at least 2 points (pchip: 4).
+std::vector<double> ResampleUniform(const Points& p, double spacing, bool pchip);
+
+// Splits sorted points at holes longer than max_hole: returns the index ranges
+// [begin, end) of the pieces.
+std::vector<std::pair<std::size_t, std::size_t>> SplitAtHoles(const std::vector<double>& x,
+                                                              double max_hole);
+
+// A uniform series with missing samples (NaN): fills runs of at most max_gap missing samples
+// by linear interpolation between their neighbours, splits at longer runs and drops missing
+// samples at the ends. Sample i lies at x0 + i * step. Gaps found are appended to `gaps`.
+struct FilledSeries {
+  std::vector<Segment> segments;
+  std::int64_t interpolated = 0;
+  std::int64_t trimmed = 0;
+};
+FilledSeries FillAndSplit(const std::vector<double>& values, double x0, double step, int max_gap,
+                          std::vector<Gap>& gaps);
+
+}  // namespace trackride::ingest
