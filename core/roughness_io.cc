@@ -194,7 +194,8 @@ RoughnessFit RoughnessFitFromJson(const Json& j, const std::string& file) {
   f.dof = Get<double>(j, "dof", file, w);
   f.bin_variance_inflation = Get<double>(j, "bin_variance_inflation", file, w);
   f.log_likelihood = Get<double>(j, "log_likelihood", file, w);
-  for (const auto& [key, value] : Get<Json>(j, "candidate_log_likelihood", file, w).items()) {
+  const Json candidates = Get<Json>(j, "candidate_log_likelihood", file, w);
+  for (const auto& [key, value] : candidates.items()) {
     f.candidate_log_likelihood.emplace_back(std::stoi(key), value.get<double>());
   }
   const Json g = Get<Json>(j, "goodness_of_fit", file, w);

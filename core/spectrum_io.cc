@@ -65,6 +65,12 @@ void CheckSizes(const SpectrumArtefact& a) {
   if (limits) ok = ok && s.lower.size() == n && s.upper.size() == n;
   for (const SpectrumColumn& c : a.extra_columns) ok = ok && c.values.size() == n && !c.name.empty();
   if (!ok) throw std::logic_error("WriteSpectrumArtefact: per-bin vectors of unequal length");
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!std::isfinite(s.frequency[k]) || !std::isfinite(s.dof[k]) ||
+        (!s.masked[k] && !std::isfinite(s.density[k]))) {
+      throw std::logic_error("WriteSpectrumArtefact: a non-finite value at an unmasked bin");
+    }
+  }
 }
 
 }  // namespace
@@ -138,8 +144,12 @@ std::string WriteSpectrumArtefact(const std::filesystem::path& dir, const Spectr
   }
 
   Json segments = Json::array();
-  for (const Segment& seg : c.segments) {
-    segments.push_back({{"start_m", seg.start_m}, {"samples", seg.values.size()}});
+  for (std::size_t i = 0; i < c.segments.size(); ++i) {
+    const Segment& seg = c.segments[i];
+    const std::size_t samples = !seg.values.empty() || i >= a.segment_samples.size()
+                                    ? seg.values.size()
+                                    : a.segment_samples[i];
+    segments.push_back({{"start_m", seg.start_m}, {"samples", samples}});
   }
   Json channel{{"name", c.name},
                {"quantity", std::string(QuantityName(c.quantity))},
@@ -210,6 +220,7 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
   if (ch.contains("segments")) {
     for (const Json& seg : ch.at("segments")) {
       c.segments.push_back({Get<double>(seg, "start_m", file, "channel.segments."), {}});
+      a.segment_samples.push_back(Get<std::size_t>(seg, "samples", file, "channel.segments."));
     }
   }
 
@@ -266,12 +277,18 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
     throw InputError({.file = csv_file}, "expected " + std::to_string(bins) + " rows as " + file +
                                              " lists, found " + std::to_string(cols.rows()));
   }
+  // Frequency, dof and mask are always present; the other columns may be empty only at a
+  // masked bin (a value that could not be computed there).
+  const std::size_t mask_col = limits ? 5 : 3;
   for (std::size_t col = 0; col < names.size(); ++col) {
     for (std::size_t r = 0; r < bins; ++r) {
-      if (IsMissing(cols.values[col][r])) {
+      if (!IsMissing(cols.values[col][r])) continue;
+      const bool may_be_empty = col != 0 && col != 2 && col != mask_col &&
+                                cols.values[mask_col][r] == 1;
+      if (!may_be_empty) {
         throw InputError({.file = csv_file, .line = cols.LineOfRow(r), .column = cols.field_index[col],
                           .field = names[col]},
-                         "expected a number");
+                         "expected a number (only a masked bin may leave it empty)");
       }
     }
   }

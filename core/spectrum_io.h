@@ -23,11 +23,15 @@ struct SpectrumColumn {
 
 struct SpectrumArtefact {
   SurveyInfo survey;
-  Channel channel;   // the channel's metadata (segments' values are not carried)
+  Channel channel;   // the channel's metadata (segments' values are not carried: read back,
+                     // each segment has its start_m and no values)
   Spectrum spectrum;
   Json estimation;   // how the spectrum was estimated / inverted (window, segments, rule, ...)
   Json provenance;   // ToJson(Provenance)
   std::vector<SpectrumColumn> extra_columns;  // written after the standard CSV columns
+  // Samples in each of channel.segments. On writing, used where a segment carries no values
+  // (an artefact read back); on reading, filled from the file.
+  std::vector<std::size_t> segment_samples;
 };
 
 // Unit text of a density, e.g. "rad2/cpm" for value_unit "rad" per cycles/m, "m2/s4/Hz" for

@@ -169,7 +169,7 @@ void IngestLogged(Rows& rows, const ChannelSpec& spec, const IngestOptions& opti
                         .line = rows.csv.LineOfRow(r),
                         .column = rows.csv.field_index[0],
                         .field = "column \"" + spec.x.column + "\""},
-                       "expected uniform samples: this step is " + FormatDouble(steps) +
+                       "expected uniform samples: this step is " + FormatDouble(std::round(steps * 1000) / 1000) +
                            " times the record's sample step (a whole number, within 0.1, is "
                            "expected of a logged record; digitised points belong in format = \"chart\")");
     }

@@ -18,8 +18,23 @@ namespace fs = std::filesystem;
 // Reads keys of one TOML table with locations for messages, and checks no key is unknown.
 class TableReader {
  public:
-  TableReader(const toml::table& table, std::string file, std::string prefix)
-      : table_(table), file_(std::move(file)), prefix_(std::move(prefix)) {}
+  // Rejects any key not in `allowed` first: a misspelt key is named as such, not reported
+  // as the required key it was meant to be.
+  TableReader(const toml::table& table, std::string file, std::string prefix,
+              std::initializer_list<const char*> allowed)
+      : table_(table), file_(std::move(file)), prefix_(std::move(prefix)) {
+    for (const auto& [key, node] : table_) {
+      const std::string k(key.str());
+      if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return k == a; })) {
+        const auto& src = key.source();
+        throw InputError({.file = file_,
+                          .line = static_cast<std::int64_t>(src.begin.line),
+                          .column = static_cast<int>(src.begin.column),
+                          .field = prefix_ + k},
+                         "unknown key (see docs/formats.md for the keys of survey.toml)");
+      }
+    }
+  }
 
   InputError Error(const std::string& key, const std::string& problem) const {
     const toml::node* node = table_.get(key);
@@ -31,10 +46,7 @@ class TableReader {
                       problem);
   }
 
-  const toml::node* Get(const std::string& key) {
-    seen_.insert(key);
-    return table_.get(key);
-  }
+  const toml::node* Get(const std::string& key) const { return table_.get(key); }
 
   std::string String(const std::string& key, bool required) {
     const toml::node* node = Get(key);
@@ -65,21 +77,6 @@ class TableReader {
     return v;
   }
 
-  // Rejects keys not read: a misspelt optional key must not be ignored silently.
-  void RejectUnknown() const {
-    for (const auto& [key, node] : table_) {
-      const std::string k(key.str());
-      if (seen_.count(k) == 0) {
-        const auto& src = key.source();
-        throw InputError({.file = file_,
-                          .line = static_cast<std::int64_t>(src.begin.line),
-                          .column = static_cast<int>(src.begin.column),
-                          .field = prefix_ + k},
-                         "unknown key (see docs/formats.md for the keys of survey.toml)");
-      }
-    }
-  }
-
   const toml::table& table() const { return table_; }
   const std::string& file() const { return file_; }
 
@@ -87,7 +84,6 @@ class TableReader {
   const toml::table& table_;
   std::string file_;
   std::string prefix_;
-  std::set<std::string> seen_;
 };
 
 std::string FormatDate(const toml::date& d) {
@@ -102,7 +98,7 @@ ColumnSpec ReadColumn(TableReader& channel, const std::string& key, bool is_x, D
   if (node == nullptr || !node->is_table()) {
     throw channel.Error(key, "expected an inline table { column = \"...\", units = \"...\" }");
   }
-  TableReader t(*node->as_table(), channel.file(), "channel." + key + ".");
+  TableReader t(*node->as_table(), channel.file(), "channel." + key + ".", {"column", "units"});
   ColumnSpec spec;
   spec.column = t.String("column", true);
   if (spec.column.empty()) throw t.Error("column", "expected a column name");
@@ -119,7 +115,6 @@ ColumnSpec ReadColumn(TableReader& channel, const std::string& key, bool is_x, D
                                ": " + allowed);
   }
   spec.unit = *unit;
-  t.RejectUnknown();
   return spec;
 }
 
@@ -168,12 +163,13 @@ Survey ReadManifest(const fs::path& path) {
                      "expected valid TOML: " + std::string(e.description()));
   }
 
-  TableReader top(root, file, "");
+  TableReader top(root, file, "", {"survey", "channel"});
   const toml::node* survey_node = top.Get("survey");
   if (survey_node == nullptr || !survey_node->is_table()) {
     throw InputError({.file = file, .field = "survey"}, "expected a [survey] table");
   }
-  TableReader s(*survey_node->as_table(), file, "survey.");
+  TableReader s(*survey_node->as_table(), file, "survey.",
+                {"colliery", "road", "date", "gauge_m", "bed"});
   SurveyInfo& info = survey.info;
   info.colliery = s.String("colliery", true);
   info.road = s.String("road", true);
@@ -196,17 +192,18 @@ Survey ReadManifest(const fs::path& path) {
   if (!info.bed.empty() && info.bed != "concrete" && info.bed != "ballast" && info.bed != "floor") {
     throw s.Error("bed", "expected concrete | ballast | floor, got \"" + info.bed + "\"");
   }
-  s.RejectUnknown();
 
   const toml::node* channels_node = top.Get("channel");
   if (channels_node == nullptr || !channels_node->is_array_of_tables()) {
     throw InputError({.file = file, .field = "channel"}, "expected at least one [[channel]] table");
   }
-  top.RejectUnknown();
 
   std::set<std::string> names;
   for (const toml::node& node : *channels_node->as_array()) {
-    TableReader c(*node.as_table(), file, "channel.");
+    if (!node.is_table()) throw InputError({.file = file, .field = "channel"}, "expected [[channel]] tables");
+    TableReader c(*node.as_table(), file, "channel.",
+                  {"name", "file", "quantity", "instrument", "format", "x", "y", "half_base_m",
+                   "spacing_m", "speed_mph", "delimiter"});
     ChannelSpec spec;
     spec.manifest_line = static_cast<std::int64_t>(node.source().begin.line);
     spec.name = c.String("name", true);
@@ -267,7 +264,6 @@ Survey ReadManifest(const fs::path& path) {
       }
       spec.delimiter = delimiter[0];
     }
-    c.RejectUnknown();
     // The table as written, for provenance (toml++ gives JSON text of a table).
     std::ostringstream json;
     json << toml::json_formatter{*node.as_table()};

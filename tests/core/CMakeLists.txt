@@ -1,1 +1,2 @@
-# Tests of core: placeholder until its owner adds them.
+trackride_add_test_binary(core_tests artefact_test.cc csv_test.cc fft_test.cc units_test.cc)
+target_link_libraries(core_tests PRIVATE trackride_core)

@@ -1,0 +1,129 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "core/artefact.h"
+#include "core/channel_io.h"
+#include "core/error.h"
+
+namespace trackride {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("trackride_core_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(Sha256, MatchesTheFips180Vectors) {
+  // FIPS 180-2 appendix B.1 and B.2.
+  Sha256 abc;
+  abc.Update("abc", 3);
+  EXPECT_EQ(abc.HexDigest(), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  Sha256 two;
+  const std::string m = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
+  two.Update(m.data(), 20);
+  two.Update(m.data() + 20, m.size() - 20);  // incremental updates give the same digest
+  EXPECT_EQ(two.HexDigest(), "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+}
+
+TEST(FormatDouble, ReadsBackToTheSameBits) {
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 10000; ++i) {
+    const double v = std::ldexp(static_cast<double>(rng() >> 11), static_cast<int>(rng() % 200) - 150) *
+                     ((rng() & 1) ? -1 : 1);
+    EXPECT_EQ(std::stod(FormatDouble(v)), v);
+  }
+  EXPECT_EQ(FormatDouble(0.36), "0.36");
+  EXPECT_EQ(FormatDouble(1e-8), "1e-08");
+}
+
+TEST(WriteFileAtomically, LeavesOnlyTheFinishedFile) {
+  const fs::path dir = FreshDir("atomic");
+  WriteFileAtomically(dir / "a.txt", "first");
+  WriteFileAtomically(dir / "a.txt", "second");
+  EXPECT_EQ(Slurp(dir / "a.txt"), "second");
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++files;
+  EXPECT_EQ(files, 1);  // no temporary left behind
+  EXPECT_THROW(WriteFileAtomically(dir / "missing" / "b.txt", "x"), InputError);
+}
+
+TEST(SafeFileStem, KeepsPortableCharactersOnly) {
+  EXPECT_EQ(SafeFileStem("cross-level"), "cross-level");
+  EXPECT_EQ(SafeFileStem("left rail/2"), "left_rail_2");
+  EXPECT_EQ(SafeFileStem(".hidden"), "_.hidden");
+}
+
+TEST(ChannelArtefact, RoundTripsBitForBit) {
+  const fs::path dir = FreshDir("channel");
+  ChannelArtefact a;
+  a.survey = {"Ellington", "Main arterial road", "1983-10-04", 0.762, "concrete"};
+  Channel& c = a.channel;
+  c.name = "cross level";
+  c.quantity = Quantity::kCrossLevel;
+  c.instrument = Instrument::kTilt;
+  c.format = "chart";
+  c.source_axis = "distance";
+  c.spacing_m = 0.36;
+  c.half_base_m = 1.25;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-0.01, 0.01);
+  c.segments = {{0.1, {}}, {50.3, {}}};
+  for (int i = 0; i < 100; ++i) c.segments[0].values.push_back(u(rng));
+  for (int i = 0; i < 70; ++i) c.segments[1].values.push_back(u(rng));
+  c.gaps = {{36.1, 50.0, 38, false}};
+  a.provenance = ToJson(Provenance{"test", Json::object(), {}});
+  const std::string stem = WriteChannelArtefact(dir, a);
+  EXPECT_EQ(stem, "cross_level");
+  const std::string csv = Slurp(dir / "cross_level.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "distance_m,roll_rad,segment");
+
+  const ChannelArtefact b = ReadChannelArtefact(dir / "cross_level.json");
+  EXPECT_EQ(b.channel.name, c.name);
+  EXPECT_EQ(b.channel.quantity, c.quantity);
+  EXPECT_EQ(*b.channel.half_base_m, 1.25);
+  ASSERT_EQ(b.channel.segments.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(b.channel.segments[k].start_m, c.segments[k].start_m);
+    EXPECT_EQ(b.channel.segments[k].values, c.segments[k].values);  // exact equality
+  }
+  EXPECT_EQ(b.channel.gaps.size(), 1u);
+  EXPECT_EQ(b.survey.road, "Main arterial road");
+
+  // Same artefact, same bytes.
+  const fs::path again = FreshDir("channel_again");
+  WriteChannelArtefact(again, a);
+  EXPECT_EQ(Slurp(again / "cross_level.csv"), csv);
+  EXPECT_EQ(Slurp(again / "cross_level.json"), Slurp(dir / "cross_level.json"));
+}
+
+TEST(StageIndex, RejectsTheOutputOfAnotherStage) {
+  const fs::path dir = FreshDir("index");
+  WriteStageIndex(dir, {"psd", {"A", "B", "1983-01-01", 0.762, ""}, {"x.json"}, Json::object()});
+  EXPECT_EQ(ReadStageIndex(dir, "psd").items, std::vector<std::string>{"x.json"});
+  try {
+    ReadStageIndex(dir, "ingest");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected output of trackride ingest, found psd"), std::string::npos);
+  }
+  EXPECT_THROW(ReadStageIndex(dir / "nowhere", "ingest"), InputError);
+}
+
+}  // namespace
+}  // namespace trackride

@@ -1,0 +1,108 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+
+#include "core/csv.h"
+#include "core/error.h"
+
+namespace trackride {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path WriteTemp(const std::string& name, const std::string& text) {
+  const fs::path p = fs::temp_directory_path() / ("trackride_csv_" + std::to_string(::getpid()) + "_" + name);
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+// Runs the reader and returns the InputError's message, or "" if it did not throw.
+std::string ErrorOf(const std::string& text, std::vector<std::string> cols = {"x", "y"},
+                    std::size_t chunk = 1 << 20) {
+  const fs::path p = WriteTemp("err.csv", text);
+  try {
+    CsvReadOptions o;
+    o.chunk_bytes = chunk;
+    ReadCsvColumns(p, "f.csv", cols, o);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CsvReader, AcceptsBomCrlfCommentsAndPicksColumnsByName) {
+  const fs::path p = WriteTemp("ok.csv",
+                               "\xEF\xBB\xBF# exported by a digitiser\r\n"
+                               "note, y ,x\r\n"
+                               "a,1.5,0\r\n"
+                               "\r\n"
+                               "# a comment between rows\r\n"
+                               "b, -2e-3 ,+0.25\r\n"
+                               "c,,0.5\r\n"
+                               "d,NA,0.75");  // no newline at the end
+  const CsvColumns c = ReadCsvColumns(p, "ok.csv", {"x", "y"});
+  ASSERT_EQ(c.rows(), 4u);
+  EXPECT_EQ(c.values[0], (std::vector<double>{0, 0.25, 0.5, 0.75}));
+  EXPECT_EQ(c.values[1][0], 1.5);
+  EXPECT_EQ(c.values[1][1], -2e-3);
+  EXPECT_TRUE(IsMissing(c.values[1][2]));
+  EXPECT_TRUE(IsMissing(c.values[1][3]));
+  EXPECT_EQ(c.field_index, (std::vector<int>{3, 2}));
+  EXPECT_EQ(c.header_line, 2);
+  EXPECT_EQ(c.LineOfRow(0), 3);
+  EXPECT_EQ(c.LineOfRow(1), 6);  // after a blank line and a comment
+  EXPECT_EQ(c.LineOfRow(3), 8);
+  EXPECT_EQ(c.sha256.size(), 64u);
+}
+
+TEST(CsvReader, GivesTheSameAnswerWhateverTheChunkSize) {
+  std::string text = "x,y\n";
+  for (int i = 0; i < 5000; ++i) text += std::to_string(i) + "," + std::to_string(i * 0.001) + "\n";
+  const fs::path p = WriteTemp("chunks.csv", text);
+  const CsvColumns big = ReadCsvColumns(p, "c", {"y"});
+  for (std::size_t chunk : {4096u, 4097u, 10000u}) {
+    CsvReadOptions o;
+    o.chunk_bytes = chunk;
+    const CsvColumns small = ReadCsvColumns(p, "c", {"y"}, o);
+    EXPECT_EQ(small.values, big.values);
+    EXPECT_EQ(small.sha256, big.sha256);
+    EXPECT_EQ(small.LineOfRow(4999), 5001);
+  }
+}
+
+TEST(CsvReader, NamesFileLineAndColumnOfEveryError) {
+  EXPECT_EQ(ErrorOf(""), "f.csv: expected a CSV file with a header row, found an empty file");
+  EXPECT_EQ(ErrorOf("# only a comment\n\n"),
+            "f.csv: expected a header row naming the columns, found only comments and blank lines");
+  EXPECT_EQ(ErrorOf("x,y\n"), "f.csv:1: expected at least one data row after the header");
+  EXPECT_EQ(ErrorOf("x,z\n1,2\n"),
+            "f.csv:1: column \"y\": expected this column in the header; the header has: x, z");
+  EXPECT_EQ(ErrorOf("x,y,x\n1,2,3\n"), "f.csv:1: column \"x\": expected one column of this name, found 2");
+  EXPECT_EQ(ErrorOf("x,y\n1,2\n3,4,5\n"), "f.csv:3: malformed row: expected 2 fields as in the header, found 3");
+  EXPECT_EQ(ErrorOf("x,y\n1,2\n3\n"), "f.csv:3: malformed row: expected 2 fields as in the header, found 1");
+  EXPECT_EQ(ErrorOf("x,y\n1,2\n3,4.4.4\n"), "f.csv:3:2: column \"y\": expected a number, got \"4.4.4\"");
+  EXPECT_EQ(ErrorOf("x,y\n1,nan\n"),
+            "f.csv:2:2: column \"y\": expected a finite number or an empty field for a missing value, got \"nan\"");
+  EXPECT_EQ(ErrorOf("x,y\n-inf,1\n"),
+            "f.csv:2:1: column \"x\": expected a finite number or an empty field for a missing value, got \"-inf\"");
+  EXPECT_EQ(ErrorOf("x,y\n1e999,1\n"), "f.csv:2:1: column \"x\": expected a finite number, got \"1e999\" (out of range)");
+}
+
+TEST(CsvReader, RejectsAMissingFile) {
+  try {
+    ReadCsvColumns("/nonexistent/f.csv", "survey/f.csv", {"x"});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "survey/f.csv: expected a readable data file, found none");
+  }
+}
+
+TEST(CsvReader, RejectsBinaryGarbageWithoutHanging) {
+  std::string junk = "x,y\n";
+  for (int i = 0; i < 70000; ++i) junk += static_cast<char>((i * 131) % 256 == '\n' ? 'a' : (i * 131) % 256);
+  EXPECT_NE(ErrorOf(junk, {"x", "y"}, 4096), "");
+}
+
+}  // namespace
+}  // namespace trackride

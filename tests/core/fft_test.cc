@@ -1,0 +1,56 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <random>
+#include <vector>
+
+#include "core/fft.h"
+#include "core/units.h"
+
+namespace trackride {
+namespace {
+
+// Direct O(n^2) DFT: the definition the wrapper documents.
+std::vector<std::complex<double>> DirectDft(const std::vector<double>& x) {
+  const std::size_t n = x.size();
+  std::vector<std::complex<double>> out(n / 2 + 1);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    for (std::size_t j = 0; j < n; ++j) {
+      out[k] += x[j] * std::polar(1.0, -2 * kPi * static_cast<double>(j * k % n) / static_cast<double>(n));
+    }
+  }
+  return out;
+}
+
+TEST(RealFft, MatchesTheDirectDftForAnyLength) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g;
+  for (std::size_t n : {1u, 2u, 7u, 64u, 100u, 255u, 256u, 331u}) {
+    std::vector<double> x(n);
+    for (double& v : x) v = g(rng);
+    RealFft fft(n);
+    std::vector<std::complex<double>> X(fft.bins());
+    fft.Forward(x, X);
+    const auto ref = DirectDft(x);
+    for (std::size_t k = 0; k < X.size(); ++k) {
+      // Rounding of an n-term sum of O(1) terms: a few 1e-16 * n.
+      EXPECT_NEAR(std::abs(X[k] - ref[k]), 0.0, 1e-12 * static_cast<double>(n)) << "n=" << n << " k=" << k;
+    }
+    std::vector<double> back(n);
+    fft.Inverse(X, back);
+    for (std::size_t j = 0; j < n; ++j) EXPECT_NEAR(back[j] / static_cast<double>(n), x[j], 1e-13);
+  }
+}
+
+TEST(RealFft, IsReproducibleAcrossPlans) {
+  std::vector<double> x(1000);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::sin(0.37 * static_cast<double>(i * i % 97));
+  std::vector<std::complex<double>> a(501), b(501);
+  RealFft(1000).Forward(x, a);
+  RealFft::ForLength(1000).Forward(x, b);
+  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k], b[k]);  // bitwise: FFTW_ESTIMATE
+}
+
+}  // namespace
+}  // namespace trackride
