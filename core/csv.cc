@@ -34,6 +34,50 @@ std::string Printable(std::string_view s) {
   return out;
 }
 
+constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                               1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+inline bool IsDigit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
+
+// Clinger's fast path (W. D. Clinger, "How to read floating point numbers accurately",
+// PLDI 1990): a decimal m * 10^e with m <= 2^53 and |e| <= 22 converts exactly by one
+// correctly rounded multiplication or division, so the result is the one std::from_chars
+// gives. Returns the end of the number, or nullptr outside the fast path (over 19 digits, a
+// large exponent, no digits), where the caller falls back to std::from_chars. The text
+// must be followed by a non-digit (each line of a chunk ends in '\n'). Measured against
+// fast_float 3.9 and libstdc++ 12's from_chars on survey-style numbers, this is the fastest
+// (bench/csv_read/README.md).
+inline const char* ParseFastDecimal(const char* p, double& out) {
+  const bool negative = *p == '-';
+  if (negative || *p == '+') ++p;
+  std::uint64_t m = 0;
+  const char* const int_begin = p;
+  for (; IsDigit(*p); ++p) m = m * 10 + static_cast<unsigned>(*p - '0');
+  std::ptrdiff_t digits = p - int_begin;
+  int exponent = 0;
+  if (*p == '.') {
+    const char* const frac_begin = ++p;
+    for (; IsDigit(*p); ++p) m = m * 10 + static_cast<unsigned>(*p - '0');
+    digits += p - frac_begin;
+    exponent = -static_cast<int>(p - frac_begin);
+  }
+  if (digits == 0 || digits > 19) return nullptr;  // 19 digits cannot overflow 64 bits
+  if (*p == 'e' || *p == 'E') {
+    ++p;
+    const bool negative_exp = *p == '-';
+    if (negative_exp || *p == '+') ++p;
+    int e = 0, e_digits = 0;
+    for (; IsDigit(*p) && e_digits < 4; ++p, ++e_digits) e = e * 10 + (*p - '0');
+    if (e_digits == 0 || IsDigit(*p)) return nullptr;
+    exponent += negative_exp ? -e : e;
+  }
+  if (m > (std::uint64_t{1} << 53) || exponent < -22 || exponent > 22) return nullptr;
+  const double v = exponent < 0 ? static_cast<double>(m) / kPow10[-exponent]
+                                : static_cast<double>(m) * kPow10[exponent];
+  out = negative ? -v : v;
+  return p;
+}
+
 struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
 };
@@ -49,7 +93,8 @@ class Parser {
     ++line_no_;
     if (line_no_ == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.empty() || line.front() == '#' || Trim(line).empty()) {
+    if (line.empty() || line.front() == '#' ||
+        ((line.front() == ' ' || line.front() == '\t') && Trim(line).empty())) {
       skipped_ = true;
       return;
     }
@@ -74,6 +119,39 @@ class Parser {
   }
 
   std::int64_t line_no() const { return line_no_; }
+  bool has_header() const { return out_.header_line != 0; }
+
+  // The common case, a row of plain numbers, in one pass over `p`, which holds whole lines:
+  // the row's '\n' is there to stop every scan.
+  // Returns the start of the next line, or nullptr (nothing consumed or stored) when the
+  // row needs the general path: a missing value, quotes, an error, an unusual number.
+  const char* FastRow(const char* p) {
+    const char delimiter = options_.delimiter;
+    for (std::size_t f = 0; f < n_fields_; ++f) {
+      while (*p == ' ' || *p == '\t') ++p;
+      const int slot = slot_of_field_[f];
+      if (slot >= 0) {
+        p = ParseFastDecimal(p, row_[slot]);
+        if (p == nullptr) return nullptr;
+        while (*p == ' ' || *p == '\t') ++p;
+      } else {
+        while (*p != delimiter && *p != '\n') ++p;
+      }
+      if (f + 1 < n_fields_) {
+        if (*p != delimiter) return nullptr;
+        ++p;
+      }
+    }
+    if (*p == '\r') ++p;
+    if (*p != '\n') return nullptr;
+    ++line_no_;
+    if (skipped_) {
+      out_.line_runs.emplace_back(out_.values.front().size(), line_no_);
+      skipped_ = false;
+    }
+    for (std::size_t c = 0; c < row_.size(); ++c) out_.values[c].push_back(row_[c]);
+    return p + 1;
+  }
 
  private:
   void Header(std::string_view line) {
@@ -87,6 +165,7 @@ class Parser {
       pos = end + 1;
     }
     n_fields_ = fields.size();
+    row_.assign(requested_.size(), 0.0);
     std::string all;
     for (const std::string& f : fields) all += (all.empty() ? "" : ", ") + f;
     slot_of_field_.assign(n_fields_, -1);
@@ -171,6 +250,7 @@ class Parser {
   std::int64_t line_no_ = 0;
   std::size_t n_fields_ = 0;
   std::vector<int> slot_of_field_;  // field index -> requested column, or -1
+  std::vector<double> row_;          // FastRow's values before they are stored
   bool skipped_ = true;
 };
 
@@ -222,10 +302,19 @@ CsvColumns ReadCsvColumns(const std::filesystem::path& path, const std::string& 
     if (hash && got > 0) hash->Update(buf.data() + kept, got);
     const std::size_t avail = kept + got;
     const bool eof = got == 0;
+    // Only whole lines are parsed; the unfinished last line waits for the next read.
+    const void* last_nl = avail > 0 ? ::memrchr(buf.data(), '\n', avail) : nullptr;
+    const std::size_t whole = last_nl ? static_cast<const char*>(last_nl) - buf.data() + 1 : 0;
     std::size_t start = 0;
-    while (start < avail) {
-      const void* nl = std::memchr(buf.data() + start, '\n', avail - start);
-      if (nl == nullptr) break;
+    while (start < whole) {
+      const char first = buf[start];
+      if (parser.has_header() && first != '#' && first != '\n' && first != '\r') {
+        if (const char* next = parser.FastRow(buf.data() + start)) {
+          start = static_cast<std::size_t>(next - buf.data());
+          continue;
+        }
+      }
+      const void* nl = std::memchr(buf.data() + start, '\n', whole - start);
       const std::size_t end = static_cast<const char*>(nl) - buf.data();
       parser.Line(std::string_view(buf.data() + start, end - start));
       start = end + 1;

@@ -6,6 +6,7 @@ function(trackride_add_test_binary name)
   target_compile_definitions(${name} PRIVATE
     TRACKRIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TRACKRIDE_BINARY="$<TARGET_FILE:trackride>")
+  add_dependencies(${name} trackride)  # tests run the command line too
   trackride_target_defaults(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()

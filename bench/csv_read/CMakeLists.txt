@@ -1,1 +1,3 @@
-# Benchmark csv_read: placeholder until its owner adds it.
+add_executable(csv_read_bench csv_read_bench.cc)
+target_link_libraries(csv_read_bench PRIVATE trackride_core)
+trackride_target_defaults(csv_read_bench)

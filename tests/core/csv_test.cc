@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <bit>
+#include <charconv>
 #include <fstream>
+#include <random>
 
 #include "core/csv.h"
 #include "core/error.h"
@@ -102,6 +105,43 @@ TEST(CsvReader, RejectsBinaryGarbageWithoutHanging) {
   std::string junk = "x,y\n";
   for (int i = 0; i < 70000; ++i) junk += static_cast<char>((i * 131) % 256 == '\n' ? 'a' : (i * 131) % 256);
   EXPECT_NE(ErrorOf(junk, {"x", "y"}, 4096), "");
+}
+
+}  // namespace
+}  // namespace trackride
+
+namespace trackride {
+namespace {
+
+// The reader's fast path (Clinger) must give exactly std::from_chars's correctly rounded
+// value for every number, inside the fast path or not.
+TEST(CsvReader, ParsesEveryNumberExactlyAsFromChars) {
+  std::mt19937_64 rng(2024);
+  std::vector<std::string> texts;
+  for (int i = 0; i < 20000; ++i) {
+    std::string t = (rng() % 3 == 0) ? "-" : "";
+    const int int_digits = static_cast<int>(rng() % 8);
+    const int frac_digits = static_cast<int>(rng() % 21);  // up to 28 digits: both paths
+    for (int d = 0; d < int_digits; ++d) t += static_cast<char>('0' + rng() % 10);
+    if (frac_digits > 0 || int_digits == 0) {
+      t += '.';
+      for (int d = 0; d < std::max(frac_digits, 1); ++d) t += static_cast<char>('0' + rng() % 10);
+    }
+    if (rng() % 4 == 0) t += "e" + std::to_string(static_cast<int>(rng() % 60) - 30);
+    texts.push_back(t);
+  }
+  texts.insert(texts.end(), {"9007199254740993", "0.1", "-0", "1e22", "1e23", "123456789012345678901",
+                             "4.9406564584124654e-324", "1.7976931348623157e308", "0.000000000000000000001"});
+  std::string csv = "x\n";
+  for (const std::string& t : texts) csv += t + "\n";
+  const fs::path p = WriteTemp("numbers.csv", csv);
+  const CsvColumns c = ReadCsvColumns(p, "numbers.csv", {"x"});
+  ASSERT_EQ(c.rows(), texts.size());
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    double expected = 0;
+    std::from_chars(texts[i].data(), texts[i].data() + texts[i].size(), expected);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(c.values[0][i]), std::bit_cast<std::uint64_t>(expected)) << texts[i];
+  }
 }
 
 }  // namespace

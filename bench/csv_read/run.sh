@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Reading a 10-million-row logged CSV: trackride's reader against pandas.read_csv on the same
+# file, in the same run. Usage: bench/csv_read/run.sh [BUILD_DIR] [ROWS]
+set -euo pipefail
+build=${1:-build-bench}
+rows=${2:-10000000}
+here=$(cd "$(dirname "$0")" && pwd)
+top=$(cd "$here/../.." && pwd)
+if [ ! -x "$build/bench/csv_read/csv_read_bench" ]; then
+  cmake -S "$top" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DTRACKRIDE_BUILD_BENCH=ON \
+        -DTRACKRIDE_BUILD_TESTS=OFF > /dev/null
+  cmake --build "$build" --target csv_read_bench > /dev/null
+fi
+bench="$build/bench/csv_read/csv_read_bench"
+file=$(mktemp --suffix=.csv)
+trap 'rm -f "$file"' EXIT
+"$bench" generate "$file" "$rows"
+cat "$file" > /dev/null  # both readers start from a warm page cache
+ours=$("$bench" read "$file")
+ours_nohash=$("$bench" read "$file" --no-hash)
+theirs=$(/usr/bin/python3 "$here/pandas_read.py" "$file")
+echo "trackride (with SHA-256): $ours"
+echo "trackride (no hash):      $ours_nohash"
+echo "pandas.read_csv:          $theirs"
+field() { sed -n "s/.*$2=\([^ ]*\).*/\1/p" <<< "$1"; }
+# CPU seconds (user + system) of each reader, so that other load on the machine cancels out.
+awk -v a="$(field "$ours" cpu_seconds)" -v b="$(field "$ours_nohash" cpu_seconds)" -v p="$(field "$theirs" cpu_seconds)" \
+    -v peak="$(field "$ours" peak_rss_mb)" -v base="$(field "$ours" baseline_rss_mb)" \
+    -v parsed="$(field "$ours" parsed_doubles_mb)" 'BEGIN {
+  printf "speed vs pandas (CPU time): %.1fx with hashing, %.1fx without (aim: >= 5x)\n", p / a, p / b
+  printf "peak memory: %.0f MB above a %.0f MB baseline for %.0f MB of parsed doubles: %.2fx (aim: < 2x)\n",
+         peak - base, base, parsed, (peak - base) / parsed
+}'

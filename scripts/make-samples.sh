@@ -1,0 +1,17 @@
+#!/bin/sh
+# Regenerates every sample survey run in samples/ from its synth.toml with the built trackride.
+# Usage: scripts/make-samples.sh [path/to/trackride]   (default: build/app/trackride)
+# The same spec gives the same bytes, so a clean run leaves `git status` unchanged.
+set -eu
+root=$(cd "$(dirname "$0")/.." && pwd)
+trackride=${1:-"$root/build/app/trackride"}
+if [ ! -x "$trackride" ]; then
+  echo "make-samples.sh: no trackride executable at $trackride (build it, or pass its path)" >&2
+  exit 1
+fi
+for spec in "$root"/samples/*/synth.toml; do
+  dir=$(dirname "$spec")
+  # Remove what an earlier spec may have written under other names, keeping the spec.
+  find "$dir" -mindepth 1 -maxdepth 1 ! -name synth.toml -exec rm -f {} +
+  "$trackride" synth "$spec" --out "$dir"
+done
