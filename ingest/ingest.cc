@@ -293,6 +293,11 @@ IngestResult IngestSurvey(const fs::path& path, const IngestOptions& options) {
 
 std::vector<std::string> WriteIngestOutput(const IngestResult& result, const IngestOptions& options,
                                            const fs::path& out_dir) {
+  std::error_code ec;
+  if (fs::weakly_canonical(out_dir, ec) == fs::weakly_canonical(result.survey.dir, ec)) {
+    throw OptionError("--out", "expected a folder other than the survey folder " +
+                                   result.survey.dir.string() + " (its data files could be overwritten)");
+  }
   EnsureOutputDir(out_dir);
   // Channel names map to file stems; two names with the same stem would overwrite each other.
   std::vector<std::string> stems;

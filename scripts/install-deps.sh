@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs what trackride needs to build, test and benchmark on Debian 12, with apt-get.
 # Idempotent: packages already present are left alone. Run as root (or with sudo).
+#   scripts/install-deps.sh           what building and testing need
+#   scripts/install-deps.sh --bench   also the references the benchmarks compare against
 set -euo pipefail
 
 packages=(
@@ -8,8 +10,10 @@ packages=(
   libfftw3-dev libeigen3-dev libboost-program-options-dev libboost-dev
   libtomlplusplus-dev nlohmann-json3-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-numpy python3-scipy python3-pandas   # benchmark references only
 )
+if [ "${1:-}" = "--bench" ]; then
+  packages+=(python3 python3-numpy python3-scipy python3-pandas)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

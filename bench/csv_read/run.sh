@@ -6,6 +6,7 @@ build=${1:-build-bench}
 rows=${2:-10000000}
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/../.." && pwd)
+"$top/scripts/install-deps.sh" --bench > /dev/null
 if [ ! -x "$build/bench/csv_read/csv_read_bench" ]; then
   cmake -S "$top" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DTRACKRIDE_BUILD_BENCH=ON \
         -DTRACKRIDE_BUILD_TESTS=OFF > /dev/null

@@ -163,3 +163,47 @@ TEST(IngestErrors, AnUnknownOptionIsAUsageError) {
 
 }  // namespace
 }  // namespace trackride::ingest
+
+namespace trackride::ingest {
+namespace {
+
+// Hand-made files go wrong in every way: whatever a corrupted file holds, ingest either
+// reads it or throws InputError (exit 2); it never crashes, hangs or throws anything else.
+TEST(IngestErrors, CorruptedFilesFailCleanly) {
+  const std::string good = GoodChart();
+  std::uint64_t state = 99;
+  auto next = [&] { return state = state * 6364136223846793005ULL + 1442695040888963407ULL; };
+  const std::string alphabet = "0123456789.,-+eE \t\r\n#\"NAinf\xEF\xBB\xBF\x00";
+  int ok = 0, rejected = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::string text = good;
+    const int edits = 1 + static_cast<int>(next() >> 60);
+    for (int e = 0; e < edits; ++e) {
+      const std::size_t at = (next() >> 20) % text.size();
+      switch ((next() >> 40) % 3) {
+        case 0: text[at] = alphabet[(next() >> 33) % alphabet.size()]; break;
+        case 1: text.erase(at, 1 + (next() >> 50) % 40); break;
+        default: text.insert(at, std::string(1 + (next() >> 58), alphabet[(next() >> 33) % alphabet.size()]));
+      }
+      if (text.empty()) text = "x";
+    }
+    const auto dir = MakeSurvey("corrupt", kChannel, {{"cl.csv", text}});
+    try {
+      IngestSurvey(dir, IngestOptions{});
+      ++ok;
+    } catch (const InputError&) {
+      ++rejected;
+    }
+  }
+  EXPECT_EQ(ok + rejected, 300);
+  EXPECT_GT(rejected, 0);
+}
+
+TEST(IngestErrors, RefusesToWriteIntoTheSurveyFolder) {
+  const auto dir = MakeSurvey("self", kChannel, {{"cl.csv", GoodChart()}});
+  const IngestResult r = IngestSurvey(dir, IngestOptions{});
+  EXPECT_THROW(WriteIngestOutput(r, IngestOptions{}, dir / "."), InputError);
+}
+
+}  // namespace
+}  // namespace trackride::ingest

@@ -43,7 +43,9 @@ TEST(Samples, EverySampleSurveyIngests) {
 
 // Same inputs, same outputs, byte for byte.
 TEST(Samples, IngestIsReproducibleByteForByte) {
-  const fs::path s = SampleSurveys().front();
+  const auto surveys = SampleSurveys();
+  ASSERT_FALSE(surveys.empty());
+  const fs::path s = surveys.front();
   const fs::path a = ingest::testing::FreshDir("repro_a"), b = ingest::testing::FreshDir("repro_b");
   for (const fs::path& out : {a, b}) {
     const std::string cmd = std::string(TRACKRIDE_BINARY) + " ingest " + s.string() + " --out " + out.string() +

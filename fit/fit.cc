@@ -1,0 +1,434 @@
+#include "fit/fit.h"
+
+#include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/special_functions/gamma.hpp>
+#include <boost/math/tools/minima.hpp>
+#include <boost/math/tools/roots.hpp>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+
+#include "core/error.h"
+
+namespace trackride::fit {
+namespace {
+
+constexpr double kLevel = 0.95;
+// chi2_1 quantile at 0.95: a profile-likelihood 95 % interval is {2 (l_max - l) <= kLrq}.
+const double kLrq = boost::math::quantile(boost::math::chi_squared_distribution<double>(1), kLevel);
+
+std::string Num(double v) { return FormatDouble(v); }
+
+// The bins of the band, with the likelihood's dof (nu_k / inflation).
+struct Bins {
+  std::vector<double> omega, s, nu, nu_raw;
+  double nu_total = 0;  // sum of nu (effective)
+};
+
+using Shape = std::function<double(double theta, double omega)>;
+
+double AHat(const Bins& b, const Shape& g, double theta) {
+  double num = 0;
+  for (std::size_t k = 0; k < b.s.size(); ++k) num += b.nu[k] * b.s[k] / g(theta, b.omega[k]);
+  return num / b.nu_total;
+}
+
+// Whittle (Gamma) log-likelihood, without its constant:
+// l(A, theta) = sum nu_k / 2 [-ln(A g_k) - S_k / (A g_k)].
+double FullLogLik(const Bins& b, const Shape& g, double a, double theta) {
+  double l = 0;
+  for (std::size_t k = 0; k < b.s.size(); ++k) {
+    const double m = a * g(theta, b.omega[k]);
+    l += 0.5 * b.nu[k] * (-std::log(m) - b.s[k] / m);
+  }
+  return l;
+}
+
+// Profile over A: l_p(theta) = l(A_hat(theta), theta).
+double ProfileLogLik(const Bins& b, const Shape& g, double theta) {
+  return FullLogLik(b, g, AHat(b, g, theta), theta);
+}
+
+// Maximises f over [lo, hi]: a grid of `grid` points (log-spaced if `log_grid`), then Brent
+// between the best point's neighbours. Robust to the kinks of the broken law's profile.
+std::pair<double, double> Maximise(const std::function<double(double)>& f, double lo, double hi,
+                                   int grid, bool log_grid) {
+  std::vector<double> t(grid);
+  for (int i = 0; i < grid; ++i) {
+    const double u = static_cast<double>(i) / (grid - 1);
+    t[i] = log_grid ? lo * std::pow(hi / lo, u) : lo + (hi - lo) * u;
+  }
+  int best = 0;
+  double best_f = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < grid; ++i) {
+    const double v = f(t[i]);
+    if (v > best_f) best_f = v, best = i;
+  }
+  const double a = t[std::max(best - 1, 0)], c = t[std::min(best + 1, grid - 1)];
+  const auto r = boost::math::tools::brent_find_minima([&](double x) { return -f(x); }, a, c, 30);
+  if (-r.second >= best_f) return {r.first, -r.second};
+  return {t[best], best_f};
+}
+
+// Where the profile f drops by kLrq / 2 below its maximum f_max at x_hat, searching from
+// x_hat towards `edge`. Returns nullopt if it does not drop that far before the edge.
+std::optional<double> LrCrossing(const std::function<double(double)>& f, double x_hat, double f_max,
+                                 double edge, int steps) {
+  const auto excess = [&](double x) { return f_max - f(x) - 0.5 * kLrq; };
+  double prev = x_hat;
+  for (int i = 1; i <= steps; ++i) {
+    const double x = x_hat + (edge - x_hat) * static_cast<double>(i) / steps;
+    if (excess(x) > 0) {
+      std::uintmax_t iters = 100;
+      const double a = std::min(prev, x), b = std::max(prev, x);
+      const auto r = boost::math::tools::toms748_solve(
+          excess, a, b, excess(a), excess(b), boost::math::tools::eps_tolerance<double>(40), iters);
+      return 0.5 * (r.first + r.second);
+    }
+    prev = x;
+  }
+  return std::nullopt;
+}
+
+// Profile-likelihood interval of ln A when theta is also estimated: l*(a) = max_theta l(e^a, theta).
+std::array<double, 2> ProfileIntervalOfA(const Bins& b, const Shape& g, double a_hat, double l_max,
+                                         double theta_lo, double theta_hi, int grid, bool log_grid) {
+  const auto profile = [&](double ln_a) {
+    const double a = std::exp(ln_a);
+    return Maximise([&](double th) { return FullLogLik(b, g, a, th); }, theta_lo, theta_hi, grid,
+                    log_grid)
+        .second;
+  };
+  const double la = std::log(a_hat);
+  std::array<double, 2> out{};
+  for (int side = 0; side < 2; ++side) {
+    const double dir = side == 0 ? -1.0 : 1.0;
+    // Expand the bracket until the profile has dropped past the threshold.
+    double step = 4.0 / std::sqrt(b.nu_total), inner = la, outer = la + dir * step;
+    int guard = 0;
+    while (l_max - profile(outer) < 0.5 * kLrq) {
+      inner = outer;
+      step *= 2;
+      outer = la + dir * step;
+      if (++guard > 40) throw std::logic_error("fit: interval of A did not close");
+    }
+    const auto excess = [&](double x) { return l_max - profile(x) - 0.5 * kLrq; };
+    std::uintmax_t iters = 100;
+    const auto r = boost::math::tools::toms748_solve(
+        excess, std::min(inner, outer), std::max(inner, outer), boost::math::tools::eps_tolerance<double>(30), iters);
+    out[side] = std::exp(0.5 * (r.first + r.second));
+  }
+  return out;
+}
+
+// Exact interval for fixed shape: nu_tot A_hat / A ~ chi2_nu_tot.
+std::array<double, 2> PivotIntervalOfA(double a_hat, double nu_total) {
+  const boost::math::chi_squared_distribution<double> chi2(nu_total);
+  return {nu_total * a_hat / boost::math::quantile(chi2, 0.5 + kLevel / 2),
+          nu_total * a_hat / boost::math::quantile(chi2, 0.5 - kLevel / 2)};
+}
+
+// Kolmogorov's asymptotic tail Q(lambda) = 2 sum (-1)^(j-1) exp(-2 j^2 lambda^2), with
+// Stephens' small-sample argument lambda = (sqrt K + 0.12 + 0.11 / sqrt K) D.
+double KsPValue(double d, std::size_t k) {
+  const double rk = std::sqrt(static_cast<double>(k));
+  const double lambda = (rk + 0.12 + 0.11 / rk) * d;
+  if (lambda < 0.3) return 1.0;
+  double sum = 0;
+  for (int j = 1; j <= 100; ++j) {
+    const double term = std::exp(-2.0 * j * j * lambda * lambda);
+    sum += (j % 2 == 1 ? 1.0 : -1.0) * term;
+    if (term < 1e-16) break;
+  }
+  return std::clamp(2.0 * sum, 0.0, 1.0);
+}
+
+GoodnessOfFit Goodness(const Bins& b, const std::vector<double>& model) {
+  GoodnessOfFit g;
+  const std::size_t k = b.s.size();
+  std::vector<double> u(k), e(k);
+  double disp = 0, outside = 0;
+  for (std::size_t i = 0; i < k; ++i) {
+    const double nu = b.nu_raw[i], r = b.s[i] / model[i];
+    e[i] = r - 1;
+    disp += nu * e[i] * e[i] / 2;
+    // chi2_nu CDF at nu r is the regularised gamma P(nu/2, nu r/2).
+    u[i] = boost::math::gamma_p(nu / 2, nu * r / 2);
+    if (u[i] < 0.05 || u[i] > 0.95) outside += 1;
+  }
+  g.dispersion_index = disp / static_cast<double>(k);
+  g.fraction_outside_90 = outside / static_cast<double>(k);
+  std::sort(u.begin(), u.end());
+  double d = 0;
+  for (std::size_t i = 0; i < k; ++i) {
+    d = std::max({d, static_cast<double>(i + 1) / k - u[i], u[i] - static_cast<double>(i) / k});
+  }
+  g.ks_statistic = d;
+  g.ks_p_value = KsPValue(d, k);
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < k; ++i) {
+    den += e[i] * e[i];
+    if (i + 1 < k) num += e[i] * e[i + 1];
+  }
+  g.residual_lag1_correlation = den > 0 ? num / den : 0;
+  return g;
+}
+
+void CheckSpectrum(const Spectrum& sp) {
+  const std::string field = "spectrum " + sp.name;
+  if (sp.frequency_unit != FrequencyUnit::kCyclesPerMetre) {
+    throw InputError({.field = field}, "expected spatial frequency in cycles/m (a track spectrum), not Hz");
+  }
+  if (sp.domain != "track" && !(sp.domain == "measured" && sp.instrument == Instrument::kDirect)) {
+    throw InputError({.field = field},
+                     "expected a track-domain spectrum (domain \"track\", from trackride invert), found \"" +
+                         sp.domain + "\"");
+  }
+  if (sp.value_unit != "m") {
+    throw InputError({.field = field}, "expected a track quantity in m (value_unit \"m\"), found \"" +
+                                           sp.value_unit + "\"");
+  }
+  const std::size_t n = sp.frequency.size();
+  if (n == 0 || sp.density.size() != n || sp.dof.size() != n || sp.masked.size() != n) {
+    throw InputError({.field = field}, "expected frequency, density, dof and masked of equal, non-zero length");
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!std::isfinite(sp.frequency[k]) || (k > 0 && !(sp.frequency[k] > sp.frequency[k - 1]))) {
+      throw InputError({.field = field + " bin " + std::to_string(k)}, "expected finite, ascending frequencies");
+    }
+    if (!sp.masked[k] && (!std::isfinite(sp.density[k]) || sp.density[k] < 0 || !std::isfinite(sp.dof[k]) ||
+                          sp.dof[k] < 0)) {
+      throw InputError({.field = field + " bin " + std::to_string(k)},
+                       "expected a finite density >= 0 and dof >= 0 in an unmasked bin");
+    }
+  }
+}
+
+std::array<double, 2> BandOf(const Spectrum& sp, const FitOptions& o) {
+  if (o.band_cpm) return *o.band_cpm;
+  const auto first = std::upper_bound(sp.frequency.begin(), sp.frequency.end(), 0.0);
+  if (first == sp.frequency.end()) {
+    throw InputError({.field = "spectrum " + sp.name}, "expected bins above 0 cycles/m");
+  }
+  return {*first, sp.frequency.back()};
+}
+
+Bins Gather(const Spectrum& sp, const std::vector<std::size_t>& idx, double inflation) {
+  Bins b;
+  for (std::size_t k : idx) {
+    b.omega.push_back(sp.frequency[k]);
+    b.s.push_back(sp.density[k]);
+    b.nu_raw.push_back(sp.dof[k]);
+    b.nu.push_back(sp.dof[k] / inflation);
+    b.nu_total += sp.dof[k] / inflation;
+  }
+  return b;
+}
+
+}  // namespace
+
+void FitOptions::Validate() const {
+  if (law == RoughnessLaw::kPower && exponent_mode == ExponentMode::kFixed && n != 2 && n != 3 && n != 4) {
+    throw OptionError("--n", "expected 2, 3 or 4 (the thesis's integer exponents), free or select; got " + Num(n));
+  }
+  if (!(n_min > 0) || !(n_max > n_min) || !(n_max <= 10) || !(n_min <= 2) || !(n_max >= 4)) {
+    throw OptionError("--n-range", "expected 0 < min <= 2 and 4 <= max <= 10; got " + Num(n_min) + " .. " + Num(n_max));
+  }
+  if (law == RoughnessLaw::kBroken && !fit_break && !(break_cpm > 0 && std::isfinite(break_cpm))) {
+    throw OptionError("--break-cpm", "expected a break frequency > 0 cycles/m; got " + Num(break_cpm));
+  }
+  if (band_cpm) {
+    const auto [lo, hi] = *band_cpm;
+    if (!(lo >= 0) || !(hi > lo) || !std::isfinite(hi)) {
+      throw OptionError("--band-cpm", "expected 0 <= low < high cycles/m; got " + Num(lo) + " .. " + Num(hi));
+    }
+    if (law == RoughnessLaw::kBroken && !fit_break && !(break_cpm > lo && break_cpm < hi)) {
+      // A fixed break outside the band makes the broken law a plain power law: say so.
+      throw OptionError("--break-cpm", "expected the break " + Num(break_cpm) + " cycles/m inside the band " +
+                                           Num(lo) + " .. " + Num(hi) + " cycles/m");
+    }
+  }
+  if (min_bins < 3) throw OptionError("--min-bins", "expected at least 3; got " + std::to_string(min_bins));
+  if (!(bin_variance_inflation >= 1) || !(bin_variance_inflation <= 10)) {
+    throw OptionError("--bin-variance-inflation", "expected 1 .. 10; got " + Num(bin_variance_inflation));
+  }
+}
+
+std::vector<std::size_t> SelectBins(const Spectrum& sp, const FitOptions& o) {
+  CheckSpectrum(sp);
+  const auto [lo, hi] = BandOf(sp, o);
+  const double half = sp.bin_width > 0 ? sp.bin_width / 2 : 0;
+  const std::string range = Num(sp.frequency.front()) + " .. " + Num(sp.frequency.back()) + " cycles/m";
+  if (lo < sp.frequency.front() - half || hi > sp.frequency.back() + half) {
+    throw OptionError("--band-cpm", "band " + Num(lo) + " .. " + Num(hi) + " cycles/m lies outside the bins of " +
+                                        sp.name + " (" + range + ")");
+  }
+  std::vector<std::size_t> idx;
+  for (std::size_t k = 0; k < sp.frequency.size(); ++k) {
+    const double f = sp.frequency[k];
+    if (f > 0 && f >= lo && f <= hi && !sp.masked[k] && sp.dof[k] > 0) idx.push_back(k);
+  }
+  if (static_cast<int>(idx.size()) < o.min_bins) {
+    throw OptionError("--band-cpm", "band " + Num(lo) + " .. " + Num(hi) + " cycles/m holds " +
+                                        std::to_string(idx.size()) + " unmasked bins of " + sp.name +
+                                        "; expected at least " + std::to_string(o.min_bins) + " (--min-bins)");
+  }
+  return idx;
+}
+
+RoughnessFit FitRoughness(const Spectrum& sp, const FitOptions& o) {
+  o.Validate();
+  const std::vector<std::size_t> idx = SelectBins(sp, o);
+  const Bins b = Gather(sp, idx, o.bin_variance_inflation);
+  double s_sum = 0;
+  for (double s : b.s) s_sum += s;
+  if (!(s_sum > 0)) {
+    throw InputError({.field = "spectrum " + sp.name}, "expected some density > 0 in the band");
+  }
+
+  RoughnessFit f;
+  f.quantity = sp.quantity;
+  f.channel = sp.name;
+  f.law = o.law;
+  f.band_cpm = BandOf(sp, o);
+  f.bins_cpm = {b.omega.front(), b.omega.back()};
+  f.bins = static_cast<std::int64_t>(b.s.size());
+  for (double nu : b.nu_raw) f.dof += nu;
+  f.bin_variance_inflation = o.bin_variance_inflation;
+  const bool exact = o.bin_variance_inflation == 1;
+  const std::string pivot_method = exact ? "exact_chi2_pooled_dof" : "chi2_pooled_dof_over_inflation";
+  const std::string tag = exact ? "" : " (dof divided by the bin-variance inflation)";
+
+  if (o.law == RoughnessLaw::kPower) {
+    const Shape g = [](double n, double om) { return std::pow(om, -n); };
+    if (o.exponent_mode == ExponentMode::kFree) {
+      // l_p(n) is concave (minus a log-sum-exp plus a linear term): one maximum.
+      const auto lp = [&](double n) { return ProfileLogLik(b, g, n); };
+      const auto [n_hat, l_max] = Maximise(lp, o.n_min, o.n_max, 61, false);
+      f.exponent_mode = ExponentMode::kFree;
+      f.method = "whittle_ml_free_n";
+      f.n = n_hat;
+      f.a = AHat(b, g, n_hat);
+      f.log_likelihood = l_max;
+      const auto lo = LrCrossing(lp, n_hat, l_max, o.n_min, 200);
+      const auto hi = LrCrossing(lp, n_hat, l_max, o.n_max, 200);
+      f.n_ci95 = std::array<double, 2>{lo.value_or(o.n_min), hi.value_or(o.n_max)};
+      if (!lo || !hi) f.notes.push_back("the 95 % interval of n reaches the search range (--n-range)");
+      if (n_hat - o.n_min < 1e-3 || o.n_max - n_hat < 1e-3) {
+        f.notes.push_back("n is at the edge of the search range: a bound, not an estimate");
+      }
+      f.a_ci95 = ProfileIntervalOfA(b, g, f.a, l_max, o.n_min, o.n_max, 61, false);
+      f.a_ci_method = "profile_likelihood_n_free" + tag;
+      f.notes.push_back("with n free, A is the density at 1 cycle/m and is correlated with n");
+    } else {
+      double n = o.n;
+      if (o.exponent_mode == ExponentMode::kSelected) {
+        // Same number of parameters for each candidate: the largest likelihood wins.
+        double best = -std::numeric_limits<double>::infinity();
+        for (int c : {2, 3, 4}) {
+          const double l = ProfileLogLik(b, g, c);
+          f.candidate_log_likelihood.emplace_back(c, l);
+          if (l > best) best = l, n = c;
+        }
+        f.notes.push_back("n selected from {2, 3, 4} by likelihood; the interval of A is conditional on it");
+      }
+      f.exponent_mode = o.exponent_mode;
+      f.method = o.exponent_mode == ExponentMode::kSelected ? "whittle_ml_n_selected" : "whittle_ml_fixed_n";
+      f.n = n;
+      f.a = AHat(b, g, n);
+      f.log_likelihood = ProfileLogLik(b, g, n);
+      f.a_ci95 = PivotIntervalOfA(f.a, b.nu_total);
+      f.a_ci_method = pivot_method;
+    }
+  } else {
+    const Shape g = [](double wc, double om) { return RoughnessShape(RoughnessLaw::kBroken, 2, wc, om); };
+    f.n = 2;
+    f.exponent_mode = ExponentMode::kFixed;
+    if (o.fit_break) {
+      // Omega_c must have bins on both sides to be identified.
+      const double lo = b.omega.front(), hi = b.omega.back();
+      const auto lp = [&](double wc) { return ProfileLogLik(b, g, wc); };
+      const auto [wc_hat, l_max] = Maximise(lp, lo, hi, 401, true);
+      f.method = "whittle_ml_broken_law_fitted_break";
+      f.break_cpm = wc_hat;
+      f.break_fitted = true;
+      f.a = AHat(b, g, wc_hat);
+      f.log_likelihood = l_max;
+      const auto c_lo = LrCrossing(lp, wc_hat, l_max, lo, 400);
+      const auto c_hi = LrCrossing(lp, wc_hat, l_max, hi, 400);
+      f.break_ci95 = std::array<double, 2>{c_lo.value_or(lo), c_hi.value_or(hi)};
+      if (!c_lo || !c_hi) f.notes.push_back("the 95 % interval of the break reaches the band's edge");
+      if ((wc_hat - lo) / lo < 1e-3 || (hi - wc_hat) / hi < 1e-3) {
+        f.notes.push_back("the break is at the band's edge: not identified in this band");
+      }
+      f.a_ci95 = ProfileIntervalOfA(b, g, f.a, l_max, lo, hi, 201, true);
+      f.a_ci_method = "profile_likelihood_break_free" + tag;
+    } else {
+      f.method = "whittle_ml_broken_law_fixed_break";
+      f.break_cpm = o.break_cpm;
+      if (!(o.break_cpm > b.omega.front() && o.break_cpm < b.omega.back())) {
+        throw OptionError("--break-cpm", "expected the break " + Num(o.break_cpm) +
+                                             " cycles/m inside the bins used, " + Num(b.omega.front()) + " .. " +
+                                             Num(b.omega.back()) + " cycles/m");
+      }
+      f.a = AHat(b, g, o.break_cpm);
+      f.log_likelihood = ProfileLogLik(b, g, o.break_cpm);
+      f.a_ci95 = PivotIntervalOfA(f.a, b.nu_total);
+      f.a_ci_method = pivot_method;
+    }
+  }
+
+  std::vector<double> model(b.s.size());
+  for (std::size_t k = 0; k < b.s.size(); ++k) {
+    model[k] = f.a * RoughnessShape(f.law, f.n, f.break_cpm.value_or(0), b.omega[k]);
+  }
+  f.goodness = Goodness(b, model);
+  // 2 / sqrt(K) is about twice the standard error of a lag-1 correlation of K white residuals.
+  if (exact && f.goodness.residual_lag1_correlation > 2 / std::sqrt(static_cast<double>(f.bins))) {
+    f.notes.push_back("adjacent bins are correlated (lag-1 " + Num(f.goodness.residual_lag1_correlation) +
+                      "): the intervals assume independent bins and are too narrow; set "
+                      "--bin-variance-inflation (docs/fit.md)");
+  }
+  return f;
+}
+
+std::optional<double> WindowBinVarianceInflation(std::string_view window) {
+  // Cosine-sum windows a0 - a1 cos(2 pi j / n): DFT coefficients (-a1/2, a0, -a1/2).
+  double a0 = 0, a1 = 0;
+  if (window == "rectangular") a0 = 1, a1 = 0;
+  else if (window == "hann") a0 = 0.5, a1 = 0.5;
+  else if (window == "hamming") a0 = 0.54, a1 = 0.46;
+  else return std::nullopt;
+  const double w[3] = {-a1 / 2, a0, -a1 / 2};
+  const double r0 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+  const double r1 = (w[0] * w[1] + w[1] * w[2]) / r0, r2 = w[0] * w[2] / r0;
+  return 1 + 2 * (r1 * r1 + r2 * r2);
+}
+
+RoughnessFit EstimateLateralFromCrossLevel(const RoughnessFit& cl, double factor) {
+  if (!(factor > 0) || !std::isfinite(factor)) {
+    throw OptionError("--lateral-factor", "expected a factor > 0 (the thesis uses 100); got " + Num(factor));
+  }
+  if (cl.quantity != Quantity::kCrossLevel || cl.estimated) {
+    throw std::logic_error("EstimateLateralFromCrossLevel: expected a measured cross-level fit");
+  }
+  RoughnessFit f = cl;
+  f.quantity = Quantity::kLateralAlignment;
+  f.estimated = true;
+  f.estimated_from = std::string(QuantityName(Quantity::kCrossLevel));
+  f.estimate_factor = factor;
+  f.method = "estimated_from_cross_level x factor (" + cl.method + ")";
+  f.a = cl.a * factor;
+  f.a_ci95 = {cl.a_ci95[0] * factor, cl.a_ci95[1] * factor};
+  f.a_ci_method = cl.a_ci_method + ", times the factor (conditional on it)";
+  f.comparisons.clear();
+  f.notes.push_back("ESTIMATE: no lateral-alignment measurement; A = " + Num(factor) +
+                    " x cross-level A with the same n (thesis section 3.4: lateral irregularities taken as "
+                    "ten times the cross-level ones, a judgement the thesis calls arbitrary)");
+  f.notes.push_back("bins, dof and goodness_of_fit are those of the cross-level fit");
+  return f;
+}
+
+}  // namespace trackride::fit

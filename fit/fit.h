@@ -1,0 +1,70 @@
+// Roughness fit: A (and n, or the break frequency) of a track spectrum by the Whittle
+// likelihood (thesis eq 3.32-3.33; domain brief section 4; docs/fit.md).
+//
+// Each unmasked bin k of the band is taken as S_k = S(Omega_k) * chi2_nu_k / nu_k, independent
+// across bins (a Gamma likelihood). For a fixed shape S = A g(Omega) the maximum-likelihood A is
+//   A_hat = sum nu_k S_k / g_k / sum nu_k                        (for equal nu: mean of S_k Omega_k^n)
+// which is unbiased for any nu (unlike a least-squares line through log S_k, which is low by
+// exp(psi(nu/2) - ln(nu/2)), 44 % for nu = 2), and nu_tot A_hat / A ~ chi2 with nu_tot = sum nu_k
+// degrees of freedom exactly, which gives the 95 % interval.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "core/roughness.h"
+#include "core/spectrum.h"
+
+namespace trackride::fit {
+
+struct FitOptions {
+  RoughnessLaw law = RoughnessLaw::kPower;
+  // kPower: kFixed uses `n`; kFree estimates n in [n_min, n_max]; kSelected picks the most
+  // likely of {2, 3, 4}. kBroken ignores these (n = 2 below the break, 4 above).
+  ExponentMode exponent_mode = ExponentMode::kFixed;
+  double n = 2;       // 2, 3 or 4 (the thesis's integers)
+  double n_min = 0.5;  // search range of a free n
+  double n_max = 6;
+  // Broken law: Omega_c fixed at break_cpm (eq 3.33: 0.2 cycles/m) or fitted inside the band.
+  double break_cpm = 0.2;
+  bool fit_break = false;
+  // Band [cycles/m]; nullopt: every bin above 0. It must lie within the spectrum's bins.
+  std::optional<std::array<double, 2>> band_cpm;
+  int min_bins = 10;  // fewer unmasked bins in the band is an error
+  // Variance of a sum of adjacent bins relative to independent ones (docs/fit.md): 1 for a raw
+  // or untapered periodogram; 1 + 2 sum_l rho_l^2 for a tapered one (Hann: 1 + 2(4/9 + 1/36)).
+  // The likelihood's dof are divided by it, widening every interval.
+  double bin_variance_inflation = 1;
+
+  // Throws OptionError naming the option ("--n", "--band-cpm", ...) and the allowed range.
+  void Validate() const;
+};
+
+// Fits `spectrum` (a track-domain spectrum in cycles/m, m^2/(cycles/m)). Throws OptionError
+// ("--band-cpm") if the band lies outside the spectrum or holds fewer than min_bins unmasked
+// bins, and InputError for an unusable spectrum (wrong unit or domain, inconsistent sizes).
+// The result's source is left empty (the command fills it).
+RoughnessFit FitRoughness(const Spectrum& spectrum, const FitOptions& options);
+
+// Indices of the bins a fit with these options uses (band, unmasked, Omega > 0, dof > 0).
+std::vector<std::size_t> SelectBins(const Spectrum& spectrum, const FitOptions& options);
+
+// The lateral alignment estimated from a cross-level fit as in the thesis (section 3.4:
+// lateral irregularities taken as ten times the cross-level ones, so A x 100 with the same
+// n): A and its interval are multiplied by `factor`, estimated = true. The interval is
+// conditional on the factor, which is a judgement, not a measurement (a note says so).
+// Throws OptionError ("--lateral-factor") unless factor > 0 and the fit is of cross-level.
+RoughnessFit EstimateLateralFromCrossLevel(const RoughnessFit& cross_level, double factor);
+
+inline constexpr double kThesisLateralFactor = 100;  // section 3.4, amplitudes x 10
+
+// bin_variance_inflation for a spectrum estimated with a periodic cosine-sum window
+// ("rectangular", "hann", "hamming"; nullopt for another name): 1 + 2 sum_l rho_l^2, with
+// rho_l = sum_j W_j W_{j+l} / sum_j W_j^2 the correlation of bins l apart for a locally flat
+// spectrum, W the window's DFT coefficients (Hann: -1/4, 1/2, -1/4 -> 1.944; Hamming: -0.23,
+// 0.54, -0.23 -> 1.817; rectangular: 1).
+std::optional<double> WindowBinVarianceInflation(std::string_view window);
+
+}  // namespace trackride::fit

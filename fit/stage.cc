@@ -1,0 +1,147 @@
+#include "fit/stage.h"
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace trackride::fit {
+namespace {
+
+std::vector<double> Weights(const Spectrum& sp, const std::vector<std::size_t>& idx, std::vector<double>& omega) {
+  std::vector<double> w;
+  for (std::size_t k : idx) {
+    omega.push_back(sp.frequency[k]);
+    w.push_back(sp.dof[k]);
+  }
+  return w;
+}
+
+}  // namespace
+
+void StageOptions::Validate() const {
+  if (n_rule != "2" && n_rule != "3" && n_rule != "4" && n_rule != "free" && n_rule != "select" &&
+      n_rule != "thesis") {
+    throw OptionError("--n", "expected 2, 3, 4, free, select or thesis; got \"" + n_rule + "\"");
+  }
+  if (!(lateral_factor > 0) || !std::isfinite(lateral_factor)) {
+    throw OptionError("--lateral-factor", "expected a factor > 0 (the thesis uses 100); got " +
+                                              FormatDouble(lateral_factor));
+  }
+  if (!(comparison_spread > 1) || !std::isfinite(comparison_spread)) {
+    throw OptionError("--comparison-spread", "expected a factor > 1; got " + FormatDouble(comparison_spread));
+  }
+  for (Quantity q : {Quantity::kCrossLevel, Quantity::kVerticalProfile, Quantity::kLateralAlignment,
+                     Quantity::kGauge}) {
+    OptionsFor(q, *this).Validate();
+  }
+}
+
+FitOptions OptionsFor(Quantity q, const StageOptions& o) {
+  FitOptions f = o.base;
+  std::string rule = o.n_rule;
+  if (rule == "thesis") {
+    switch (q) {
+      case Quantity::kCrossLevel: rule = "2"; break;        // eq 3.35
+      case Quantity::kVerticalProfile: rule = "4"; break;   // eq 3.36
+      case Quantity::kLateralAlignment: rule = "2"; break;  // section 3.3.6
+      case Quantity::kGauge: rule = "select"; break;        // not given in the thesis
+    }
+  }
+  if (rule == "free") {
+    f.exponent_mode = ExponentMode::kFree;
+  } else if (rule == "select") {
+    f.exponent_mode = ExponentMode::kSelected;
+  } else {
+    f.exponent_mode = ExponentMode::kFixed;
+    f.n = rule == "2" ? 2 : rule == "3" ? 3 : 4;
+  }
+  return f;
+}
+
+Json StageOptions::ToJson() const {
+  Json j{{"law", std::string(RoughnessLawName(base.law))},
+         {"n", n_rule},
+         {"n_range", Json::array({base.n_min, base.n_max})},
+         {"band_cpm", base.band_cpm ? Json::array({(*base.band_cpm)[0], (*base.band_cpm)[1]}) : Json("all bins above 0")},
+         {"min_bins", base.min_bins},
+         {"bin_variance_inflation", inflation_from_window ? Json("from the estimation window") : Json(base.bin_variance_inflation)},
+         {"estimate_lateral", estimate_lateral},
+         {"lateral_factor", lateral_factor},
+         {"comparison_spread", comparison_spread}};
+  if (base.law == RoughnessLaw::kBroken) {
+    j["break_cpm"] = base.fit_break ? Json("fit") : Json(base.break_cpm);
+  }
+  return j;
+}
+
+std::string FindEstimationWindow(const Json& e) {
+  if (!e.is_object()) return {};
+  if (e.contains("window") && e["window"].is_string()) return e["window"].get<std::string>();
+  for (const auto& [key, value] : e.items()) {
+    if (value.is_object()) {
+      const std::string w = FindEstimationWindow(value);
+      if (!w.empty()) return w;
+    }
+  }
+  return {};
+}
+
+FitsArtefact FitStage(const std::vector<InputSpectrum>& inputs, const StageOptions& options,
+                      const ReferenceSet& references, const SurveyInfo& survey) {
+  options.Validate();
+  FitsArtefact out;
+  out.survey = survey;
+  bool lateral_measured = false;
+  struct Done {
+    std::vector<double> omega, weights;
+  };
+  std::vector<Done> bins;
+  for (const InputSpectrum& in : inputs) {
+    FitOptions fo = OptionsFor(in.spectrum.quantity, options);
+    std::string inflation_note;
+    if (options.inflation_from_window) {
+      if (const auto inf = WindowBinVarianceInflation(in.window)) {
+        fo.bin_variance_inflation = *inf;
+      } else {
+        inflation_note = "estimation window " + (in.window.empty() ? std::string("not stated") : "\"" + in.window + "\" unknown") +
+                         ": bins taken as independent (bin_variance_inflation " +
+                         FormatDouble(fo.bin_variance_inflation) + ")";
+      }
+    }
+    RoughnessFit f = FitRoughness(in.spectrum, fo);
+    if (!inflation_note.empty()) f.notes.push_back(inflation_note);
+    f.source = in.source;
+    Done d;
+    d.weights = Weights(in.spectrum, SelectBins(in.spectrum, fo), d.omega);
+    f.comparisons = CompareWithReferences(f, d.omega, d.weights, references, options.comparison_spread);
+    if (f.quantity == Quantity::kLateralAlignment) lateral_measured = true;
+    for (const std::string& note : f.notes) {
+      out.warnings.push_back(std::string(QuantityName(f.quantity)) + " [" + f.channel + "]: " + note);
+    }
+    out.fits.push_back(std::move(f));
+    bins.push_back(std::move(d));
+  }
+  if (!lateral_measured && options.estimate_lateral) {
+    const std::size_t measured = out.fits.size();
+    for (std::size_t i = 0; i < measured; ++i) {
+      if (out.fits[i].quantity != Quantity::kCrossLevel) continue;
+      RoughnessFit lat = EstimateLateralFromCrossLevel(out.fits[i], options.lateral_factor);
+      lat.comparisons =
+          CompareWithReferences(lat, bins[i].omega, bins[i].weights, references, options.comparison_spread);
+      out.warnings.push_back("lateral_alignment [" + lat.channel + "]: ESTIMATED from cross-level x " +
+                             FormatDouble(options.lateral_factor) + " (no lateral-alignment measurement)");
+      out.fits.push_back(std::move(lat));
+    }
+  }
+  for (const RoughnessFit& f : out.fits) {
+    for (const ReferenceComparison& c : f.comparisons) {
+      if (c.comparable && !c.confirmed) {
+        out.warnings.push_back(std::string(QuantityName(f.quantity)) + " [" + f.channel + "]: comparison with " +
+                               c.id + " uses an UNCONFIRMED reference value");
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace trackride::fit

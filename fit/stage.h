@@ -1,0 +1,58 @@
+// The fit stage as a whole: every track spectrum of a road fitted, lateral alignment estimated
+// where it was not measured, each fit compared with the reference tracks. `trackride fit` and
+// the end-to-end commands call this in-process.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/artefact.h"
+#include "core/roughness.h"
+#include "core/spectrum.h"
+#include "fit/fit.h"
+#include "fit/references.h"
+
+namespace trackride::fit {
+
+struct StageOptions {
+  FitOptions base;  // law, band, break, min_bins, n range, bin-variance inflation
+  // Exponent rule: "2" | "3" | "4" (fixed for every quantity), "free", "select" (the most likely
+  // of 2, 3, 4), or "thesis": cross-level 2 (eq 3.35), vertical profile 4 (eq 3.36), lateral
+  // alignment 2 (section 3.3.6), gauge "select" (the thesis gives no exponent for gauge).
+  std::string n_rule = "thesis";
+  bool estimate_lateral = true;              // when no lateral-alignment spectrum is given
+  double lateral_factor = kThesisLateralFactor;  // A multiplier (section 3.4)
+  double comparison_spread = 2;  // see CompareWithReferences
+  // true: each spectrum's bin_variance_inflation follows from its estimation window
+  // (WindowBinVarianceInflation); an unknown window leaves base.bin_variance_inflation, with a
+  // note. false: base.bin_variance_inflation for every spectrum.
+  bool inflation_from_window = true;
+
+  // Throws OptionError naming the option: --n, --lateral-factor, --comparison-spread, and
+  // those of FitOptions::Validate.
+  void Validate() const;
+  // Every option that affects the result, for provenance.
+  Json ToJson() const;
+};
+
+// The FitOptions for one quantity under the stage's n rule.
+FitOptions OptionsFor(Quantity q, const StageOptions& o);
+
+struct InputSpectrum {
+  std::string source;  // artefact file name, relative to the input folder
+  Spectrum spectrum;
+  std::string window;  // estimation window named in the artefact ("hann", ...), empty if unknown
+};
+
+// The estimation window named in a spectrum artefact's `estimation` block: its "window"
+// member, or the first "window" string found in a nested object (an inverted spectrum may
+// carry its psd estimation inside). Empty if none.
+std::string FindEstimationWindow(const Json& estimation);
+
+// Fits each spectrum (in the given order), then the lateral estimates, then the comparisons.
+// Any spectrum that cannot be fitted makes it throw (OptionError / InputError naming the band,
+// option and spectrum): a road's table is not produced from part of its spectra.
+FitsArtefact FitStage(const std::vector<InputSpectrum>& inputs, const StageOptions& options,
+                      const ReferenceSet& references, const SurveyInfo& survey);
+
+}  // namespace trackride::fit

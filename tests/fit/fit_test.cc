@@ -1,0 +1,301 @@
+// Statistical behaviour of the roughness fit on synthetic Gaussian records with a known
+// spectrum (tests/fit/synthetic.h). Every tolerance is derived in a comment from the
+// sampling distribution of the estimate; none is tuned.
+#include "fit/fit.h"
+
+#include <gtest/gtest.h>
+
+#include <boost/math/special_functions/digamma.hpp>
+#include <cmath>
+
+#include "core/error.h"
+#include "tests/fit/synthetic.h"
+
+namespace trackride::fit {
+namespace {
+
+using testing::GaussianRecord;
+using testing::kHannBinVarianceInflation;
+using testing::Periodogram;
+using testing::Welch;
+
+// The thesis's chart sampling (eq 3.34): N = 256, dx = 0.36 m, 92.16 m sample.
+constexpr std::size_t kChartN = 256;
+constexpr double kChartDx = 0.36;
+constexpr double kChartDOmega = 1.0 / (kChartN * kChartDx);
+// Newly laid mine track cross-level (section 3.3.4): A = 3e-8 m^2 (cycles/m)^1, n = 2.
+constexpr double kA2 = 3e-8;
+
+FitOptions ChartBand() {
+  FitOptions o;
+  // Bins 1 .. 127: the interior bins, each exactly S chi2_2 / 2 (the Nyquist bin is left out:
+  // the generator puts no power there).
+  o.band_cpm = std::array<double, 2>{1 * kChartDOmega, 127 * kChartDOmega};
+  return o;
+}
+
+TEST(WhittleFit, FixedNIsUnbiasedAndItsIntervalCoversOver200SinglePeriodograms) {
+  const auto s = [](double om) { return kA2 / (om * om); };
+  const FitOptions o = ChartBand();
+  double sum_ratio = 0;
+  int covered = 0;
+  const int seeds = 200;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const Spectrum sp = Periodogram(GaussianRecord(s, kChartN, kChartDx, seed), kChartDx,
+                                    Quantity::kCrossLevel);
+    const RoughnessFit f = FitRoughness(sp, o);
+    ASSERT_EQ(f.bins, 127);
+    ASSERT_DOUBLE_EQ(f.dof, 254);
+    sum_ratio += f.a / kA2;
+    if (f.a_ci95[0] <= kA2 && kA2 <= f.a_ci95[1]) ++covered;
+  }
+  // A_hat / A = chi2_254 / 254 exactly: mean 1, sd sqrt(2/254) = 0.0887 per seed, so the mean of
+  // 200 seeds has sd 0.0887 / sqrt(200) = 0.0063; the 5 % window is 8 sd wide each way.
+  EXPECT_NEAR(sum_ratio / seeds, 1.0, 0.05);
+  // The interval is exact, so covered ~ Binomial(200, 0.95): mean 190, sd 3.08. The issue's
+  // 91-99 % window is 182 .. 198 seeds, -2.6 / +2.6 sd: P(outside) = P(<= 181) + P(>= 199)
+  // ~ 0.003 + 0.0004 for a correct interval.
+  EXPECT_GE(covered, 182);
+  EXPECT_LE(covered, 198);
+}
+
+TEST(WhittleFit, LogLeastSquaresOfRawOrdinatesIsLowByEulersConstant) {
+  // Checks the synthetic data (and the brief's bias argument) independently of the fit: for
+  // nu = 2, E ln(S_k / S) = psi(1) - ln 1 = -0.5772, so a log fit gives A 44 % low.
+  const auto s = [](double om) { return kA2 / (om * om); };
+  double sum_log = 0;
+  const int seeds = 200;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const Spectrum sp = Periodogram(GaussianRecord(s, kChartN, kChartDx, seed), kChartDx,
+                                    Quantity::kCrossLevel);
+    double mean_log = 0;
+    for (std::size_t k = 1; k <= 127; ++k) mean_log += std::log(sp.density[k] / s(sp.frequency[k]));
+    sum_log += mean_log / 127;
+  }
+  // ln(chi2_2 / 2) has sd pi / sqrt(6) = 1.283; mean of 127 bins x 200 seeds: sd 1.283 /
+  // sqrt(25400) = 0.0080. Tolerance 0.04 = 5 sd.
+  EXPECT_NEAR(sum_log / seeds, boost::math::digamma(1.0), 0.04);
+  EXPECT_NEAR(std::exp(boost::math::digamma(1.0)), 0.5615, 1e-4);  // "44 % low"
+}
+
+// A long survey run: 2^17 samples at 0.36 m (47 km), Hann segments of 1024 overlapping by half.
+constexpr std::size_t kLongN = std::size_t{1} << 17;
+constexpr std::size_t kSegment = 1024;
+// The process has no power below 0.005 cycles/m, so that leakage of the very long waves into
+// the Hann segments (sidelobes falling as the 6th power of the offset) is negligible in the
+// band; the band starts at 0.03 cycles/m (bin 11 of a segment), where the Hann main lobe's
+// curvature bias on a 1/Omega^2 spectrum is about n(n+1)/2 * (1/3) / k^2 < 1 %.
+constexpr double kLowCut = 0.005;
+
+FitOptions WelchBand() {
+  FitOptions o;
+  o.band_cpm = std::array<double, 2>{0.03, 1.0};
+  o.bin_variance_inflation = kHannBinVarianceInflation;
+  return o;
+}
+
+TEST(WhittleFit, FreeNRecoversExponentAndAFromALongWelchRecord) {
+  const auto s = [](double om) { return om < kLowCut ? 0.0 : kA2 / (om * om); };
+  const Spectrum sp = Welch(GaussianRecord(s, kLongN, kChartDx, 7), kChartDx, kSegment,
+                            Quantity::kCrossLevel);
+  FitOptions o = WelchBand();
+  o.exponent_mode = ExponentMode::kFree;
+  const RoughnessFit f = FitRoughness(sp, o);
+  // 357 bins of nu = 2 * 255 / (1 + 2 (254/255) / 36) = 483 (255 segments, Hann overlap
+  // correlation 1/6), divided by the Hann inflation 1.944: nu_eff = 249. Var(n_hat) =
+  // 2 / sum nu_eff (ln Omega_k - mean)^2 = 2 / (249 * 357 * 0.600): sd(n) = 0.0061; the +-0.05
+  // window is 8 sd, which also absorbs the < 0.01 window bias of the band.
+  EXPECT_NEAR(f.n, 2.0, 0.05);
+  ASSERT_TRUE(f.n_ci95.has_value());
+  EXPECT_LE((*f.n_ci95)[0], 2.0);
+  EXPECT_GE((*f.n_ci95)[1], 2.0);
+  EXPECT_LE(f.a_ci95[0], kA2);
+  EXPECT_GE(f.a_ci95[1], kA2);
+  EXPECT_EQ(f.method, "whittle_ml_free_n");
+
+  o.exponent_mode = ExponentMode::kFixed;
+  o.n = 2;
+  const RoughnessFit g = FitRoughness(sp, o);
+  EXPECT_LE(g.a_ci95[0], kA2);
+  EXPECT_GE(g.a_ci95[1], kA2);
+  // The goodness of fit reads the model as adequate: the dispersion index is a mean of 357
+  // terms nu (r - 1)^2 / 2 of mean 1 and sd ~ sqrt(2) (nu large: r - 1 near normal), inflated
+  // ~1.4x in sd by the bin correlation: sd of the mean ~ 0.1; 0.5 .. 1.5 is 5 sd.
+  EXPECT_GT(g.goodness.dispersion_index, 0.5);
+  EXPECT_LT(g.goodness.dispersion_index, 1.5);
+}
+
+TEST(BrokenLaw, RecoversTheBreakFrequencyOfASyntheticBrokenSpectrum) {
+  const double a = 2e-7, wc = 0.2;  // eq 3.33, thesis's Omega_c
+  const auto s = [&](double om) {
+    if (om < kLowCut) return 0.0;
+    return om <= wc ? a / (om * om) : a * wc * wc / std::pow(om, 4);
+  };
+  const Spectrum sp = Welch(GaussianRecord(s, kLongN, kChartDx, 11), kChartDx, kSegment,
+                            Quantity::kVerticalProfile);
+  FitOptions o = WelchBand();
+  o.law = RoughnessLaw::kBroken;
+  o.fit_break = true;
+  const RoughnessFit f = FitRoughness(sp, o);
+  ASSERT_TRUE(f.break_cpm && f.break_ci95);
+  // Fisher information for ln Omega_c (d ln S / d ln Omega_c = 2 above the break, 0 below) with A
+  // free: Var = (2 / nu_eff) K / (4 K_below K_above); K_below = 62, K_above = 295, nu_eff = 249:
+  // sd(ln Omega_c) = 0.0063. The 5 % window is 8 sd.
+  EXPECT_NEAR(*f.break_cpm / wc, 1.0, 0.05);
+  EXPECT_LE((*f.break_ci95)[0], wc);
+  EXPECT_GE((*f.break_ci95)[1], wc);
+  EXPECT_LE(f.a_ci95[0], a);
+  EXPECT_GE(f.a_ci95[1], a);
+
+  // With the break fixed at the truth, A's exact interval covers it too.
+  o.fit_break = false;
+  o.break_cpm = wc;
+  const RoughnessFit g = FitRoughness(sp, o);
+  EXPECT_LE(g.a_ci95[0], a);
+  EXPECT_GE(g.a_ci95[1], a);
+}
+
+TEST(ExponentSelection, PicksFourForAVerticalProfileSpectrum) {
+  // Newly laid vertical profile, section 3.3.5: A = 2e-8 m^2 (cycles/m)^3, n = 4.
+  const auto s = [](double om) { return 2e-8 / std::pow(om, 4); };
+  const Spectrum sp = Periodogram(GaussianRecord(s, kChartN, kChartDx, 3), kChartDx,
+                                  Quantity::kVerticalProfile);
+  FitOptions o = ChartBand();
+  o.exponent_mode = ExponentMode::kSelected;
+  const RoughnessFit f = FitRoughness(sp, o);
+  EXPECT_EQ(f.n, 4);
+  ASSERT_EQ(f.candidate_log_likelihood.size(), 3u);
+  // The likelihood ratio against n = 3 is decisive: for the wrong exponent the ratios S_k/S
+  // trend by a factor 127 across the band; the deficit is many tens of log units.
+  EXPECT_GT(f.candidate_log_likelihood[2].second - f.candidate_log_likelihood[1].second, 20);
+  EXPECT_EQ(f.AUnit(), "m^2 (cycles/m)^3");
+}
+
+TEST(WhittleFit, IgnoresMaskedBins) {
+  const auto s = [](double om) { return kA2 / (om * om); };
+  Spectrum sp = Periodogram(GaussianRecord(s, kChartN, kChartDx, 5), kChartDx, Quantity::kCrossLevel);
+  const RoughnessFit clean = FitRoughness(sp, ChartBand());
+  // Masking the bins at k = 10, 20, ... and putting nonsense in them: the fit must equal the
+  // fit of the remaining bins alone, which we compute by hand (mean of S_k Omega_k^2).
+  double sum = 0;
+  int used = 0;
+  for (std::size_t k = 1; k <= 127; ++k) {
+    if (k % 10 == 0) {
+      sp.masked[k] = 1;
+      sp.density[k] = 1e6;
+    } else {
+      sum += sp.density[k] * sp.frequency[k] * sp.frequency[k];
+      ++used;
+    }
+  }
+  const RoughnessFit f = FitRoughness(sp, ChartBand());
+  EXPECT_EQ(f.bins, used);
+  EXPECT_NEAR(f.a / (sum / used), 1.0, 1e-12);
+  EXPECT_NE(f.a, clean.a);
+}
+
+TEST(FitOptions, RejectsAnExponentOtherThanTwoThreeOrFour) {
+  FitOptions o;
+  o.n = 5;
+  try {
+    o.Validate();
+    FAIL() << "expected OptionError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().field, "--n");
+    EXPECT_NE(std::string(e.what()).find("2, 3 or 4"), std::string::npos);
+  }
+}
+
+TEST(FitOptions, RejectsABandOutsideTheSpectrum) {
+  const auto s = [](double om) { return kA2 / (om * om); };
+  const Spectrum sp = Periodogram(GaussianRecord(s, kChartN, kChartDx, 1), kChartDx, Quantity::kCrossLevel);
+  FitOptions o;
+  o.band_cpm = std::array<double, 2>{0.05, 5.0};  // Nyquist is 1.389 cycles/m
+  try {
+    FitRoughness(sp, o);
+    FAIL() << "expected OptionError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().field, "--band-cpm");
+    EXPECT_NE(std::string(e.what()).find("outside"), std::string::npos);
+  }
+}
+
+TEST(FitOptions, RejectsABandWithTooFewUnmaskedBins) {
+  const auto s = [](double om) { return kA2 / (om * om); };
+  const Spectrum sp = Periodogram(GaussianRecord(s, kChartN, kChartDx, 1), kChartDx, Quantity::kCrossLevel);
+  FitOptions o;
+  o.band_cpm = std::array<double, 2>{0.1, 0.15};  // 5 bins of 0.0109 cycles/m
+  o.min_bins = 10;
+  try {
+    FitRoughness(sp, o);
+    FAIL() << "expected OptionError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().field, "--band-cpm");
+    EXPECT_NE(std::string(e.what()).find("at least 10"), std::string::npos);
+  }
+}
+
+TEST(LateralEstimate, IsAHundredTimesCrossLevelAndMarkedEstimated) {
+  const auto s = [](double om) { return kA2 / (om * om); };
+  const Spectrum sp = Periodogram(GaussianRecord(s, kChartN, kChartDx, 2), kChartDx, Quantity::kCrossLevel);
+  const RoughnessFit cl = FitRoughness(sp, ChartBand());
+  const RoughnessFit lat = EstimateLateralFromCrossLevel(cl, kThesisLateralFactor);
+  EXPECT_EQ(lat.quantity, Quantity::kLateralAlignment);
+  EXPECT_TRUE(lat.estimated);
+  EXPECT_EQ(lat.estimated_from, "cross_level");
+  EXPECT_DOUBLE_EQ(lat.a, 100 * cl.a);
+  EXPECT_DOUBLE_EQ(lat.a_ci95[1], 100 * cl.a_ci95[1]);
+  EXPECT_EQ(lat.n, cl.n);
+  EXPECT_NE(lat.BriefReport().find("ESTIMATED"), std::string::npos);
+  EXPECT_THROW(EstimateLateralFromCrossLevel(cl, 0), InputError);
+}
+
+}  // namespace
+}  // namespace trackride::fit
+
+namespace trackride::fit {
+namespace {
+
+TEST(BinVarianceInflation, FollowsFromTheWindowsDftCoefficients) {
+  // Independent closed forms (tests/fit/synthetic.h for Hann): Hamming W = (-0.23, 0.54, -0.23),
+  // sum W^2 = 0.3974, rho_1 = -0.2484 / 0.3974, rho_2 = 0.0529 / 0.3974.
+  EXPECT_NEAR(*WindowBinVarianceInflation("hann"), testing::kHannBinVarianceInflation, 1e-15);
+  const double r1 = 0.2484 / 0.3974, r2 = 0.0529 / 0.3974;
+  EXPECT_NEAR(*WindowBinVarianceInflation("hamming"), 1 + 2 * (r1 * r1 + r2 * r2), 1e-12);
+  EXPECT_EQ(*WindowBinVarianceInflation("rectangular"), 1.0);
+  EXPECT_FALSE(WindowBinVarianceInflation("kaiser").has_value());
+}
+
+}  // namespace
+}  // namespace trackride::fit
+
+namespace trackride::fit {
+namespace {
+
+TEST(WhittleFit, HannWelchIntervalWithTheWindowsInflationCoversOver200Records) {
+  // 200 records of 2^14 samples at 0.36 m (5.9 km): 31 Hann segments of 1024, nu = 58.9 per bin,
+  // band 0.03 .. 1.0 cycles/m (357 bins). With the Hann inflation the interval should be a 95 %
+  // interval (approximately: Welch bins are only approximately chi2 and the inflation assumes a
+  // locally flat spectrum); without it, the pooled dof are overstated 1.94 times and the interval
+  // is too narrow by sqrt(1.94), covering ~83 %. The 91 .. 99 % window separates them.
+  const auto s = [](double om) { return om < kLowCut ? 0.0 : kA2 / (om * om); };
+  FitOptions with = WelchBand();
+  FitOptions without = WelchBand();
+  without.bin_variance_inflation = 1;
+  int covered_with = 0, covered_without = 0;
+  for (int seed = 1; seed <= 200; ++seed) {
+    const Spectrum sp = Welch(GaussianRecord(s, std::size_t{1} << 14, kChartDx, 1000 + seed), kChartDx,
+                              kSegment, Quantity::kCrossLevel);
+    const RoughnessFit a = FitRoughness(sp, with), b = FitRoughness(sp, without);
+    covered_with += a.a_ci95[0] <= kA2 && kA2 <= a.a_ci95[1];
+    covered_without += b.a_ci95[0] <= kA2 && kA2 <= b.a_ci95[1];
+  }
+  // Binomial(200, 0.95): 190 +- 3.1, window 182 .. 198 as in the single-periodogram test.
+  EXPECT_GE(covered_with, 182);
+  EXPECT_LE(covered_with, 198);
+  // Binomial(200, ~0.83): 166 +- 5.3, so 182 or more has probability ~0.002: the inflation matters.
+  EXPECT_LT(covered_without, 182);
+}
+
+}  // namespace
+}  // namespace trackride::fit

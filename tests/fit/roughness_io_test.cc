@@ -1,0 +1,118 @@
+// fits.json: round trip, reproducible bytes, estimate marking.
+#include "core/roughness.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace trackride {
+namespace {
+
+std::string Slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+FitsArtefact Sample() {
+  FitsArtefact a;
+  a.survey.colliery = "Shireoaks";
+  a.survey.road = "drift";
+  a.survey.date = "1983-06-23";
+  a.survey.gauge_m = 0.762;
+  RoughnessFit f;
+  f.quantity = Quantity::kCrossLevel;
+  f.channel = "xl";
+  f.source = "xl.psd.json";
+  f.method = "whittle_ml_free_n";
+  f.exponent_mode = ExponentMode::kFree;
+  f.n = 2.0123456789012345;
+  f.n_ci95 = std::array<double, 2>{1.9, 2.1};
+  f.a = 3.0000000000000004e-8;  // one ulp above 3e-8: must survive the round trip
+  f.a_ci95 = {2.5e-8, 3.6e-8};
+  f.a_ci_method = "profile_likelihood_n_free";
+  f.band_cpm = {0.0108, 1.39};
+  f.bins_cpm = {0.0108, 1.378};
+  f.bins = 127;
+  f.dof = 254;
+  f.log_likelihood = -1234.5;
+  f.goodness.dispersion_index = 1.01;
+  f.goodness.ks_p_value = 0.4;
+  ReferenceComparison c;
+  c.id = "thesis-cross-level-newly-laid";
+  c.comparable = true;
+  c.a_reference = 3e-8;
+  c.ratio = 1.0000000000000002;
+  c.shape_spread = 1.2;
+  f.comparisons.push_back(c);
+  c.id = "br-jointed-cross-level";
+  c.comparable = false;
+  c.reason = "different n";
+  f.comparisons.push_back(c);
+  a.fits.push_back(f);
+  RoughnessFit lat = f;
+  lat.quantity = Quantity::kLateralAlignment;
+  lat.estimated = true;
+  lat.estimated_from = "cross_level";
+  lat.estimate_factor = 100;
+  lat.law = RoughnessLaw::kBroken;
+  lat.break_cpm = 0.2;
+  a.fits.push_back(lat);
+  a.provenance = Json{{"command", "fit"}};
+  return a;
+}
+
+TEST(FitsJson, RoundTripsBitIdenticallyAndRewritesTheSameBytes) {
+  const auto dir = std::filesystem::temp_directory_path() / "trackride_fits_json_test";
+  std::filesystem::create_directories(dir);
+  const FitsArtefact a = Sample();
+  WriteFitsArtefact(dir, a);
+  const std::string first = Slurp(dir / "fits.json");
+  const FitsArtefact b = ReadFitsArtefact(dir / "fits.json");
+  ASSERT_EQ(b.fits.size(), 2u);
+  EXPECT_EQ(b.fits[0].a, a.fits[0].a);
+  EXPECT_EQ(b.fits[0].n, a.fits[0].n);
+  EXPECT_EQ(b.fits[0].comparisons[0].ratio, a.fits[0].comparisons[0].ratio);
+  EXPECT_FALSE(b.fits[0].comparisons[1].comparable);
+  EXPECT_TRUE(b.fits[1].estimated);
+  EXPECT_EQ(*b.fits[1].break_cpm, 0.2);
+  WriteFitsArtefact(dir, b);
+  EXPECT_EQ(Slurp(dir / "fits.json"), first);
+  // The required members are spelled out.
+  for (const char* key : {"\"quantity\"", "\"A\"", "\"n\"", "\"A_ci95\"", "\"band_cpm\"", "\"bins\"",
+                          "\"dof\"", "\"method\"", "\"estimated\": true"}) {
+    EXPECT_NE(first.find(key), std::string::npos) << key;
+  }
+  EXPECT_NE(first.find("\"A_unit\": \"m^2 (cycles/m)^" + FormatDouble(a.fits[0].n - 1) + "\""),
+            std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(FitsJson, RejectsAMissingMemberNamingIt) {
+  const auto dir = std::filesystem::temp_directory_path() / "trackride_fits_json_bad";
+  std::filesystem::create_directories(dir);
+  Json j = Json::parse(ToJson(Sample().fits[0]).dump());
+  j.erase("A_ci95");
+  try {
+    RoughnessFitFromJson(j, "fits.json");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().field, "fits[].A_ci95");
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RoughnessShape, BrokenLawIsContinuousAtTheBreak) {
+  // eq 3.33: A/Omega^2 below, A Omega_c^2/Omega^4 above; both 1/Omega_c^2 at Omega_c.
+  EXPECT_DOUBLE_EQ(RoughnessShape(RoughnessLaw::kBroken, 2, 0.2, 0.2), 25.0);
+  EXPECT_NEAR(RoughnessShape(RoughnessLaw::kBroken, 2, 0.2, 0.2 * (1 + 1e-12)), 25.0, 1e-9);
+  EXPECT_DOUBLE_EQ(RoughnessShape(RoughnessLaw::kBroken, 2, 0.2, 0.4), 0.04 / std::pow(0.4, 4));
+}
+
+}  // namespace
+}  // namespace trackride
