@@ -89,8 +89,8 @@ Rows ReadRows(const Survey& survey, const ChannelSpec& spec, const IngestOptions
   return rows;
 }
 
-void IngestChart(Rows& rows, const ChannelSpec& spec, const IngestOptions& options,
-                 IngestedChannel& out) {
+void IngestChart(Rows& rows, const Survey& survey, const ChannelSpec& spec,
+                 const IngestOptions& options, IngestedChannel& out) {
   Channel& c = out.channel;
   ChannelReport& report = out.report;
   for (std::size_t i = 1; i < rows.x_m.size(); ++i) {
@@ -106,7 +106,7 @@ void IngestChart(Rows& rows, const ChannelSpec& spec, const IngestOptions& optio
   c.spacing_m = spec.spacing_m.value_or(median);
   const double span = p.x.back() - p.x.front();
   if (span / c.spacing_m > 50.0 * static_cast<double>(p.x.size()) + 1e6) {
-    throw InputError({.field = "channel \"" + spec.name + "\": spacing_m"},
+    throw InputError({.file = survey.manifest_display, .line = spec.manifest_line, .field = "channel.spacing_m"},
                      "expected a grid comparable to the digitised points (median spacing " +
                          FormatDouble(median) + " m); " + FormatDouble(c.spacing_m) + " m would make " +
                          FormatDouble(std::floor(span / c.spacing_m)) + " samples");
@@ -259,7 +259,7 @@ IngestedChannel IngestChannel(const Survey& survey, const ChannelSpec& spec,
   out.input = {spec.file_relative, rows.csv.sha256};
   out.report.rows_read = static_cast<std::int64_t>(rows.x_m.size());
   if (spec.format == "chart") {
-    IngestChart(rows, spec, options, out);
+    IngestChart(rows, survey, spec, options, out);
   } else {
     IngestLogged(rows, spec, options, out);
   }

@@ -80,14 +80,15 @@ Irregularity::Irregularity(const IrregularityOptions& options) : options_(option
   const auto k_lo = static_cast<std::int64_t>(
       std::max(1.0, std::ceil(options_.omega_min_cpm * L - 1e-9)));
   const auto k_hi = static_cast<std::int64_t>(std::floor(options_.omega_max_cpm * L + 1e-9));
-  std::mt19937_64 engine(options_.seed);
+  // Phases and Rayleigh factors come from two engines, so a seed's phases are the same with
+  // and without random_amplitudes.
+  std::mt19937_64 phases(options_.seed);
+  std::mt19937_64 factors(MixSeed(options_.seed, 0x5241594cULL));
   for (std::int64_t k = k_lo; k <= k_hi; ++k) {
     const double omega = static_cast<double>(k) / L;
     double amplitude = std::sqrt(2 * options_.law.DensityAt(omega) / L);
-    // Draw order per component: the phase, then (if asked) the Rayleigh factor. Fixed, so a
-    // seed's phases do not depend on random_amplitudes.
-    const double phase = 2 * kPi * UniformHalfOpen(engine);
-    if (options_.random_amplitudes) amplitude *= std::sqrt(StandardExponential(engine));
+    const double phase = 2 * kPi * UniformHalfOpen(phases);
+    if (options_.random_amplitudes) amplitude *= std::sqrt(StandardExponential(factors));
     harmonic_.push_back(k);
     omega_cpm_.push_back(omega);
     amplitude_m_.push_back(amplitude);

@@ -36,12 +36,13 @@ inline std::uint64_t UniformIndex(std::mt19937_64& engine, std::uint64_t n) {
 }
 
 // SplitMix64 finaliser (Steele, Lea, Flood 2014): derives independent-looking seeds for each
-// channel from the survey seed.
+// channel from the survey seed. Kept to 53 bits, so a JSON reader that holds numbers as
+// doubles reads the seeds in truth.json exactly.
 inline std::uint64_t MixSeed(std::uint64_t seed, std::uint64_t stream) {
   std::uint64_t z = seed + 0x9e3779b97f4a7c15ULL * (stream + 1);
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
+  return (z ^ (z >> 31)) >> 11;
 }
 
 }  // namespace trackride::synth

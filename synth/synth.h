@@ -60,6 +60,8 @@ struct InstrumentGeometry {
 // S at each Omega_k (bin width 1/L), phi_k uniform on [0, 2 pi) from the seed.
 // Random numbers: std::mt19937_64 (its sequence is fixed by the C++ standard); uniforms are
 // formed from the top 53 bits of each word, so a seed gives the same realisation everywhere.
+// The phases come from mt19937_64(seed), one per component in ascending Omega; the Rayleigh
+// factors from a second engine, so the phases do not depend on random_amplitudes.
 class Irregularity {
  public:
   explicit Irregularity(const IrregularityOptions& options);  // Validate()s the options
@@ -117,7 +119,8 @@ struct ChannelSpec {
   int duplicates = 3;            // chart: points written twice (same x, a second reading)
   int shuffled_runs = 2;         // chart: short runs of points written in reverse order
   int shuffled_run_points = 3;   // chart: points in each such run
-  // logged: sample step, in m (distance) or s (time, if speed_mph > 0 and by_time).
+  // logged: sample step in x_units: a distance (m, ft) or, if by_time, a time in s (then
+  // speed_mph > 0 turns it into distance).
   bool by_time = false;
   double sample_step = 0.1;
   int missing_runs = 0;          // runs of missing values written as empty fields

@@ -1,0 +1,407 @@
+// The synthesis spec: validation, defaults (PlanChannel) and the TOML reader.
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <string>
+
+#include <toml++/toml.h>
+
+#include "core/error.h"
+#include "core/units.h"
+#include "synth/random.h"
+#include "synth/synth.h"
+
+namespace trackride::synth {
+namespace {
+
+bool PositiveFinite(double v) { return std::isfinite(v) && v > 0; }
+bool NonNegativeFinite(double v) { return std::isfinite(v) && v >= 0; }
+
+std::string Key(std::size_t index, const char* key) {
+  return "channel[" + std::to_string(index + 1) + "]." + key;
+}
+
+std::string DefaultYColumn(Instrument i, Quantity q) {
+  switch (i) {
+    case Instrument::kTilt: return "roll";
+    case Instrument::kGradient: return "gradient";
+    case Instrument::kMidChord: return "versine";
+    case Instrument::kAxleAccelerometer: return "accel";
+    case Instrument::kDirect: return std::string(QuantityName(q));
+  }
+  return "value";
+}
+
+// The band top a record can carry: its grid's Nyquist frequency [cycles/m].
+double DefaultOmegaMax(const ChannelSpec& c, double step_m) {
+  return c.format == "chart" ? 0.5 / c.grid_spacing_m : 0.5 / step_m;
+}
+
+}  // namespace
+
+void ChannelSpec::Validate(const SurveyInfo& survey, std::size_t i) const {
+  if (name.empty()) throw OptionError(Key(i, "name"), "expected a non-empty channel name");
+  if (!InstrumentMeasures(instrument, quantity)) {
+    throw OptionError(Key(i, "quantity"), "expected a quantity " + std::string(InstrumentName(instrument)) +
+                                              " measures: " + QuantitiesMeasuredBy(instrument));
+  }
+  if (!PositiveFinite(law.a)) throw OptionError(Key(i, "a"), "expected A > 0 [m^2 (cycles/m)^(n-1)]");
+  if (!std::isfinite(law.n) || law.n <= 0 || law.n > 8) {
+    throw OptionError(Key(i, "n"), "expected an exponent 0 < n <= 8");
+  }
+  if (format != "chart" && format != "logged") throw OptionError(Key(i, "format"), "expected chart | logged");
+  if (!PositiveFinite(length_m)) throw OptionError(Key(i, "length_m"), "expected a surveyed length > 0 [m]");
+  if (NeedsHalfBase(instrument) && (!PositiveFinite(half_base_m) || half_base_m > 20)) {
+    throw OptionError(Key(i, "half_base_m"), "expected the measuring vehicle's half base b in (0, 20] m for " +
+                                                 std::string(InstrumentName(instrument)));
+  }
+  if (!NonNegativeFinite(speed_mph) || speed_mph > 100) {
+    throw OptionError(Key(i, "speed_mph"), "expected a speed in [0, 100] mph");
+  }
+  if (instrument == Instrument::kAxleAccelerometer && speed_mph <= 0) {
+    throw OptionError(Key(i, "speed_mph"), "expected the vehicle speed > 0 [mph] for axle_accelerometer");
+  }
+  if (instrument == Instrument::kTilt && !PositiveFinite(survey.gauge_m)) {
+    throw OptionError("survey.gauge_m", "expected the gauge 2a > 0 [m] for a tilt channel");
+  }
+  double step_m = 0;
+  if (format == "chart") {
+    if (by_time) throw OptionError(Key(i, "by_time"), "expected false for a chart (charts are by distance)");
+    if (!PositiveFinite(point_spacing_m)) {
+      throw OptionError(Key(i, "point_spacing_m"), "expected a mean point spacing > 0 [m]");
+    }
+    if (!std::isfinite(jitter) || jitter < 0 || jitter >= 1) {
+      throw OptionError(Key(i, "jitter"), "expected a relative jitter in [0, 1)");
+    }
+    if (!PositiveFinite(grid_spacing_m)) throw OptionError(Key(i, "grid_spacing_m"), "expected a grid spacing > 0 [m]");
+    const double points = length_m / point_spacing_m;
+    if (points < 16) throw OptionError(Key(i, "point_spacing_m"), "expected at least 16 points over length_m");
+    if (duplicates < 0) throw OptionError(Key(i, "duplicates"), "expected a count >= 0");
+    if (shuffled_runs < 0) throw OptionError(Key(i, "shuffled_runs"), "expected a count >= 0");
+    if (shuffled_run_points < 2) throw OptionError(Key(i, "shuffled_run_points"), "expected at least 2");
+    if (duplicates + shuffled_runs * (shuffled_run_points + 2) > points / 4) {
+      throw OptionError(Key(i, "duplicates"), "expected duplicates and shuffled runs to touch at most a "
+                                              "quarter of the points");
+    }
+  } else {
+    if (!PositiveFinite(sample_step)) {
+      throw OptionError(Key(i, "sample_step"), by_time ? "expected a sample interval > 0 [s]"
+                                                        : "expected a sample spacing > 0 [m]");
+    }
+    if (by_time && speed_mph <= 0) {
+      throw OptionError(Key(i, "speed_mph"), "expected a speed > 0 [mph] for a record logged by time");
+    }
+    const auto unit = FindUnit(x_units);
+    const double to_m = (unit && unit->dimension == Dimension::kLength) ? unit->to_si : 1.0;
+    step_m = by_time ? sample_step * MphToMps(speed_mph) : sample_step * to_m;
+    const double samples = std::round(length_m / step_m);
+    if (samples < 16) throw OptionError(Key(i, "sample_step"), "expected at least 16 samples over length_m");
+    if (samples > 5e6) throw OptionError(Key(i, "sample_step"), "expected at most 5e6 samples");
+    if (missing_runs < 0) throw OptionError(Key(i, "missing_runs"), "expected a count >= 0");
+    if (missing_run_samples < 1) throw OptionError(Key(i, "missing_run_samples"), "expected at least 1");
+    if (static_cast<double>(missing_runs) * (missing_run_samples + 2) > samples / 4) {
+      throw OptionError(Key(i, "missing_runs"), "expected the missing runs to cover at most a quarter "
+                                                "of the samples");
+    }
+  }
+  const auto xu = FindUnit(x_units);
+  const Dimension x_dim = by_time ? Dimension::kTime : Dimension::kLength;
+  if (!xu || xu->dimension != x_dim) {
+    throw OptionError(Key(i, "x_units"), "expected a " + std::string(DimensionName(x_dim)) +
+                                             " unit: " + UnitNamesOf(x_dim));
+  }
+  if (!y_units.empty()) {
+    const auto yu = FindUnit(y_units);
+    const Dimension y_dim = MeasuredDimension(instrument);
+    if (!yu || yu->dimension != y_dim) {
+      throw OptionError(Key(i, "y_units"), "expected an " + std::string(DimensionName(y_dim)) +
+                                               " unit for " + std::string(InstrumentName(instrument)) +
+                                               ": " + UnitNamesOf(y_dim));
+    }
+  }
+  if (!NonNegativeFinite(reading_noise)) throw OptionError(Key(i, "reading_noise"), "expected >= 0 [y_units]");
+  if (!NonNegativeFinite(x_resolution)) throw OptionError(Key(i, "x_resolution"), "expected >= 0 [x_units]");
+  if (!NonNegativeFinite(y_resolution)) throw OptionError(Key(i, "y_resolution"), "expected >= 0 [y_units]");
+  if (!NonNegativeFinite(omega_min_cpm)) throw OptionError(Key(i, "omega_min_cpm"), "expected >= 0 [cycles/m]");
+  if (!NonNegativeFinite(omega_max_cpm)) throw OptionError(Key(i, "omega_max_cpm"), "expected >= 0 [cycles/m]");
+  if (!NonNegativeFinite(period_m) || (period_m > 0 && period_m < length_m)) {
+    throw OptionError(Key(i, "period_m"), "expected a period >= length_m [m] (or 0 for 2 * length_m)");
+  }
+  const double top = omega_max_cpm > 0 ? omega_max_cpm : DefaultOmegaMax(*this, step_m);
+  const double bottom = omega_min_cpm > 0 ? omega_min_cpm : 1.0 / length_m;
+  if (top < bottom) throw OptionError(Key(i, "omega_max_cpm"), "expected omega_max_cpm >= omega_min_cpm");
+  if (format == "logged" && top > 0.5 / step_m * (1 + 1e-12)) {
+    throw OptionError(Key(i, "omega_max_cpm"), "expected at most the record's Nyquist frequency 1/(2 step) = " +
+                                                   FormatDouble(0.5 / step_m) + " cycles/m");
+  }
+}
+
+void SurveySpec::Validate() const {
+  if (survey.colliery.empty()) throw OptionError("survey.colliery", "expected a non-empty colliery name");
+  if (survey.road.empty()) throw OptionError("survey.road", "expected a non-empty road name");
+  if (survey.date.empty()) throw OptionError("survey.date", "expected a date YYYY-MM-DD");
+  if (!std::isfinite(survey.gauge_m) || survey.gauge_m < 0.3 || survey.gauge_m > 2) {
+    throw OptionError("survey.gauge_m", "expected a track gauge 2a in [0.3, 2] m");
+  }
+  if (!survey.bed.empty() && survey.bed != "concrete" && survey.bed != "ballast" && survey.bed != "floor") {
+    throw OptionError("survey.bed", "expected concrete | ballast | floor");
+  }
+  if (channels.empty()) throw OptionError("channel", "expected at least one [[channel]]");
+  std::set<std::string> names, files;
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    channels[i].Validate(survey, i);
+    if (!names.insert(channels[i].name).second) {
+      throw OptionError(Key(i, "name"), "expected a name unique in the survey; \"" + channels[i].name +
+                                            "\" is repeated");
+    }
+    const std::string file = PlanChannel(*this, i).file;
+    if (file == "survey.toml" || file == "truth.json" || file == "synth.toml" ||
+        !files.insert(file).second) {
+      throw OptionError(Key(i, "file"), "expected a file name unique in the survey; \"" + file +
+                                            "\" is taken");
+    }
+  }
+}
+
+ChannelPlan PlanChannel(const SurveySpec& spec, std::size_t index) {
+  const ChannelSpec& c = spec.channels.at(index);
+  ChannelPlan p;
+  p.irregularity.law = c.law;
+  p.irregularity.random_amplitudes = c.random_amplitudes;
+  p.irregularity.seed = MixSeed(spec.seed, 2 * index);
+  p.record_seed = MixSeed(spec.seed, 2 * index + 1);
+  p.geometry.instrument = c.instrument;
+  p.geometry.half_base_m = NeedsHalfBase(c.instrument) ? c.half_base_m : 0;
+  p.geometry.gauge_m = c.instrument == Instrument::kTilt ? spec.survey.gauge_m : 0;
+  p.geometry.speed_mps = c.instrument == Instrument::kAxleAccelerometer ? MphToMps(c.speed_mph) : 0;
+  const double period = c.period_m > 0 ? c.period_m : 2 * c.length_m;
+  if (c.format == "logged") {
+    const auto unit = FindUnit(c.x_units);
+    const double to_m = (unit && unit->dimension == Dimension::kLength) ? unit->to_si : 1.0;
+    p.step_m = c.by_time ? c.sample_step * MphToMps(c.speed_mph) : c.sample_step * to_m;
+    p.samples = static_cast<std::size_t>(std::round(c.length_m / p.step_m));
+    // The period is a whole number of samples, so the record is one inverse FFT.
+    const double period_samples = std::max(std::round(period / p.step_m), static_cast<double>(p.samples));
+    p.irregularity.period_m = period_samples * p.step_m;
+  } else {
+    p.irregularity.period_m = period;
+  }
+  p.irregularity.omega_min_cpm = c.omega_min_cpm > 0 ? c.omega_min_cpm : 1.0 / c.length_m;
+  p.irregularity.omega_max_cpm = c.omega_max_cpm > 0 ? c.omega_max_cpm : DefaultOmegaMax(c, p.step_m);
+  p.file = c.file.empty() ? SafeFileStem(c.name) + ".csv" : c.file;
+  p.x_column = !c.x_column.empty() ? c.x_column : (c.by_time ? "time" : "distance");
+  p.y_column = !c.y_column.empty() ? c.y_column : DefaultYColumn(c.instrument, c.quantity);
+  p.x_units = c.x_units;
+  p.y_units = !c.y_units.empty() ? c.y_units : std::string(SiUnitName(MeasuredDimension(c.instrument)));
+  return p;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The TOML reader.
+namespace {
+
+class SpecReader {
+ public:
+  explicit SpecReader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const toml::node* node, const std::string& field, const std::string& problem) const {
+    InputLocation where{.file = file_, .field = field};
+    if (node != nullptr) {
+      where.line = node->source().begin.line;
+      where.column = static_cast<int>(node->source().begin.column);
+    }
+    throw InputError(where, problem);
+  }
+
+  void CheckKeys(const toml::table& t, const std::string& prefix, const std::set<std::string>& allowed) {
+    for (auto&& [key, node] : t) {
+      const std::string k(key.str());
+      if (!allowed.contains(k)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        Fail(&node, prefix + k, "unknown key; expected one of: " + list);
+      }
+      lines_[prefix + k] = node.source().begin.line;
+    }
+  }
+
+  std::optional<std::string> String(const toml::table& t, const std::string& prefix, const char* key,
+                                    bool required) {
+    const toml::node* node = t.get(key);
+    if (node == nullptr) {
+      if (required) Fail(&t, prefix + key, "missing; expected a string");
+      return std::nullopt;
+    }
+    if (!node->is_string()) Fail(node, prefix + key, "expected a string");
+    return std::string(*node->value<std::string_view>());
+  }
+
+  std::optional<double> Number(const toml::table& t, const std::string& prefix, const char* key, bool required) {
+    const toml::node* node = t.get(key);
+    if (node == nullptr) {
+      if (required) Fail(&t, prefix + key, "missing; expected a number");
+      return std::nullopt;
+    }
+    if (!node->is_number()) Fail(node, prefix + key, "expected a number");
+    const double v = *node->value<double>();
+    if (!std::isfinite(v)) Fail(node, prefix + key, "expected a finite number");
+    return v;
+  }
+
+  std::optional<std::int64_t> Integer(const toml::table& t, const std::string& prefix, const char* key) {
+    const toml::node* node = t.get(key);
+    if (node == nullptr) return std::nullopt;
+    if (!node->is_integer()) Fail(node, prefix + key, "expected an integer");
+    return *node->value<std::int64_t>();
+  }
+
+  std::optional<bool> Bool(const toml::table& t, const std::string& prefix, const char* key) {
+    const toml::node* node = t.get(key);
+    if (node == nullptr) return std::nullopt;
+    if (!node->is_boolean()) Fail(node, prefix + key, "expected true or false");
+    return *node->value<bool>();
+  }
+
+  int Count(const toml::table& t, const std::string& prefix, const char* key, int fallback) {
+    const auto v = Integer(t, prefix, key);
+    if (!v) return fallback;
+    if (*v < 0 || *v > 1000000) Fail(t.get(key), prefix + key, "expected a count in [0, 1000000]");
+    return static_cast<int>(*v);
+  }
+
+  std::int64_t LineOf(const std::string& field) const {
+    const auto it = lines_.find(field);
+    if (it != lines_.end()) return it->second;
+    // A key left at its default: point at the table it belongs in.
+    const auto dot = field.find('.');
+    if (dot != std::string::npos) {
+      const auto table = lines_.find(field.substr(0, dot));
+      if (table != lines_.end()) return table->second;
+    }
+    return 0;
+  }
+  void NoteLine(const std::string& field, std::int64_t line) { lines_[field] = line; }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+  std::map<std::string, std::int64_t> lines_;
+};
+
+}  // namespace
+
+SurveySpec ReadSurveySpec(const std::filesystem::path& toml_path) {
+  SpecReader r(toml_path.string());
+  toml::table root;
+  try {
+    root = toml::parse_file(toml_path.string());
+  } catch (const toml::parse_error& e) {
+    InputLocation where{.file = toml_path.string(),
+                        .line = e.source().begin.line,
+                        .column = static_cast<int>(e.source().begin.column)};
+    throw InputError(where, "not valid TOML: " + std::string(e.description()));
+  }
+  SurveySpec spec;
+  r.CheckKeys(root, "", {"seed", "survey", "channel"});
+  if (const auto seed = r.Integer(root, "", "seed")) {
+    if (*seed < 0) r.Fail(root.get("seed"), "seed", "expected an integer >= 0");
+    spec.seed = static_cast<std::uint64_t>(*seed);
+  }
+  const toml::table* survey = root["survey"].as_table();
+  if (survey == nullptr) r.Fail(root.get("survey"), "survey", "missing; expected a [survey] table");
+  r.NoteLine("survey", survey->source().begin.line);
+  r.CheckKeys(*survey, "survey.", {"colliery", "road", "date", "gauge_m", "bed"});
+  spec.survey.colliery = *r.String(*survey, "survey.", "colliery", true);
+  spec.survey.road = *r.String(*survey, "survey.", "road", true);
+  const toml::node* date = survey->get("date");
+  if (date == nullptr) r.Fail(survey, "survey.date", "missing; expected a date 1983-10-04");
+  if (const auto* d = date->as_date()) {
+    char text[16];
+    std::snprintf(text, sizeof text, "%04u-%02u-%02u", static_cast<unsigned>(d->get().year),
+                  static_cast<unsigned>(d->get().month), static_cast<unsigned>(d->get().day));
+    spec.survey.date = text;
+  } else if (date->is_string()) {
+    spec.survey.date = std::string(*date->value<std::string_view>());
+    const std::string& s = spec.survey.date;
+    const bool shaped = s.size() == 10 && s[4] == '-' && s[7] == '-';
+    if (!shaped) r.Fail(date, "survey.date", "expected a date YYYY-MM-DD");
+  } else {
+    r.Fail(date, "survey.date", "expected a date 1983-10-04");
+  }
+  spec.survey.gauge_m = *r.Number(*survey, "survey.", "gauge_m", true);
+  spec.survey.bed = r.String(*survey, "survey.", "bed", false).value_or("");
+
+  const toml::node* channels_node = root.get("channel");
+  if (channels_node == nullptr) r.Fail(&root, "channel", "missing; expected at least one [[channel]]");
+  const toml::array* channels = channels_node->as_array();
+  if (channels == nullptr || !channels->is_array_of_tables()) {
+    r.Fail(channels_node, "channel", "expected an array of tables [[channel]]");
+  }
+  std::size_t index = 0;
+  for (const toml::node& node : *channels) {
+    const toml::table& t = *node.as_table();
+    const std::string prefix = "channel[" + std::to_string(index + 1) + "].";
+    r.NoteLine("channel[" + std::to_string(index + 1) + "]", t.source().begin.line);
+    r.CheckKeys(t, prefix,
+                {"name", "quantity", "instrument", "a", "n", "format", "length_m", "half_base_m",
+                 "speed_mph", "point_spacing_m", "jitter", "grid_spacing_m", "duplicates",
+                 "shuffled_runs", "shuffled_run_points", "by_time", "sample_step", "missing_runs",
+                 "missing_run_samples", "x_units", "y_units", "reading_noise", "omega_max_cpm",
+                 "omega_min_cpm", "period_m", "file", "x_column", "y_column", "x_resolution",
+                 "y_resolution", "random_amplitudes"});
+    ChannelSpec c;
+    c.name = *r.String(t, prefix, "name", true);
+    const std::string quantity = *r.String(t, prefix, "quantity", true);
+    const auto q = ParseQuantity(quantity);
+    if (!q) r.Fail(t.get("quantity"), prefix + "quantity", "expected one of: " + AllQuantityNames());
+    c.quantity = *q;
+    const std::string instrument = *r.String(t, prefix, "instrument", true);
+    const auto ins = ParseInstrument(instrument);
+    if (!ins) r.Fail(t.get("instrument"), prefix + "instrument", "expected one of: " + AllInstrumentNames());
+    c.instrument = *ins;
+    c.law.a = *r.Number(t, prefix, "a", true);
+    c.law.n = *r.Number(t, prefix, "n", true);
+    c.format = r.String(t, prefix, "format", false).value_or(c.format);
+    c.length_m = r.Number(t, prefix, "length_m", false).value_or(c.length_m);
+    c.half_base_m = r.Number(t, prefix, "half_base_m", false).value_or(c.half_base_m);
+    c.speed_mph = r.Number(t, prefix, "speed_mph", false).value_or(c.speed_mph);
+    c.point_spacing_m = r.Number(t, prefix, "point_spacing_m", false).value_or(c.point_spacing_m);
+    c.jitter = r.Number(t, prefix, "jitter", false).value_or(c.jitter);
+    c.grid_spacing_m = r.Number(t, prefix, "grid_spacing_m", false).value_or(c.grid_spacing_m);
+    c.duplicates = r.Count(t, prefix, "duplicates", c.duplicates);
+    c.shuffled_runs = r.Count(t, prefix, "shuffled_runs", c.shuffled_runs);
+    c.shuffled_run_points = r.Count(t, prefix, "shuffled_run_points", c.shuffled_run_points);
+    c.by_time = r.Bool(t, prefix, "by_time").value_or(c.by_time);
+    c.sample_step = r.Number(t, prefix, "sample_step", false).value_or(c.sample_step);
+    c.missing_runs = r.Count(t, prefix, "missing_runs", c.missing_runs);
+    c.missing_run_samples = r.Count(t, prefix, "missing_run_samples", c.missing_run_samples);
+    c.x_units = r.String(t, prefix, "x_units", false).value_or(c.by_time ? "s" : "m");
+    c.y_units = r.String(t, prefix, "y_units", false).value_or("");
+    c.reading_noise = r.Number(t, prefix, "reading_noise", false).value_or(c.reading_noise);
+    c.omega_max_cpm = r.Number(t, prefix, "omega_max_cpm", false).value_or(c.omega_max_cpm);
+    c.omega_min_cpm = r.Number(t, prefix, "omega_min_cpm", false).value_or(c.omega_min_cpm);
+    c.period_m = r.Number(t, prefix, "period_m", false).value_or(c.period_m);
+    c.file = r.String(t, prefix, "file", false).value_or("");
+    if (!c.file.empty() && (c.file.find('/') != std::string::npos || c.file.find('\\') != std::string::npos ||
+                            c.file.front() == '.')) {
+      r.Fail(t.get("file"), prefix + "file", "expected a plain file name inside the survey folder");
+    }
+    c.x_column = r.String(t, prefix, "x_column", false).value_or("");
+    c.y_column = r.String(t, prefix, "y_column", false).value_or("");
+    c.x_resolution = r.Number(t, prefix, "x_resolution", false).value_or(c.x_resolution);
+    c.y_resolution = r.Number(t, prefix, "y_resolution", false).value_or(c.y_resolution);
+    c.random_amplitudes = r.Bool(t, prefix, "random_amplitudes").value_or(false);
+    spec.channels.push_back(std::move(c));
+    ++index;
+  }
+  try {
+    spec.Validate();
+  } catch (const InputError& e) {
+    const std::string& field = e.where().field;
+    throw InputError(InputLocation{.file = r.file(), .line = r.LineOf(field), .field = field}, e.problem());
+  }
+  return spec;
+}
+
+}  // namespace trackride::synth
