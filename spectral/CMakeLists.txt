@@ -1,3 +1,4 @@
-# Placeholder until the stage library lands; its owner replaces this file.
-add_library(trackride_spectral INTERFACE)
-target_link_libraries(trackride_spectral INTERFACE trackride_core)
+# trackride_spectral: one-sided PSD estimation (periodogram, Welch) of uniform channels.
+add_library(trackride_spectral window.cc welch.cc psd.cc)
+target_link_libraries(trackride_spectral PUBLIC trackride_core PRIVATE Boost::headers)
+trackride_target_defaults(trackride_spectral)

@@ -1,0 +1,125 @@
+// trackride invert: track spectra from measured ones through each instrument's response.
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+#include "app/cli.h"
+#include "core/artefact.h"
+#include "core/channel_io.h"
+#include "core/error.h"
+#include "core/spectrum_io.h"
+#include "inversion/invert.h"
+#include "inversion/response.h"
+
+namespace trackride::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+inversion::InversionOptions OptionsFrom(const po::variables_map& v) {
+  inversion::InversionOptions o;
+  o.water_level = v["water-level"].as<double>();
+  const long long g = v["guard-bins"].as<long long>();
+  if (g < 0 || g > 50) throw OptionError("--guard-bins", "expected 0 to 50 bins");
+  o.guard_bins = static_cast<std::size_t>(g);
+  if (v.count("axle-correction")) {
+    inversion::AxleModel m;
+    m.wheel_mass_kg = v["axle-wheel-mass-kg"].as<double>();
+    m.half_body_mass_kg = v["axle-half-body-mass-kg"].as<double>();
+    m.suspension_npm = v["axle-suspension-npm"].as<double>();
+    m.track_npm = v["axle-track-npm"].as<double>();
+    o.axle_correction = m;
+  }
+  o.Validate();
+  return o;
+}
+
+int RunInvert(const std::vector<std::string>& args) {
+  return RunGuarded("invert", [&] {
+    CommandLine cl("invert", "PSD_DIR --out DIR [options]",
+                   "The track's own spectrum S_track = S_measured / |H|^2 (eq 3.7) of every spectrum of a\n"
+                   "psd output folder, through its instrument's response (mid-chord, tilt, gradient, axle\n"
+                   "accelerometer, direct). Bins at or near a zero of H are masked, never divided. Output\n"
+                   "in m^2/(cycles/m), with the measured density, |H|^2 and the mask beside it.");
+    cl.options.add_options()
+        ("input", po::value<std::string>()->required(), "folder written by trackride psd")
+        ("out", po::value<std::string>()->required(), "output folder (created if missing)")
+        ("water-level", po::value<double>()->default_value(0.1, "0.1"),
+         "mask bins where |H| / nominal gain < this (or > its inverse), [0, 1)")
+        ("guard-bins", po::value<long long>()->default_value(1), "mask this many bins either side of a zero of H")
+        ("axle-correction", "axle accelerometer: correct by the vehicle's axle response H_vp (eq 3.21-3.23); "
+                            "off by default (the axle is assumed to follow the rail)")
+        ("axle-wheel-mass-kg", po::value<double>()->default_value(150), "m, mass of the pair of wheels [kg]")
+        ("axle-half-body-mass-kg", po::value<double>()->default_value(1000), "m_b, half the car body [kg]")
+        ("axle-suspension-npm", po::value<double>()->default_value(2e6, "2e6"), "k, primary suspension [N/m]")
+        ("axle-track-npm", po::value<double>()->default_value(5e6, "5e6"), "k_t, track stiffness [N/m]");
+    cl.positional.add("input", 1);
+    if (!cl.Parse(args)) return 0;
+    const inversion::InversionOptions options = OptionsFrom(cl.values);
+    const fs::path in = cl.values["input"].as<std::string>();
+    const fs::path out = cl.values["out"].as<std::string>();
+    const StageIndex index = ReadStageIndex(in, "psd");
+    if (index.items.empty()) {
+      throw InputError({.file = (in / "index.json").string(), .field = "items"},
+                       "expected at least one spectrum artefact");
+    }
+    EnsureOutputDir(out);
+
+    StageIndex result{.stage = "invert", .survey = index.survey, .items = {}, .provenance = {}};
+    Provenance all{.command = "invert", .options = options.ToJson(), .inputs = {}};
+    std::vector<InputError> errors;  // per item; the batch goes on without the item
+    for (const std::string& item : index.items) {
+      try {
+        const fs::path path = in / item;
+        const SpectrumArtefact m = ReadSpectrumArtefact(path);
+        const auto response = inversion::MakeResponse(m.channel, m.survey, options.axle_correction, path.string());
+        const inversion::InversionResult r =
+            inversion::Invert(m.spectrum, *response, options, m.channel.speed_mps);
+        Provenance p{.command = "invert", .options = options.ToJson(), .inputs = {}};
+        p.inputs.push_back({item, Sha256File(path)});
+        std::string csv = item;
+        if (csv.size() > 5 && csv.ends_with(".json")) csv = csv.substr(0, csv.size() - 5) + ".csv";
+        if (fs::exists(in / csv)) p.inputs.push_back({csv, Sha256File(in / csv)});
+        for (const InputFile& f : p.inputs) all.inputs.push_back(f);
+
+        SpectrumArtefact a;
+        a.survey = m.survey;
+        a.channel = m.channel;
+        a.segment_samples = m.segment_samples;
+        a.spectrum = r.track;
+        a.estimation = {{"psd", m.estimation}, {"inversion", r.report}};
+        a.provenance = ToJson(p);
+        std::vector<double> reason(r.reason.begin(), r.reason.end());
+        a.extra_columns = {
+            {"measured_density", DensityUnitName(m.spectrum.value_unit, FrequencyUnit::kCyclesPerMetre), r.measured},
+            {"response_sq", response->SquaredUnit(), r.response_sq},
+            {"mask_reason", "bits: 1 measured, 2 near a zero, 4 water level", reason}};
+        result.items.push_back(WriteSpectrumArtefact(out, a));
+        std::cout << "invert: " << m.spectrum.name << " (" << response->Name() << "): " << r.bins_used
+                  << " bins used, " << r.bins_masked << " masked, surviving nu = " << FormatDouble(r.dof_surviving)
+                  << '\n';
+      } catch (const InputError& e) {
+        errors.push_back(e);
+      }
+    }
+    // All failed: exit 2 with the first error (the others listed before it).
+    for (std::size_t i = result.items.empty() ? 1 : 0; i < errors.size(); ++i) {
+      std::cerr << "trackride invert: error: " << errors[i].what() << '\n';
+    }
+    if (result.items.empty()) throw errors.front();
+    result.provenance = ToJson(all);
+    WriteStageIndex(out, result);
+    if (!errors.empty()) {
+      std::cerr << "trackride invert: " << errors.size() << " of " << index.items.size()
+                << " spectra failed; the others are in " << out.string() << '\n';
+      return static_cast<int>(ExitCode::kPartialBatch);
+    }
+    return 0;
+  });
+}
+
+const bool kRegistered =
+    RegisterCommand({"invert", "track spectra from measured ones through the instrument response", 30, RunInvert});
+
+}  // namespace
+}  // namespace trackride::app

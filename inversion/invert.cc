@@ -1,0 +1,140 @@
+#include "inversion/invert.h"
+
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+#include "core/spectrum_io.h"
+
+namespace trackride::inversion {
+
+void InversionOptions::Validate() const {
+  if (!(water_level >= 0 && water_level < 1)) {
+    throw OptionError("--water-level", "expected a relative floor on |H| with 0 <= level < 1");
+  }
+  if (guard_bins > 50) throw OptionError("--guard-bins", "expected 0 to 50 bins");
+  if (axle_correction) axle_correction->Validate();
+}
+
+Json InversionOptions::ToJson() const {
+  Json j{{"water_level", water_level}, {"guard_bins", guard_bins},
+         {"axle_correction", axle_correction.has_value()}};
+  if (axle_correction) j["axle_model"] = axle_correction->ToJson();
+  return j;
+}
+
+InversionResult Invert(const Spectrum& measured, const Response& response, const InversionOptions& options,
+                       std::optional<double> speed_mps) {
+  options.Validate();
+  if (measured.domain != "measured") {
+    throw InputError({.field = "spectrum.domain"},
+                     "spectrum \"" + measured.name + "\": expected a measured spectrum (from trackride psd), found \"" +
+                         measured.domain + "\"");
+  }
+  const std::size_t n = measured.frequency.size();
+  // To the Omega axis (eq 3.37): Omega = f / V, S(Omega) = V S(f), dOmega = df / V.
+  double to_omega = 1.0;
+  if (measured.frequency_unit == FrequencyUnit::kHertz) {
+    if (!speed_mps || !std::isfinite(*speed_mps) || !(*speed_mps > 0)) {
+      throw InputError({.field = "channel.speed_mps"},
+                       "spectrum \"" + measured.name + "\" is in Hz: expected the speed V > 0 m/s to put it on "
+                       "the cycles/m axis (Omega = f / V)");
+    }
+    to_omega = *speed_mps;
+  }
+
+  InversionResult r;
+  Spectrum& t = r.track;
+  t.name = measured.name;
+  t.quantity = measured.quantity;
+  t.instrument = measured.instrument;
+  t.domain = "track";
+  t.value_unit = "m";
+  t.frequency_unit = FrequencyUnit::kCyclesPerMetre;
+  t.bin_width = measured.bin_width / to_omega;
+  t.confidence_level = measured.confidence_level;
+  t.frequency.resize(n);
+  t.density.resize(n);
+  t.dof = measured.dof;
+  t.masked.assign(n, 0);
+  const bool limits = measured.lower.size() == n && measured.upper.size() == n;
+  if (limits) {
+    t.lower.resize(n);
+    t.upper.resize(n);
+  }
+  r.measured.resize(n);
+  r.response_sq.resize(n);
+  r.reason.assign(n, 0);
+
+  for (std::size_t k = 0; k < n; ++k) {
+    t.frequency[k] = measured.frequency[k] / to_omega;
+    r.measured[k] = measured.density[k] * to_omega;
+    r.response_sq[k] = response.MagnitudeSquared(t.frequency[k]);
+    if (k < measured.masked.size() && measured.masked[k]) r.reason[k] |= kMaskedInMeasured;
+    // Rule (c), both ways: a response far above its nominal gain (the axle resonance of the
+    // vehicle correction) is as model-dominated as one far below it.
+    const double rel = response.RelativeMagnitude(t.frequency[k]);
+    if (rel < options.water_level || (options.water_level > 0 && rel > 1 / options.water_level)) {
+      r.reason[k] |= kBelowWaterLevel;
+    }
+  }
+  // Rule (b): the bin nearest each zero, and guard_bins either side. Bins are centred on
+  // Omega_k = k dOmega (k from frequency[0] / dOmega), so the nearest is round(z / dOmega).
+  if (n > 0) {
+    const double d = t.bin_width;
+    const double first = std::round(t.frequency[0] / d);
+    r.zeros_cpm = response.ZerosIn(t.frequency.front() - 0.5 * d, t.frequency.back() + 0.5 * d);
+    const auto g = static_cast<long long>(options.guard_bins);
+    for (double z : r.zeros_cpm) {
+      const long long kz = std::llround(z / d - first);
+      for (long long k = kz - g; k <= kz + g; ++k) {
+        if (k >= 0 && k < static_cast<long long>(n)) r.reason[static_cast<std::size_t>(k)] |= kNearZero;
+      }
+    }
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = 0; k < n; ++k) {
+    if (r.reason[k] != 0 || !(r.response_sq[k] > 0)) {
+      if (r.reason[k] == 0) r.reason[k] |= kNearZero;  // an exact zero the lattice missed
+      t.masked[k] = 1;
+      t.density[k] = nan;
+      if (limits) t.lower[k] = t.upper[k] = nan;
+      ++r.bins_masked;
+      continue;
+    }
+    const double inv = 1.0 / r.response_sq[k];  // eq 3.7
+    t.density[k] = r.measured[k] * inv;
+    if (limits) {
+      t.lower[k] = measured.lower[k] * to_omega * inv;
+      t.upper[k] = measured.upper[k] * to_omega * inv;
+    }
+    ++r.bins_used;
+    r.dof_surviving += t.dof[k];
+  }
+
+  Json& j = r.report;
+  j["method"] = "S_track(Omega) = S_measured(Omega) / |H(Omega)|^2 (eq 3.7) at unmasked bins only";
+  j["instrument"] = std::string(response.Name());
+  j["response"] = response.Formula();
+  j["response_unit"] = response.SquaredUnit();
+  j["response_parameters"] = response.Parameters();
+  if (measured.frequency_unit == FrequencyUnit::kHertz) {
+    j["from_hz"] = {{"speed_mps", to_omega}, {"rule", "Omega = f / V, S(Omega) = V S(f) (eq 3.37)"}};
+  }
+  j["mask_rule"] = {
+      {"masked_in_measured", "bins masked by psd stay masked (bin 0)"},
+      {"near_zero", "the bin nearest each zero of H and guard_bins bins either side"},
+      {"water_level", "|H| / nominal gain < water_level, or > 1 / water_level, at the bin centre"},
+      {"water_level_value", options.water_level},
+      {"guard_bins", options.guard_bins}};
+  j["zeros_cpm"] = r.zeros_cpm;
+  j["bins"] = n;
+  j["bins_used"] = r.bins_used;
+  j["bins_masked"] = r.bins_masked;
+  j["dof_surviving"] = r.dof_surviving;
+  j["diagnostic_columns"] = "measured_density (the measured spectrum on the cycles/m axis), response_sq (|H|^2), "
+                            "mask_reason (1 measured, 2 near a zero, 4 outside the water level)";
+  return r;
+}
+
+}  // namespace trackride::inversion

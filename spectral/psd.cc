@@ -1,0 +1,237 @@
+#include "spectral/psd.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "core/spectrum_io.h"
+#include "core/units.h"
+
+namespace trackride::spectral {
+
+std::string_view MethodName(Method m) { return m == Method::kWelch ? "welch" : "periodogram"; }
+
+std::optional<Method> ParseMethod(std::string_view s) {
+  if (s == "welch") return Method::kWelch;
+  if (s == "periodogram") return Method::kPeriodogram;
+  return std::nullopt;
+}
+
+std::string_view FrequencyAxisName(FrequencyAxis a) {
+  switch (a) {
+    case FrequencyAxis::kAuto: return "auto";
+    case FrequencyAxis::kCyclesPerMetre: return "cpm";
+    case FrequencyAxis::kHertz: return "hz";
+  }
+  return "?";
+}
+
+std::optional<FrequencyAxis> ParseFrequencyAxis(std::string_view s) {
+  for (FrequencyAxis a : {FrequencyAxis::kAuto, FrequencyAxis::kCyclesPerMetre, FrequencyAxis::kHertz}) {
+    if (s == FrequencyAxisName(a)) return a;
+  }
+  return std::nullopt;
+}
+
+void PsdOptions::Validate() const {
+  if (segment_m && segment_samples) {
+    throw OptionError("--segment-m", "give the segment either in m or in samples (--segment-samples), not both");
+  }
+  if (method == Method::kPeriodogram && (segment_m || segment_samples)) {
+    throw OptionError(segment_m ? "--segment-m" : "--segment-samples",
+                      "expected no segment length with --method periodogram (it spans the longest stretch)");
+  }
+  if (segment_m && !(std::isfinite(*segment_m) && *segment_m > 0)) {
+    throw OptionError("--segment-m", "expected a segment length > 0 m");
+  }
+  if (segment_samples && *segment_samples < kMinSegmentSamples) {
+    throw OptionError("--segment-samples",
+                      "expected at least " + std::to_string(kMinSegmentSamples) + " samples");
+  }
+  if (!(overlap >= 0 && overlap < 1)) {
+    throw OptionError("--overlap", "expected a fraction 0 <= overlap < 1, got " + FormatDouble(overlap));
+  }
+  if (!(confidence_level > 0 && confidence_level < 1)) {
+    throw OptionError("--confidence", "expected a level strictly between 0 and 1");
+  }
+}
+
+Json PsdOptions::ToJson() const {
+  Json j{{"method", std::string(MethodName(method))}};
+  j["segment_m"] = segment_m ? Json(*segment_m) : Json(nullptr);
+  j["segment_samples"] = segment_samples ? Json(*segment_samples) : Json(nullptr);
+  j["overlap"] = overlap;
+  j["window"] = std::string(WindowName(window));
+  j["detrend"] = std::string(DetrendName(detrend));
+  j["frequency"] = std::string(FrequencyAxisName(frequency));
+  j["confidence_level"] = confidence_level;
+  return j;
+}
+
+PsdResult EstimatePsd(const Channel& channel, const PsdOptions& options) {
+  options.Validate();
+  const std::string who = "channel \"" + channel.name + "\"";
+  if (!(channel.spacing_m > 0)) {
+    throw InputError({.field = "channel.spacing_m"}, who + ": expected a grid spacing > 0 m");
+  }
+
+  // The frequency axis and the sample interval d.
+  bool hertz = options.frequency == FrequencyAxis::kHertz;
+  if (options.frequency == FrequencyAxis::kAuto) {
+    hertz = channel.source_axis == "time" && channel.speed_mps.has_value();
+  }
+  double speed = 0;
+  if (hertz) {
+    if (!channel.speed_mps || !(*channel.speed_mps > 0)) {
+      throw InputError({.field = "channel.speed_mps"},
+                       who + ": expected a speed > 0 m/s for a spectrum in Hz (f = V Omega)");
+    }
+    speed = *channel.speed_mps;
+  }
+  const double d = hertz ? channel.spacing_m / speed : channel.spacing_m;
+
+  // The longest stretch between gaps.
+  std::size_t longest = 0, longest_index = 0;
+  for (std::size_t i = 0; i < channel.segments.size(); ++i) {
+    if (channel.segments[i].values.size() > longest) {
+      longest = channel.segments[i].values.size();
+      longest_index = i;
+    }
+  }
+  if (longest < kMinSegmentSamples) {
+    throw InputError({.field = "channel " + channel.name},
+                     "expected a stretch of at least " + std::to_string(kMinSegmentSamples) +
+                         " samples without a gap for a spectrum; the longest has " + std::to_string(longest));
+  }
+
+  PsdResult r;
+  std::size_t n = 0;
+  if (options.method == Method::kPeriodogram) {
+    n = longest;
+    r.note = "single-sample periodogram of the longest stretch (thesis section 3.3.2)";
+    r.single_segment = true;
+  } else if (options.segment_m || options.segment_samples) {
+    const bool in_m = options.segment_m.has_value();
+    n = in_m ? static_cast<std::size_t>(std::llround(*options.segment_m / channel.spacing_m))
+             : *options.segment_samples;
+    const std::string opt = in_m ? "--segment-m" : "--segment-samples";
+    if (n < kMinSegmentSamples) {
+      throw OptionError(opt, "expected a segment of at least " + std::to_string(kMinSegmentSamples) +
+                                 " samples (" + FormatDouble(kMinSegmentSamples * channel.spacing_m) +
+                                 " m at the " + FormatDouble(channel.spacing_m) + " m spacing of " + who + ")");
+    }
+    if (n > longest) {
+      throw OptionError(opt, "expected a segment no longer than the longest stretch of " + who + ": " +
+                                 std::to_string(longest) + " samples = " +
+                                 FormatDouble(static_cast<double>(longest) * channel.spacing_m) +
+                                 " m; the segment asked for is " + std::to_string(n) + " samples = " +
+                                 FormatDouble(static_cast<double>(n) * channel.spacing_m) + " m");
+    }
+  } else {
+    n = static_cast<std::size_t>(std::llround(kDefaultSegment_m / channel.spacing_m));
+    n = std::max(n, kMinSegmentSamples);
+    if (n > longest) {
+      n = longest;
+      r.single_segment = true;
+      r.note = "record shorter than the default segment (" + FormatDouble(kDefaultSegment_m) +
+               " m): estimated as one tapered segment over its longest stretch (" +
+               FormatDouble(static_cast<double>(n) * channel.spacing_m) + " m)";
+    }
+  }
+  const std::size_t overlap_samples =
+      options.method == Method::kPeriodogram
+          ? 0
+          : static_cast<std::size_t>(std::floor(options.overlap * static_cast<double>(n)));
+  const std::size_t step = n - overlap_samples;  // >= 1 since overlap < 1
+
+  WelchAccumulator acc(n, step, options.window, options.detrend);
+  Json skipped = Json::array();
+  for (std::size_t i = 0; i < channel.segments.size(); ++i) {
+    const Segment& s = channel.segments[i];
+    const bool use = options.method == Method::kPeriodogram ? i == longest_index : s.values.size() >= n;
+    if (!use) {
+      ++r.stretches_skipped;
+      skipped.push_back({{"index", i}, {"start_m", s.start_m}, {"samples", s.values.size()}});
+      continue;
+    }
+    const std::size_t added = acc.Add(s.values);
+    ++r.stretches_used;
+    r.samples_used += (added - 1) * step + n;
+  }
+
+  r.segment_samples = n;
+  r.step_samples = step;
+  r.averages = acc.segments();
+  r.dof = acc.EquivalentDof();
+  r.window = MeritOf(acc.window());
+
+  Spectrum& sp = r.spectrum;
+  sp.name = channel.name;
+  sp.quantity = channel.quantity;
+  sp.instrument = channel.instrument;
+  sp.domain = "measured";
+  sp.value_unit = std::string(SiUnitName(channel.value_dimension()));
+  sp.frequency_unit = hertz ? FrequencyUnit::kHertz : FrequencyUnit::kCyclesPerMetre;
+  sp.bin_width = 1.0 / (static_cast<double>(n) * d);
+  sp.density = acc.Density(d);
+  sp.confidence_level = options.confidence_level;
+  const std::size_t nb = sp.density.size();
+  sp.frequency.resize(nb);
+  sp.dof.resize(nb);
+  sp.masked.assign(nb, 0);
+  sp.lower.resize(nb);
+  sp.upper.resize(nb);
+  const ConfidenceFactors interior = ChiSquareLimits(r.dof, options.confidence_level);
+  const ConfidenceFactors edge = ChiSquareLimits(r.dof / 2, options.confidence_level);
+  for (std::size_t k = 0; k < nb; ++k) {
+    sp.frequency[k] = static_cast<double>(k) * sp.bin_width;
+    const bool is_edge = k == 0 || (n % 2 == 0 && k == n / 2);
+    sp.dof[k] = is_edge ? r.dof / 2 : r.dof;
+    const ConfidenceFactors& f = is_edge ? edge : interior;
+    sp.lower[k] = f.lower * sp.density[k];
+    sp.upper[k] = f.upper * sp.density[k];
+  }
+  sp.masked[0] = 1;  // Omega = 0: the mean (and trend) removed, no track information
+  r.enbw = r.window.enbw_bins * sp.bin_width;
+
+  const std::string fu = FrequencyUnitName(sp.frequency_unit);
+  Json& e = r.estimation;
+  e["method"] = std::string(MethodName(options.method));
+  e["one_sided"] = true;
+  e["scaling"] =
+      "S_k = c_k d / sum(w^2) * mean over segments of |X_k|^2, X_k = sum_j w_j r_j exp(-2 pi i j k / n), "
+      "c_k = 2 except 1 at k = 0 and k = n/2; sum_k S_k * bin_width = mean of sum_j (w_j r_j)^2 / sum_j w_j^2";
+  e["frequency_unit"] = fu;
+  e["sample_interval"] = d;
+  e["sample_interval_unit"] = hertz ? "s" : "m";
+  if (hertz) e["speed_mps"] = speed;
+  e["window"] = std::string(WindowName(options.window));
+  e["window_form"] = "periodic (DFT-even)";
+  e["window_coherent_gain"] = r.window.coherent_gain;
+  e["window_noise_gain"] = r.window.noise_gain;
+  e["enbw_bins"] = r.window.enbw_bins;
+  e["enbw"] = r.enbw;
+  e["enbw_unit"] = fu;
+  e["noise_bandwidth_correction"] = "density divided by sum(w^2) (= n * noise_gain)";
+  e["detrend"] = std::string(DetrendName(options.detrend));
+  e["segment_samples"] = n;
+  e["segment_m"] = static_cast<double>(n) * channel.spacing_m;
+  e["overlap"] = options.method == Method::kPeriodogram ? 0.0 : options.overlap;
+  e["step_samples"] = step;
+  e["averages"] = r.averages;
+  e["dof"] = r.dof;
+  e["dof_rule"] = "Welch 1967 / Percival & Walden eq 292b with the window's overlap correlation; "
+                  "bins 0 and n/2 have dof/2";
+  e["confidence_level"] = options.confidence_level;
+  e["confidence_rule"] = "chi-square: [S nu / chi2_nu(1 - a/2), S nu / chi2_nu(a/2)], a = 1 - level";
+  e["bin_width"] = sp.bin_width;
+  e["single_segment"] = r.single_segment;
+  e["note"] = r.note;
+  e["samples_used"] = r.samples_used;
+  e["stretches_used"] = r.stretches_used;
+  e["stretches_skipped"] = skipped;
+  e["masked_rule"] = "bin 0 (Omega = 0) always masked: it holds only the detrend residue";
+  return r;
+}
+
+}  // namespace trackride::spectral

@@ -1,0 +1,39 @@
+// Data windows (tapers) for spectral estimation, and their figures of merit.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace trackride::spectral {
+
+enum class Window { kRectangular, kHann, kHamming };
+
+std::string_view WindowName(Window w);                   // "rectangular" | "hann" | "hamming"
+std::optional<Window> ParseWindow(std::string_view s);   // inverse of WindowName
+std::string AllWindowNames();                            // "rectangular | hann | hamming"
+
+// The periodic ("DFT-even") window of length n >= 1, w_j for j < n (as scipy.signal.get_window
+// with fftbins=True, the form Welch's method uses; Harris 1978):
+//   rectangular  w_j = 1
+//   hann         w_j = 0.5 - 0.5 cos(2 pi j / n)
+//   hamming      w_j = 0.54 - 0.46 cos(2 pi j / n)
+std::vector<double> MakeWindow(Window w, std::size_t n);
+
+// Figures of merit of a window of length n (Harris 1978, Table 1).
+struct WindowMerit {
+  double sum = 0;            // S1 = sum w_j
+  double sum_sq = 0;         // S2 = sum w_j^2
+  double coherent_gain = 0;  // S1 / n
+  double noise_gain = 0;     // S2 / n (the density is divided by it: the noise-bandwidth correction)
+  double enbw_bins = 0;      // equivalent noise bandwidth n S2 / S1^2, in bins (hann: 1.5)
+};
+WindowMerit MeritOf(const std::vector<double>& w);
+
+// Overlap correlation of a window with itself shifted by `shift` samples (Harris 1978 eq 16):
+//   c(shift) = sum_j w_j w_{j+shift} / sum_j w_j^2   (hann at 50 % overlap: 1/6).
+double OverlapCorrelation(const std::vector<double>& w, std::size_t shift);
+
+}  // namespace trackride::spectral
