@@ -1,16 +1,28 @@
 #!/usr/bin/env bash
-# The main job on the bundled samples: installs what is missing, builds, and runs trackride
-# on every sample survey run in samples/, printing where the outputs are.
+# The main job on the bundled samples: installs what is missing, builds, and runs the
+# pipeline (ingest -> psd -> invert -> fit) on every sample survey run in samples/,
+# printing each road's fitted roughness and where the outputs are.
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 "$top/scripts/install-deps.sh"
-BUILD_DIR=${BUILD_DIR:-$top/build} "$top/scripts/build.sh" -DTRACKRIDE_BUILD_TESTS=OFF > /dev/null
-trackride=${BUILD_DIR:-$top/build}/app/trackride
+build=${BUILD_DIR:-$top/build}
+echo "building trackride in $build ..."
+BUILD_DIR=$build "$top/scripts/build.sh" -DTRACKRIDE_BUILD_TESTS=OFF > "$build.build.log" 2>&1 ||
+  { tail -30 "$build.build.log"; exit 1; }
+trackride=$build/app/trackride
 out=${OUT_DIR:-$top/out}
 for survey in "$top"/samples/*/survey.toml; do
   dir=$(dirname "$survey")
   name=$(basename "$dir")
-  "$trackride" ingest "$dir" --out "$out/$name/ingest"
+  o=$out/$name
+  mkdir -p "$o"
+  echo
+  echo "== $name"
+  "$trackride" ingest "$dir" --out "$o/1-ingest" > "$o/ingest.log" 2>&1 || { cat "$o/ingest.log"; exit 2; }
+  "$trackride" psd "$o/1-ingest" --out "$o/2-psd" > /dev/null
+  "$trackride" invert "$o/2-psd" --out "$o/3-invert" > /dev/null
+  "$trackride" fit "$o/3-invert" --out "$o/4-fit"
 done
 echo
-echo "outputs: $out/<sample>/ingest/ (one CSV + JSON per channel, index.json); formats in docs/formats.md"
+echo "outputs: $out/<sample>/{1-ingest,2-psd,3-invert,4-fit}/ (formats: docs/formats.md);"
+echo "each sample's true A and n are in samples/<sample>/truth.json"

@@ -1,3 +1,15 @@
-# Placeholder until the stage library lands; its owner replaces this file.
-add_library(trackride_vehicle_response INTERFACE)
-target_link_libraries(trackride_vehicle_response INTERFACE trackride_core)
+# vehicle_response/: vehicles as data (TOML), eq 2.33 assembly, transfer functions, response
+# spectra, band rms, modes, critical speed, flange contact, step response.
+# Eigen's decompositions are confined to response.cc (compile time).
+add_library(trackride_vehicle_response
+  vehicle_toml.cc
+  assemble.cc
+  spectra.cc
+  response.cc
+  catalogue.cc
+  report.cc)
+target_link_libraries(trackride_vehicle_response PUBLIC trackride_core Eigen3::Eigen
+                                                 PRIVATE tomlplusplus::tomlplusplus)
+target_compile_definitions(trackride_vehicle_response PRIVATE
+  TRACKRIDE_VEHICLE_CATALOGUE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/catalogue")
+trackride_target_defaults(trackride_vehicle_response)

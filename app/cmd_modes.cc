@@ -1,0 +1,68 @@
+// trackride modes: resonances of a vehicle (eq 5.44-5.46), the critical speed of a wheelset
+// model (eq 5.38-5.48), or the generated docs/validation.md (--validation).
+#include <iostream>
+
+#include "app/cli.h"
+#include "core/artefact.h"
+#include "core/units.h"
+#include "vehicle_response/catalogue.h"
+#include "vehicle_response/report.h"
+
+namespace trackride::app {
+namespace {
+
+int RunModes(const std::vector<std::string>& args) {
+  return RunGuarded("modes", [&] {
+    CommandLine cl("modes", "VEHICLE [--speed-mph V] [--critical-speed] [--json] | --validation [--out FILE]",
+                   "Modes of a vehicle: undamped and damped frequency, damping ratio and dominant DOF of each "
+                   "(eigenvalues of the first-order system, eq 5.44-5.46). Models with creep need a speed.");
+    cl.options.add_options()
+        ("vehicle", po::value<std::string>(), "catalogue name or vehicle TOML file")
+        ("speed-mph", po::value<double>(), "speed [mph] for models with creep (lateral wheelsets)")
+        ("critical-speed", po::bool_switch(), "also find the critical (hunting) speed of a creep model")
+        ("v-max-mph", po::value<double>()->default_value(300.0), "upper end of the critical-speed scan [mph]")
+        ("json", po::bool_switch(), "print JSON")
+        ("validation", po::bool_switch(), "write docs/validation.md (the thesis's tables beside the models)")
+        ("out", po::value<std::string>(), "with --validation: file to write (default stdout)");
+    cl.positional.add("vehicle", 1);
+    if (!cl.Parse(args)) return 0;
+    if (cl.values["validation"].as<bool>()) {
+      const std::string md = vehicle_response::ValidationMarkdown();
+      if (cl.values.count("out")) {
+        WriteFileAtomically(cl.values["out"].as<std::string>(), md);
+      } else {
+        std::cout << md;
+      }
+      return 0;
+    }
+    if (!cl.values.count("vehicle")) throw UsageError("VEHICLE is required (or --validation)");
+    const auto v = vehicle_response::LoadVehicle(cl.values["vehicle"].as<std::string>());
+    const auto s = vehicle_response::Assemble(v);
+    std::optional<double> speed;
+    if (cl.values.count("speed-mph")) {
+      const double mph = cl.values["speed-mph"].as<double>();
+      if (!(mph > 0 && mph <= 224)) throw OptionError("--speed-mph", "must be in (0, 224] mph");
+      speed = MphToMps(mph);
+    }
+    if (s.SpeedDependent() && !speed) throw OptionError("--speed-mph", "vehicle \"" + v.name + "\" has creep terms (1/V): give a speed");
+    const auto modes = vehicle_response::ComputeModes(s, speed);
+    std::optional<vehicle_response::CriticalSpeedResult> crit;
+    if (cl.values["critical-speed"].as<bool>()) {
+      if (!s.SpeedDependent()) throw OptionError("--critical-speed", "vehicle \"" + v.name + "\" has no creep terms: its modes do not depend on speed");
+      vehicle_response::CriticalSpeedOptions co;
+      co.v_max_mps = MphToMps(cl.values["v-max-mph"].as<double>());
+      crit = vehicle_response::CriticalSpeed(s, co);
+    }
+    if (cl.values["json"].as<bool>()) {
+      std::cout << vehicle_response::ToJson(s, modes, crit).dump(2) << '\n';
+    } else {
+      std::cout << vehicle_response::FormatText(s, modes, crit);
+    }
+    return 0;
+  });
+}
+
+const bool kRegistered = RegisterCommand({"modes", "resonances, damping and critical speed of a vehicle", 55, RunModes});
+
+}  // namespace
+}  // namespace trackride::app

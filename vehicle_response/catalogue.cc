@@ -1,0 +1,50 @@
+#include "vehicle_response/catalogue.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+
+#include "core/error.h"
+
+namespace trackride::vehicle_response {
+
+namespace fs = std::filesystem;
+
+std::string CatalogueDir() {
+  if (const char* env = std::getenv("TRACKRIDE_VEHICLE_CATALOGUE"); env != nullptr && *env != 0) return env;
+  return TRACKRIDE_VEHICLE_CATALOGUE_DIR;
+}
+
+std::vector<std::string> CatalogueNames() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(CatalogueDir(), ec)) {
+    if (e.path().extension() == ".toml") names.push_back(e.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+bool IsCatalogueName(const std::string& s) {
+  std::error_code ec;
+  if (fs::is_regular_file(s, ec)) return false;
+  const auto names = CatalogueNames();
+  return std::find(names.begin(), names.end(), s) != names.end();
+}
+
+Vehicle LoadVehicle(const std::string& s, const std::string& option) {
+  std::error_code ec;
+  if (fs::is_regular_file(s, ec)) return LoadVehicleFile(s, s);
+  const auto names = CatalogueNames();
+  if (std::find(names.begin(), names.end(), s) != names.end()) {
+    // Messages and artefacts name the catalogue entry, never an absolute path.
+    return LoadVehicleFile((fs::path(CatalogueDir()) / (s + ".toml")).string(),
+                           "catalogue/" + s + ".toml");
+  }
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw InputError(InputLocation{.field = option},
+                   "\"" + s + "\" is neither a vehicle file nor a catalogue name; expected one of " + list);
+}
+
+}  // namespace trackride::vehicle_response

@@ -1,0 +1,22 @@
+// The vehicle catalogue shipped with trackride (vehicle_response/catalogue/*.toml) and the
+// lookup that lets a user's own TOML file stand wherever a catalogue name does.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "vehicle_response/vehicle.h"
+
+namespace trackride::vehicle_response {
+
+// Folder of the catalogue: $TRACKRIDE_VEHICLE_CATALOGUE if set, else the source tree's.
+std::string CatalogueDir();
+// Names of the catalogue's vehicles (file stems), sorted.
+std::vector<std::string> CatalogueNames();
+// A path to an existing file is read as a vehicle file; otherwise `name_or_path` must be a
+// catalogue name. Throws InputError (field `option`) listing the catalogue otherwise.
+Vehicle LoadVehicle(const std::string& name_or_path, const std::string& option = "VEHICLE");
+// Whether LoadVehicle would read the catalogue (true) or a user's file (false).
+bool IsCatalogueName(const std::string& name_or_path);
+
+}  // namespace trackride::vehicle_response

@@ -1,0 +1,504 @@
+// The Eigen-heavy part of the stage, kept in one translation unit.
+#include "vehicle_response/response.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <boost/math/tools/roots.hpp>
+
+#include "core/error.h"
+#include "core/units.h"
+
+namespace trackride::vehicle_response {
+namespace {
+
+constexpr double kTwoPi = 2 * kPi;
+constexpr double kSingularRcond = 1e-14;
+
+Eigen::MatrixXd DampingAt(const LinearSystem& s, std::optional<double> v) {
+  if (!s.SpeedDependent()) return s.L0;
+  if (!v || !(*v > 0)) throw std::logic_error("a model with creep needs a speed > 0");
+  return s.L0 + s.L1 / *v;
+}
+
+Eigen::VectorXcd Delays(const LinearSystem& s, double omega, double v) {
+  Eigen::VectorXcd t(s.p());
+  for (int i = 0; i < s.p(); ++i) t(i) = std::polar(1.0, -omega * s.input_distance_m[i] / v);
+  return t;
+}
+
+void OutputMatrices(const LinearSystem& s, Eigen::MatrixXd& g, Eigen::MatrixXd& gu) {
+  const int m = static_cast<int>(s.outputs.size());
+  g.resize(m, s.n());
+  gu.resize(m, s.p());
+  for (int o = 0; o < m; ++o) {
+    g.row(o) = s.outputs[o].q;
+    gu.row(o) = s.outputs[o].u;
+  }
+}
+
+[[noreturn]] void Singular(const LinearSystem& s, double f) {
+  throw InputError(InputLocation{.field = "vehicle " + s.vehicle},
+                   "the system matrix A(omega) = K - M omega^2 + j omega L is singular at " +
+                       std::to_string(f) + " Hz: check that every body is held by springs");
+}
+
+}  // namespace
+
+void FrequencyGridOptions::Validate() const {
+  if (!(f_min_hz > 0)) throw OptionError("--f-min-hz", "must be > 0 Hz");
+  if (!(f_max_hz > f_min_hz) || f_max_hz > 1000) throw OptionError("--f-max-hz", "must be in (f_min, 1000] Hz");
+  if (!(step_hz > 0)) throw OptionError("--step-hz", "must be > 0 Hz");
+  if ((f_max_hz - f_min_hz) / step_hz > 1e6) throw OptionError("--step-hz", "gives more than 1e6 frequencies");
+}
+
+std::vector<double> FrequencyGridOptions::Frequencies() const {
+  std::vector<double> f;
+  const auto count = static_cast<long>(std::floor((f_max_hz - f_min_hz) / step_hz + 1e-9));
+  for (long k = 0; k <= count; ++k) f.push_back(f_min_hz + static_cast<double>(k) * step_hz);
+  return f;
+}
+
+ResponseCache::ResponseCache(const LinearSystem& s, std::vector<double> freq_hz,
+                             std::optional<double> creep_speed, const Eigen::MatrixXd* extra_k,
+                             const Eigen::MatrixXd* extra_d)
+    : s_(&s), freq_hz_(std::move(freq_hz)), creep_speed_(creep_speed) {
+  const Eigen::MatrixXd l = DampingAt(s, creep_speed);
+  const Eigen::MatrixXd k = extra_k ? Eigen::MatrixXd(s.K + *extra_k) : s.K;
+  const Eigen::MatrixXd d = extra_d ? Eigen::MatrixXd(s.D + *extra_d) : s.D;
+  Eigen::MatrixXd g, gu;
+  OutputMatrices(s, g, gu);
+  const long p = s.p();
+  x_.resize(s.n(), p * static_cast<long>(freq_hz_.size()));
+  out_x_.resize(static_cast<long>(s.outputs.size()), p * static_cast<long>(freq_hz_.size()));
+  Eigen::MatrixXcd a(s.n(), s.n()), b(s.n(), s.p());
+  long col = 0;
+  for (double f : freq_hz_) {
+    const double w = kTwoPi * f;
+    a.real() = k - s.M * (w * w);
+    a.imag() = l * w;
+    b.real() = d;
+    b.imag() = s.C * w;
+    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(a);
+    const double rc = lu.rcond();
+    if (!(rc > kSingularRcond)) Singular(s, f);
+    min_rcond_ = std::min(min_rcond_, rc);
+    x_.middleCols(col, p) = lu.solve(b);
+    out_x_.middleCols(col, p) = g.cast<Complex>() * x_.middleCols(col, p) + gu.cast<Complex>();
+    col += p;
+  }
+}
+
+void ResponseCache::Combine(const Eigen::MatrixXcd& x, double v, Eigen::MatrixXcd& h) const {
+  if (s_->SpeedDependent() && std::abs(v - *creep_speed_) > 1e-9 * v) {
+    throw std::logic_error("ResponseCache of a creep model used at another speed");
+  }
+  const long p = s_->p();
+  h.resize(x.rows(), static_cast<long>(freq_hz_.size()));
+  Eigen::VectorXcd t(p);
+  Eigen::VectorXd lag(p);
+  for (long i = 0; i < p; ++i) lag(i) = -kTwoPi * s_->input_distance_m[static_cast<std::size_t>(i)] / v;
+  for (std::size_t k = 0; k < freq_hz_.size(); ++k) {
+    const double f = freq_hz_[k];
+    for (long i = 0; i < p; ++i) t(i) = std::polar(1.0, lag(i) * f);  // T_i = exp(-j omega l_i / V)
+    h.col(static_cast<long>(k)).noalias() = x.middleCols(static_cast<long>(k) * p, p) * t;
+  }
+}
+
+Eigen::MatrixXcd ResponseCache::Dofs(double v) const {
+  Eigen::MatrixXcd h;
+  Combine(x_, v, h);
+  return h;
+}
+
+Eigen::MatrixXcd ResponseCache::Outputs(double v) const {
+  Eigen::MatrixXcd h;
+  Combine(out_x_, v, h);
+  return h;
+}
+
+Eigen::VectorXcd SolveDirect(const LinearSystem& s, double f, double v) {
+  const double w = kTwoPi * f;
+  const Eigen::MatrixXd l = DampingAt(s, v);
+  Eigen::MatrixXcd a(s.n(), s.n());
+  a.real() = s.K - s.M * (w * w);
+  a.imag() = l * w;
+  Eigen::MatrixXcd b(s.n(), s.p());
+  b.real() = s.D;
+  b.imag() = s.C * w;
+  const Eigen::VectorXcd rhs = b * Delays(s, w, v);
+  return a.partialPivLu().solve(rhs);
+}
+
+void BandOptions::Validate() const {
+  if (!(lo_hz > 0) || !(hi_hz >= lo_hz) || hi_hz > 1000) {
+    throw OptionError("--bands", "band centres must satisfy 0 < lo <= hi <= 1000 Hz");
+  }
+  if (points_per_band < 8 || points_per_band % 2 != 0 || points_per_band > 4096) {
+    throw OptionError("--points-per-band", "must be even and in [8, 4096]");
+  }
+}
+
+BandGrid MakeBandGrid(const BandOptions& o) {
+  o.Validate();
+  BandGrid g;
+  g.bands = ThirdOctaveBands(o.lo_hz, o.hi_hz);
+  if (g.bands.empty()) throw OptionError("--bands", "no third-octave band has its nominal centre in the range");
+  g.points_per_band = o.points_per_band;
+  for (const Band& b : g.bands) {
+    const double h = (b.upper_hz - b.lower_hz) / o.points_per_band;
+    for (int i = 0; i <= o.points_per_band; ++i) g.freq_hz.push_back(b.lower_hz + i * h);
+  }
+  return g;
+}
+
+BandRmsResult BandRms(const LinearSystem& s, const BandGrid& grid, const Eigen::MatrixXcd& h,
+                      const InputSpectrum& input, double v) {
+  BandRmsResult r;
+  r.speed_mps = v;
+  r.bands = grid.bands;
+  const int p = grid.points_per_band;
+  for (int o = 0; o < h.rows(); ++o) {
+    OutputBands ob;
+    ob.name = s.outputs[o].name;
+    ob.unit = s.outputs[o].unit == "rad" ? "rad/s2" : "m/s2";
+    double total = 0;
+    bool all = true;
+    for (std::size_t b = 0; b < grid.bands.size(); ++b) {
+      const Band& band = grid.bands[b];
+      const double step = (band.upper_hz - band.lower_hz) / p;
+      double sum = 0;
+      bool covered = true;
+      for (int i = 0; i <= p; ++i) {
+        const long j = static_cast<long>(b) * (p + 1) + i;
+        const double f = grid.freq_hz[j];
+        const auto su = input.Temporal(f, v);
+        if (!su) {
+          covered = false;
+          break;
+        }
+        const double w = kTwoPi * f;
+        const double sqdd = std::pow(w, 4) * std::norm(h(o, j)) * *su;  // eq 2.63
+        const double weight = (i == 0 || i == p) ? 1 : (i % 2 ? 4 : 2);  // Simpson
+        sum += weight * sqdd;
+      }
+      const double integral = sum * step / 3;
+      ob.covered.push_back(covered);
+      ob.rms.push_back(covered ? std::sqrt(integral) : std::nan(""));
+      if (covered) total += integral; else all = false;
+    }
+    ob.total_rms = all ? std::sqrt(total) : std::nan("");
+    if (s.outputs[o].force_mass_kg > 0 && all) {
+      ob.force_n = std::sqrt(2.0) * s.outputs[o].force_mass_kg * ob.total_rms;  // eq 4.24-4.25, 4.29
+      if (s.outputs[o].wheel_load_n > 0) ob.force_ratio = *ob.force_n / s.outputs[o].wheel_load_n;
+    }
+    r.outputs.push_back(std::move(ob));
+  }
+  return r;
+}
+
+double DescribingFunction(double b, double kgt, double kgf, double delta) {
+  if (!(b > delta)) return kgt;  // gamma >= 1: tread only (eq 5.13)
+  const double g = delta / b;
+  // eq 5.12 / 5.14 with erratum 8 (the tread stiffness kept).
+  return kgt + (kgf - kgt) * (1 - (2 / kPi) * (std::asin(g) + g * std::sqrt(1 - g * g)));
+}
+
+void FlangeSolveOptions::Validate() const {
+  if (max_iterations < 10 || max_iterations > 10000) throw OptionError("--df-max-iterations", "must be in [10, 10000]");
+  if (!(tolerance > 0 && tolerance < 1e-3)) throw OptionError("--df-tolerance", "must be in (0, 1e-3)");
+}
+
+FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<double>& freqs,
+                                  double v, const InputSpectrum& alignment,
+                                  const FlangeSolveOptions& o) {
+  o.Validate();
+  if (s.flanges.size() != 1) {
+    throw InputError(InputLocation{.field = "vehicle " + s.vehicle},
+                     "the describing-function solve needs exactly one wheelset with flange contact");
+  }
+  const FlangeContact& fc = s.flanges[0];
+  const Eigen::MatrixXd l = DampingAt(s, v);
+  Eigen::MatrixXd g, gu;
+  OutputMatrices(s, g, gu);
+  FlangeResponse r;
+  r.dofs.resize(s.n(), static_cast<long>(freqs.size()));
+  r.outputs.resize(static_cast<long>(s.outputs.size()), static_cast<long>(freqs.size()));
+  const Eigen::MatrixXd ggt = fc.g * fc.g.transpose();
+  for (std::size_t k = 0; k < freqs.size(); ++k) {
+    const double f = freqs[k], w = kTwoPi * f;
+    const Eigen::VectorXcd t = Delays(s, w, v);
+    FlangePoint pt;
+    pt.freq_hz = f;
+    pt.input_amplitude_m = std::sqrt(2 * alignment.TailVariance(f / v));  // eq 5.22-5.24
+    Eigen::VectorXcd hq;
+    auto solve = [&](double b) {
+      const double dn = DescribingFunction(b, fc.kg_tread, fc.kg_flange, fc.clearance_m) - fc.kg_tread;
+      Eigen::MatrixXcd a(s.n(), s.n());
+      a.real() = s.K + dn * ggt - s.M * (w * w);
+      a.imag() = l * w;
+      Eigen::MatrixXd d = s.D;
+      d.col(fc.input) += dn * fc.g;
+      Eigen::MatrixXcd bm(s.n(), s.p());
+      bm.real() = d;
+      bm.imag() = s.C * w;
+      const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(a);
+      if (!(lu.rcond() > kSingularRcond)) Singular(s, f);
+      hq = lu.solve(bm * t);
+      // Relative motion rail - wheelset per unit input (eq 5.27): T_i - g.H.
+      return std::abs(t(fc.input) - fc.g.cast<Complex>().dot(hq));
+    };
+    const double ba = pt.input_amplitude_m;
+    auto residual = [&](double b) { return b - ba * solve(b); };
+    const double f0 = residual(0);
+    double lo = 0, hi = ba * (1 + solve(0));
+    double fhi = residual(hi);
+    int grow = 0;
+    while (fhi <= 0 && grow < 60) {
+      lo = hi;
+      hi *= 2;
+      fhi = residual(hi);
+      ++grow;
+    }
+    if (fhi <= 0) {
+      throw InputError(InputLocation{.field = "--input"},
+                       "flange contact at " + std::to_string(f) +
+                           " Hz: no amplitude B satisfies B = |1 - h(B)| B_a (could not bracket the root)");
+    }
+    double b = 0;
+    if (f0 == 0) {
+      b = 0;
+    } else {
+      boost::uintmax_t iters = static_cast<boost::uintmax_t>(o.max_iterations);
+      const double flo = residual(lo);
+      auto tol = [&](double x, double y) { return std::abs(x - y) <= o.tolerance * std::max(std::abs(x), std::abs(y)); };
+      const auto root = boost::math::tools::toms748_solve(residual, lo, hi, flo, fhi, tol, iters);
+      if (static_cast<int>(iters) >= o.max_iterations) {
+        throw InputError(InputLocation{.field = "--input"},
+                         "flange contact at " + std::to_string(f) + " Hz: the describing-function solve did not converge in " +
+                             std::to_string(o.max_iterations) + " iterations");
+      }
+      b = 0.5 * (root.first + root.second);
+      pt.iterations = static_cast<int>(iters) + grow;
+    }
+    pt.amplitude_m = b;
+    pt.residual_m = std::abs(residual(b));  // also leaves hq at the solution
+    pt.stiffness_n_per_m = DescribingFunction(b, fc.kg_tread, fc.kg_flange, fc.clearance_m);
+    pt.contact = b > fc.clearance_m;
+    if (!(pt.residual_m <= 1e-6 * std::max(ba, 1e-12))) {
+      throw InputError(InputLocation{.field = "--input"},
+                       "flange contact at " + std::to_string(f) + " Hz: residual " + std::to_string(pt.residual_m) +
+                           " m is above the tolerance");
+    }
+    r.dofs.col(static_cast<long>(k)) = hq;
+    r.outputs.col(static_cast<long>(k)) = g.cast<Complex>() * hq + gu.cast<Complex>() * t;
+    r.max_residual_m = std::max(r.max_residual_m, pt.residual_m);
+    r.max_iterations = std::max(r.max_iterations, pt.iterations);
+    r.points.push_back(pt);
+  }
+  return r;
+}
+
+namespace {
+Eigen::MatrixXd StateMatrix(const LinearSystem& s, const Eigen::MatrixXd& l) {
+  const int n = s.n();
+  const Eigen::MatrixXd minv = s.M.diagonal().cwiseInverse().asDiagonal();
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  a.topRightCorner(n, n).setIdentity();
+  a.bottomLeftCorner(n, n) = -minv * s.K;
+  a.bottomRightCorner(n, n) = -minv * l;
+  return a;
+}
+}  // namespace
+
+ModesResult ComputeModes(const LinearSystem& s, std::optional<double> v) {
+  const int n = s.n();
+  const Eigen::MatrixXd l = DampingAt(s, v);
+  Eigen::EigenSolver<Eigen::MatrixXd> es(StateMatrix(s, l));
+  if (es.info() != Eigen::Success) throw std::runtime_error("eigenvalue solver did not converge");
+  ModesResult r;
+  if (s.SpeedDependent()) r.speed_mps = v;
+  const double knorm = std::max(s.K.norm(), 1e-300);
+  std::vector<Mode> real_modes;
+  for (int i = 0; i < 2 * n; ++i) {
+    const Complex lam = es.eigenvalues()(i);
+    const Eigen::VectorXcd phi = es.eigenvectors().col(i).head(n);
+    const Eigen::MatrixXcd q = lam * lam * s.M.cast<Complex>() + lam * l.cast<Complex>() + s.K.cast<Complex>();
+    r.max_residual = std::max(r.max_residual, (q * phi).norm() / (knorm * phi.norm()));
+    const bool osc = std::abs(lam.imag()) > 1e-9 * std::abs(lam);
+    if (osc && lam.imag() < 0) continue;
+    Mode m;
+    m.eigenvalue = lam;
+    m.oscillatory = osc;
+    m.undamped_hz = std::abs(lam) / kTwoPi;
+    m.damped_hz = osc ? lam.imag() / kTwoPi : 0;
+    m.damping_ratio = std::abs(lam) > 0 ? -lam.real() / std::abs(lam) : 0;
+    double total = 0;
+    for (int d = 0; d < n; ++d) total += s.M(d, d) * std::norm(phi(d));
+    for (int d = 0; d < n; ++d) {
+      m.shares.push_back(total > 0 ? s.M(d, d) * std::norm(phi(d)) / total : 0);
+      if (m.shares.back() > m.dominant_share) {
+        m.dominant_share = m.shares.back();
+        m.dominant_dof = s.dofs[d].name;
+      }
+    }
+    (osc ? r.modes : real_modes).push_back(m);
+  }
+  std::sort(r.modes.begin(), r.modes.end(), [](const Mode& a, const Mode& b) { return a.damped_hz < b.damped_hz; });
+  // Overdamped: pair the two real roots dominated by the same DOF into one mode with
+  // omega_n = sqrt(l1 l2), zeta = -(l1 + l2) / (2 omega_n) >= 1.
+  std::map<std::string, std::vector<Mode>> by_dof;
+  for (const Mode& m : real_modes) by_dof[m.dominant_dof].push_back(m);
+  std::vector<Mode> paired;
+  for (auto& [dof, ms] : by_dof) {
+    if (ms.size() == 2 && ms[0].eigenvalue.real() < 0 && ms[1].eigenvalue.real() < 0) {
+      Mode m = ms[0];
+      const double l1 = ms[0].eigenvalue.real(), l2 = ms[1].eigenvalue.real();
+      const double wn = std::sqrt(l1 * l2);
+      m.undamped_hz = wn / kTwoPi;
+      m.damping_ratio = -(l1 + l2) / (2 * wn);
+      for (std::size_t d = 0; d < m.shares.size(); ++d) m.shares[d] = 0.5 * (ms[0].shares[d] + ms[1].shares[d]);
+      paired.push_back(m);
+    } else {
+      for (const Mode& m : ms) paired.push_back(m);
+    }
+  }
+  std::sort(paired.begin(), paired.end(), [](const Mode& a, const Mode& b) { return a.undamped_hz < b.undamped_hz; });
+  r.modes.insert(r.modes.end(), paired.begin(), paired.end());
+  return r;
+}
+
+void CriticalSpeedOptions::Validate() const {
+  if (!(v_min_mps > 0) || !(v_max_mps > v_min_mps)) throw OptionError("--v-max-mps", "need 0 < v_min < v_max");
+  if (scan_points < 10) throw OptionError("--scan-points", "must be >= 10");
+  if (!(tolerance_mps > 0)) throw OptionError("--tolerance-mps", "must be > 0");
+}
+
+CriticalSpeedResult CriticalSpeed(const LinearSystem& s, const CriticalSpeedOptions& o) {
+  o.Validate();
+  auto worst = [&](double v, double* freq) {
+    Eigen::EigenSolver<Eigen::MatrixXd> es(StateMatrix(s, DampingAt(s, v)), false);
+    double best = -1e300;
+    for (int i = 0; i < es.eigenvalues().size(); ++i) {
+      const Complex lam = es.eigenvalues()(i);
+      if (lam.real() > best) {
+        best = lam.real();
+        if (freq) *freq = std::abs(lam.imag()) / kTwoPi;
+      }
+    }
+    return best;
+  };
+  CriticalSpeedResult r;
+  r.v_max_mps = o.v_max_mps;
+  if (worst(o.v_min_mps, nullptr) > 0) {
+    throw InputError(InputLocation{.field = "vehicle " + s.vehicle},
+                     "unstable already at the lowest speed scanned (" + std::to_string(o.v_min_mps) + " m/s)");
+  }
+  const double ratio = std::pow(o.v_max_mps / o.v_min_mps, 1.0 / (o.scan_points - 1));
+  double prev = o.v_min_mps;
+  for (int i = 1; i < o.scan_points; ++i) {
+    const double v = o.v_min_mps * std::pow(ratio, i);
+    if (worst(v, nullptr) > 0) {
+      double lo = prev, hi = v;
+      while (hi - lo > o.tolerance_mps && r.iterations < 200) {
+        const double mid = 0.5 * (lo + hi);
+        (worst(mid, nullptr) > 0 ? hi : lo) = mid;
+        ++r.iterations;
+      }
+      r.found = true;
+      r.speed_mps = 0.5 * (lo + hi);
+      r.bracket_mps = hi - lo;
+      worst(hi, &r.freq_hz);
+      return r;
+    }
+    prev = v;
+  }
+  r.speed_mps = o.v_max_mps;
+  return r;
+}
+
+void StepOptions::Validate() const {
+  if (!(std::abs(height_m) > 0) || std::abs(height_m) > 1) throw OptionError("--step-m", "must be non-zero and at most 1 m");
+  if (!(speed_mps > 0)) throw OptionError("--speed", "must be > 0");
+  if (!(duration_s > 0) || duration_s > 600) throw OptionError("--duration-s", "must be in (0, 600] s");
+  if (!(dt_s > 0) || duration_s / dt_s > 1e7) throw OptionError("--dt-s", "must be > 0 with at most 1e7 steps");
+}
+
+StepResponse ComputeStepResponse(const LinearSystem& s, const StepOptions& o) {
+  o.Validate();
+  const int n = s.n(), p = s.p();
+  const Eigen::MatrixXd l = DampingAt(s, o.speed_mps);
+  const Eigen::VectorXd minv = s.M.diagonal().cwiseInverse();
+  const Eigen::MatrixXd mc = minv.asDiagonal() * s.C;
+  Eigen::MatrixXd g, gu;
+  OutputMatrices(s, g, gu);
+  std::vector<double> events;
+  for (int i = 0; i < p; ++i) {
+    const double te = s.input_distance_m[i] / o.speed_mps;
+    if (te < o.duration_s) events.push_back(te);
+  }
+  events.push_back(o.duration_s);
+  std::sort(events.begin(), events.end());
+  auto u_at = [&](double t) {  // right-continuous: the value just after t
+    Eigen::VectorXd u(p);
+    for (int i = 0; i < p; ++i) u(i) = t >= s.input_distance_m[i] / o.speed_mps - 1e-15 ? o.height_m : 0.0;
+    return u;
+  };
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(n), w = Eigen::VectorXd::Zero(n);
+  StepResponse r;
+  std::vector<Eigen::VectorXd> ys, vs, as;
+  auto record = [&](double t, const Eigen::VectorXd& u) {
+    const Eigen::VectorXd qd = w + mc * u;
+    const Eigen::VectorXd qdd = minv.asDiagonal() * (-(l * qd) - s.K * q + s.D * u);
+    r.t_s.push_back(t);
+    ys.push_back(g * q + gu * u);
+    vs.push_back(g * qd);
+    as.push_back(g * qdd);
+  };
+  double t = 0;
+  record(0, u_at(0));
+  for (double te : events) {
+    if (te <= t) continue;
+    const Eigen::VectorXd u = u_at(t);  // constant on (t, te)
+    const Eigen::VectorXd cu = mc * u, du = s.D * u;
+    auto rhs = [&](const Eigen::VectorXd& qq, const Eigen::VectorXd& ww, Eigen::VectorXd& dq, Eigen::VectorXd& dw) {
+      dq = ww + cu;
+      dw = minv.asDiagonal() * (-(l * dq) - s.K * qq + du);
+    };
+    const long steps = std::max<long>(1, static_cast<long>(std::ceil((te - t) / o.dt_s - 1e-9)));
+    const double h = (te - t) / static_cast<double>(steps);
+    Eigen::VectorXd k1q, k1w, k2q, k2w, k3q, k3w, k4q, k4w;
+    const double t0 = t;
+    for (long k = 0; k < steps; ++k) {
+      rhs(q, w, k1q, k1w);
+      rhs(q + 0.5 * h * k1q, w + 0.5 * h * k1w, k2q, k2w);
+      rhs(q + 0.5 * h * k2q, w + 0.5 * h * k2w, k3q, k3w);
+      rhs(q + h * k3q, w + h * k3w, k4q, k4w);
+      q += h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q);
+      w += h / 6 * (k1w + 2 * k2w + 2 * k3w + k4w);
+      ++r.steps;
+      const double tk = (k + 1 == steps) ? te : t0 + static_cast<double>(k + 1) * h;
+      record(tk, k + 1 == steps ? u_at(tk) : u);
+    }
+    t = te;
+  }
+  const long nt = static_cast<long>(r.t_s.size());
+  const long m = static_cast<long>(s.outputs.size());
+  r.outputs.resize(m, nt);
+  r.output_velocity.resize(m, nt);
+  r.output_acceleration.resize(m, nt);
+  for (long k = 0; k < nt; ++k) {
+    r.outputs.col(k) = ys[k];
+    r.output_velocity.col(k) = vs[k];
+    r.output_acceleration.col(k) = as[k];
+  }
+  r.q_final = q;
+  r.q_static = s.K.fullPivLu().solve(s.D * Eigen::VectorXd::Constant(p, o.height_m));
+  return r;
+}
+
+}  // namespace trackride::vehicle_response

@@ -1,0 +1,187 @@
+// Frequency response, response spectra, band rms, wheel-rail forces, modes, critical speed,
+// flange contact by describing function, and step response of a LinearSystem (vehicle.h).
+#pragma once
+
+#include <complex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "vehicle_response/spectra.h"
+#include "vehicle_response/vehicle.h"
+
+namespace trackride::vehicle_response {
+
+using Complex = std::complex<double>;
+
+// The frequency grid of transfer functions and spectra: f_min, f_min + step, ... <= f_max [Hz].
+struct FrequencyGridOptions {
+  double f_min_hz = 0.1;
+  double f_max_hz = 20.0;
+  double step_hz = 0.1;
+  void Validate() const;  // 0 < f_min < f_max <= 1000, 0 < step, at most 1e6 points
+  std::vector<double> Frequencies() const;
+};
+
+// A(omega) = K - M omega^2 + j omega L factored once per frequency (eq 2.36-2.38), kept as
+// X_D = A^-1 D and X_C = A^-1 C, so that for any speed V
+//   H(f, V) = (X_D + j omega X_C) T(f, V),  T_i = exp(-j omega l_i / V),
+// costs a matrix-vector product instead of a factorisation. In the vertical models A does not
+// depend on V; a model with creep (L1 != 0) is factored for one speed only (creep_speed_mps).
+class ResponseCache {
+ public:
+  // Throws InputError (field "vehicle") if A(omega) is singular at a grid frequency.
+  ResponseCache(const LinearSystem& s, std::vector<double> freq_hz,
+                std::optional<double> creep_speed_mps = std::nullopt,
+                const Eigen::MatrixXd* extra_k = nullptr, const Eigen::MatrixXd* extra_d = nullptr);
+
+  // Transfer functions from u at the leading input: DOFs (n x nf) and outputs (n_out x nf).
+  Eigen::MatrixXcd Dofs(double speed_mps) const;
+  Eigen::MatrixXcd Outputs(double speed_mps) const;
+  const std::vector<double>& freq_hz() const { return freq_hz_; }
+  const LinearSystem& system() const { return *s_; }
+  // Smallest reciprocal condition estimate of A over the grid (quality of the solves).
+  double min_rcond() const { return min_rcond_; }
+
+ private:
+  const LinearSystem* s_;
+  std::vector<double> freq_hz_;
+  std::optional<double> creep_speed_;
+  // Per frequency k, columns [k p, (k+1) p): X_D + j omega X_C (n x p) and G X + G_u (n_out x p),
+  // stored contiguously so that the per-speed loop streams through memory.
+  Eigen::MatrixXcd x_, out_x_;
+  void Combine(const Eigen::MatrixXcd& x, double v, Eigen::MatrixXcd& h) const;
+  double min_rcond_ = 1;
+};
+
+// Reference path for the benchmark and tests: builds and solves the full system A q = B u at
+// one frequency and speed (eq 2.38) without any reuse. Returns the DOF transfer functions (n).
+Eigen::VectorXcd SolveDirect(const LinearSystem& s, double freq_hz, double speed_mps);
+
+// Band-integration nodes: each band [lower, upper] split into `points_per_band` equal
+// intervals (composite Simpson), nodes stored band after band.
+struct BandOptions {
+  double lo_hz = 1.0;   // nominal centre of the first band
+  double hi_hz = 20.0;  // nominal centre of the last band
+  int points_per_band = 64;  // even, >= 8
+  void Validate() const;
+};
+struct BandGrid {
+  std::vector<Band> bands;
+  int points_per_band = 0;
+  std::vector<double> freq_hz;  // bands.size() * (points_per_band + 1)
+};
+BandGrid MakeBandGrid(const BandOptions& o);
+
+struct OutputBands {
+  std::string name;
+  std::string unit;             // of the rms acceleration: "m/s2" or "rad/s2"
+  std::vector<double> rms;      // per band: sqrt(integral of S_qdd over the band edges) (eq 4.1)
+  std::vector<bool> covered;    // false where the input spectrum does not cover the band
+  double total_rms = 0;         // over all bands together (NaN if any band is not covered)
+  // Derailment forces (eq 4.24-4.25, 4.29): sqrt(2) m a_rms over all bands, and / P.
+  std::optional<double> force_n, force_ratio;
+};
+struct BandRmsResult {
+  double speed_mps = 0;
+  std::vector<Band> bands;
+  std::vector<OutputBands> outputs;
+  // Flange contact (lateral models with flange): per band node, worst residual and iterations.
+  std::optional<double> df_max_residual;
+  int df_max_iterations = 0;
+};
+
+// Band rms of every output's acceleration (S_qdd = omega^4 |H|^2 S_u, eq 2.63) at one speed.
+// `h` are the output transfer functions at grid.freq_hz (n_out x nodes).
+BandRmsResult BandRms(const LinearSystem& s, const BandGrid& grid, const Eigen::MatrixXcd& h,
+                      const InputSpectrum& input, double speed_mps);
+
+// ---- flange contact (eq 5.5-5.15 with erratum 8; eq 5.24-5.27) ----
+// N(B) = K_gt for gamma = delta/B >= 1, else K_gt + (K_gf - K_gt)[1 - (2/pi)(asin g + g sqrt(1-g^2))].
+double DescribingFunction(double b_m, double kg_tread, double kg_flange, double clearance_m);
+
+struct FlangeSolveOptions {
+  int max_iterations = 200;
+  double tolerance = 1e-12;  // relative, on B
+  void Validate() const;
+};
+struct FlangePoint {
+  double freq_hz = 0;
+  double input_amplitude_m = 0;  // B_a = sqrt(2 * integral_{f/V}^inf S dOmega) (eq 5.22-5.24)
+  double amplitude_m = 0;        // B solving B = |T_i - h_w(B)| B_a (eq 5.27)
+  double stiffness_n_per_m = 0;  // N(B)
+  double residual_m = 0;         // |B - |T_i - h_w| B_a|
+  int iterations = 0;
+  bool contact = false;          // B > delta
+};
+struct FlangeResponse {
+  std::vector<FlangePoint> points;
+  Eigen::MatrixXcd dofs, outputs;  // transfer functions with N(B) at each frequency
+  double max_residual_m = 0;
+  int max_iterations = 0;
+};
+// Solves the describing function together with the response at each frequency for a model
+// with exactly one flange-contact wheelset, bracketing the one root and refining it by TOMS 748.
+// Throws InputError (field "--input") if a root cannot be bracketed or met within tolerance.
+FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<double>& freq_hz,
+                                  double speed_mps, const InputSpectrum& alignment,
+                                  const FlangeSolveOptions& o = {});
+
+// ---- modes (eq 5.40-5.46) ----
+struct Mode {
+  Complex eigenvalue;
+  bool oscillatory = false;     // complex pair (reported once, Im > 0)
+  double undamped_hz = 0;       // |lambda| / 2 pi
+  double damped_hz = 0;         // Im(lambda) / 2 pi (0 if not oscillatory)
+  double damping_ratio = 0;     // -Re(lambda) / |lambda|
+  std::string dominant_dof;     // DOF with the largest share of the mode's kinetic energy
+  double dominant_share = 0;    // that share (0..1)
+  std::vector<double> shares;   // per DOF
+};
+struct ModesResult {
+  std::vector<Mode> modes;      // oscillatory first by frequency, then real ones
+  std::optional<double> speed_mps;  // for models with creep
+  double max_residual = 0;      // max ||(l^2 M + l L + K) phi|| / (||K|| ||phi||)
+};
+// Eigenvalues of [[0, I], [-M^-1 K, -M^-1 L]]. Models with creep need speed_mps.
+ModesResult ComputeModes(const LinearSystem& s, std::optional<double> speed_mps = std::nullopt);
+
+struct CriticalSpeedOptions {
+  double v_min_mps = 0.5;
+  double v_max_mps = 200.0;
+  int scan_points = 400;       // geometric scan before bisection
+  double tolerance_mps = 1e-6;
+  void Validate() const;
+};
+struct CriticalSpeedResult {
+  bool found = false;           // false: stable over the whole scan (speed is then v_max)
+  double speed_mps = 0;
+  double freq_hz = 0;           // of the mode that goes unstable
+  double bracket_mps = 0;       // final bracket width
+  int iterations = 0;
+  double v_max_mps = 0;
+};
+CriticalSpeedResult CriticalSpeed(const LinearSystem& s, const CriticalSpeedOptions& o = {});
+
+// ---- step response (thesis §8.3-8.4; RK4 on the state space) ----
+struct StepOptions {
+  double height_m = 0.006;    // of the vertical-profile input u (a step h in one rail gives h/2)
+  double speed_mps = 5.8;
+  double duration_s = 3.0;
+  double dt_s = 1e-4;
+  void Validate() const;
+};
+struct StepResponse {
+  std::vector<double> t_s;
+  Eigen::MatrixXd outputs, output_velocity, output_acceleration;  // n_out x nt
+  Eigen::VectorXd q_final, q_static;  // last state and K^-1 D u_final
+  int steps = 0;
+};
+// Integrates M q'' + L q' + K q = C u' + D u with u_i(t) = h H(t - l_i/V) by classical RK4 on
+// x = (q, w), w = q' - M^-1 C u, which carries the damper impulse of the step exactly; the
+// grid is split at every wheel's step time so no RK4 stage straddles a discontinuity.
+StepResponse ComputeStepResponse(const LinearSystem& s, const StepOptions& o);
+
+}  // namespace trackride::vehicle_response

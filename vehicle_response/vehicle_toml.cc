@@ -1,0 +1,348 @@
+// Reading a vehicle file (format in docs/vehicles.md).
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "core/error.h"
+#include "vehicle_response/vehicle.h"
+
+namespace trackride::vehicle_response {
+namespace {
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const toml::node* node, const std::string& field,
+                         const std::string& problem) const {
+    InputLocation where{.file = file_, .field = field};
+    if (node != nullptr) {
+      where.line = node->source().begin.line;
+      where.column = static_cast<int>(node->source().begin.column);
+    }
+    throw InputError(where, problem);
+  }
+  [[noreturn]] void FailLine(int line, const std::string& field, const std::string& problem) const {
+    throw InputError(InputLocation{.file = file_, .line = line, .field = field}, problem);
+  }
+
+  // Rejects keys outside `allowed` (typos must not be silently ignored).
+  void CheckKeys(const toml::table& t, const std::string& where,
+                 const std::set<std::string>& allowed) const {
+    for (const auto& [key, node] : t) {
+      if (!allowed.count(std::string(key.str()))) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        Fail(&node, where + "." + std::string(key.str()), "unknown key; expected one of " + list);
+      }
+    }
+  }
+
+  std::string String(const toml::table& t, const std::string& where, const std::string& key,
+                     std::optional<std::string> fallback = std::nullopt) const {
+    const toml::node* n = t.get(key);
+    if (n == nullptr) {
+      if (fallback) return *fallback;
+      Fail(&t, where + "." + key, "missing; expected a string");
+    }
+    if (!n->is_string()) Fail(n, where + "." + key, "expected a string");
+    return std::string(n->as_string()->get());
+  }
+
+  // A finite number (integer or float). `min_exclusive`/`min_inclusive` bound it.
+  double Number(const toml::table& t, const std::string& where, const std::string& key,
+                std::optional<double> fallback, const char* bound) const {
+    const toml::node* n = t.get(key);
+    if (n == nullptr) {
+      if (fallback) return *fallback;
+      Fail(&t, where + "." + key, std::string("missing; expected a number ") + bound);
+    }
+    double v = 0;
+    if (n->is_integer()) {
+      v = static_cast<double>(n->as_integer()->get());
+    } else if (n->is_floating_point()) {
+      v = n->as_floating_point()->get();
+    } else {
+      Fail(n, where + "." + key, std::string("expected a number ") + bound);
+    }
+    const std::string b = bound;
+    const bool ok = std::isfinite(v) && (b == "> 0" ? v > 0 : b == ">= 0" ? v >= 0 : true);
+    if (!ok) Fail(n, where + "." + key, "got " + std::to_string(v) + "; expected a number " + b);
+    return v;
+  }
+
+  const toml::array* Array(const toml::table& root, const std::string& key, bool required) const {
+    const toml::node* n = root.get(key);
+    if (n == nullptr) {
+      if (required) Fail(&root, key, "missing; expected at least one [[" + key + "]] table");
+      return nullptr;
+    }
+    if (!n->is_array_of_tables()) Fail(n, key, "expected an array of tables [[" + key + "]]");
+    return n->as_array();
+  }
+
+  int Line(const toml::node& n) const { return static_cast<int>(n.source().begin.line); }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+Endpoint ReadEndpoint(const Reader& r, const toml::table& t, const std::string& where,
+                      const std::string& side) {
+  Endpoint e;
+  e.target = r.String(t, where, side);
+  e.x_m = r.Number(t, where, side + "_x_m", 0.0, "");
+  e.h_m = r.Number(t, where, side + "_h_m", 0.0, "");
+  return e;
+}
+
+Vehicle Parse(const toml::table& root, const std::string& file) {
+  Reader r(file);
+  r.CheckKeys(root, "", {"vehicle", "body", "input", "element", "wheelset", "output",
+                         "thesis_resonance"});
+  Vehicle v;
+  v.file = file;
+  const toml::table* head = root.get_as<toml::table>("vehicle");
+  if (head == nullptr) r.Fail(&root, "vehicle", "missing [vehicle] table (name, plane)");
+  r.CheckKeys(*head, "vehicle", {"name", "description", "source", "plane", "input_quantity"});
+  v.name = r.String(*head, "vehicle", "name");
+  v.description = r.String(*head, "vehicle", "description", "");
+  v.source = r.String(*head, "vehicle", "source", "");
+  const std::string plane = r.String(*head, "vehicle", "plane");
+  if (plane == "vertical") {
+    v.plane = Plane::kVertical;
+  } else if (plane == "lateral") {
+    v.plane = Plane::kLateral;
+  } else {
+    r.Fail(head->get("plane"), "vehicle.plane", "got \"" + plane + "\"; expected vertical | lateral");
+  }
+  v.input_quantity = r.String(*head, "vehicle", "input_quantity",
+                              v.plane == Plane::kVertical ? "vertical_profile" : "lateral_alignment");
+  if (v.input_quantity != "vertical_profile" && v.input_quantity != "lateral_alignment" &&
+      v.input_quantity != "cross_level") {
+    r.Fail(head->get("input_quantity"), "vehicle.input_quantity",
+           "expected vertical_profile | lateral_alignment | cross_level");
+  }
+
+  std::set<std::string> names{"ground"};
+  auto claim = [&](const toml::table& t, const std::string& where, const std::string& name) {
+    if (name.empty()) r.Fail(&t, where + ".name", "expected a non-empty name");
+    if (!names.insert(name).second) {
+      r.Fail(t.get("name"), where + ".name",
+             "\"" + name + "\" is already used (body, input and element names must be unique; "
+             "\"ground\" is reserved)");
+    }
+  };
+
+  if (const auto* arr = r.Array(root, "body", true)) {
+    for (const auto& node : *arr) {
+      const auto& t = *node.as_table();
+      const std::string w = "body";
+      r.CheckKeys(t, w, {"name", "mass_kg", "pitch_inertia_kgm2", "yaw_inertia_kgm2",
+                         "roll_inertia_kgm2", "source"});
+      Body b;
+      b.name = r.String(t, w, "name");
+      claim(t, w, b.name);
+      const std::string wb = "body " + b.name;
+      b.mass_kg = r.Number(t, wb, "mass_kg", std::nullopt, "> 0");
+      b.pitch_inertia_kgm2 = r.Number(t, wb, "pitch_inertia_kgm2", 0.0, ">= 0");
+      b.yaw_inertia_kgm2 = r.Number(t, wb, "yaw_inertia_kgm2", 0.0, ">= 0");
+      b.roll_inertia_kgm2 = r.Number(t, wb, "roll_inertia_kgm2", 0.0, ">= 0");
+      if (v.plane == Plane::kVertical && (b.yaw_inertia_kgm2 > 0 || b.roll_inertia_kgm2 > 0)) {
+        r.Fail(&t, wb, "yaw and roll inertias belong to a lateral vehicle (plane = \"lateral\")");
+      }
+      if (v.plane == Plane::kLateral && b.pitch_inertia_kgm2 > 0) {
+        r.Fail(&t, wb, "a pitch inertia belongs to a vertical vehicle (plane = \"vertical\")");
+      }
+      b.line = r.Line(t);
+      v.bodies.push_back(b);
+    }
+  }
+  if (const auto* arr = r.Array(root, "input", true)) {
+    for (const auto& node : *arr) {
+      const auto& t = *node.as_table();
+      r.CheckKeys(t, "input", {"name", "distance_m", "track_stiffness_n_per_m", "source"});
+      WheelInput in;
+      in.name = r.String(t, "input", "name");
+      claim(t, "input", in.name);
+      in.distance_m = r.Number(t, "input " + in.name, "distance_m", std::nullopt, ">= 0");
+      in.track_stiffness_n_per_m =
+          r.Number(t, "input " + in.name, "track_stiffness_n_per_m", 0.0, ">= 0");
+      in.line = r.Line(t);
+      v.inputs.push_back(in);
+    }
+  }
+  if (const auto* arr = r.Array(root, "element", false)) {
+    for (const auto& node : *arr) {
+      const auto& t = *node.as_table();
+      r.CheckKeys(t, "element", {"name", "from", "from_x_m", "from_h_m", "to", "to_x_m", "to_h_m",
+                                 "direction", "stiffness", "damping", "source"});
+      Element e;
+      e.name = r.String(t, "element", "name");
+      claim(t, "element", e.name);
+      const std::string w = "element " + e.name;
+      e.from = ReadEndpoint(r, t, w, "from");
+      e.to = ReadEndpoint(r, t, w, "to");
+      const std::string dir = r.String(t, w, "direction", "translational");
+      if (dir == "translational") {
+        e.direction = Direction::kTranslational;
+      } else if (dir == "pitch" && v.plane == Plane::kVertical) {
+        e.direction = Direction::kPitch;
+      } else if (dir == "yaw" && v.plane == Plane::kLateral) {
+        e.direction = Direction::kYaw;
+      } else if (dir == "roll" && v.plane == Plane::kLateral) {
+        e.direction = Direction::kRoll;
+      } else {
+        r.Fail(t.get("direction"), w + ".direction",
+               v.plane == Plane::kVertical ? "expected translational | pitch"
+                                           : "expected translational | yaw | roll");
+      }
+      e.stiffness = r.Number(t, w, "stiffness", 0.0, ">= 0");
+      e.damping = r.Number(t, w, "damping", 0.0, ">= 0");
+      if (e.stiffness == 0 && e.damping == 0) {
+        r.Fail(&t, w, "expected stiffness > 0 or damping > 0 (an element that does nothing)");
+      }
+      e.line = r.Line(t);
+      v.elements.push_back(e);
+    }
+  }
+  if (const auto* arr = r.Array(root, "wheelset", false)) {
+    if (v.plane != Plane::kLateral) {
+      r.Fail(arr, "wheelset", "wheelsets belong to a lateral vehicle (plane = \"lateral\")");
+    }
+    for (const auto& node : *arr) {
+      const auto& t = *node.as_table();
+      r.CheckKeys(t, "wheelset", {"name", "body", "x_m", "input", "axle_load_n", "f11_n", "f22_n",
+                                  "creep_rule_factor", "independent_wheels", "conicity",
+                                  "rolling_radius_m", "semi_gauge_m", "kg_tread_n_per_m",
+                                  "kg_flange_n_per_m", "flange_clearance_m", "source"});
+      Wheelset ws;
+      ws.name = r.String(t, "wheelset", "name");
+      claim(t, "wheelset", ws.name);
+      const std::string w = "wheelset " + ws.name;
+      ws.body = r.String(t, w, "body");
+      ws.x_m = r.Number(t, w, "x_m", 0.0, "");
+      ws.input = r.String(t, w, "input");
+      ws.axle_load_n = r.Number(t, w, "axle_load_n", std::nullopt, "> 0");
+      // Creep: explicit f11/f22, or the thesis's rule f = factor * 2000 W^(2/3) N (eq 5.19, 7.5).
+      const bool rule = t.get("creep_rule_factor") != nullptr;
+      if (rule && (t.get("f11_n") || t.get("f22_n"))) {
+        r.Fail(&t, w, "give either creep_rule_factor or f11_n/f22_n, not both");
+      }
+      if (rule) {
+        const double factor = r.Number(t, w, "creep_rule_factor", std::nullopt, "> 0");
+        ws.f22_n = factor * 2000.0 * std::pow(ws.axle_load_n, 2.0 / 3.0);
+        ws.f11_n = ws.f22_n;
+      } else {
+        ws.f11_n = r.Number(t, w, "f11_n", std::nullopt, ">= 0");
+        ws.f22_n = r.Number(t, w, "f22_n", std::nullopt, "> 0");
+      }
+      if (const auto* ind = t.get("independent_wheels")) {
+        if (!ind->is_boolean()) r.Fail(ind, w + ".independent_wheels", "expected true | false");
+        if (ind->as_boolean()->get()) ws.f11_n = 0;  // no steering couple (§2.3.4, eq 5.2)
+      }
+      ws.conicity = r.Number(t, w, "conicity", 0.0, ">= 0");
+      ws.rolling_radius_m = r.Number(t, w, "rolling_radius_m", std::nullopt, "> 0");
+      ws.semi_gauge_m = r.Number(t, w, "semi_gauge_m", std::nullopt, "> 0");
+      ws.kg_tread_n_per_m = r.Number(t, w, "kg_tread_n_per_m", std::nullopt, ">= 0");
+      ws.kg_flange_n_per_m = r.Number(t, w, "kg_flange_n_per_m", 0.0, ">= 0");
+      ws.flange_clearance_m = r.Number(t, w, "flange_clearance_m", 0.0, ">= 0");
+      if ((ws.kg_flange_n_per_m > 0) != (ws.flange_clearance_m > 0)) {
+        r.Fail(&t, w, "flange contact needs both kg_flange_n_per_m > 0 and flange_clearance_m > 0");
+      }
+      if (ws.kg_flange_n_per_m > 0 && ws.kg_flange_n_per_m < ws.kg_tread_n_per_m) {
+        r.Fail(t.get("kg_flange_n_per_m"), w + ".kg_flange_n_per_m",
+               "expected >= kg_tread_n_per_m (the flange is the stiffer contact)");
+      }
+      ws.line = r.Line(t);
+      v.wheelsets.push_back(ws);
+    }
+  }
+  if (const auto* arr = r.Array(root, "output", true)) {
+    std::set<std::string> out_names;
+    for (const auto& node : *arr) {
+      const auto& t = *node.as_table();
+      r.CheckKeys(t, "output", {"name", "body", "input", "x_m", "h_m", "direction",
+                                "force_mass_kg", "wheel_load_n", "source"});
+      OutputPoint o;
+      o.name = r.String(t, "output", "name");
+      if (!out_names.insert(o.name).second) r.Fail(t.get("name"), "output.name", "duplicate output");
+      const std::string w = "output " + o.name;
+      o.body = r.String(t, w, "body", "");
+      o.input = r.String(t, w, "input", "");
+      if (o.body.empty() == o.input.empty()) {
+        r.Fail(&t, w, "expected exactly one of body = \"...\" or input = \"...\"");
+      }
+      o.x_m = r.Number(t, w, "x_m", 0.0, "");
+      o.h_m = r.Number(t, w, "h_m", 0.0, "");
+      const std::string dir = r.String(t, w, "direction",
+                                       v.plane == Plane::kVertical ? "vertical" : "lateral");
+      if (v.plane == Plane::kVertical && dir == "vertical") {
+        o.direction = OutputDirection::kVertical;
+      } else if (v.plane == Plane::kVertical && dir == "pitch") {
+        o.direction = OutputDirection::kPitch;
+      } else if (v.plane == Plane::kLateral && dir == "lateral") {
+        o.direction = OutputDirection::kLateral;
+      } else if (v.plane == Plane::kLateral && dir == "yaw") {
+        o.direction = OutputDirection::kYaw;
+      } else if (v.plane == Plane::kLateral && dir == "roll") {
+        o.direction = OutputDirection::kRoll;
+      } else {
+        r.Fail(t.get("direction"), w + ".direction",
+               v.plane == Plane::kVertical ? "expected vertical | pitch"
+                                           : "expected lateral | yaw | roll");
+      }
+      o.force_mass_kg = r.Number(t, w, "force_mass_kg", 0.0, ">= 0");
+      o.wheel_load_n = r.Number(t, w, "wheel_load_n", 0.0, ">= 0");
+      o.line = r.Line(t);
+      v.outputs.push_back(o);
+    }
+  }
+  if (const auto* arr = r.Array(root, "thesis_resonance", false)) {
+    for (const auto& node : *arr) {
+      const auto& t = *node.as_table();
+      r.CheckKeys(t, "thesis_resonance", {"table", "label", "dof", "freq_hz", "note"});
+      ThesisResonance tr;
+      tr.table = r.String(t, "thesis_resonance", "table");
+      tr.label = r.String(t, "thesis_resonance", "label");
+      tr.dof = r.String(t, "thesis_resonance", "dof");
+      if (t.get("freq_hz")) tr.freq_hz = r.Number(t, "thesis_resonance", "freq_hz", std::nullopt, "> 0");
+      tr.note = r.String(t, "thesis_resonance", "note", "");
+      v.thesis_resonances.push_back(tr);
+    }
+  }
+  return v;
+}
+
+}  // namespace
+
+Vehicle ParseVehicleToml(const std::string& text, const std::string& display_path) {
+  toml::table root;
+  try {
+    root = toml::parse(text, display_path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(InputLocation{.file = display_path,
+                                   .line = static_cast<std::int64_t>(e.source().begin.line),
+                                   .column = static_cast<int>(e.source().begin.column)},
+                     "not valid TOML: " + std::string(e.description()));
+  }
+  return Parse(root, display_path);
+}
+
+Vehicle LoadVehicleFile(const std::string& path, const std::string& display_path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InputError(InputLocation{.file = display_path},
+                     "cannot read the vehicle file (expected a TOML file or a catalogue name; "
+                     "see trackride vehicles)");
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ParseVehicleToml(ss.str(), display_path);
+}
+
+}  // namespace trackride::vehicle_response
