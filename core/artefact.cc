@@ -16,6 +16,16 @@ namespace trackride {
 
 std::string_view TrackrideVersion() { return kTrackrideVersionString; }
 
+Json ReadJsonFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError({.file = path.string()}, "expected a readable JSON file");
+  try {
+    return Json::parse(in);
+  } catch (const Json::parse_error& e) {
+    throw InputError({.file = path.string()}, std::string("expected valid JSON: ") + e.what());
+  }
+}
+
 void EnsureOutputDir(const std::filesystem::path& dir, const std::string& option) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);

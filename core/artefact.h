@@ -9,9 +9,28 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/error.h"
+
 namespace trackride {
 
 using Json = nlohmann::ordered_json;  // keeps keys in insertion order: stable, readable output
+
+// Reads a JSON file. Throws InputError naming the file if it is unreadable or not JSON.
+Json ReadJsonFile(const std::filesystem::path& path);
+
+// A required member `key` of the artefact object `j` read from `file`, as a T. Throws
+// InputError naming the file and the field (`prefix` + key) if it is absent or mistyped.
+template <typename T>
+T JsonMember(const Json& j, const char* key, const std::string& file, const std::string& prefix = "") {
+  if (!j.is_object() || !j.contains(key)) {
+    throw InputError({.file = file, .field = prefix + key}, "expected this member");
+  }
+  try {
+    return j.at(key).get<T>();
+  } catch (const Json::exception&) {
+    throw InputError({.file = file, .field = prefix + key}, "has the wrong type");
+  }
+}
 
 // trackride's version ("0.1.0"), recorded in every artefact.
 std::string_view TrackrideVersion();

@@ -13,27 +13,6 @@ namespace {
 constexpr const char* kChannelArtefact = "trackride.channel";
 constexpr int kFormatVersion = 1;
 
-Json ReadJsonFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError({.file = path.string()}, "expected a readable JSON file");
-  try {
-    return Json::parse(in);
-  } catch (const Json::parse_error& e) {
-    throw InputError({.file = path.string()}, std::string("expected valid JSON: ") + e.what());
-  }
-}
-
-// Reads a required member of an artefact, with a clear message when it is absent or mistyped.
-template <typename T>
-T Member(const Json& j, const char* key, const std::string& file) {
-  if (!j.contains(key)) throw InputError({.file = file, .field = key}, "expected this member");
-  try {
-    return j.at(key).get<T>();
-  } catch (const Json::exception&) {
-    throw InputError({.file = file, .field = key}, "has the wrong type");
-  }
-}
-
 }  // namespace
 
 std::size_t Channel::total_samples() const {
@@ -50,11 +29,11 @@ Json ToJson(const SurveyInfo& s) {
 
 SurveyInfo SurveyInfoFromJson(const Json& j, const std::string& file) {
   SurveyInfo s;
-  s.colliery = Member<std::string>(j, "colliery", file);
-  s.road = Member<std::string>(j, "road", file);
-  s.date = Member<std::string>(j, "date", file);
-  s.gauge_m = Member<double>(j, "gauge_m", file);
-  if (j.contains("bed")) s.bed = Member<std::string>(j, "bed", file);
+  s.colliery = JsonMember<std::string>(j, "colliery", file);
+  s.road = JsonMember<std::string>(j, "road", file);
+  s.date = JsonMember<std::string>(j, "date", file);
+  s.gauge_m = JsonMember<double>(j, "gauge_m", file);
+  if (j.contains("bed")) s.bed = JsonMember<std::string>(j, "bed", file);
   return s;
 }
 
@@ -122,36 +101,36 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
                      std::string("expected \"") + kChannelArtefact + "\" (is this an ingest output?)");
   }
   ChannelArtefact a;
-  a.survey = SurveyInfoFromJson(Member<Json>(j, "survey", file), file);
-  const Json ch = Member<Json>(j, "channel", file);
+  a.survey = SurveyInfoFromJson(JsonMember<Json>(j, "survey", file), file);
+  const Json ch = JsonMember<Json>(j, "channel", file);
   Channel& c = a.channel;
-  c.name = Member<std::string>(ch, "name", file);
-  const auto q = ParseQuantity(Member<std::string>(ch, "quantity", file));
-  const auto ins = ParseInstrument(Member<std::string>(ch, "instrument", file));
+  c.name = JsonMember<std::string>(ch, "name", file);
+  const auto q = ParseQuantity(JsonMember<std::string>(ch, "quantity", file));
+  const auto ins = ParseInstrument(JsonMember<std::string>(ch, "instrument", file));
   if (!q) throw InputError({.file = file, .field = "channel.quantity"}, "expected " + AllQuantityNames());
   if (!ins) throw InputError({.file = file, .field = "channel.instrument"}, "expected " + AllInstrumentNames());
   c.quantity = *q;
   c.instrument = *ins;
-  c.format = Member<std::string>(ch, "format", file);
-  c.source_axis = Member<std::string>(ch, "source_axis", file);
-  c.spacing_m = Member<double>(ch, "spacing_m", file);
+  c.format = JsonMember<std::string>(ch, "format", file);
+  c.source_axis = JsonMember<std::string>(ch, "source_axis", file);
+  c.spacing_m = JsonMember<double>(ch, "spacing_m", file);
   if (!(c.spacing_m > 0)) throw InputError({.file = file, .field = "channel.spacing_m"}, "expected > 0");
-  if (ch.contains("half_base_m")) c.half_base_m = Member<double>(ch, "half_base_m", file);
-  if (ch.contains("speed_mps")) c.speed_mps = Member<double>(ch, "speed_mps", file);
-  for (const Json& g : Member<Json>(j, "gaps", file)) {
-    c.gaps.push_back({Member<double>(g, "start_m", file), Member<double>(g, "end_m", file),
-                      Member<std::int64_t>(g, "samples", file), Member<bool>(g, "interpolated", file)});
+  if (ch.contains("half_base_m")) c.half_base_m = JsonMember<double>(ch, "half_base_m", file);
+  if (ch.contains("speed_mps")) c.speed_mps = JsonMember<double>(ch, "speed_mps", file);
+  for (const Json& g : JsonMember<Json>(j, "gaps", file)) {
+    c.gaps.push_back({JsonMember<double>(g, "start_m", file), JsonMember<double>(g, "end_m", file),
+                      JsonMember<std::int64_t>(g, "samples", file), JsonMember<bool>(g, "interpolated", file)});
   }
   a.report = j.value("report", Json::object());
   a.provenance = j.value("provenance", Json::object());
 
-  const std::filesystem::path csv_path = json_path.parent_path() / Member<std::string>(j, "csv", file);
+  const std::filesystem::path csv_path = json_path.parent_path() / JsonMember<std::string>(j, "csv", file);
   const CsvColumns cols = ReadCsvColumns(csv_path, csv_path.string(), {c.value_column(), "segment"});
-  const Json segs = Member<Json>(j, "segments", file);
+  const Json segs = JsonMember<Json>(j, "segments", file);
   c.segments.resize(segs.size());
   for (std::size_t k = 0; k < segs.size(); ++k) {
-    c.segments[k].start_m = Member<double>(segs[k], "start_m", file);
-    c.segments[k].values.reserve(Member<std::size_t>(segs[k], "samples", file));
+    c.segments[k].start_m = JsonMember<double>(segs[k], "start_m", file);
+    c.segments[k].values.reserve(JsonMember<std::size_t>(segs[k], "samples", file));
   }
   for (std::size_t r = 0; r < cols.rows(); ++r) {
     const double seg = cols.values[1][r];
@@ -164,7 +143,7 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
     c.segments[static_cast<std::size_t>(seg)].values.push_back(v);
   }
   for (std::size_t k = 0; k < segs.size(); ++k) {
-    if (c.segments[k].values.size() != Member<std::size_t>(segs[k], "samples", file)) {
+    if (c.segments[k].values.size() != JsonMember<std::size_t>(segs[k], "samples", file)) {
       throw InputError({.file = csv_path.string(), .field = "segment " + std::to_string(k)},
                        "expected as many samples as " + file + " lists");
     }
@@ -193,13 +172,13 @@ StageIndex ReadStageIndex(const std::filesystem::path& dir, const std::string& e
   }
   const Json j = ReadJsonFile(path);
   StageIndex index;
-  index.stage = Member<std::string>(j, "stage", file);
+  index.stage = JsonMember<std::string>(j, "stage", file);
   if (!expected_stage.empty() && index.stage != expected_stage) {
     throw InputError({.file = file, .field = "stage"},
                      "expected output of trackride " + expected_stage + ", found " + index.stage);
   }
-  index.survey = SurveyInfoFromJson(Member<Json>(j, "survey", file), file);
-  index.items = Member<std::vector<std::string>>(j, "items", file);
+  index.survey = SurveyInfoFromJson(JsonMember<Json>(j, "survey", file), file);
+  index.items = JsonMember<std::vector<std::string>>(j, "items", file);
   index.provenance = j.value("provenance", Json::object());
   return index;
 }

@@ -1,12 +1,15 @@
 #include "core/csv.h"
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <semaphore>
 #include <string_view>
+#include <thread>
 
 #include "core/artefact.h"
 #include "core/error.h"
@@ -15,6 +18,9 @@ namespace trackride {
 namespace {
 
 constexpr std::size_t kMaxLineBytes = std::size_t{1} << 24;  // 16 MiB: no survey row is longer
+// The columns grow by this many rows at a time (within the reserved capacity), so that the
+// fast path can store through raw pointers with one bound test per row.
+constexpr std::size_t kBlockRows = std::size_t{1} << 16;
 
 std::string_view Trim(std::string_view s) {
   std::size_t b = 0, e = s.size();
@@ -39,30 +45,42 @@ constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1
 
 inline bool IsDigit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
 
+// m = m * 10^k + the k digits at p; returns their end. The digit is tested unsigned after
+// subtracting '0' (one compare), which also keeps the loop to a few instructions per digit.
+inline const char* DigitsInto(const char* p, std::uint64_t& m) {
+  for (unsigned d; (d = static_cast<unsigned char>(*p) - unsigned{'0'}) < 10; ++p) m = m * 10 + d;
+  return p;
+}
+
+inline const char* SkipBlanks(const char* p) {
+  while (*p == ' ' || *p == '\t') ++p;
+  return p;
+}
+
 // Clinger's fast path (W. D. Clinger, "How to read floating point numbers accurately",
 // PLDI 1990): a decimal m * 10^e with m <= 2^53 and |e| <= 22 converts exactly by one
 // correctly rounded multiplication or division, so the result is the one std::from_chars
 // gives. Returns the end of the number, or nullptr outside the fast path (over 19 digits, a
 // large exponent, no digits), where the caller falls back to std::from_chars. The text
 // must be followed by a non-digit (each line of a chunk ends in '\n'). Measured against
-// fast_float 3.9 and libstdc++ 12's from_chars on survey-style numbers, this is the fastest
-// (bench/csv_read/README.md).
+// fast_float 3.9, libstdc++ 12's from_chars and an 8-byte SWAR digit step on survey-style
+// numbers, this is the fastest (bench/csv_read/README.md).
 inline const char* ParseFastDecimal(const char* p, double& out) {
   const bool negative = *p == '-';
-  if (negative || *p == '+') ++p;
+  p += negative | (*p == '+');  // no branch: the sign of logged values is random
   std::uint64_t m = 0;
   const char* const int_begin = p;
-  for (; IsDigit(*p); ++p) m = m * 10 + static_cast<unsigned>(*p - '0');
-  std::ptrdiff_t digits = p - int_begin;
+  p = DigitsInto(p, m);
+  int digits = static_cast<int>(p - int_begin);
   int exponent = 0;
   if (*p == '.') {
-    const char* const frac_begin = ++p;
-    for (; IsDigit(*p); ++p) m = m * 10 + static_cast<unsigned>(*p - '0');
-    digits += p - frac_begin;
+    const char* const frac_begin = p + 1;
+    p = DigitsInto(frac_begin, m);
     exponent = -static_cast<int>(p - frac_begin);
+    digits -= exponent;
   }
   if (digits == 0 || digits > 19) return nullptr;  // 19 digits cannot overflow 64 bits
-  if (*p == 'e' || *p == 'E') {
+  if (*p == 'e' || *p == 'E') [[unlikely]] {
     ++p;
     const bool negative_exp = *p == '-';
     if (negative_exp || *p == '+') ++p;
@@ -74,12 +92,62 @@ inline const char* ParseFastDecimal(const char* p, double& out) {
   if (m > (std::uint64_t{1} << 53) || exponent < -22 || exponent > 22) return nullptr;
   const double v = exponent < 0 ? static_cast<double>(m) / kPow10[-exponent]
                                 : static_cast<double>(m) * kPow10[exponent];
-  out = negative ? -v : v;
+  out = std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) | (std::uint64_t{negative} << 63));
   return p;
 }
 
 struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
+};
+
+// Hashes each chunk on a second thread while the chunk is parsed, so that the SHA-256 that
+// provenance needs costs CPU time but little wall time. Start() hands over a chunk, which
+// must stay unchanged until Wait() returns; the destructor waits for a chunk in flight (as
+// when the parser throws) before the buffer can go.
+class BackgroundHash {
+ public:
+  BackgroundHash() : worker_([this] { Work(); }) {}
+  ~BackgroundHash() {
+    Wait();
+    stop_ = true;
+    go_.release();
+    worker_.join();
+  }
+  BackgroundHash(const BackgroundHash&) = delete;
+  BackgroundHash& operator=(const BackgroundHash&) = delete;
+
+  void Start(const char* data, std::size_t size) {
+    data_ = data;
+    size_ = size;
+    busy_ = true;
+    go_.release();
+  }
+  void Wait() {
+    if (busy_) done_.acquire();
+    busy_ = false;
+  }
+  std::string HexDigest() {
+    Wait();
+    return sha_.HexDigest();
+  }
+
+ private:
+  void Work() {
+    while (true) {
+      go_.acquire();  // the semaphores order data_, size_, stop_ and the hash state
+      if (stop_) return;
+      sha_.Update(data_, size_);
+      done_.release();
+    }
+  }
+
+  Sha256 sha_;
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+  bool stop_ = false;
+  bool busy_ = false;  // used by the reading thread only
+  std::binary_semaphore go_{0}, done_{0};
+  std::thread worker_;  // last: starts once the rest is built
 };
 
 class Parser {
@@ -112,7 +180,8 @@ class Parser {
                                      : "expected a header row naming the columns, found only "
                                        "comments and blank lines");
     }
-    if (out_.rows() == 0) {
+    for (auto& col : out_.values) col.resize(rows_);  // drop the unused end of the last block
+    if (rows_ == 0) {
       throw InputError({.file = name_, .line = out_.header_line},
                        "expected at least one data row after the header");
     }
@@ -120,36 +189,62 @@ class Parser {
 
   std::int64_t line_no() const { return line_no_; }
   bool has_header() const { return out_.header_line != 0; }
+  std::size_t rows() const { return rows_; }
+
+  // Sizes the columns' capacity once, so that a large file is not copied by vector growth.
+  void Reserve(std::size_t rows) {
+    for (std::size_t c = 0; c < out_.values.size(); ++c) {
+      out_.values[c].reserve(rows);
+      dst_[c] = out_.values[c].data();
+    }
+  }
+
+  // Parses rows from `p` while they take the fast path; returns where it stopped: `end`, or
+  // the start of a line for Line(). [p, end) holds whole lines.
+  const char* FastRows(const char* p, const char* end) {
+    while (p < end) {
+      const char first = *p;
+      if (first == '#' || first == '\n' || first == '\r') return p;
+      const char* next = FastRow(p);
+      if (next == nullptr) return p;
+      p = next;
+    }
+    return p;
+  }
+
+ private:
 
   // The common case, a row of plain numbers, in one pass over `p`, which holds whole lines:
-  // the row's '\n' is there to stop every scan.
-  // Returns the start of the next line, or nullptr (nothing consumed or stored) when the
-  // row needs the general path: a missing value, quotes, an error, an unusual number.
+  // the row's '\n' is there to stop every scan. Values go straight into the columns; a row
+  // counts only once it has all parsed.
+  // Returns the start of the next line, or nullptr (no row stored) when the row needs the
+  // general path: a missing value, quotes, an error, an unusual number.
   const char* FastRow(const char* p) {
+    if (rows_ == room_) [[unlikely]] Grow();
     const char delimiter = options_.delimiter;
-    for (std::size_t f = 0; f < n_fields_; ++f) {
-      while (*p == ' ' || *p == '\t') ++p;
+    for (std::size_t f = 0;; ++f) {
+      // One test for the common case: a number starts above ' ', blanks and '\n' do not.
+      if (static_cast<unsigned char>(*p) <= ' ') p = SkipBlanks(p);
       const int slot = slot_of_field_[f];
       if (slot >= 0) {
-        p = ParseFastDecimal(p, row_[slot]);
+        p = ParseFastDecimal(p, dst_[slot][rows_]);
         if (p == nullptr) return nullptr;
-        while (*p == ' ' || *p == '\t') ++p;
+        if (static_cast<unsigned char>(*p) <= ' ' && *p != '\n') p = SkipBlanks(p);
       } else {
         while (*p != delimiter && *p != '\n') ++p;
       }
-      if (f + 1 < n_fields_) {
-        if (*p != delimiter) return nullptr;
-        ++p;
-      }
+      if (f + 1 == n_fields_) break;
+      if (*p != delimiter) return nullptr;
+      ++p;
     }
     if (*p == '\r') ++p;
     if (*p != '\n') return nullptr;
     ++line_no_;
     if (skipped_) {
-      out_.line_runs.emplace_back(out_.values.front().size(), line_no_);
+      out_.line_runs.emplace_back(rows_, line_no_);
       skipped_ = false;
     }
-    for (std::size_t c = 0; c < row_.size(); ++c) out_.values[c].push_back(row_[c]);
+    ++rows_;
     return p + 1;
   }
 
@@ -165,7 +260,7 @@ class Parser {
       pos = end + 1;
     }
     n_fields_ = fields.size();
-    row_.assign(requested_.size(), 0.0);
+    dst_.assign(requested_.size(), nullptr);
     std::string all;
     for (const std::string& f : fields) all += (all.empty() ? "" : ", ") + f;
     slot_of_field_.assign(n_fields_, -1);
@@ -187,9 +282,9 @@ class Parser {
   }
 
   void Row(std::string_view line) {
-    const std::size_t row = out_.values.front().size();
+    if (rows_ == room_) Grow();
     if (skipped_) {
-      out_.line_runs.emplace_back(row, line_no_);
+      out_.line_runs.emplace_back(rows_, line_no_);
       skipped_ = false;
     }
     std::size_t field = 0, pos = 0;
@@ -210,6 +305,19 @@ class Parser {
                        "malformed row: expected " + std::to_string(n_fields_) +
                            " fields as in the header, found " + std::to_string(field));
     }
+    ++rows_;
+  }
+
+  // Makes room for kBlockRows more rows; within the reserved capacity, so no copy.
+  void Grow() {
+    std::size_t want = room_ + kBlockRows;
+    const std::size_t capacity = out_.values.empty() ? 0 : out_.values.front().capacity();
+    if (room_ < capacity && want > capacity) want = capacity;
+    for (std::size_t c = 0; c < out_.values.size(); ++c) {
+      out_.values[c].resize(want);
+      dst_[c] = out_.values[c].data();
+    }
+    room_ = want;
   }
 
   void Value(int slot, int field, std::string_view text) {
@@ -217,7 +325,7 @@ class Parser {
     while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
     while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
     if (s.empty() || s == "NA") {
-      out_.values[slot].push_back(kMissing);
+      dst_[slot][rows_] = kMissing;
       return;
     }
     const char* first = s.data();
@@ -234,7 +342,7 @@ class Parser {
                            Printable(s) + "\""
                      : "expected a number, got \"" + Printable(s) + "\"");
     }
-    out_.values[slot].push_back(v);
+    dst_[slot][rows_] = v;
   }
 
   [[noreturn]] void Bad(int slot, int field, const std::string& problem) {
@@ -250,7 +358,9 @@ class Parser {
   std::int64_t line_no_ = 0;
   std::size_t n_fields_ = 0;
   std::vector<int> slot_of_field_;  // field index -> requested column, or -1
-  std::vector<double> row_;          // FastRow's values before they are stored
+  std::vector<double*> dst_;         // each requested column's data
+  std::size_t rows_ = 0;             // rows stored
+  std::size_t room_ = 0;             // rows the columns are sized for (>= rows_)
   bool skipped_ = true;
 };
 
@@ -279,27 +389,29 @@ CsvColumns ReadCsvColumns(const std::filesystem::path& path, const std::string& 
   if (!file) throw InputError({.file = display_name}, "expected a readable data file");
   out.bytes = std::filesystem::file_size(path, ec);
 
-  std::unique_ptr<Sha256> hash;
-  if (options.hash) hash = std::make_unique<Sha256>();
   Parser parser(display_name, columns, options, out);
 
-  std::vector<char> buf(std::max<std::size_t>(options.chunk_bytes, 4096));
+  std::size_t size = std::max<std::size_t>(options.chunk_bytes, 4096);
+  std::vector<char> buf(size);
+  std::unique_ptr<BackgroundHash> hash;  // after buf: destroyed (and waited for) first
+  if (options.hash) hash = std::make_unique<BackgroundHash>();
   std::size_t kept = 0;  // bytes of an unfinished line carried at the front of buf
   std::uint64_t consumed = 0;
   bool reserved = false;
   while (true) {
-    if (kept == buf.size()) {
-      if (buf.size() >= kMaxLineBytes) {
+    if (kept == size) {
+      if (size >= kMaxLineBytes) {
         throw InputError({.file = display_name, .line = parser.line_no() + 1},
                          "expected lines shorter than 16 MiB (is this a text file?)");
       }
-      buf.resize(buf.size() * 2);
+      size *= 2;
+      buf.resize(size);
     }
-    const std::size_t got = std::fread(buf.data() + kept, 1, buf.size() - kept, file.get());
+    const std::size_t got = std::fread(buf.data() + kept, 1, size - kept, file.get());
     if (got == 0 && std::ferror(file.get())) {
       throw InputError({.file = display_name}, "read error");
     }
-    if (hash && got > 0) hash->Update(buf.data() + kept, got);
+    if (hash && got > 0) hash->Start(buf.data() + kept, got);
     const std::size_t avail = kept + got;
     const bool eof = got == 0;
     // Only whole lines are parsed; the unfinished last line waits for the next read.
@@ -307,12 +419,9 @@ CsvColumns ReadCsvColumns(const std::filesystem::path& path, const std::string& 
     const std::size_t whole = last_nl ? static_cast<const char*>(last_nl) - buf.data() + 1 : 0;
     std::size_t start = 0;
     while (start < whole) {
-      const char first = buf[start];
-      if (parser.has_header() && first != '#' && first != '\n' && first != '\r') {
-        if (const char* next = parser.FastRow(buf.data() + start)) {
-          start = static_cast<std::size_t>(next - buf.data());
-          continue;
-        }
+      if (parser.has_header()) {
+        start = static_cast<std::size_t>(parser.FastRows(buf.data() + start, buf.data() + whole) - buf.data());
+        if (start == whole) break;
       }
       const void* nl = std::memchr(buf.data() + start, '\n', whole - start);
       const std::size_t end = static_cast<const char*>(nl) - buf.data();
@@ -326,13 +435,14 @@ CsvColumns ReadCsvColumns(const std::filesystem::path& path, const std::string& 
     consumed += start;
     // Size the columns once from the first chunk's bytes per row, so that a large file is
     // not copied by repeated vector growth (peak memory stays near the parsed doubles).
-    if (!reserved && out.rows() > 0 && consumed > 0 && out.bytes > consumed) {
-      const double bytes_per_row = static_cast<double>(consumed) / static_cast<double>(out.rows());
+    if (!reserved && parser.rows() > 0 && consumed > 0 && out.bytes > consumed) {
+      const double bytes_per_row = static_cast<double>(consumed) / static_cast<double>(parser.rows());
       const auto estimate = static_cast<std::size_t>(1.05 * static_cast<double>(out.bytes) / bytes_per_row) + 16;
-      for (auto& col : out.values) col.reserve(estimate);
+      parser.Reserve(estimate);
       reserved = true;
     }
     kept = avail - start;
+    if (hash) hash->Wait();  // the hash thread reads buf until then
     std::memmove(buf.data(), buf.data() + start, kept);
   }
   parser.Finish();

@@ -14,21 +14,9 @@ constexpr int kFitsFormatVersion = 1;
 
 Json Pair(const std::array<double, 2>& p) { return Json::array({p[0], p[1]}); }
 
-template <typename T>
-T Get(const Json& j, const char* key, const std::string& file, const std::string& where) {
-  if (!j.contains(key)) {
-    throw InputError({.file = file, .field = where + key}, "expected this member");
-  }
-  try {
-    return j.at(key).get<T>();
-  } catch (const Json::exception&) {
-    throw InputError({.file = file, .field = where + key}, "has the wrong type");
-  }
-}
-
 std::array<double, 2> GetPair(const Json& j, const char* key, const std::string& file,
                               const std::string& where) {
-  const auto v = Get<std::vector<double>>(j, key, file, where);
+  const auto v = JsonMember<std::vector<double>>(j, key, file, where);
   if (v.size() != 2) {
     throw InputError({.file = file, .field = where + key}, "expected a pair [low, high]");
   }
@@ -152,79 +140,79 @@ Json ToJson(const RoughnessFit& f) {
 RoughnessFit RoughnessFitFromJson(const Json& j, const std::string& file) {
   RoughnessFit f;
   const std::string w = "fits[].";
-  const auto q = ParseQuantity(Get<std::string>(j, "quantity", file, w));
+  const auto q = ParseQuantity(JsonMember<std::string>(j, "quantity", file, w));
   if (!q) throw InputError({.file = file, .field = w + "quantity"}, "expected " + AllQuantityNames());
   f.quantity = *q;
-  f.channel = Get<std::string>(j, "channel", file, w);
-  f.source = Get<std::string>(j, "source", file, w);
-  f.estimated = Get<bool>(j, "estimated", file, w);
+  f.channel = JsonMember<std::string>(j, "channel", file, w);
+  f.source = JsonMember<std::string>(j, "source", file, w);
+  f.estimated = JsonMember<bool>(j, "estimated", file, w);
   if (f.estimated) {
-    f.estimated_from = Get<std::string>(j, "estimated_from", file, w);
-    f.estimate_factor = Get<double>(j, "estimate_factor", file, w);
+    f.estimated_from = JsonMember<std::string>(j, "estimated_from", file, w);
+    f.estimate_factor = JsonMember<double>(j, "estimate_factor", file, w);
   }
-  const std::string law = Get<std::string>(j, "law", file, w);
+  const std::string law = JsonMember<std::string>(j, "law", file, w);
   if (law == "power") f.law = RoughnessLaw::kPower;
   else if (law == "broken") f.law = RoughnessLaw::kBroken;
   else throw InputError({.file = file, .field = w + "law"}, "expected power | broken");
-  f.method = Get<std::string>(j, "method", file, w);
-  f.n = Get<double>(j, "n", file, w);
-  const std::string mode = Get<std::string>(j, "n_mode", file, w);
+  f.method = JsonMember<std::string>(j, "method", file, w);
+  f.n = JsonMember<double>(j, "n", file, w);
+  const std::string mode = JsonMember<std::string>(j, "n_mode", file, w);
   if (mode == "fixed") f.exponent_mode = ExponentMode::kFixed;
   else if (mode == "free") f.exponent_mode = ExponentMode::kFree;
   else if (mode == "selected") f.exponent_mode = ExponentMode::kSelected;
   else throw InputError({.file = file, .field = w + "n_mode"}, "expected fixed | free | selected");
   f.n_ci95 = GetOptionalPair(j, "n_ci95", file, w);
-  f.a = Get<double>(j, "A", file, w);
+  f.a = JsonMember<double>(j, "A", file, w);
   if (!(f.a > 0) || !std::isfinite(f.a)) {
     throw InputError({.file = file, .field = w + "A"}, "expected a finite value > 0");
   }
   f.a_ci95 = GetPair(j, "A_ci95", file, w);
-  f.a_ci_method = Get<std::string>(j, "A_ci_method", file, w);
+  f.a_ci_method = JsonMember<std::string>(j, "A_ci_method", file, w);
   if (j.contains("break_cpm") && !j.at("break_cpm").is_null()) {
-    f.break_cpm = Get<double>(j, "break_cpm", file, w);
+    f.break_cpm = JsonMember<double>(j, "break_cpm", file, w);
   }
-  f.break_fitted = Get<bool>(j, "break_fitted", file, w);
+  f.break_fitted = JsonMember<bool>(j, "break_fitted", file, w);
   f.break_ci95 = GetOptionalPair(j, "break_ci95", file, w);
   if (f.law == RoughnessLaw::kBroken && !f.break_cpm) {
     throw InputError({.file = file, .field = w + "break_cpm"}, "expected a number for a broken law");
   }
   f.band_cpm = GetPair(j, "band_cpm", file, w);
   f.bins_cpm = GetPair(j, "bins_cpm", file, w);
-  f.bins = Get<std::int64_t>(j, "bins", file, w);
-  f.dof = Get<double>(j, "dof", file, w);
-  f.bin_variance_inflation = Get<double>(j, "bin_variance_inflation", file, w);
-  f.log_likelihood = Get<double>(j, "log_likelihood", file, w);
-  const Json candidates = Get<Json>(j, "candidate_log_likelihood", file, w);
+  f.bins = JsonMember<std::int64_t>(j, "bins", file, w);
+  f.dof = JsonMember<double>(j, "dof", file, w);
+  f.bin_variance_inflation = JsonMember<double>(j, "bin_variance_inflation", file, w);
+  f.log_likelihood = JsonMember<double>(j, "log_likelihood", file, w);
+  const Json candidates = JsonMember<Json>(j, "candidate_log_likelihood", file, w);
   for (const auto& [key, value] : candidates.items()) {
     f.candidate_log_likelihood.emplace_back(std::stoi(key), value.get<double>());
   }
-  const Json g = Get<Json>(j, "goodness_of_fit", file, w);
+  const Json g = JsonMember<Json>(j, "goodness_of_fit", file, w);
   const std::string wg = w + "goodness_of_fit.";
-  f.goodness.dispersion_index = Get<double>(g, "dispersion_index", file, wg);
-  f.goodness.ks_statistic = Get<double>(g, "ks_statistic", file, wg);
-  f.goodness.ks_p_value = Get<double>(g, "ks_p_value", file, wg);
-  f.goodness.residual_lag1_correlation = Get<double>(g, "residual_lag1_correlation", file, wg);
-  f.goodness.fraction_outside_90 = Get<double>(g, "fraction_outside_90", file, wg);
+  f.goodness.dispersion_index = JsonMember<double>(g, "dispersion_index", file, wg);
+  f.goodness.ks_statistic = JsonMember<double>(g, "ks_statistic", file, wg);
+  f.goodness.ks_p_value = JsonMember<double>(g, "ks_p_value", file, wg);
+  f.goodness.residual_lag1_correlation = JsonMember<double>(g, "residual_lag1_correlation", file, wg);
+  f.goodness.fraction_outside_90 = JsonMember<double>(g, "fraction_outside_90", file, wg);
   const std::string wc = w + "comparisons[].";
-  for (const Json& c : Get<Json>(j, "comparisons", file, w)) {
+  for (const Json& c : JsonMember<Json>(j, "comparisons", file, w)) {
     ReferenceComparison rc;
-    rc.id = Get<std::string>(c, "id", file, wc);
-    rc.label = Get<std::string>(c, "label", file, wc);
-    rc.citation = Get<std::string>(c, "citation", file, wc);
-    rc.file = Get<std::string>(c, "file", file, wc);
-    rc.confirmed = Get<bool>(c, "confirmed", file, wc);
-    rc.estimate = Get<bool>(c, "reference_is_estimate", file, wc);
-    rc.comparable = Get<bool>(c, "comparable", file, wc);
-    rc.shape_spread = Get<double>(c, "shape_spread", file, wc);
+    rc.id = JsonMember<std::string>(c, "id", file, wc);
+    rc.label = JsonMember<std::string>(c, "label", file, wc);
+    rc.citation = JsonMember<std::string>(c, "citation", file, wc);
+    rc.file = JsonMember<std::string>(c, "file", file, wc);
+    rc.confirmed = JsonMember<bool>(c, "confirmed", file, wc);
+    rc.estimate = JsonMember<bool>(c, "reference_is_estimate", file, wc);
+    rc.comparable = JsonMember<bool>(c, "comparable", file, wc);
+    rc.shape_spread = JsonMember<double>(c, "shape_spread", file, wc);
     if (rc.comparable) {
-      rc.a_reference = Get<double>(c, "A_reference", file, wc);
-      rc.ratio = Get<double>(c, "ratio", file, wc);
+      rc.a_reference = JsonMember<double>(c, "A_reference", file, wc);
+      rc.ratio = JsonMember<double>(c, "ratio", file, wc);
     } else {
-      rc.reason = Get<std::string>(c, "reason", file, wc);
+      rc.reason = JsonMember<std::string>(c, "reason", file, wc);
     }
     f.comparisons.push_back(std::move(rc));
   }
-  f.notes = Get<std::vector<std::string>>(j, "notes", file, w);
+  f.notes = JsonMember<std::vector<std::string>>(j, "notes", file, w);
   return f;
 }
 
@@ -248,25 +236,18 @@ std::string WriteFitsArtefact(const std::filesystem::path& dir, const FitsArtefa
 
 FitsArtefact ReadFitsArtefact(const std::filesystem::path& json_path) {
   const std::string file = json_path.string();
-  std::ifstream in(json_path);
-  if (!in) throw InputError({.file = file}, "expected a readable fits.json");
-  Json j;
-  try {
-    j = Json::parse(in);
-  } catch (const Json::parse_error& e) {
-    throw InputError({.file = file}, std::string("expected valid JSON: ") + e.what());
-  }
-  if (Get<std::string>(j, "artefact", file, "") != kFitsArtefact) {
+  const Json j = ReadJsonFile(json_path);
+  if (JsonMember<std::string>(j, "artefact", file, "") != kFitsArtefact) {
     throw InputError({.file = file, .field = "artefact"}, std::string("expected ") + kFitsArtefact);
   }
-  if (Get<int>(j, "format_version", file, "") != kFitsFormatVersion) {
+  if (JsonMember<int>(j, "format_version", file, "") != kFitsFormatVersion) {
     throw InputError({.file = file, .field = "format_version"},
                      "expected " + std::to_string(kFitsFormatVersion));
   }
   FitsArtefact a;
-  a.survey = SurveyInfoFromJson(Get<Json>(j, "survey", file, ""), file);
-  for (const Json& f : Get<Json>(j, "fits", file, "")) a.fits.push_back(RoughnessFitFromJson(f, file));
-  a.warnings = Get<std::vector<std::string>>(j, "warnings", file, "");
+  a.survey = SurveyInfoFromJson(JsonMember<Json>(j, "survey", file, ""), file);
+  for (const Json& f : JsonMember<Json>(j, "fits", file, "")) a.fits.push_back(RoughnessFitFromJson(f, file));
+  a.warnings = JsonMember<std::vector<std::string>>(j, "warnings", file, "");
   a.provenance = j.value("provenance", Json::object());
   return a;
 }

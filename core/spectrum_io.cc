@@ -13,28 +13,6 @@ namespace {
 constexpr const char* kSpectrumArtefact = "trackride.spectrum";
 constexpr int kFormatVersion = 1;
 
-Json ReadJson(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError({.file = path.string()}, "expected a readable JSON file");
-  try {
-    return Json::parse(in);
-  } catch (const Json::parse_error& e) {
-    throw InputError({.file = path.string()}, std::string("expected valid JSON: ") + e.what());
-  }
-}
-
-template <typename T>
-T Get(const Json& j, const char* key, const std::string& file, const std::string& prefix = "") {
-  if (!j.is_object() || !j.contains(key)) {
-    throw InputError({.file = file, .field = prefix + key}, "expected this member");
-  }
-  try {
-    return j.at(key).get<T>();
-  } catch (const Json::exception&) {
-    throw InputError({.file = file, .field = prefix + key}, "has the wrong type");
-  }
-}
-
 // A value that could not be computed (NaN, e.g. an inverted density at a masked bin) is
 // written as an empty field, never as a number.
 void AppendValue(std::string& out, double v) {
@@ -190,55 +168,55 @@ std::string WriteSpectrumArtefact(const std::filesystem::path& dir, const Spectr
 
 SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
   const std::string file = json_path.string();
-  const Json j = ReadJson(json_path);
+  const Json j = ReadJsonFile(json_path);
   if (!j.is_object() || j.value("artefact", "") != kSpectrumArtefact) {
     throw InputError({.file = file, .field = "artefact"},
                      std::string("expected \"") + kSpectrumArtefact +
                          "\" (is this an output of trackride psd or invert?)");
   }
-  if (Get<int>(j, "format_version", file) != kFormatVersion) {
+  if (JsonMember<int>(j, "format_version", file) != kFormatVersion) {
     throw InputError({.file = file, .field = "format_version"},
                      "expected " + std::to_string(kFormatVersion));
   }
   SpectrumArtefact a;
-  a.survey = SurveyInfoFromJson(Get<Json>(j, "survey", file), file);
+  a.survey = SurveyInfoFromJson(JsonMember<Json>(j, "survey", file), file);
 
-  const Json ch = Get<Json>(j, "channel", file);
+  const Json ch = JsonMember<Json>(j, "channel", file);
   Channel& c = a.channel;
-  c.name = Get<std::string>(ch, "name", file, "channel.");
-  const auto cq = ParseQuantity(Get<std::string>(ch, "quantity", file, "channel."));
-  const auto ci = ParseInstrument(Get<std::string>(ch, "instrument", file, "channel."));
+  c.name = JsonMember<std::string>(ch, "name", file, "channel.");
+  const auto cq = ParseQuantity(JsonMember<std::string>(ch, "quantity", file, "channel."));
+  const auto ci = ParseInstrument(JsonMember<std::string>(ch, "instrument", file, "channel."));
   if (!cq) throw InputError({.file = file, .field = "channel.quantity"}, "expected " + AllQuantityNames());
   if (!ci) throw InputError({.file = file, .field = "channel.instrument"}, "expected " + AllInstrumentNames());
   c.quantity = *cq;
   c.instrument = *ci;
-  c.format = Get<std::string>(ch, "format", file, "channel.");
-  c.source_axis = Get<std::string>(ch, "source_axis", file, "channel.");
-  c.spacing_m = Get<double>(ch, "spacing_m", file, "channel.");
-  if (ch.contains("half_base_m")) c.half_base_m = Get<double>(ch, "half_base_m", file, "channel.");
-  if (ch.contains("speed_mps")) c.speed_mps = Get<double>(ch, "speed_mps", file, "channel.");
+  c.format = JsonMember<std::string>(ch, "format", file, "channel.");
+  c.source_axis = JsonMember<std::string>(ch, "source_axis", file, "channel.");
+  c.spacing_m = JsonMember<double>(ch, "spacing_m", file, "channel.");
+  if (ch.contains("half_base_m")) c.half_base_m = JsonMember<double>(ch, "half_base_m", file, "channel.");
+  if (ch.contains("speed_mps")) c.speed_mps = JsonMember<double>(ch, "speed_mps", file, "channel.");
   if (ch.contains("segments")) {
     for (const Json& seg : ch.at("segments")) {
-      c.segments.push_back({Get<double>(seg, "start_m", file, "channel.segments."), {}});
-      a.segment_samples.push_back(Get<std::size_t>(seg, "samples", file, "channel.segments."));
+      c.segments.push_back({JsonMember<double>(seg, "start_m", file, "channel.segments."), {}});
+      a.segment_samples.push_back(JsonMember<std::size_t>(seg, "samples", file, "channel.segments."));
     }
   }
 
-  const Json sp = Get<Json>(j, "spectrum", file);
+  const Json sp = JsonMember<Json>(j, "spectrum", file);
   Spectrum& s = a.spectrum;
-  s.name = Get<std::string>(sp, "name", file, "spectrum.");
-  const auto q = ParseQuantity(Get<std::string>(sp, "quantity", file, "spectrum."));
-  const auto ins = ParseInstrument(Get<std::string>(sp, "instrument", file, "spectrum."));
+  s.name = JsonMember<std::string>(sp, "name", file, "spectrum.");
+  const auto q = ParseQuantity(JsonMember<std::string>(sp, "quantity", file, "spectrum."));
+  const auto ins = ParseInstrument(JsonMember<std::string>(sp, "instrument", file, "spectrum."));
   if (!q) throw InputError({.file = file, .field = "spectrum.quantity"}, "expected " + AllQuantityNames());
   if (!ins) throw InputError({.file = file, .field = "spectrum.instrument"}, "expected " + AllInstrumentNames());
   s.quantity = *q;
   s.instrument = *ins;
-  s.domain = Get<std::string>(sp, "domain", file, "spectrum.");
+  s.domain = JsonMember<std::string>(sp, "domain", file, "spectrum.");
   if (s.domain != "measured" && s.domain != "track") {
     throw InputError({.file = file, .field = "spectrum.domain"}, "expected \"measured\" or \"track\"");
   }
-  s.value_unit = Get<std::string>(sp, "value_unit", file, "spectrum.");
-  const std::string fu = Get<std::string>(sp, "frequency_unit", file, "spectrum.");
+  s.value_unit = JsonMember<std::string>(sp, "value_unit", file, "spectrum.");
+  const std::string fu = JsonMember<std::string>(sp, "frequency_unit", file, "spectrum.");
   if (fu == "cycles/m") {
     s.frequency_unit = FrequencyUnit::kCyclesPerMetre;
   } else if (fu == "Hz") {
@@ -246,19 +224,19 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
   } else {
     throw InputError({.file = file, .field = "spectrum.frequency_unit"}, "expected \"cycles/m\" or \"Hz\"");
   }
-  s.bin_width = Get<double>(sp, "bin_width", file, "spectrum.");
+  s.bin_width = JsonMember<double>(sp, "bin_width", file, "spectrum.");
   if (!(s.bin_width > 0)) throw InputError({.file = file, .field = "spectrum.bin_width"}, "expected > 0");
-  const auto bins = Get<std::size_t>(sp, "bins", file, "spectrum.");
-  if (sp.contains("confidence_level")) s.confidence_level = Get<double>(sp, "confidence_level", file, "spectrum.");
+  const auto bins = JsonMember<std::size_t>(sp, "bins", file, "spectrum.");
+  if (sp.contains("confidence_level")) s.confidence_level = JsonMember<double>(sp, "confidence_level", file, "spectrum.");
   a.estimation = j.value("estimation", Json::object());
   a.provenance = j.value("provenance", Json::object());
 
   // The columns the JSON lists, standard ones first; extra ones become extra_columns.
   std::vector<std::string> names;
   std::vector<std::string> units;
-  for (const Json& col : Get<Json>(j, "columns", file)) {
-    names.push_back(Get<std::string>(col, "name", file, "columns."));
-    units.push_back(Get<std::string>(col, "unit", file, "columns."));
+  for (const Json& col : JsonMember<Json>(j, "columns", file)) {
+    names.push_back(JsonMember<std::string>(col, "name", file, "columns."));
+    units.push_back(JsonMember<std::string>(col, "unit", file, "columns."));
   }
   const bool limits = names.size() >= 5 && names[3] == "lower" && names[4] == "upper";
   const std::vector<std::string> standard = StandardColumns(s, limits);
@@ -270,7 +248,7 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
     }
   }
 
-  const std::filesystem::path csv_path = json_path.parent_path() / Get<std::string>(j, "csv", file);
+  const std::filesystem::path csv_path = json_path.parent_path() / JsonMember<std::string>(j, "csv", file);
   const std::string csv_file = csv_path.string();
   const CsvColumns cols = ReadCsvColumns(csv_path, csv_file, names);
   if (cols.rows() != bins) {
