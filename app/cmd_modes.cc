@@ -54,7 +54,16 @@ int RunModes(const std::vector<std::string>& args) {
       crit = vehicle_response::CriticalSpeed(s, co);
     }
     if (cl.values["json"].as<bool>()) {
-      std::cout << vehicle_response::ToJson(s, modes, crit).dump(2) << '\n';
+      Json j = vehicle_response::ToJson(s, modes, crit);
+      Provenance p;
+      p.command = "modes";
+      p.options = {{"vehicle", cl.values["vehicle"].as<std::string>()}};
+      if (speed) p.options["speed_mph"] = cl.values["speed-mph"].as<double>();
+      p.options["critical_speed"] = crit.has_value();
+      if (crit) p.options["v_max_mph"] = cl.values["v-max-mph"].as<double>();
+      p.inputs.push_back(vehicle_response::VehicleInputFile(cl.values["vehicle"].as<std::string>()));
+      j["provenance"] = ToJson(p);
+      std::cout << j.dump(2) << '\n';
     } else {
       std::cout << vehicle_response::FormatText(s, modes, crit);
     }

@@ -42,6 +42,10 @@ int RunRespond(const std::vector<std::string>& args) {
     const auto s = vehicle_response::Assemble(v);
     const double mph = cl.values["speed-mph"].as<double>();
     if (!(mph > 0 && mph <= 224)) throw OptionError("--speed-mph", "must be in (0, 224] mph");
+    // Every JSON output carries its provenance: the vehicle file (path as given, SHA-256) and the
+    // options that shaped the result.
+    const std::string vehicle_arg = cl.values["vehicle"].as<std::string>();
+    const InputFile vehicle_file = vehicle_response::VehicleInputFile(vehicle_arg);
     if (cl.values.count("step-rail-mm")) {
       if (v.plane != vehicle_response::Plane::kVertical) throw OptionError("--step-rail-mm", "needs a vertical model");
       vehicle_response::StepOptions so;
@@ -81,6 +85,12 @@ int RunRespond(const std::vector<std::string>& args) {
       j["time_s"] = t;
       j["outputs"] = outs;
       j["quality"] = {{"rk4_steps", r.steps}};
+      Provenance p;
+      p.command = "respond";
+      p.options = {{"vehicle", vehicle_arg}, {"speed_mph", mph}, {"step_rail_mm", cl.values["step-rail-mm"].as<double>()},
+                   {"duration_s", so.duration_s}, {"dt_s", so.dt_s}, {"sample_s", sample}};
+      p.inputs.push_back(vehicle_file);
+      j["provenance"] = ToJson(p);
       if (cl.values["json"].as<bool>()) {
         std::cout << j.dump(2) << '\n';
       } else {
@@ -110,7 +120,16 @@ int RunRespond(const std::vector<std::string>& args) {
       }
       const auto t = vehicle_response::Transfer(s, g, MphToMps(mph), law ? &*law : nullptr);
       if (cl.values["json"].as<bool>()) {
-        std::cout << vehicle_response::ToJson(t).dump(2) << '\n';
+        Json j = vehicle_response::ToJson(t);
+        Provenance p;
+        p.command = "respond";
+        p.options = {{"vehicle", vehicle_arg}, {"speed_mph", mph}, {"transfer", true},
+                     {"f_min_hz", g.f_min_hz}, {"f_max_hz", g.f_max_hz}, {"step_hz", g.step_hz},
+                     {"linear", cl.values["linear"].as<bool>()}};
+        if (cl.values.count("input")) p.options["input"] = cl.values["input"].as<std::string>();
+        p.inputs.push_back(vehicle_file);
+        j["provenance"] = ToJson(p);
+        std::cout << j.dump(2) << '\n';
       } else {
         std::cout << vehicle_response::FormatText(t);
       }
@@ -147,9 +166,10 @@ int RunRespond(const std::vector<std::string>& args) {
       Json j = vehicle_response::ToJson(r);
       Provenance p;
       p.command = "respond";
-      p.options = {{"vehicle", cl.values["vehicle"].as<std::string>()}, {"speed_mph", mph}, {"bands", bands},
+      p.options = {{"vehicle", vehicle_arg}, {"speed_mph", mph}, {"bands", bands},
                    {"points_per_band", o.bands.points_per_band}, {"linear", o.linear_only}};
       if (cl.values.count("input")) p.options["input"] = cl.values["input"].as<std::string>();
+      p.inputs.push_back(vehicle_file);
       if (!spectrum_hash.empty()) p.inputs.push_back({cl.values["spectrum"].as<std::string>(), spectrum_hash});
       j["provenance"] = ToJson(p);
       std::cout << j.dump(2) << '\n';

@@ -147,6 +147,13 @@ struct Builder {
       if (gq.cwiseAbs().maxCoeff() == 0) {
         Fail(e.line, f, "neither end is on a body (an element between inputs or ground moves nothing)");
       }
+      if (e.inertance > 0 && gu.cwiseAbs().maxCoeff() != 0) {
+        Fail(e.line, f + ".inertance",
+             "an inertance cannot end on an input (eq 2.33 has no s^2 term on the track side); "
+             "expected it between bodies or from a body to ground");
+      }
+      // Inertance: kinetic energy b delta'^2 / 2 gives M += b gq gq^T.
+      s.M += e.inertance * gq * gq.transpose();
       double k = e.stiffness;
       // Track resilience in series with a spring on a wheel input (thesis §6.2.1, §7.2.1).
       for (int j = 0; j < p; ++j) {

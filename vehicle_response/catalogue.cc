@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <stdexcept>
 
 #include "core/error.h"
 
@@ -45,6 +46,17 @@ Vehicle LoadVehicle(const std::string& s, const std::string& option) {
   for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
   throw InputError(InputLocation{.field = option},
                    "\"" + s + "\" is neither a vehicle file nor a catalogue name; expected one of " + list);
+}
+
+InputFile VehicleInputFile(const std::string& s, const std::string& option) {
+  std::error_code ec;
+  if (fs::is_regular_file(s, ec)) return InputFile{s, Sha256File(s)};
+  const auto names = CatalogueNames();
+  if (std::find(names.begin(), names.end(), s) != names.end()) {
+    return InputFile{"catalogue/" + s + ".toml", Sha256File(fs::path(CatalogueDir()) / (s + ".toml"))};
+  }
+  LoadVehicle(s, option);  // throws the error naming the catalogue
+  throw std::logic_error("VehicleInputFile: " + s + " neither a file nor a catalogue name");
 }
 
 }  // namespace trackride::vehicle_response

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/artefact.h"
 #include "vehicle_response/vehicle.h"
 
 namespace trackride::vehicle_response {
@@ -18,5 +19,9 @@ std::vector<std::string> CatalogueNames();
 Vehicle LoadVehicle(const std::string& name_or_path, const std::string& option = "VEHICLE");
 // Whether LoadVehicle would read the catalogue (true) or a user's file (false).
 bool IsCatalogueName(const std::string& name_or_path);
+// The provenance entry of the vehicle file LoadVehicle(name_or_path) reads: its path as given
+// (a catalogue entry as "catalogue/NAME.toml", never an absolute path) and the SHA-256 of its
+// bytes. Throws InputError as LoadVehicle does.
+InputFile VehicleInputFile(const std::string& name_or_path, const std::string& option = "VEHICLE");
 
 }  // namespace trackride::vehicle_response

@@ -443,6 +443,12 @@ std::string ValidationMarkdown() {
          "and 7000 in eq 7.1). The -10 % of the highest mode (thesis 'bogie pitch' 5.3 Hz, model 4.75 Hz,\n"
          "dominated by the cab's pitch) is not explained: no parameter of eq 7.1 was changed to reach it.\n\n";
 
+  out << "## Unit train lateral cab model (§7.5, eq 7.2-7.5)\n\n"
+         "Not in the catalogue, so not validated here: the thesis states no resonance for it (no table; §7.5.4\n"
+         "speaks only of a \"sharp peak at a very low frequency\" and of drop-outs at f = NV/4b, eq 7.11), and the\n"
+         "car-body's lateral reference cannot be read without the missing Fig 7.13. The reconstruction of its\n"
+         "parts and what is missing are in docs/vehicles.md (errata 22-25 in docs/errata.md).\n\n";
+
   // Two-axle closed form (eq 2.28 with erratum 1).
   {
     const LinearSystem s = Assemble(LoadVehicle("two_axle_car"));

@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <boost/math/tools/roots.hpp>
@@ -306,7 +307,8 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<doubl
 namespace {
 Eigen::MatrixXd StateMatrix(const LinearSystem& s, const Eigen::MatrixXd& l) {
   const int n = s.n();
-  const Eigen::MatrixXd minv = s.M.diagonal().cwiseInverse().asDiagonal();
+  // M is diagonal unless an inertance couples DOFs; it is symmetric positive definite.
+  const Eigen::MatrixXd minv = s.M.ldlt().solve(Eigen::MatrixXd::Identity(n, n));
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2 * n, 2 * n);
   a.topRightCorner(n, n).setIdentity();
   a.bottomLeftCorner(n, n) = -minv * s.K;
@@ -432,8 +434,9 @@ StepResponse ComputeStepResponse(const LinearSystem& s, const StepOptions& o) {
   o.Validate();
   const int n = s.n(), p = s.p();
   const Eigen::MatrixXd l = DampingAt(s, o.speed_mps);
-  const Eigen::VectorXd minv = s.M.diagonal().cwiseInverse();
-  const Eigen::MatrixXd mc = minv.asDiagonal() * s.C;
+  // M is diagonal unless an inertance couples DOFs; it is symmetric positive definite.
+  const Eigen::MatrixXd minv = s.M.ldlt().solve(Eigen::MatrixXd::Identity(n, n));
+  const Eigen::MatrixXd mc = minv * s.C;
   Eigen::MatrixXd g, gu;
   OutputMatrices(s, g, gu);
   std::vector<double> events;
@@ -453,7 +456,7 @@ StepResponse ComputeStepResponse(const LinearSystem& s, const StepOptions& o) {
   std::vector<Eigen::VectorXd> ys, vs, as;
   auto record = [&](double t, const Eigen::VectorXd& u) {
     const Eigen::VectorXd qd = w + mc * u;
-    const Eigen::VectorXd qdd = minv.asDiagonal() * (-(l * qd) - s.K * q + s.D * u);
+    const Eigen::VectorXd qdd = minv * (-(l * qd) - s.K * q + s.D * u);
     r.t_s.push_back(t);
     ys.push_back(g * q + gu * u);
     vs.push_back(g * qd);
@@ -467,7 +470,7 @@ StepResponse ComputeStepResponse(const LinearSystem& s, const StepOptions& o) {
     const Eigen::VectorXd cu = mc * u, du = s.D * u;
     auto rhs = [&](const Eigen::VectorXd& qq, const Eigen::VectorXd& ww, Eigen::VectorXd& dq, Eigen::VectorXd& dw) {
       dq = ww + cu;
-      dw = minv.asDiagonal() * (-(l * dq) - s.K * qq + du);
+      dw = minv * (-(l * dq) - s.K * qq + du);
     };
     const long steps = std::max<long>(1, static_cast<long>(std::ceil((te - t) / o.dt_s - 1e-9)));
     const double h = (te - t) / static_cast<double>(steps);

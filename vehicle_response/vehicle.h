@@ -55,6 +55,11 @@ struct Element {
   Direction direction = Direction::kTranslational;
   double stiffness = 0;  // N/m or N m/rad
   double damping = 0;    // N s/m or N m s/rad
+  // Inertance b [kg, or kg m^2 for a rotational element]: a force b (a_from - a_to) on the
+  // relative acceleration (kinetic energy b delta'^2 / 2), e.g. a body that a lever or a rigid
+  // link ties to this point. Adds b g g^T to M; it cannot end on an input (eq 2.33 has no s^2
+  // term on the track side).
+  double inertance = 0;
   int line = 0;
 };
 

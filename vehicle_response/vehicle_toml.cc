@@ -180,7 +180,7 @@ Vehicle Parse(const toml::table& root, const std::string& file) {
     for (const auto& node : *arr) {
       const auto& t = *node.as_table();
       r.CheckKeys(t, "element", {"name", "from", "from_x_m", "from_h_m", "to", "to_x_m", "to_h_m",
-                                 "direction", "stiffness", "damping", "source"});
+                                 "direction", "stiffness", "damping", "inertance", "source"});
       Element e;
       e.name = r.String(t, "element", "name");
       claim(t, "element", e.name);
@@ -203,8 +203,9 @@ Vehicle Parse(const toml::table& root, const std::string& file) {
       }
       e.stiffness = r.Number(t, w, "stiffness", 0.0, ">= 0");
       e.damping = r.Number(t, w, "damping", 0.0, ">= 0");
-      if (e.stiffness == 0 && e.damping == 0) {
-        r.Fail(&t, w, "expected stiffness > 0 or damping > 0 (an element that does nothing)");
+      e.inertance = r.Number(t, w, "inertance", 0.0, ">= 0");
+      if (e.stiffness == 0 && e.damping == 0 && e.inertance == 0) {
+        r.Fail(&t, w, "expected stiffness > 0, damping > 0 or inertance > 0 (an element that does nothing)");
       }
       e.line = r.Line(t);
       v.elements.push_back(e);

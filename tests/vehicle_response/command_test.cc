@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "vehicle_response/catalogue.h"
+
 namespace {
 
 using ::testing::HasSubstr;
@@ -113,6 +115,66 @@ TEST(RespondCommand, MalformedVehicleFileIsExit2NamingFileLineAndElement) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_THAT(r.out, HasSubstr("trackride_bad_vehicle.toml:10"));
   EXPECT_THAT(r.out, HasSubstr("element spring"));
+  std::filesystem::remove(path);
+}
+
+// SHA-256 by the system's sha256sum, independent of trackride's own hashing.
+std::string SystemSha256(const std::string& path) {
+  const CommandRun r = [&] {
+    CommandRun c;
+    FILE* p = popen(("sha256sum '" + path + "'").c_str(), "r");
+    std::array<char, 4096> buf{};
+    while (p != nullptr && std::fgets(buf.data(), buf.size(), p) != nullptr) c.out += buf.data();
+    if (p != nullptr) c.code = WEXITSTATUS(pclose(p));
+    return c;
+  }();
+  return r.out.substr(0, r.out.find(' '));
+}
+
+void ExpectProvenance(const nlohmann::json& j, const std::string& command, const std::string& path,
+                      const std::string& file_on_disk) {
+  ASSERT_TRUE(j.contains("provenance")) << j.dump();
+  const auto& p = j["provenance"];
+  EXPECT_EQ(p["command"], command);
+  EXPECT_FALSE(p["trackride_version"].get<std::string>().empty());
+  EXPECT_TRUE(p["options"].is_object());
+  ASSERT_GE(p["inputs"].size(), 1u);
+  EXPECT_EQ(p["inputs"][0]["path"], path);
+  const std::string want = SystemSha256(file_on_disk);
+  ASSERT_EQ(want.size(), 64u);
+  EXPECT_EQ(p["inputs"][0]["sha256"], want);
+}
+
+TEST(Provenance, EveryJsonOutputNamesTheVehicleFileAndItsHash) {
+  const std::string cat = trackride::vehicle_response::CatalogueDir() + "/two_axle_car.toml";
+  for (const char* args : {"modes two_axle_car --json",
+                           "respond two_axle_car --speed-mph 15 --transfer --json",
+                           "respond two_axle_car --speed-mph 13 --step-rail-mm 12 --duration-s 0.1 --json",
+                           "respond two_axle_car --speed-mph 15 --input vertical_profile:5e-8:4 --json"}) {
+    SCOPED_TRACE(args);
+    const CommandRun r = Trackride(args);
+    ASSERT_EQ(r.code, 0) << r.out;
+    const auto j = nlohmann::json::parse(r.out);
+    ExpectProvenance(j, std::string(args).substr(0, std::string(args).find(' ')),
+                     "catalogue/two_axle_car.toml", cat);
+    EXPECT_EQ(j["provenance"]["options"]["vehicle"], "two_axle_car");
+  }
+}
+
+TEST(Provenance, AUsersFileIsRecordedByThePathAsGiven) {
+  const auto path = std::filesystem::temp_directory_path() / "trackride_prov_vehicle.toml";
+  std::ofstream(path) << "[vehicle]\nname = \"one\"\nplane = \"vertical\"\n"
+                         "[[body]]\nname = \"car\"\nmass_kg = 100\n"
+                         "[[input]]\nname = \"w\"\ndistance_m = 0\n"
+                         "[[element]]\nname = \"spring\"\nfrom = \"car\"\nto = \"w\"\nstiffness = 1e6\n"
+                         "[[output]]\nname = \"o\"\nbody = \"car\"\n";
+  for (const std::string& args : {"modes " + path.string() + " --json",
+                                 "respond " + path.string() + " --speed-mph 10 --transfer --json"}) {
+    SCOPED_TRACE(args);
+    const CommandRun r = Trackride(args);
+    ASSERT_EQ(r.code, 0) << r.out;
+    ExpectProvenance(nlohmann::json::parse(r.out), args.substr(0, args.find(' ')), path.string(), path.string());
+  }
   std::filesystem::remove(path);
 }
 
