@@ -7,8 +7,9 @@ top=$(cd "$(dirname "$0")/.." && pwd)
 "$top/scripts/install-deps.sh"
 build=${BUILD_DIR:-$top/build}
 echo "building trackride in $build ..."
-BUILD_DIR=$build "$top/scripts/build.sh" -DTRACKRIDE_BUILD_TESTS=OFF > "$build.build.log" 2>&1 ||
-  { tail -30 "$build.build.log"; exit 1; }
+mkdir -p "$build"
+BUILD_DIR=$build "$top/scripts/build.sh" -DTRACKRIDE_BUILD_TESTS=OFF > "$build/quickstart-build.log" 2>&1 ||
+  { tail -30 "$build/quickstart-build.log"; exit 1; }
 trackride=$build/app/trackride
 out=${OUT_DIR:-$top/out}
 for survey in "$top"/samples/*/survey.toml; do
