@@ -308,7 +308,7 @@ class Parser {
     ++rows_;
   }
 
-  // Makes room for kBlockRows more rows; within the reserved capacity, so no copy.
+  // Makes room for kBlockRows more rows, without passing the reserved capacity (no copy).
   void Grow() {
     std::size_t want = room_ + kBlockRows;
     const std::size_t capacity = out_.values.empty() ? 0 : out_.values.front().capacity();

@@ -24,11 +24,15 @@ echo "trackride (with SHA-256): $ours"
 echo "trackride (no hash):      $ours_nohash"
 echo "pandas.read_csv:          $theirs"
 field() { sed -n "s/.*$2=\([^ ]*\).*/\1/p" <<< "$1"; }
-# CPU seconds (user + system) of each reader, so that other load on the machine cancels out.
+# CPU seconds (user + system) of each reader, so that other load on the machine cancels out;
+# and wall seconds, what a user waits for, where the hash runs on a second core beside the
+# parsing (only meaningful on an otherwise idle machine).
 awk -v a="$(field "$ours" cpu_seconds)" -v b="$(field "$ours_nohash" cpu_seconds)" -v p="$(field "$theirs" cpu_seconds)" \
+    -v wa="$(field "$ours" " seconds")" -v wb="$(field "$ours_nohash" " seconds")" -v wp="$(field "$theirs" " seconds")" \
     -v peak="$(field "$ours" peak_rss_mb)" -v base="$(field "$ours" baseline_rss_mb)" \
     -v parsed="$(field "$ours" parsed_doubles_mb)" 'BEGIN {
-  printf "speed vs pandas (CPU time): %.1fx with hashing, %.1fx without (aim: >= 5x)\n", p / a, p / b
+  printf "speed vs pandas (CPU time):  %.1fx with hashing, %.1fx without (aim: >= 5x)\n", p / a, p / b
+  printf "speed vs pandas (wall time): %.1fx with hashing, %.1fx without (hash on a second thread)\n", wp / wa, wp / wb
   printf "peak memory: %.0f MB above a %.0f MB baseline for %.0f MB of parsed doubles: %.2fx (aim: < 2x)\n",
          peak - base, base, parsed, (peak - base) / parsed
 }'

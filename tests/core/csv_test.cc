@@ -6,6 +6,7 @@
 #include <fstream>
 #include <random>
 
+#include "core/artefact.h"
 #include "core/csv.h"
 #include "core/error.h"
 
@@ -141,6 +142,52 @@ TEST(CsvReader, ParsesEveryNumberExactlyAsFromChars) {
     double expected = 0;
     std::from_chars(texts[i].data(), texts[i].data() + texts[i].size(), expected);
     EXPECT_EQ(std::bit_cast<std::uint64_t>(c.values[0][i]), std::bit_cast<std::uint64_t>(expected)) << texts[i];
+  }
+}
+
+}  // namespace
+}  // namespace trackride
+
+namespace trackride {
+namespace {
+
+// Many rows (past the columns' growth blocks), fast-path rows mixed with rows that take the
+// general path, hashed on the reader's second thread: values, lines and hash must all be
+// exact, whatever the chunk size.
+TEST(CsvReader, MixedRowsAcrossGrowthBlocksAndChunksAreExact) {
+  std::string csv = "# mixed\nt,a\n";
+  std::vector<double> want_t, want_a;
+  for (int i = 0; i < 150000; ++i) {
+    if (i == 70000) csv += "# a comment in the middle\n";
+    const std::string t = std::to_string(i) + "." + std::to_string(i % 1000);
+    const std::string a = (i % 2 ? "-" : "") + std::to_string(i % 7) + "." + std::to_string(i % 99991);
+    double tv = 0, av = 0;
+    std::from_chars(t.data(), t.data() + t.size(), tv);
+    std::from_chars(a.data(), a.data() + a.size(), av);
+    if (i % 1000 == 7) {
+      csv += t + ",NA\n";  // the general path
+      av = kMissing;
+    } else if (i % 1000 == 8) {
+      csv += "  " + t + " ,\t" + a + "\r\n";  // blanks and CRLF on the fast path
+    } else {
+      csv += t + "," + a + "\n";
+    }
+    want_t.push_back(tv);
+    want_a.push_back(av);
+  }
+  const fs::path p = WriteTemp("mixed.csv", csv);
+  for (std::size_t chunk : {4096u, 65536u, 1u << 20}) {
+    CsvReadOptions o;
+    o.chunk_bytes = chunk;
+    const CsvColumns c = ReadCsvColumns(p, "mixed.csv", {"a", "t"}, o);
+    ASSERT_EQ(c.rows(), want_t.size());
+    EXPECT_EQ(c.values[1], want_t);
+    for (std::size_t i = 0; i < want_a.size(); ++i) {
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(c.values[0][i]), std::bit_cast<std::uint64_t>(want_a[i])) << i;
+    }
+    EXPECT_EQ(c.LineOfRow(69999), 70002);
+    EXPECT_EQ(c.LineOfRow(70000), 70004);
+    EXPECT_EQ(c.sha256, Sha256File(p));
   }
 }
 
