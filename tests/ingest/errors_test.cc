@@ -193,10 +193,13 @@ TEST(IngestErrors, CorruptedFilesFailCleanly) {
       ++ok;
     } catch (const InputError&) {
       ++rejected;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "trial " << trial << ": not an InputError: " << e.what();
     }
   }
-  EXPECT_EQ(ok + rejected, 300);
+  // Both outcomes occur, so the corruption neither always breaks nor never touches the data.
   EXPECT_GT(rejected, 0);
+  EXPECT_GT(ok, 0);
 }
 
 TEST(IngestErrors, RefusesToWriteIntoTheSurveyFolder) {
