@@ -27,6 +27,7 @@ struct Builder {
   LinearSystem s;
   std::map<std::string, int> body_index, input_index;
   std::map<std::pair<int, DofKind>, int> dof_index;
+  std::vector<int> centre_input;  // per body: the input its centre follows, or -1
 
   [[noreturn]] void Fail(int line, const std::string& field, const std::string& problem) const {
     throw InputError(InputLocation{.file = v.file, .line = line, .field = field}, problem);
@@ -74,12 +75,16 @@ struct Builder {
     };
     switch (dir) {
       case Direction::kTranslational:
+        // The centre's translation: a DOF, or the input the centre follows.
+        if (centre_input[b] >= 0) {
+          g.u(centre_input[b]) = 1;
+        } else {
+          g.q(DofOf(b, v.plane == Plane::kVertical ? DofKind::kBounce : DofKind::kSway)) = 1;
+        }
         if (v.plane == Plane::kVertical) {
-          g.q(DofOf(b, DofKind::kBounce)) = 1;
           if (e.x_m != 0) g.q(need(DofKind::kPitch, "the point has an offset x_m")) = e.x_m;
           if (e.h_m != 0) Fail(line, field, "a height offset h_m has no effect in the vertical plane");
         } else {
-          g.q(DofOf(b, DofKind::kSway)) = 1;
           if (e.x_m != 0) g.q(need(DofKind::kYaw, "the point has an offset x_m")) = e.x_m;
           if (e.h_m != 0) g.q(need(DofKind::kRoll, "the point has a height h_m")) = e.h_m;
         }
@@ -95,32 +100,43 @@ struct Builder {
     s.vehicle = v.name;
     s.plane = v.plane;
     if (v.bodies.empty()) Fail(0, "body", "a vehicle needs at least one body");
-    for (std::size_t b = 0; b < v.bodies.size(); ++b) {
-      const Body& body = v.bodies[b];
-      body_index[body.name] = static_cast<int>(b);
-      auto add = [&](DofKind k, const char* unit) {
-        dof_index[{static_cast<int>(b), k}] = static_cast<int>(s.dofs.size());
-        s.dofs.push_back(Dof{body.name + "." + std::string(DofKindName(k)), static_cast<int>(b), k, unit});
-      };
-      if (v.plane == Plane::kVertical) {
-        add(DofKind::kBounce, "m");
-        if (body.pitch_inertia_kgm2 > 0) add(DofKind::kPitch, "rad");
-      } else {
-        add(DofKind::kSway, "m");
-        if (body.yaw_inertia_kgm2 > 0) add(DofKind::kYaw, "rad");
-        if (body.roll_inertia_kgm2 > 0) add(DofKind::kRoll, "rad");
-      }
-    }
     for (std::size_t i = 0; i < v.inputs.size(); ++i) {
       input_index[v.inputs[i].name] = static_cast<int>(i);
       s.input_names.push_back(v.inputs[i].name);
       s.input_distance_m.push_back(v.inputs[i].distance_m);
+    }
+    for (std::size_t b = 0; b < v.bodies.size(); ++b) {
+      const Body& body = v.bodies[b];
+      body_index[body.name] = static_cast<int>(b);
+      centre_input.push_back(-1);
+      if (!body.centre_input.empty()) {
+        auto it = input_index.find(body.centre_input);
+        if (it == input_index.end()) {
+          Fail(body.line, "body " + body.name + ".centre_on_input",
+               "\"" + body.centre_input + "\" is no input of this vehicle");
+        }
+        centre_input.back() = it->second;
+      }
+      auto add = [&](DofKind k, const char* unit) {
+        dof_index[{static_cast<int>(b), k}] = static_cast<int>(s.dofs.size());
+        s.dofs.push_back(Dof{body.name + "." + std::string(DofKindName(k)), static_cast<int>(b), k, unit});
+      };
+      const bool translates = body.centre_input.empty();
+      if (v.plane == Plane::kVertical) {
+        if (translates) add(DofKind::kBounce, "m");
+        if (body.pitch_inertia_kgm2 > 0) add(DofKind::kPitch, "rad");
+      } else {
+        if (translates) add(DofKind::kSway, "m");
+        if (body.yaw_inertia_kgm2 > 0) add(DofKind::kYaw, "rad");
+        if (body.roll_inertia_kgm2 > 0) add(DofKind::kRoll, "rad");
+      }
     }
     const int n = s.n(), p = s.p();
     s.M = Eigen::MatrixXd::Zero(n, n);
     s.L0 = Eigen::MatrixXd::Zero(n, n);
     s.L1 = Eigen::MatrixXd::Zero(n, n);
     s.K = Eigen::MatrixXd::Zero(n, n);
+    s.E = Eigen::MatrixXd::Zero(n, p);
     s.C = Eigen::MatrixXd::Zero(n, p);
     s.D = Eigen::MatrixXd::Zero(n, p);
     for (const Dof& d : s.dofs) {
@@ -135,8 +151,9 @@ struct Builder {
       }
     }
 
-    // Springs and dampers: deflection delta = g_from.q - g_to.q + (g_from.u - g_to.u).u;
-    // potential k delta^2 / 2 gives K += k gq gq^T and D -= k gq gu^T (same for c with L, C).
+    // Springs, dampers, inertances: deflection delta = gq.q + gu.u with gq = g_from.q - g_to.q,
+    // gu = g_from.u - g_to.u; potential k delta^2 / 2 gives K += k gq gq^T and D -= k gq gu^T,
+    // dissipation c delta'^2 / 2 gives L and C, kinetic energy b delta'^2 / 2 gives M and E.
     for (const Element& e : v.elements) {
       const std::string f = "element " + e.name;
       if (e.from.target == e.to.target) Fail(e.line, f, "both ends are on \"" + e.from.target + "\"");
@@ -145,15 +162,11 @@ struct Builder {
       const Eigen::VectorXd gq = a.q - b.q;
       const Eigen::VectorXd gu = a.u - b.u;
       if (gq.cwiseAbs().maxCoeff() == 0) {
-        Fail(e.line, f, "neither end is on a body (an element between inputs or ground moves nothing)");
+        Fail(e.line, f, "neither end moves with a degree of freedom (an element between inputs, ground or "
+                         "body centres that follow inputs moves nothing)");
       }
-      if (e.inertance > 0 && gu.cwiseAbs().maxCoeff() != 0) {
-        Fail(e.line, f + ".inertance",
-             "an inertance cannot end on an input (eq 2.33 has no s^2 term on the track side); "
-             "expected it between bodies or from a body to ground");
-      }
-      // Inertance: kinetic energy b delta'^2 / 2 gives M += b gq gq^T.
       s.M += e.inertance * gq * gq.transpose();
+      s.E -= e.inertance * gq * gu.transpose();
       double k = e.stiffness;
       // Track resilience in series with a spring on a wheel input (thesis §6.2.1, §7.2.1).
       for (int j = 0; j < p; ++j) {
@@ -173,6 +186,10 @@ struct Builder {
       const std::string f = "wheelset " + w.name;
       auto bt = body_index.find(w.body);
       if (bt == body_index.end()) Fail(w.line, f + ".body", "\"" + w.body + "\" is no body of this vehicle");
+      if (centre_input[bt->second] >= 0) {
+        Fail(w.line, f + ".body",
+             "body \"" + w.body + "\" follows an input (centre_on_input); a wheelset needs a body with sway");
+      }
       auto it = input_index.find(w.input);
       if (it == input_index.end()) Fail(w.line, f + ".input", "\"" + w.input + "\" is no input of this vehicle");
       const Grad gy = PointGrad(Endpoint{w.body, w.x_m, 0}, Direction::kTranslational, w.line, f);
@@ -217,7 +234,9 @@ struct Builder {
                             : o.direction == OutputDirection::kYaw ? Direction::kYaw
                             : o.direction == OutputDirection::kRoll ? Direction::kRoll
                                                                     : Direction::kTranslational;
-        row.q = PointGrad(Endpoint{o.body, o.x_m, o.h_m}, d, o.line, f).q.transpose();
+        const Grad g = PointGrad(Endpoint{o.body, o.x_m, o.h_m}, d, o.line, f);
+        row.q = g.q.transpose();
+        row.u = g.u.transpose();
       }
       s.outputs.push_back(row);
     }
@@ -236,7 +255,7 @@ struct Builder {
 }  // namespace
 
 LinearSystem Assemble(const Vehicle& v) {
-  Builder b{v, {}, {}, {}, {}};
+  Builder b{v, {}, {}, {}, {}, {}};
   b.Build();
   return std::move(b.s);
 }

@@ -24,6 +24,9 @@ std::string Sci(double v) {
   std::snprintf(buf, sizeof buf, "%.3e", v);
   return buf;
 }
+// A round-off-level quantity: its digits depend on the CPU's libm variant (FMA or not), so the
+// generated validation.md gives only the bound, keeping it the same on every machine.
+std::string Below(double v, double bound) { return v < bound ? "< " + Sci(bound) : Sci(v); }
 Json Num(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 }  // namespace
@@ -443,11 +446,73 @@ std::string ValidationMarkdown() {
          "and 7000 in eq 7.1). The -10 % of the highest mode (thesis 'bogie pitch' 5.3 Hz, model 4.75 Hz,\n"
          "dominated by the cab's pitch) is not explained: no parameter of eq 7.1 was changed to reach it.\n\n";
 
-  out << "## Unit train lateral cab model (§7.5, eq 7.2-7.5)\n\n"
-         "Not in the catalogue, so not validated here: the thesis states no resonance for it (no table; §7.5.4\n"
-         "speaks only of a \"sharp peak at a very low frequency\" and of drop-outs at f = NV/4b, eq 7.11), and the\n"
-         "car-body's lateral reference cannot be read without the missing Fig 7.13. The reconstruction of its\n"
-         "parts and what is missing are in docs/vehicles.md (errata 22-25 in docs/errata.md).\n\n";
+  // The unit train's lateral cab model: no thesis frequency; physics checks (docs/vehicles.md).
+  {
+    const Vehicle base = LoadVehicle("unit_train_cab_lateral");
+    const double v7 = MphToMps(7);
+    const double lam = base.wheelsets[0].conicity, r0 = base.wheelsets[0].rolling_radius_m,
+                 a = base.wheelsets[0].semi_gauge_m, b = base.wheelsets[0].x_m;
+    const double wavelength = 2 * kPi * std::sqrt(r0 * a / lam * (1 + b * b / (a * a)));
+    const LinearSystem s = Assemble(base);
+    const ModesResult m = ComputeModes(s, v7);
+    double worst_gain = 0;
+    const Eigen::MatrixXcd h = ResponseCache(s, {1e-6}, v7).Outputs(v7);
+    for (std::size_t o = 0; o < s.outputs.size(); ++o) {
+      const double expect = s.outputs[o].unit == "m" ? 1.0 : 0.0;
+      worst_gain = std::max(worst_gain, std::abs(h(static_cast<long>(o), 0) - expect));
+    }
+    out << "## Unit train lateral cab model (§7.5, eq 7.2-7.5)\n\n"
+           "The thesis states no resonance for this model (no table; §7.5.4 speaks of a \"sharp peak at a very\n"
+           "low frequency\" and of drop-outs at f = NV/4b, eq 7.11; Figs 7.13-7.16 are missing). The model is the\n"
+           "reconstruction of docs/vehicles.md (errata 19, 22-25), with the car-body's centre on the track under it\n"
+           "(erratum 24). What it is checked against is physics.\n\n"
+           "Static gain, 7 mph, 1e-6 Hz: largest |H - 1| of a lateral output (|H| of a rotation) for a uniform shift of\n"
+           "the track = "
+        << Sci(worst_gain) << ".\n\n"
+        << "Modes at 7 mph (3.13 m/s, the Bevercotes tests of §7.3.1):\n\n"
+        << ModeList(s, m) << '\n'
+        << "The sway-yaw mode against the kinematic oscillation of a rigid two-axle truck (Klingel):\n"
+           "wavelength 2 pi sqrt((r0 a/lambda0)(1 + b^2/a^2)) = "
+        << Fixed(wavelength, 3) << " m, i.e. f = V/" << Fixed(wavelength, 3)
+        << "; creep coefficients scaled from eq 7.5.\n\n"
+           "| creep factor | speed [mph] | sway-yaw mode, damped [Hz] | damping ratio | Klingel [Hz] | difference |\n"
+           "|---|---|---|---|---|---|\n";
+    for (double mph : {7.0, 15.0, 25.0}) {
+      for (double factor : {1.0, 10.0, 100.0, 1000.0}) {
+        Vehicle x = base;
+        for (Wheelset& w : x.wheelsets) {
+          w.f11_n *= factor;
+          w.f22_n *= factor;
+        }
+        const double v = MphToMps(mph);
+        const ModesResult mm = ComputeModes(Assemble(x), v);
+        const Mode* sway = nullptr;
+        for (const Mode& md : mm.modes) {
+          if (md.oscillatory && (sway == nullptr || md.damped_hz < sway->damped_hz)) sway = &md;
+        }
+        const double klingel = v / wavelength;
+        out << "| " << FormatDouble(factor) << " | " << FormatDouble(mph) << " | "
+            << (sway ? Fixed(sway->damped_hz, 3) : "-") << " | " << (sway ? Fixed(sway->damping_ratio, 3) : "-")
+            << " | " << Fixed(klingel, 3) << " | "
+            << (sway ? Fixed(100 * (sway->damped_hz - klingel) / klingel, 2) + " %" : "-") << " |\n";
+      }
+    }
+    CriticalSpeedOptions co;
+    co.v_max_mps = MphToMps(300);
+    const CriticalSpeedResult c = CriticalSpeed(s, co);
+    out << "\nWith eq 7.5's creep the mode is the kinematic one within a few per cent, lightly damped: the\n"
+           "\"sharp peak at a very low frequency\" of §7.5.4, which the thesis attributes to the stiff primary\n"
+           "suspension inhibiting steering. The thesis gives no number to compare it with.\n\n"
+           "Its damping falls with speed. Critical speed from the eigenvalues (`trackride modes unit_train_cab_lateral\n"
+           "--speed-mph 7 --critical-speed`): "
+        << (c.found ? Fixed(MpsToMph(c.speed_mps), 2) + " mph (" + Fixed(c.speed_mps, 3) + " m/s), hunting at " +
+                          Fixed(c.freq_hz, 2) + " Hz"
+                    : "none below 300 mph")
+        << ".\nThe thesis does not discuss it. It depends on parts the reconstruction had to decide (the\n"
+           "secondary spring's terms of erratum 23 and the car-body's reference of erratum 24) and the model has no\n"
+           "flange contact, which §7.5.4 says guides the real train; treat it as the linear model's limit, not the\n"
+           "train's.\n\n";
+  }
 
   // Two-axle closed form (eq 2.28 with erratum 1).
   {
@@ -468,8 +533,8 @@ std::string ValidationMarkdown() {
     }
     out << "## Two-axle car against its closed form (eq 2.28 with errata 1 and 2)\n\n"
            "Front of vehicle (1.675 m ahead), 15 mph (24.14 km/h), 0.1 to 20 Hz in 0.1 Hz steps: largest relative\n"
-           "difference between the assembled model and z + x theta from eq 2.28 = "
-        << Sci(worst) << ".\n\n";
+           "difference between the assembled model and z + x theta from eq 2.28 "
+        << Below(worst, 1e-12) << ".\n\n";
   }
 
   // Suspensionless vehicle (eq 4.2).
@@ -513,7 +578,7 @@ std::string ValidationMarkdown() {
       const double a = std::abs(hl(0, static_cast<long>(k))), d = std::abs(fr.outputs(0, static_cast<long>(k)));
       out << "| " << FormatDouble(f[k]) << " | " << Fixed(1e3 * p.input_amplitude_m, 2) << " | " << Fixed(1e3 * p.amplitude_m, 2)
           << " | " << (p.contact ? "yes" : "no") << " | " << Sci(p.stiffness_n_per_m) << " | " << Fixed(a, 4) << " | "
-          << Fixed(d, 4) << " | " << Fixed(d / a, 3) << " | " << Sci(p.residual_m) << " | " << p.iterations << " |\n";
+          << Fixed(d, 4) << " | " << Fixed(d / a, 3) << " | " << Below(p.residual_m, 1e-12) << " | " << p.iterations << " |\n";
     }
     out << "\nThe thesis: the solutions differ below about 4 Hz (flange contact) and are identical above.\n\n";
 

@@ -82,7 +82,7 @@ ResponseCache::ResponseCache(const LinearSystem& s, std::vector<double> freq_hz,
     const double w = kTwoPi * f;
     a.real() = k - s.M * (w * w);
     a.imag() = l * w;
-    b.real() = d;
+    b.real() = d - s.E * (w * w);  // (E s^2 + C s + D) at s = j omega
     b.imag() = s.C * w;
     const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(a);
     const double rc = lu.rcond();
@@ -129,7 +129,7 @@ Eigen::VectorXcd SolveDirect(const LinearSystem& s, double f, double v) {
   a.real() = s.K - s.M * (w * w);
   a.imag() = l * w;
   Eigen::MatrixXcd b(s.n(), s.p());
-  b.real() = s.D;
+  b.real() = s.D - s.E * (w * w);
   b.imag() = s.C * w;
   const Eigen::VectorXcd rhs = b * Delays(s, w, v);
   return a.partialPivLu().solve(rhs);
@@ -245,7 +245,7 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<doubl
       Eigen::MatrixXd d = s.D;
       d.col(fc.input) += dn * fc.g;
       Eigen::MatrixXcd bm(s.n(), s.p());
-      bm.real() = d;
+      bm.real() = d - s.E * (w * w);
       bm.imag() = s.C * w;
       const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(a);
       if (!(lu.rcond() > kSingularRcond)) Singular(s, f);
@@ -436,7 +436,12 @@ StepResponse ComputeStepResponse(const LinearSystem& s, const StepOptions& o) {
   const Eigen::MatrixXd l = DampingAt(s, o.speed_mps);
   // M is diagonal unless an inertance couples DOFs; it is symmetric positive definite.
   const Eigen::MatrixXd minv = s.M.ldlt().solve(Eigen::MatrixXd::Identity(n, n));
-  const Eigen::MatrixXd mc = minv * s.C;
+  // An inertance on an input (E) makes the step's acceleration a doublet: integrate
+  // z = q - P u with P = M^-1 E instead, for which M z'' + L z' + K z = C' u' + D' u with
+  // C' = C - L P and D' = D - K P (no s^2 term); q = z + P u jumps with the step.
+  const Eigen::MatrixXd pe = minv * s.E;
+  const Eigen::MatrixXd cz = s.C - l * pe, dz = s.D - s.K * pe;
+  const Eigen::MatrixXd mc = minv * cz;
   Eigen::MatrixXd g, gu;
   OutputMatrices(s, g, gu);
   std::vector<double> events;
@@ -455,10 +460,10 @@ StepResponse ComputeStepResponse(const LinearSystem& s, const StepOptions& o) {
   StepResponse r;
   std::vector<Eigen::VectorXd> ys, vs, as;
   auto record = [&](double t, const Eigen::VectorXd& u) {
-    const Eigen::VectorXd qd = w + mc * u;
-    const Eigen::VectorXd qdd = minv * (-(l * qd) - s.K * q + s.D * u);
+    const Eigen::VectorXd qd = w + mc * u;  // z' = q' between the steps
+    const Eigen::VectorXd qdd = minv * (-(l * qd) - s.K * q + dz * u);
     r.t_s.push_back(t);
-    ys.push_back(g * q + gu * u);
+    ys.push_back(g * (q + pe * u) + gu * u);
     vs.push_back(g * qd);
     as.push_back(g * qdd);
   };
@@ -467,7 +472,7 @@ StepResponse ComputeStepResponse(const LinearSystem& s, const StepOptions& o) {
   for (double te : events) {
     if (te <= t) continue;
     const Eigen::VectorXd u = u_at(t);  // constant on (t, te)
-    const Eigen::VectorXd cu = mc * u, du = s.D * u;
+    const Eigen::VectorXd cu = mc * u, du = dz * u;
     auto rhs = [&](const Eigen::VectorXd& qq, const Eigen::VectorXd& ww, Eigen::VectorXd& dq, Eigen::VectorXd& dw) {
       dq = ww + cu;
       dw = minv * (-(l * dq) - s.K * qq + du);
@@ -499,7 +504,7 @@ StepResponse ComputeStepResponse(const LinearSystem& s, const StepOptions& o) {
     r.output_velocity.col(k) = vs[k];
     r.output_acceleration.col(k) = as[k];
   }
-  r.q_final = q;
+  r.q_final = q + pe * u_at(o.duration_s);
   r.q_static = s.K.fullPivLu().solve(s.D * Eigen::VectorXd::Constant(p, o.height_m));
   return r;
 }

@@ -179,9 +179,10 @@ struct StepResponse {
   Eigen::VectorXd q_final, q_static;  // last state and K^-1 D u_final
   int steps = 0;
 };
-// Integrates M q'' + L q' + K q = C u' + D u with u_i(t) = h H(t - l_i/V) by classical RK4 on
-// x = (q, w), w = q' - M^-1 C u, which carries the damper impulse of the step exactly; the
-// grid is split at every wheel's step time so no RK4 stage straddles a discontinuity.
+// Integrates M q'' + L q' + K q = E u'' + C u' + D u with u_i(t) = h H(t - l_i/V) by classical
+// RK4 on x = (z, w), z = q - M^-1 E u, w = z' - M^-1 C' u (C' = C - L M^-1 E), which carries the
+// inertance and damper impulses of the step exactly; the grid is split at every wheel's step
+// time so no RK4 stage straddles a discontinuity.
 StepResponse ComputeStepResponse(const LinearSystem& s, const StepOptions& o);
 
 }  // namespace trackride::vehicle_response

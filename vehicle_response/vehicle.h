@@ -1,6 +1,7 @@
 // Vehicles as data: rigid bodies, wheel inputs, springs/dampers, wheelsets and output points,
-// read from a TOML file (docs/vehicles.md) and assembled into the linear system of eq 2.33:
-//   (M s^2 + L(V) s + K) q = (C s + D) T(s) u,   T_i(s) = exp(-s l_i / V).
+// read from a TOML file (docs/vehicles.md) and assembled into the linear system of eq 2.33,
+// extended by an s^2 term on the track side (an inertance ending on an input, docs/vehicles.md):
+//   (M s^2 + L(V) s + K) q = (E s^2 + C s + D) T(s) u,   T_i(s) = exp(-s l_i / V).
 #pragma once
 
 #include <optional>
@@ -25,6 +26,10 @@ struct Body {
   double pitch_inertia_kgm2 = 0;  // 0: no pitch DOF
   double yaw_inertia_kgm2 = 0;    // 0: no yaw DOF
   double roll_inertia_kgm2 = 0;   // 0: no roll DOF
+  // Non-empty: the body's centre follows this input exactly (no bounce or sway DOF; mass_kg is
+  // then 0, its translational inertia being carried by the track), and it carries only its
+  // rotations, e.g. the unit train's car-body rolling over the track (eq 7.4).
+  std::string centre_input;
   int line = 0;                   // line in the vehicle file, for messages
 };
 
@@ -57,8 +62,7 @@ struct Element {
   double damping = 0;    // N s/m or N m s/rad
   // Inertance b [kg, or kg m^2 for a rotational element]: a force b (a_from - a_to) on the
   // relative acceleration (kinetic energy b delta'^2 / 2), e.g. a body that a lever or a rigid
-  // link ties to this point. Adds b g g^T to M; it cannot end on an input (eq 2.33 has no s^2
-  // term on the track side).
+  // link ties to this point. Adds b g g^T to M, and -b g g_u^T to E where it ends on an input.
   double inertance = 0;
   int line = 0;
 };
@@ -152,7 +156,8 @@ struct FlangeContact {
   double kg_tread = 0, kg_flange = 0, clearance_m = 0;
 };
 
-// Eq 2.33 in matrices. Sizes: n DOFs, p inputs. M, L0, L1, K: n x n; C, D: n x p.
+// Eq 2.33 in matrices. Sizes: n DOFs, p inputs. M, L0, L1, K: n x n; E, C, D: n x p (E is
+// zero unless an inertance ends on an input).
 // L(V) = L0 + L1 / V (creep damping, eq 2.24-2.25). K and D hold the tread gravitational
 // stiffness; flange contact adds (N(B) - K_gt) g g^T to K and (N - K_gt) g to column `input` of D.
 struct LinearSystem {
@@ -161,7 +166,7 @@ struct LinearSystem {
   std::vector<Dof> dofs;
   std::vector<std::string> input_names;
   std::vector<double> input_distance_m;  // l_i (p)
-  Eigen::MatrixXd M, L0, L1, K, C, D;
+  Eigen::MatrixXd M, L0, L1, K, E, C, D;
   std::vector<OutputRow> outputs;
   std::vector<FlangeContact> flanges;
 

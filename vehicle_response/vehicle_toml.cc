@@ -143,15 +143,29 @@ Vehicle Parse(const toml::table& root, const std::string& file) {
       const auto& t = *node.as_table();
       const std::string w = "body";
       r.CheckKeys(t, w, {"name", "mass_kg", "pitch_inertia_kgm2", "yaw_inertia_kgm2",
-                         "roll_inertia_kgm2", "source"});
+                         "roll_inertia_kgm2", "centre_on_input", "source"});
       Body b;
       b.name = r.String(t, w, "name");
       claim(t, w, b.name);
       const std::string wb = "body " + b.name;
-      b.mass_kg = r.Number(t, wb, "mass_kg", std::nullopt, "> 0");
+      b.centre_input = r.String(t, wb, "centre_on_input", "");
+      if (b.centre_input.empty()) {
+        b.mass_kg = r.Number(t, wb, "mass_kg", std::nullopt, "> 0");
+      } else if (t.get("mass_kg") != nullptr) {
+        // Its translation is prescribed by the track: the mass would enter nothing.
+        r.Fail(t.get("mass_kg"), wb + ".mass_kg",
+               "a body whose centre follows an input (centre_on_input) has no bounce or sway degree "
+               "of freedom, so its mass enters nothing; expected no mass_kg");
+      }
       b.pitch_inertia_kgm2 = r.Number(t, wb, "pitch_inertia_kgm2", 0.0, ">= 0");
       b.yaw_inertia_kgm2 = r.Number(t, wb, "yaw_inertia_kgm2", 0.0, ">= 0");
       b.roll_inertia_kgm2 = r.Number(t, wb, "roll_inertia_kgm2", 0.0, ">= 0");
+      if (!b.centre_input.empty() &&
+          b.pitch_inertia_kgm2 + b.yaw_inertia_kgm2 + b.roll_inertia_kgm2 == 0) {
+        r.Fail(&t, wb + ".centre_on_input",
+               "a body whose centre follows an input keeps only its rotations; expected a pitch, "
+               "yaw or roll inertia > 0");
+      }
       if (v.plane == Plane::kVertical && (b.yaw_inertia_kgm2 > 0 || b.roll_inertia_kgm2 > 0)) {
         r.Fail(&t, wb, "yaw and roll inertias belong to a lateral vehicle (plane = \"lateral\")");
       }

@@ -5,5 +5,6 @@ trackride_add_test_binary(vehicle_response_tests
   response_test.cc
   wheelset_test.cc
   inertance_test.cc
+  unit_train_lateral_test.cc
   command_test.cc)
 target_link_libraries(vehicle_response_tests PRIVATE trackride_vehicle_response)

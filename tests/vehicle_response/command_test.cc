@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -30,6 +32,16 @@ CommandRun Trackride(const std::string& args) {
   const int status = pclose(p);
   r.code = WEXITSTATUS(status);
   return r;
+}
+
+TEST(ValidationCommand, DocsValidationMdIsWhatTheModelsGiveNow) {
+  // docs/validation.md is generated (scripts/validation.sh): a change to a model or to the
+  // report must come with the regenerated file, so the document never describes older models.
+  const CommandRun r = Trackride("modes --validation");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(std::string(TRACKRIDE_SOURCE_DIR) + "/docs/validation.md", std::ios::binary);
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(r.out == doc) << "docs/validation.md is out of date: run scripts/validation.sh";
 }
 
 TEST(VehiclesCommand, ListsTheCatalogue) {
