@@ -1,8 +1,8 @@
 // trackride fit: roughness coefficient A and exponent n of each track spectrum of a road.
 #include <charconv>
-#include <fstream>
 #include <iostream>
 
+#include "app/batch.h"
 #include "app/cli.h"
 #include "core/channel_io.h"
 #include "core/roughness.h"
@@ -120,14 +120,7 @@ int RunFit(const std::vector<std::string>& args) {
     for (const std::string& item : index.items) {
       const std::filesystem::path path = in_dir / item;
       SpectrumArtefact a = ReadSpectrumArtefact(path);
-      prov.inputs.push_back({item, Sha256File(path)});
-      // The bins live in the CSV named by the artefact: hash it too.
-      std::ifstream js(path);
-      const Json j = Json::parse(js, nullptr, false);
-      if (j.is_object() && j.contains("csv") && j["csv"].is_string()) {
-        const std::string csv = j["csv"].get<std::string>();
-        prov.inputs.push_back({csv, Sha256File(in_dir / csv)});
-      }
+      for (InputFile& f : ArtefactFiles(in_dir, item)) prov.inputs.push_back(std::move(f));
       inputs.push_back({item, std::move(a.spectrum), fit::FindEstimationWindow(a.estimation)});
     }
     if (inputs.empty()) {

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <optional>
 
+#include "app/batch.h"
 #include "app/cli.h"
 #include "core/artefact.h"
 #include "core/channel_io.h"
@@ -58,63 +59,32 @@ int RunInvert(const std::vector<std::string>& args) {
     const inversion::InversionOptions options = OptionsFrom(cl.values);
     const fs::path in = cl.values["input"].as<std::string>();
     const fs::path out = cl.values["out"].as<std::string>();
-    const StageIndex index = ReadStageIndex(in, "psd");
-    if (index.items.empty()) {
-      throw InputError({.file = (in / "index.json").string(), .field = "items"},
-                       "expected at least one spectrum artefact");
-    }
-    EnsureOutputDir(out);
-
-    StageIndex result{.stage = "invert", .survey = index.survey, .items = {}, .provenance = {}};
-    Provenance all{.command = "invert", .options = options.ToJson(), .inputs = {}};
-    std::vector<InputError> errors;  // per item; the batch goes on without the item
-    for (const std::string& item : index.items) {
-      try {
-        const fs::path path = in / item;
-        const SpectrumArtefact m = ReadSpectrumArtefact(path);
-        const auto response = inversion::MakeResponse(m.channel, m.survey, options.axle_correction, path.string());
-        const inversion::InversionResult r =
-            inversion::Invert(m.spectrum, *response, options, m.channel.speed_mps);
-        Provenance p{.command = "invert", .options = options.ToJson(), .inputs = {}};
-        p.inputs.push_back({item, Sha256File(path)});
-        std::string csv = item;
-        if (csv.size() > 5 && csv.ends_with(".json")) csv = csv.substr(0, csv.size() - 5) + ".csv";
-        if (fs::exists(in / csv)) p.inputs.push_back({csv, Sha256File(in / csv)});
-        for (const InputFile& f : p.inputs) all.inputs.push_back(f);
-
-        SpectrumArtefact a;
-        a.survey = m.survey;
-        a.channel = m.channel;
-        a.segment_samples = m.segment_samples;
-        a.spectrum = r.track;
-        a.estimation = {{"psd", m.estimation}, {"inversion", r.report}};
-        a.provenance = ToJson(p);
-        std::vector<double> reason(r.reason.begin(), r.reason.end());
-        a.extra_columns = {
-            {"measured_density", DensityUnitName(m.spectrum.value_unit, FrequencyUnit::kCyclesPerMetre), r.measured},
-            {"response_sq", response->SquaredUnit(), r.response_sq},
-            {"mask_reason", "bits: 1 measured, 2 near a zero, 4 water level", reason}};
-        result.items.push_back(WriteSpectrumArtefact(out, a));
-        std::cout << "invert: " << m.spectrum.name << " (" << response->Name() << "): " << r.bins_used
-                  << " bins used, " << r.bins_masked << " masked, surviving nu = " << FormatDouble(r.dof_surviving)
-                  << '\n';
-      } catch (const InputError& e) {
-        errors.push_back(e);
-      }
-    }
-    // All failed: exit 2 with the first error (the others listed before it).
-    for (std::size_t i = result.items.empty() ? 1 : 0; i < errors.size(); ++i) {
-      std::cerr << "trackride invert: error: " << errors[i].what() << '\n';
-    }
-    if (result.items.empty()) throw errors.front();
-    result.provenance = ToJson(all);
-    WriteStageIndex(out, result);
-    if (!errors.empty()) {
-      std::cerr << "trackride invert: " << errors.size() << " of " << index.items.size()
-                << " spectra failed; the others are in " << out.string() << '\n';
-      return static_cast<int>(ExitCode::kPartialBatch);
-    }
-    return 0;
+    ItemBatch batch{.command = "invert", .noun = "spectrum", .nouns = "spectra", .one = {}};
+    batch.one = [&](const std::string& item, const std::vector<InputFile>& inputs) {
+      const fs::path path = in / item;
+      const SpectrumArtefact m = ReadSpectrumArtefact(path);
+      const auto response = inversion::MakeResponse(m.channel, m.survey, options.axle_correction, path.string());
+      const inversion::InversionResult r = inversion::Invert(m.spectrum, *response, options, m.channel.speed_mps);
+      SpectrumArtefact a;
+      a.survey = m.survey;
+      a.channel = m.channel;
+      a.segment_samples = m.segment_samples;
+      a.spectrum = r.track;
+      a.estimation = {{"psd", m.estimation}, {"inversion", r.report}};
+      a.provenance = ToJson(Provenance{.command = "invert", .options = options.ToJson(), .inputs = inputs});
+      std::vector<double> reason(r.reason.begin(), r.reason.end());
+      a.extra_columns = {
+          {"measured_density", DensityUnitName(m.spectrum.value_unit, FrequencyUnit::kCyclesPerMetre), r.measured},
+          {"response_sq", response->SquaredUnit(), r.response_sq},
+          {"mask_reason", "bits: 1 measured, 2 near a zero, 4 water level", reason}};
+      const std::string name = WriteSpectrumArtefact(out, a);
+      std::cout << "invert: " << m.spectrum.name << " (" << response->Name() << "): " << r.bins_used
+                << " bins used, " << r.bins_masked << " masked, surviving nu = " << FormatDouble(r.dof_surviving)
+                << '\n';
+      return name;
+    };
+    return RunItemBatch(batch, in, "psd", out,
+                        Provenance{.command = "invert", .options = options.ToJson(), .inputs = {}});
   });
 }
 

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <optional>
 
+#include "app/batch.h"
 #include "app/cli.h"
 #include "core/artefact.h"
 #include "core/channel_io.h"
@@ -66,66 +67,36 @@ int RunPsd(const std::vector<std::string>& args) {
     const spectral::PsdOptions options = OptionsFrom(cl.values);
     const fs::path in = cl.values["input"].as<std::string>();
     const fs::path out = cl.values["out"].as<std::string>();
-    const StageIndex index = ReadStageIndex(in, "ingest");
-    if (index.items.empty()) {
-      throw InputError({.file = (in / "index.json").string(), .field = "items"},
-                       "expected at least one channel artefact");
-    }
-    EnsureOutputDir(out);
-
-    StageIndex result{.stage = "psd", .survey = index.survey, .items = {}, .provenance = {}};
-    Provenance all{.command = "psd", .options = options.ToJson(), .inputs = {}};
-    std::vector<InputError> errors;  // per item; the batch goes on without the item
-    for (const std::string& item : index.items) {
-      try {
-        const ChannelArtefact ch = ReadChannelArtefact(in / item);
-        if (!InstrumentMeasures(ch.channel.instrument, ch.channel.quantity)) {
-          throw InputError({.file = (in / item).string(), .field = "channel.instrument"},
-                           "instrument " + std::string(InstrumentName(ch.channel.instrument)) +
-                               " cannot measure " + std::string(QuantityName(ch.channel.quantity)) +
-                               "; it measures " + QuantitiesMeasuredBy(ch.channel.instrument));
-        }
-        spectral::PsdResult r;
-        try {
-          r = spectral::EstimatePsd(ch.channel, options);
-        } catch (const InputError& e) {  // name the channel's file too
-          if (!e.where().file.empty()) throw;
-          InputLocation where = e.where();
-          where.file = (in / item).string();
-          throw InputError(where, e.problem());
-        }
-        Provenance p{.command = "psd", .options = options.ToJson(), .inputs = {}};
-        const std::string csv = fs::path(item).replace_extension(".csv").string();
-        p.inputs.push_back({item, Sha256File(in / item)});
-        if (fs::exists(in / csv)) p.inputs.push_back({csv, Sha256File(in / csv)});
-        for (const InputFile& f : p.inputs) all.inputs.push_back(f);
-        SpectrumArtefact a;
-        a.survey = ch.survey;
-        a.channel = ch.channel;
-        a.spectrum = r.spectrum;
-        a.estimation = r.estimation;
-        a.provenance = ToJson(p);
-        result.items.push_back(WriteSpectrumArtefact(out, a));
-        std::cout << "psd: " << ch.channel.name << ": " << r.averages << " segment(s) of "
-                  << r.segment_samples << " samples, nu = " << FormatDouble(r.dof)
-                  << (r.note.empty() ? "" : " (" + r.note + ")") << '\n';
-      } catch (const InputError& e) {
-        errors.push_back(e);
+    ItemBatch batch{.command = "psd", .noun = "channel", .nouns = "channels", .one = {}};
+    batch.one = [&](const std::string& item, const std::vector<InputFile>& inputs) {
+      const ChannelArtefact ch = ReadChannelArtefact(in / item);
+      if (!InstrumentMeasures(ch.channel.instrument, ch.channel.quantity)) {
+        throw InputError({.file = (in / item).string(), .field = "channel.instrument"},
+                         "instrument " + std::string(InstrumentName(ch.channel.instrument)) +
+                             " cannot measure " + std::string(QuantityName(ch.channel.quantity)) +
+                             "; it measures " + QuantitiesMeasuredBy(ch.channel.instrument));
       }
-    }
-    // All failed: exit 2 with the first error (the others listed before it).
-    for (std::size_t i = result.items.empty() ? 1 : 0; i < errors.size(); ++i) {
-      std::cerr << "trackride psd: error: " << errors[i].what() << '\n';
-    }
-    if (result.items.empty()) throw errors.front();
-    result.provenance = ToJson(all);
-    WriteStageIndex(out, result);
-    if (!errors.empty()) {
-      std::cerr << "trackride psd: " << errors.size() << " of " << index.items.size()
-                << " channels failed; the others are in " << out.string() << '\n';
-      return static_cast<int>(ExitCode::kPartialBatch);
-    }
-    return 0;
+      spectral::PsdResult r;
+      try {
+        r = spectral::EstimatePsd(ch.channel, options);
+      } catch (const InputError& e) {  // name the channel's file too
+        if (!e.where().file.empty()) throw;
+        InputLocation where = e.where();
+        where.file = (in / item).string();
+        throw InputError(where, e.problem());
+      }
+      SpectrumArtefact a;
+      a.survey = ch.survey;
+      a.channel = ch.channel;
+      a.spectrum = r.spectrum;
+      a.estimation = r.estimation;
+      a.provenance = ToJson(Provenance{.command = "psd", .options = options.ToJson(), .inputs = inputs});
+      const std::string name = WriteSpectrumArtefact(out, a);
+      std::cout << "psd: " << ch.channel.name << ": " << r.averages << " segment(s) of " << r.segment_samples
+                << " samples, nu = " << FormatDouble(r.dof) << (r.note.empty() ? "" : " (" + r.note + ")") << '\n';
+      return name;
+    };
+    return RunItemBatch(batch, in, "ingest", out, Provenance{.command = "psd", .options = options.ToJson(), .inputs = {}});
   });
 }
 

@@ -147,5 +147,54 @@ TEST(InvertCommand, BadGeometryExitsTwoNamingTheField) {
   EXPECT_NE(r.err.find("--water-level"), std::string::npos) << r.err;
 }
 
+// A bad item costs only itself: the others are written, the index lists only them, and the
+// exit code is 3 (README, exit codes); with every item bad it is 2.
+TEST(PsdCommand, APartialBatchWritesTheGoodItemsAndExitsThree) {
+  const fs::path dir = fs::temp_directory_path() / "trackride_cli_partial";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "ingest");
+  const SurveyInfo survey{"Test", "road", "2026-01-01", 0.762, ""};
+  std::vector<std::string> items;
+  for (const auto& [name, samples] : {std::pair<std::string, std::size_t>{"good", 3000}, {"short", 5}}) {
+    ChannelArtefact a;
+    a.survey = survey;
+    a.channel = TiltChannel(samples);
+    a.channel.name = name;
+    a.provenance = ToJson(Provenance{.command = "test", .options = {}, .inputs = {}});
+    items.push_back(WriteChannelArtefact(dir / "ingest", a) + ".json");
+  }
+  WriteStageIndex(dir / "ingest", {.stage = "ingest", .survey = survey, .items = items, .provenance = {}});
+  const std::string psd = (dir / "psd").string();
+  const CommandRun r = Trackride("psd " + (dir / "ingest").string() + " --out " + psd, dir);
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("channel short"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("1 of 2 channels failed"), std::string::npos) << r.err;
+  const StageIndex index = ReadStageIndex(psd, "psd");
+  ASSERT_EQ(index.items.size(), 1u);
+  EXPECT_EQ(index.items[0], "good.psd.json");
+  // The index's provenance names the good channel's JSON and CSV, not the failed one's.
+  ASSERT_EQ(index.provenance["inputs"].size(), 2u);
+  EXPECT_EQ(index.provenance["inputs"][0]["path"], "good.json");
+  EXPECT_EQ(index.provenance["inputs"][1]["path"], "good.csv");
+
+  // invert: one spectrum readable, one whose JSON is damaged.
+  fs::copy_file(fs::path(psd) / "good.psd.json", fs::path(psd) / "copy.psd.json");
+  { std::ofstream(fs::path(psd) / "copy.psd.json") << "{ not json"; }
+  WriteStageIndex(psd, {.stage = "psd", .survey = survey, .items = {"good.psd.json", "copy.psd.json"}, .provenance = {}});
+  const std::string inv = (dir / "inv").string();
+  const CommandRun r2 = Trackride("invert " + psd + " --out " + inv, dir);
+  EXPECT_EQ(r2.code, 3) << r2.err;
+  EXPECT_NE(r2.err.find("copy.psd.json"), std::string::npos) << r2.err;
+  EXPECT_NE(r2.err.find("1 of 2 spectra failed"), std::string::npos) << r2.err;
+  EXPECT_EQ(ReadStageIndex(inv, "invert").items.size(), 1u);
+
+  // Every item bad: exit 2, nothing listed as written.
+  WriteStageIndex(psd, {.stage = "psd", .survey = survey, .items = {"copy.psd.json"}, .provenance = {}});
+  const std::string inv3 = (dir / "inv3").string();
+  const CommandRun r3 = Trackride("invert " + psd + " --out " + inv3, dir);
+  EXPECT_EQ(r3.code, 2) << r3.err;
+  EXPECT_FALSE(fs::exists(fs::path(inv3) / "index.json"));
+}
+
 }  // namespace
 }  // namespace trackride
