@@ -30,11 +30,11 @@ int RunRespond(const std::vector<std::string>& args) {
         ("transfer", po::bool_switch(), "print the transfer functions H(f) of every output instead of band rms")
         ("step-rail-mm", po::value<double>(), "time response to a step of this height in one rail [mm] (vertical profile h/2, eq 2.1), RK4 (§8.3-8.4)")
         ("duration-s", po::value<double>()->default_value(3.0), "with --step-rail-mm: simulated time [s]")
-        ("dt-s", po::value<double>()->default_value(1e-4), "with --step-rail-mm: RK4 step [s]")
-        ("sample-s", po::value<double>()->default_value(0.005), "with --step-rail-mm: printing interval [s]")
-        ("f-min-hz", po::value<double>()->default_value(0.1), "with --transfer: first frequency [Hz]")
+        ("dt-s", po::value<double>()->default_value(1e-4, "1e-4"), "with --step-rail-mm: RK4 step [s]")
+        ("sample-s", po::value<double>()->default_value(0.005, "0.005"), "with --step-rail-mm: printing interval [s]")
+        ("f-min-hz", po::value<double>()->default_value(0.1, "0.1"), "with --transfer: first frequency [Hz]")
         ("f-max-hz", po::value<double>()->default_value(20.0), "with --transfer: last frequency [Hz]")
-        ("step-hz", po::value<double>()->default_value(0.1), "with --transfer: frequency step [Hz]")
+        ("step-hz", po::value<double>()->default_value(0.1, "0.1"), "with --transfer: frequency step [Hz]")
         ("json", po::bool_switch(), "print JSON");
     cl.positional.add("vehicle", 1);
     if (!cl.Parse(args)) return 0;
