@@ -1,4 +1,5 @@
 // trackride ingest: a survey run's channels onto uniform distance grids in SI units.
+#include <cmath>
 #include <iostream>
 
 #include "app/cli.h"
@@ -60,7 +61,14 @@ int RunIngest(const std::vector<std::string>& args) {
       if (!ch.report.short_segments.empty()) {
         std::cout << ", " << ch.report.short_segments.size() << " segment(s) below --min-points";
       }
+      if (c.resampling && c.resampling->compensate) {
+        std::cout << ", resampling gain " << FormatDouble(std::round(c.resampling->power_gain.back() * 1000) / 1000)
+                  << " at Nyquist (invert divides it out)";
+      }
       std::cout << '\n';
+      if (c.resampling && !c.resampling->compensate) {
+        std::cerr << "trackride ingest: warning: " << c.name << ": " << c.resampling->note << '\n';
+      }
     }
     std::cout << "wrote " << result.channels.size() << " channel(s) to " << out.string() << "/\n";
     return 0;

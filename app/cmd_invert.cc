@@ -23,6 +23,7 @@ inversion::InversionOptions OptionsFrom(const po::variables_map& v) {
   const long long g = v["guard-bins"].as<long long>();
   if (g < 0 || g > 50) throw OptionError("--guard-bins", "expected 0 to 50 bins");
   o.guard_bins = static_cast<std::size_t>(g);
+  o.compensate_resampling = v.count("no-resampling-compensation") == 0;
   if (v.count("axle-correction")) {
     inversion::AxleModel m;
     m.wheel_mass_kg = v["axle-wheel-mass-kg"].as<double>();
@@ -48,6 +49,8 @@ int RunInvert(const std::vector<std::string>& args) {
         ("water-level", po::value<double>()->default_value(0.1, "0.1"),
          "mask bins where |H| / nominal gain < this (or > its inverse), [0, 1)")
         ("guard-bins", po::value<long long>()->default_value(1), "mask this many bins either side of a zero of H")
+        ("no-resampling-compensation", "do not divide out a chart's resampling gain (the attenuation of ingest's "
+                                       "linear interpolation, docs/spectral.md); the thesis did not")
         ("axle-correction", "axle accelerometer: correct by the vehicle's axle response H_vp (eq 3.21-3.23); "
                             "off by default (the axle is assumed to follow the rail)")
         ("axle-wheel-mass-kg", po::value<double>()->default_value(150), "m, mass of the pair of wheels [kg]")
@@ -64,7 +67,8 @@ int RunInvert(const std::vector<std::string>& args) {
       const fs::path path = in / item;
       const SpectrumArtefact m = ReadSpectrumArtefact(path);
       const auto response = inversion::MakeResponse(m.channel, m.survey, options.axle_correction, path.string());
-      const inversion::InversionResult r = inversion::Invert(m.spectrum, *response, options, m.channel.speed_mps);
+      const inversion::InversionResult r =
+          inversion::Invert(m.spectrum, *response, options, m.channel.speed_mps, m.channel.resampling);
       SpectrumArtefact a;
       a.survey = m.survey;
       a.channel = m.channel;
@@ -76,11 +80,12 @@ int RunInvert(const std::vector<std::string>& args) {
       a.extra_columns = {
           {"measured_density", DensityUnitName(m.spectrum.value_unit, FrequencyUnit::kCyclesPerMetre), r.measured},
           {"response_sq", response->SquaredUnit(), r.response_sq},
-          {"mask_reason", "bits: 1 measured, 2 near a zero, 4 water level", reason}};
+          {"mask_reason", "bits: 1 measured, 2 near a zero, 4 water level, 8 resampling gain", reason}};
+      if (!r.resampling_gain.empty()) a.extra_columns.push_back({"resampling_gain", "1", r.resampling_gain});
       const std::string name = WriteSpectrumArtefact(out, a);
       std::cout << "invert: " << m.spectrum.name << " (" << response->Name() << "): " << r.bins_used
                 << " bins used, " << r.bins_masked << " masked, surviving nu = " << FormatDouble(r.dof_surviving)
-                << '\n';
+                << (r.resampling_gain.empty() ? "" : ", chart resampling gain divided out") << '\n';
       return name;
     };
     return RunItemBatch(batch, in, "psd", out,

@@ -36,6 +36,23 @@ struct Gap {
   bool interpolated = false;
 };
 
+// What putting a chart's digitised points on the grid did to the spectrum (docs/spectral.md,
+// "Chart resampling"). A grid sample interpolated linearly at position t in a gap of length L
+// between two points passes a component of spatial frequency f with power gain
+// (1-t)^2 + t^2 + 2t(1-t) cos(2 pi f L) (random phase); power_gain is its mean over the grid
+// samples, tabulated from 0 to the grid's Nyquist frequency 1/(2 spacing).
+struct ResamplingResponse {
+  std::string method;                  // "linear" | "pchip"
+  double median_point_spacing_m = 0;   // of the digitised points
+  std::vector<double> frequency_cpm;   // uniform, 0 .. 1/(2 spacing_m); empty for pchip
+  std::vector<double> power_gain;      // at frequency_cpm, in (0, 1]
+  bool compensate = false;             // true: invert divides the spectrum by power_gain
+  std::string note;                    // why it is not compensated, if not
+
+  // power_gain at f [cycles/m], linear in the table (1 outside it or without one).
+  double PowerGainAt(double f_cpm) const;
+};
+
 struct Channel {
   std::string name;  // unique within a survey
   Quantity quantity = Quantity::kCrossLevel;
@@ -47,6 +64,7 @@ struct Channel {
   std::optional<double> speed_mps;    // speed of a record logged by time
   std::vector<Segment> segments;      // at least one
   std::vector<Gap> gaps;
+  std::optional<ResamplingResponse> resampling;  // charts only
 
   Dimension value_dimension() const { return MeasuredDimension(instrument); }
   std::string value_column() const { return MeasuredColumnName(instrument, quantity); }

@@ -1,5 +1,6 @@
 #include "core/channel_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -14,6 +15,51 @@ constexpr const char* kChannelArtefact = "trackride.channel";
 constexpr int kFormatVersion = 1;
 
 }  // namespace
+
+double ResamplingResponse::PowerGainAt(double f_cpm) const {
+  const std::size_t n = frequency_cpm.size();
+  if (n < 2 || power_gain.size() != n || !(f_cpm >= frequency_cpm.front()) || !(f_cpm <= frequency_cpm.back())) {
+    return 1.0;
+  }
+  const double step = (frequency_cpm.back() - frequency_cpm.front()) / static_cast<double>(n - 1);
+  const double u = (f_cpm - frequency_cpm.front()) / step;
+  const std::size_t i = std::min(static_cast<std::size_t>(u), n - 2);
+  const double w = u - static_cast<double>(i);
+  return (1 - w) * power_gain[i] + w * power_gain[i + 1];
+}
+
+Json ToJson(const ResamplingResponse& r) {
+  Json j{{"method", r.method},
+         {"median_point_spacing_m", r.median_point_spacing_m},
+         {"compensate", r.compensate},
+         {"power_gain_rule",
+          "mean over grid samples of (1-t)^2 + t^2 + 2t(1-t)cos(2 pi f L): t the sample's position in "
+          "the gap L between the digitised points around it (linear interpolation, random phase)"},
+         {"frequency_cpm", r.frequency_cpm},
+         {"power_gain", r.power_gain}};
+  if (!r.note.empty()) j["note"] = r.note;
+  return j;
+}
+
+ResamplingResponse ResamplingFromJson(const Json& j, const std::string& file, const std::string& prefix) {
+  ResamplingResponse r;
+  r.method = JsonMember<std::string>(j, "method", file, prefix);
+  r.median_point_spacing_m = JsonMember<double>(j, "median_point_spacing_m", file, prefix);
+  r.compensate = JsonMember<bool>(j, "compensate", file, prefix);
+  r.frequency_cpm = JsonMember<std::vector<double>>(j, "frequency_cpm", file, prefix);
+  r.power_gain = JsonMember<std::vector<double>>(j, "power_gain", file, prefix);
+  r.note = j.value("note", "");
+  if (r.power_gain.size() != r.frequency_cpm.size() || (r.compensate && r.power_gain.size() < 2)) {
+    throw InputError({.file = file, .field = prefix + "power_gain"},
+                     "expected one gain per frequency_cpm value (at least 2 to compensate)");
+  }
+  for (double g : r.power_gain) {
+    if (!(g > 0 && g <= 1 + 1e-12)) {
+      throw InputError({.file = file, .field = prefix + "power_gain"}, "expected gains in (0, 1]");
+    }
+  }
+  return r;
+}
 
 std::size_t Channel::total_samples() const {
   std::size_t n = 0;
@@ -78,6 +124,7 @@ std::string WriteChannelArtefact(const std::filesystem::path& dir, const Channel
                {"spacing_m", c.spacing_m}};
   if (c.half_base_m) channel["half_base_m"] = *c.half_base_m;
   if (c.speed_mps) channel["speed_mps"] = *c.speed_mps;
+  if (c.resampling) channel["resampling"] = ToJson(*c.resampling);
   Json j{{"artefact", kChannelArtefact},
          {"format_version", kFormatVersion},
          {"survey", ToJson(a.survey)},
@@ -117,6 +164,9 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
   if (!(c.spacing_m > 0)) throw InputError({.file = file, .field = "channel.spacing_m"}, "expected > 0");
   if (ch.contains("half_base_m")) c.half_base_m = JsonMember<double>(ch, "half_base_m", file);
   if (ch.contains("speed_mps")) c.speed_mps = JsonMember<double>(ch, "speed_mps", file);
+  if (ch.contains("resampling")) {
+    c.resampling = ResamplingFromJson(ch.at("resampling"), file, "channel.resampling.");
+  }
   for (const Json& g : JsonMember<Json>(j, "gaps", file)) {
     c.gaps.push_back({JsonMember<double>(g, "start_m", file), JsonMember<double>(g, "end_m", file),
                       JsonMember<std::int64_t>(g, "samples", file), JsonMember<bool>(g, "interpolated", file)});

@@ -39,6 +39,9 @@ void WriteStageIndex(const std::filesystem::path& dir, const StageIndex& index);
 StageIndex ReadStageIndex(const std::filesystem::path& dir, const std::string& expected_stage);
 
 Json ToJson(const SurveyInfo& s);
+// A chart's resampling response, as the "resampling" member of a channel (both artefacts).
+Json ToJson(const ResamplingResponse& r);
+ResamplingResponse ResamplingFromJson(const Json& j, const std::string& file, const std::string& prefix);
 SurveyInfo SurveyInfoFromJson(const Json& j, const std::string& file);
 
 }  // namespace trackride

@@ -137,6 +137,7 @@ std::string WriteSpectrumArtefact(const std::filesystem::path& dir, const Spectr
                {"spacing_m", c.spacing_m}};
   if (c.half_base_m) channel["half_base_m"] = *c.half_base_m;
   if (c.speed_mps) channel["speed_mps"] = *c.speed_mps;
+  if (c.resampling) channel["resampling"] = ToJson(*c.resampling);
   channel["segments"] = segments;
 
   Json spectrum{{"name", s.name},
@@ -195,6 +196,9 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
   c.spacing_m = JsonMember<double>(ch, "spacing_m", file, "channel.");
   if (ch.contains("half_base_m")) c.half_base_m = JsonMember<double>(ch, "half_base_m", file, "channel.");
   if (ch.contains("speed_mps")) c.speed_mps = JsonMember<double>(ch, "speed_mps", file, "channel.");
+  if (ch.contains("resampling")) {
+    c.resampling = ResamplingFromJson(ch.at("resampling"), file, "channel.resampling.");
+  }
   if (ch.contains("segments")) {
     for (const Json& seg : ch.at("segments")) {
       c.segments.push_back({JsonMember<double>(seg, "start_m", file, "channel.segments."), {}});

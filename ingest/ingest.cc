@@ -89,6 +89,38 @@ Rows ReadRows(const Survey& survey, const ChannelSpec& spec, const IngestOptions
   return rows;
 }
 
+// What the resampling did to the chart's spectrum (docs/spectral.md, "Chart resampling"): the
+// mean power gain of the linear interpolation, tabulated on 257 frequencies from 0 to the
+// grid's Nyquist frequency, which invert divides out. Dividing is right only while the
+// points are dense against the grid: with sparser points the interpolation error folded into
+// the band grows as large as the attenuation and dividing overshoots. In the Monte Carlo study
+// of docs/spectral.md the compensated A is +0.0 % at a point spacing of 0.25 grid steps,
+// +0.3 % at 0.5 and +14 % at 1; up to kMaxCompensatedSpacing (0.6, about +1 % by that trend)
+// the gain is divided out, beyond it recorded but not compensated. pchip has no closed-form
+// response and is not compensated.
+ResamplingResponse ChartResamplingResponse(const LinearResamplingGain& gain, bool pchip, double median_m,
+                                           double spacing_m) {
+  ResamplingResponse r;
+  r.method = pchip ? "pchip" : "linear";
+  r.median_point_spacing_m = median_m;
+  if (pchip) {
+    r.note = "pchip interpolation has no closed-form response: the spectrum is not compensated for it";
+    return r;
+  }
+  constexpr int kTable = 256;
+  const double nyquist = 0.5 / spacing_m;
+  for (int i = 0; i <= kTable; ++i) r.frequency_cpm.push_back(nyquist * i / kTable);
+  r.power_gain = gain.At(r.frequency_cpm);
+  constexpr double kMaxCompensatedSpacing = 0.6;  // median point spacing / grid step
+  r.compensate = median_m <= kMaxCompensatedSpacing * spacing_m;
+  if (!r.compensate) {
+    r.note = "the digitised points (median spacing " + FormatDouble(median_m) + " m) are more than 0.6 grid steps (" +
+             FormatDouble(spacing_m) + " m) apart: the interpolation's attenuation is not compensated and the top of "
+             "the band reads low; a grid (spacing_m) of at least twice the point spacing lets it be compensated";
+  }
+  return r;
+}
+
 void IngestChart(Rows& rows, const Survey& survey, const ChannelSpec& spec,
                  const IngestOptions& options, IngestedChannel& out) {
   Channel& c = out.channel;
@@ -113,6 +145,8 @@ void IngestChart(Rows& rows, const Survey& survey, const ChannelSpec& spec,
   }
   const double max_hole = (options.max_gap_samples + 1) * c.spacing_m;
   const auto pieces = SplitAtHoles(p.x, max_hole);
+  LinearResamplingGain gain;
+  bool any_pchip = false;
   for (std::size_t k = 0; k < pieces.size(); ++k) {
     const auto [begin, end] = pieces[k];
     if (k > 0) {
@@ -136,7 +170,13 @@ void IngestChart(Rows& rows, const Survey& survey, const ChannelSpec& spec,
     }
     const bool pchip = options.resample == ResampleMethod::kPchip && piece.x.size() >= 4;
     c.segments.push_back({piece.x.front(), ResampleUniform(piece, c.spacing_m, pchip)});
+    if (pchip) {
+      any_pchip = true;
+    } else {
+      gain.Add(piece, c.spacing_m);
+    }
   }
+  c.resampling = ChartResamplingResponse(gain, any_pchip, median, c.spacing_m);
 }
 
 void IngestLogged(Rows& rows, const ChannelSpec& spec, const IngestOptions& options,

@@ -10,7 +10,19 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "core/units.h"
+
 namespace trackride::ingest {
+
+namespace {
+
+// Grid samples x.front() + k * spacing up to x.back(). The small allowance keeps the last grid
+// point when the span is a whole number of steps up to rounding of the inputs (92.16 / 0.36).
+std::size_t GridSize(const Points& p, double spacing) {
+  return static_cast<std::size_t>(std::floor((p.x.back() - p.x.front()) / spacing * (1 + 1e-12) + 1e-9)) + 1;
+}
+
+}  // namespace
 
 std::int64_t SortAndMerge(Points& p) {
   const std::size_t n = p.x.size();
@@ -47,15 +59,30 @@ double MedianSpacing(const std::vector<double>& sorted_x) {
   return 0.5 * (upper + *std::max_element(d.begin(), d.begin() + mid));
 }
 
+namespace {
+
+// Calls fn(k, j, t) for each grid sample x_k = x.front() + k * spacing of ResampleUniform,
+// with p.x[j] <= x_k <= p.x[j+1] and t = (x_k - p.x[j]) / (p.x[j+1] - p.x[j]).
+template <typename Fn>
+void ForEachGridSample(const Points& p, double spacing, Fn fn) {
+  const double x0 = p.x.front();
+  const std::size_t n = GridSize(p, spacing);
+  std::size_t j = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double xk = std::min(x0 + static_cast<double>(k) * spacing, p.x.back());
+    while (j + 2 < p.x.size() && p.x[j + 1] <= xk) ++j;
+    fn(k, j, (xk - p.x[j]) / (p.x[j + 1] - p.x[j]));
+  }
+}
+
+}  // namespace
+
 std::vector<double> ResampleUniform(const Points& p, double spacing, bool pchip) {
   if (p.x.size() < (pchip ? 4u : 2u) || !(spacing > 0)) {
     throw std::logic_error("ResampleUniform: needs sorted points and a positive spacing");
   }
   const double x0 = p.x.front();
-  // The small allowance keeps the last grid point when the span is a whole number of steps
-  // up to rounding of the inputs (e.g. 92.16 / 0.36).
-  const auto n =
-      static_cast<std::size_t>(std::floor((p.x.back() - x0) / spacing * (1 + 1e-12) + 1e-9)) + 1;
+  const std::size_t n = GridSize(p, spacing);
   std::vector<double> out(n);
   if (pchip) {
     std::vector<double> x = p.x, y = p.y;
@@ -66,14 +93,38 @@ std::vector<double> ResampleUniform(const Points& p, double spacing, bool pchip)
     }
     return out;
   }
-  std::size_t j = 0;  // p.x[j] <= xk < p.x[j+1]
-  for (std::size_t k = 0; k < n; ++k) {
-    const double xk = std::min(x0 + static_cast<double>(k) * spacing, p.x.back());
-    while (j + 2 < p.x.size() && p.x[j + 1] <= xk) ++j;
-    const double t = (xk - p.x[j]) / (p.x[j + 1] - p.x[j]);
+  ForEachGridSample(p, spacing, [&](std::size_t k, std::size_t j, double t) {
     out[k] = p.y[j] + t * (p.y[j + 1] - p.y[j]);
-  }
+  });
   return out;
+}
+
+void LinearResamplingGain::Add(const Points& p, double spacing) {
+  std::size_t last_gap = p.x.size();
+  ForEachGridSample(p, spacing, [&](std::size_t, std::size_t j, double t) {
+    ++samples_;
+    if (t <= 0 || t >= 1) return;  // on a point: passed exactly
+    if (j != last_gap) {
+      gap_m_.push_back(p.x[j + 1] - p.x[j]);
+      tt_sum_.push_back(0);
+      last_gap = j;
+    }
+    tt_sum_.back() += t * (1 - t);
+  });
+}
+
+std::vector<double> LinearResamplingGain::At(const std::vector<double>& freq_cpm) const {
+  std::vector<double> gain(freq_cpm.size(), 1.0);
+  if (samples_ == 0) return gain;
+  const double n = static_cast<double>(samples_);
+  double w_total = 0;
+  for (double w : tt_sum_) w_total += w / n;
+  for (std::size_t i = 0; i < freq_cpm.size(); ++i) {
+    double c = 0;
+    for (std::size_t g = 0; g < gap_m_.size(); ++g) c += tt_sum_[g] / n * std::cos(2 * kPi * freq_cpm[i] * gap_m_[g]);
+    gain[i] = 1 - 2 * w_total + 2 * c;
+  }
+  return gain;
 }
 
 std::vector<std::pair<std::size_t, std::size_t>> SplitAtHoles(const std::vector<double>& x,

@@ -25,6 +25,24 @@ double MedianSpacing(const std::vector<double>& sorted_x);
 // Hermite (pchip = true) interpolation. Requires at least 2 points (pchip: 4).
 std::vector<double> ResampleUniform(const Points& p, double spacing, bool pchip);
 
+// The expected power gain of ResampleUniform's linear interpolation (docs/spectral.md,
+// "Chart resampling"). A grid sample at position t in the gap of length L between two points
+// passes a component cos(2 pi f x + phase) of random phase with power gain
+// (1-t)^2 + t^2 + 2t(1-t) cos(2 pi f L); its mean over the grid samples of every piece added is
+// 1 - 2 W + 2 sum_j w_j cos(2 pi f L_j), w_j = (sum of t(1-t) over the samples in gap j) / N,
+// W = sum_j w_j.
+class LinearResamplingGain {
+ public:
+  // The grid samples of ResampleUniform(p, spacing, false).
+  void Add(const Points& p, double spacing);
+  // The mean power gain at each frequency [cycles/m]; 1 before any sample was added.
+  std::vector<double> At(const std::vector<double>& freq_cpm) const;
+
+ private:
+  std::vector<double> gap_m_, tt_sum_;  // per gap holding a sample off the points
+  std::size_t samples_ = 0;
+};
+
 // Splits sorted points at holes longer than max_hole: returns the index ranges
 // [begin, end) of the pieces.
 std::vector<std::pair<std::size_t, std::size_t>> SplitAtHoles(const std::vector<double>& x,

@@ -18,13 +18,14 @@ void InversionOptions::Validate() const {
 
 Json InversionOptions::ToJson() const {
   Json j{{"water_level", water_level}, {"guard_bins", guard_bins},
-         {"axle_correction", axle_correction.has_value()}};
+         {"axle_correction", axle_correction.has_value()},
+         {"compensate_resampling", compensate_resampling}};
   if (axle_correction) j["axle_model"] = axle_correction->ToJson();
   return j;
 }
 
 InversionResult Invert(const Spectrum& measured, const Response& response, const InversionOptions& options,
-                       std::optional<double> speed_mps) {
+                       std::optional<double> speed_mps, const std::optional<ResamplingResponse>& resampling) {
   options.Validate();
   if (measured.domain != "measured") {
     throw InputError({.field = "spectrum.domain"},
@@ -65,6 +66,10 @@ InversionResult Invert(const Spectrum& measured, const Response& response, const
   r.measured.resize(n);
   r.response_sq.resize(n);
   r.reason.assign(n, 0);
+  // A chart resampled on a distance grid: never a spectrum in Hz.
+  const bool compensate =
+      options.compensate_resampling && resampling && resampling->compensate && to_omega == 1.0;
+  if (compensate) r.resampling_gain.resize(n);
 
   for (std::size_t k = 0; k < n; ++k) {
     t.frequency[k] = measured.frequency[k] / to_omega;
@@ -76,6 +81,10 @@ InversionResult Invert(const Spectrum& measured, const Response& response, const
     const double rel = response.RelativeMagnitude(t.frequency[k]);
     if (rel < options.water_level || (options.water_level > 0 && rel > 1 / options.water_level)) {
       r.reason[k] |= kBelowWaterLevel;
+    }
+    if (compensate) {
+      r.resampling_gain[k] = resampling->PowerGainAt(t.frequency[k]);
+      if (r.resampling_gain[k] < options.water_level * options.water_level) r.reason[k] |= kResamplingBelowWaterLevel;
     }
   }
   // Rule (b): the bin nearest each zero, and guard_bins either side. Bins are centred on
@@ -102,7 +111,7 @@ InversionResult Invert(const Spectrum& measured, const Response& response, const
       ++r.bins_masked;
       continue;
     }
-    const double inv = 1.0 / r.response_sq[k];  // eq 3.7
+    const double inv = 1.0 / (r.response_sq[k] * (compensate ? r.resampling_gain[k] : 1.0));  // eq 3.7
     t.density[k] = r.measured[k] * inv;
     if (limits) {
       t.lower[k] = measured.lower[k] * to_omega * inv;
@@ -125,15 +134,24 @@ InversionResult Invert(const Spectrum& measured, const Response& response, const
       {"masked_in_measured", "bins masked by psd stay masked (bin 0)"},
       {"near_zero", "the bin nearest each zero of H and guard_bins bins either side"},
       {"water_level", "|H| / nominal gain < water_level, or > 1 / water_level, at the bin centre"},
+      {"resampling", "a chart's resampling power gain G < water_level^2 (where it is divided out)"},
       {"water_level_value", options.water_level},
       {"guard_bins", options.guard_bins}};
+  if (resampling) {
+    j["resampling"] = {{"method", resampling->method},
+                       {"compensated", compensate},
+                       {"rule", "S_track = S_measured / (|H|^2 G): G the chart's resampling power gain "
+                                "(channel.resampling, column resampling_gain)"}};
+    if (!resampling->note.empty()) j["resampling"]["note"] = resampling->note;
+  }
   j["zeros_cpm"] = r.zeros_cpm;
   j["bins"] = n;
   j["bins_used"] = r.bins_used;
   j["bins_masked"] = r.bins_masked;
   j["dof_surviving"] = r.dof_surviving;
   j["diagnostic_columns"] = "measured_density (the measured spectrum on the cycles/m axis), response_sq (|H|^2), "
-                            "mask_reason (1 measured, 2 near a zero, 4 outside the water level)";
+                            "mask_reason (1 measured, 2 near a zero, 4 outside the water level, 8 resampling gain below the "
+                            "water level), resampling_gain (where compensated)";
   return r;
 }
 

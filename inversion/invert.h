@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/artefact.h"
+#include "core/channel.h"
 #include "core/spectrum.h"
 #include "inversion/response.h"
 
@@ -21,11 +22,14 @@ namespace trackride::inversion {
 //       the instrument barely sees the track, measurement noise would be amplified by
 //       1/|H|^2 > 1/water_level^2), or > 1 / water_level (only the axle accelerometer's
 //       vehicle correction exceeds its nominal gain: near the axle resonance the estimate is
-//       dominated by the model and by leakage of the resonant peak).
+//       dominated by the model and by leakage of the resonant peak), or
+//   (d) a chart's resampling power gain (which is divided out with |H|^2) is below
+//       water_level^2, i.e. its amplitude gain below water_level.
 struct InversionOptions {
   double water_level = 0.1;       // relative floor on |H|, [0, 1)
   std::size_t guard_bins = 1;     // <= 50
   std::optional<AxleModel> axle_correction;  // eq 3.21-3.23 for the axle accelerometer; off by default
+  bool compensate_resampling = true;  // divide out a chart's resampling gain where ingest allows it
   void Validate() const;  // throws OptionError("--water-level" / "--guard-bins")
   Json ToJson() const;
 };
@@ -35,6 +39,7 @@ enum MaskReason : std::uint8_t {
   kMaskedInMeasured = 1,  // rule (a)
   kNearZero = 2,          // rule (b)
   kBelowWaterLevel = 4,   // rule (c), either side of the water level
+  kResamplingBelowWaterLevel = 8,  // rule (d)
 };
 
 struct InversionResult {
@@ -42,6 +47,8 @@ struct InversionResult {
                                      // and limits at masked bins; dof and mask as measured + rule
   std::vector<double> measured;      // the measured density on the Omega axis [value_unit^2/(cycles/m)]
   std::vector<double> response_sq;   // |H(Omega_k)|^2 [response unit]
+  std::vector<double> resampling_gain;  // a chart's resampling power gain at Omega_k, divided
+                                        // out with |H|^2 (empty unless compensated)
   std::vector<std::uint8_t> reason;  // MaskReason bits per bin (0: used)
   std::vector<double> zeros_cpm;     // zeros of H within the band
   std::size_t bins_used = 0;
@@ -54,7 +61,10 @@ struct InversionResult {
 // spectrum in Hz is first put on the Omega axis with the speed: Omega = f / V,
 // S(Omega) = V S(f) (eq 3.37), which needs speed_mps > 0 (InputError "channel.speed_mps").
 // Throws InputError (field "spectrum.domain") for a spectrum that is already "track".
+// `resampling` (a chart's, from ingest): where it says compensate, each bin is divided by its
+// power gain too, S_track = S_measured / (|H|^2 G) (docs/spectral.md, "Chart resampling").
 InversionResult Invert(const Spectrum& measured, const Response& response, const InversionOptions& options,
-                       std::optional<double> speed_mps = std::nullopt);
+                       std::optional<double> speed_mps = std::nullopt,
+                       const std::optional<ResamplingResponse>& resampling = std::nullopt);
 
 }  // namespace trackride::inversion

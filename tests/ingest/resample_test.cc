@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
+#include "core/units.h"
 #include "ingest/resample.h"
 
 namespace trackride::ingest {
@@ -72,6 +75,66 @@ TEST(FillAndSplit, InterpolatesShortRunsAndSplitsLongOnes) {
   EXPECT_FALSE(gaps[1].interpolated);
   EXPECT_EQ(gaps[1].samples, 4);
   EXPECT_EQ(gaps[1].end_m, 15.0);
+}
+
+TEST(LinearResamplingGain, IsOneWhereTheGridFallsOnThePoints) {
+  Points p;
+  for (int i = 0; i < 50; ++i) {
+    p.x.push_back(0.36 * i);
+    p.y.push_back(std::sin(i));
+  }
+  LinearResamplingGain g;
+  g.Add(p, 0.36);
+  for (double v : g.At({0.0, 0.4, 1.0, 1.3888})) EXPECT_NEAR(v, 1.0, 1e-15);
+}
+
+TEST(LinearResamplingGain, HalfwaySamplesGiveTheClosedForm) {
+  // Points 1 m apart, grid 0.5 m: P points give 2P - 1 samples, P - 1 of them at t = 1/2, so
+  // G(f) = 1 - 2w + 2w cos(2 pi f), w = (P - 1) / (4 (2P - 1)).
+  const int pts = 41;
+  Points p;
+  for (int i = 0; i < pts; ++i) {
+    p.x.push_back(i);
+    p.y.push_back(0);
+  }
+  LinearResamplingGain g;
+  g.Add(p, 0.5);
+  const double w = (pts - 1) / (4.0 * (2 * pts - 1));
+  const std::vector<double> f{0.0, 0.25, 0.5, 0.9, 1.0};
+  const std::vector<double> got = g.At(f);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    EXPECT_NEAR(got[i], 1 - 2 * w + 2 * w * std::cos(2 * kPi * f[i]), 1e-14) << f[i];
+  }
+}
+
+TEST(LinearResamplingGain, IsThePowerThatResamplingLeavesOfAComplexExponential) {
+  // For cos and sin of one frequency through the same interpolation, y_c^2 + y_s^2 at a sample
+  // is |(1-t) e^{i a} + t e^{i b}|^2 = (1-t)^2 + t^2 + 2t(1-t)cos(b - a): the mean over the grid
+  // of what ResampleUniform actually computes must equal the gain, for any point layout.
+  std::uint64_t state = 12345;
+  auto uniform = [&] {  // deterministic LCG in [0, 1)
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  for (double f : {0.1, 0.7, 1.2, 1.3888}) {
+    Points pc, ps;
+    double x = 0;
+    for (int i = 0; i < 600; ++i) {
+      pc.x.push_back(x);
+      ps.x.push_back(x);
+      pc.y.push_back(std::cos(2 * kPi * f * x));
+      ps.y.push_back(std::sin(2 * kPi * f * x));
+      x += 0.18 * (0.5 + uniform());  // jittered digitisation, as synth writes charts
+    }
+    const std::vector<double> yc = ResampleUniform(pc, 0.36, false), ys = ResampleUniform(ps, 0.36, false);
+    double power = 0;
+    for (std::size_t k = 0; k < yc.size(); ++k) power += yc[k] * yc[k] + ys[k] * ys[k];
+    power /= static_cast<double>(yc.size());
+    LinearResamplingGain g;
+    g.Add(pc, 0.36);
+    EXPECT_NEAR(g.At({f})[0], power, 1e-12) << f;
+    EXPECT_LT(power, 1.0);
+  }
 }
 
 }  // namespace

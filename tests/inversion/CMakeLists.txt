@@ -1,4 +1,4 @@
 # Tests of inversion: synthetic tracks (synth) through each instrument, estimated by
 # spectral, inverted by inversion.
-trackride_add_test_binary(inversion_tests inversion_test.cc)
+trackride_add_test_binary(inversion_tests inversion_test.cc chart_resampling_test.cc)
 target_link_libraries(inversion_tests PRIVATE trackride_inversion trackride_spectral trackride_synth trackride_core)

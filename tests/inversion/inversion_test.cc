@@ -254,6 +254,56 @@ TEST(Inversion, DefaultMaskIsTheZerosWithGuardAndTheWaterLevel) {
   }
 }
 
+TEST(Inversion, AChartsResamplingGainIsDividedOutAndMaskedBelowTheWaterLevel) {
+  // A gain table falling linearly from 1 at 0 to 0.004 at 5 cycles/m: each unmasked bin comes
+  // out as S / (|H|^2 G(Omega)); where G < water_level^2 = 0.01 the bin is masked (bit 8).
+  const Case c{Instrument::kTilt, Quantity::kCrossLevel, 1e-7, 2};
+  const Channel ch = SyntheticChannel(c, 5);
+  const spectral::PsdResult psd = spectral::EstimatePsd(ch, {});
+  const auto h = MakeResponse(ch, Survey(), std::nullopt);
+  ResamplingResponse g;
+  g.method = "linear";
+  g.compensate = true;
+  for (int i = 0; i <= 100; ++i) {
+    g.frequency_cpm.push_back(0.05 * i);
+    g.power_gain.push_back(1 - 0.996 * i / 100.0);
+  }
+  const InversionResult plain = Invert(psd.spectrum, *h, {});
+  const InversionResult comp = Invert(psd.spectrum, *h, {}, std::nullopt, g);
+  ASSERT_EQ(comp.resampling_gain.size(), plain.track.frequency.size());
+  std::size_t masked_by_gain = 0, checked = 0;
+  for (std::size_t k = 0; k < plain.track.frequency.size(); ++k) {
+    const double om = plain.track.frequency[k];
+    const double gain = om <= 5 ? 1 - 0.996 * om / 5 : 1.0;
+    EXPECT_NEAR(comp.resampling_gain[k], gain, 1e-12);
+    if (plain.track.masked[k]) {
+      EXPECT_TRUE(comp.track.masked[k]);
+      continue;
+    }
+    if (gain < 0.01) {
+      EXPECT_TRUE(comp.track.masked[k]) << om;
+      EXPECT_TRUE(comp.reason[k] & kResamplingBelowWaterLevel);
+      ++masked_by_gain;
+      continue;
+    }
+    ASSERT_FALSE(comp.track.masked[k]) << om;
+    EXPECT_NEAR(comp.track.density[k], plain.track.density[k] / gain, 1e-12 * comp.track.density[k]);
+    ++checked;
+  }
+  EXPECT_GT(masked_by_gain, 0u);
+  EXPECT_GT(checked, 100u);
+  EXPECT_TRUE(comp.report["resampling"]["compensated"].get<bool>());
+  // Not compensated where ingest said so, or where the option turns it off.
+  g.compensate = false;
+  EXPECT_TRUE(Invert(psd.spectrum, *h, {}, std::nullopt, g).resampling_gain.empty());
+  g.compensate = true;
+  InversionOptions off;
+  off.compensate_resampling = false;
+  const InversionResult r = Invert(psd.spectrum, *h, off, std::nullopt, g);
+  EXPECT_TRUE(r.resampling_gain.empty());
+  EXPECT_FALSE(r.report["resampling"]["compensated"].get<bool>());
+}
+
 TEST(TiltResponse, MagnitudeIsAbsCosOverGaugeNotTheScannedRoot) {
   // Erratum 5: |H_c| = |cos(2 pi Omega b)| / (2a), not sqrt(cos^2(2 pi Omega b) / 2a). At
   // Omega = 0 with 2a = 0.762 m: |H|^2 = 1/0.762^2 = 1.722 rad^2/m^2 (the printed form gives

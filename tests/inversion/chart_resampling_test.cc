@@ -1,0 +1,134 @@
+// A digitised chart through the whole chain (synth -> ingest -> psd -> invert -> fit, the
+// built executable): ingest's linear resampling attenuates the top of the band, and invert's
+// compensation (docs/spectral.md, "Chart resampling") removes that bias from the fitted A.
+// Each seed's track is also logged directly on the grid (the same realisation: the synth
+// seed fixes the track, the format only how it is written), so each chart fit is compared
+// with the fit of the same track without interpolation, a paired ratio whose spread is small.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace trackride {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The Ellington cross-level chart of samples/ (92 m, points 0.18 m apart with 50 % jitter, a
+// 0.36 m grid) without reading noise, and the same track logged at the grid step.
+const char* const kSurvey =
+    "[survey]\ncolliery = \"Test\"\nroad = \"Chart bias\"\ndate = 1983-10-04\ngauge_m = 0.762\n\n"
+    "[[channel]]\nname = \"cross-level\"\nquantity = \"cross_level\"\ninstrument = \"tilt\"\na = 3e-8\nn = 2\n"
+    "length_m = 92.16\nhalf_base_m = 1.25\nx_units = \"m\"\ny_units = \"deg\"\n";
+const char* const kChart =
+    "format = \"chart\"\npoint_spacing_m = 0.18\njitter = 0.5\ngrid_spacing_m = 0.36\nreading_noise = 0\n";
+const char* const kLogged = "format = \"logged\"\nsample_step = 0.36\nreading_noise = 0\n";
+
+void Trackride(const std::string& args) {
+  const std::string cmd = std::string(TRACKRIDE_BINARY) + " " + args + " > /dev/null";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd;
+}
+
+double FittedA(const fs::path& fits) {
+  std::ifstream in(fits / "fits.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  return j.at("fits").at(0).at("A").get<double>();
+}
+
+// What the resampling gain that ingest recorded predicts for the uncompensated fit: the fixed-n
+// estimate of A is the nu-weighted mean of S Omega^n over the fitted bins, so dividing the
+// spectrum by G scales it by the nu-weighted mean of G over them (column resampling_gain of
+// the compensated spectrum; the fitted bins are those with a density).
+double PredictedUncompensatedRatio(const fs::path& inverted) {
+  std::ifstream in(inverted / "cross-level.psd.csv");
+  std::string line, header;
+  std::vector<std::string> names;
+  double num = 0, den = 0;
+  int density = -1, dof = -1, gain = -1;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    std::size_t start = 0;
+    for (std::size_t e; (e = line.find(',', start)) != std::string::npos; start = e + 1) f.push_back(line.substr(start, e - start));
+    f.push_back(line.substr(start));
+    if (density < 0) {
+      for (int i = 0; i < static_cast<int>(f.size()); ++i) {
+        if (f[i] == "density") density = i;
+        if (f[i] == "dof") dof = i;
+        if (f[i] == "resampling_gain") gain = i;
+      }
+      if (density < 0 || dof < 0 || gain < 0) ADD_FAILURE() << "columns missing in " << inverted;
+      continue;
+    }
+    if (f[density].empty()) continue;  // masked
+    num += std::stod(f[dof]) * std::stod(f[gain]);
+    den += std::stod(f[dof]);
+  }
+  return num / den;
+}
+
+struct MeanSe {
+  double mean = 0, se = 0;
+};
+MeanSe Stats(const std::vector<double>& x) {
+  MeanSe m;
+  for (double v : x) m.mean += v / static_cast<double>(x.size());
+  double ss = 0;
+  for (double v : x) ss += (v - m.mean) * (v - m.mean);
+  m.se = std::sqrt(ss / static_cast<double>(x.size() - 1) / static_cast<double>(x.size()));
+  return m;
+}
+
+TEST(ChartResampling, CompensationRemovesTheInterpolationBiasFromTheFittedA) {
+  const fs::path dir = fs::temp_directory_path() / "trackride_chart_resampling";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "chart.toml") << kSurvey << kChart;
+  std::ofstream(dir / "logged.toml") << kSurvey << kLogged;
+  constexpr int kSeeds = 30;
+  std::vector<double> compensated, uncompensated, explained;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const fs::path d = dir / std::to_string(seed);
+    const std::string s = " --seed " + std::to_string(seed);
+    for (const char* kind : {"chart", "logged"}) {
+      const fs::path k = d / kind;
+      Trackride("synth " + (dir / (std::string(kind) + ".toml")).string() + " --out " + (k / "s").string() + s);
+      Trackride("ingest " + (k / "s").string() + " --out " + (k / "i").string());
+      Trackride("psd " + (k / "i").string() + " --out " + (k / "p").string());
+      Trackride("invert " + (k / "p").string() + " --out " + (k / "v").string());
+      Trackride("fit " + (k / "v").string() + " --no-lateral-estimate --out " + (k / "f").string());
+    }
+    Trackride("invert " + (d / "chart/p").string() + " --no-resampling-compensation --out " + (d / "chart/v0").string());
+    Trackride("fit " + (d / "chart/v0").string() + " --no-lateral-estimate --out " + (d / "chart/f0").string());
+    if (HasFatalFailure()) return;
+    const double logged = FittedA(d / "logged/f");
+    compensated.push_back(FittedA(d / "chart/f") / logged);
+    uncompensated.push_back(FittedA(d / "chart/f0") / logged);
+    explained.push_back(uncompensated.back() / PredictedUncompensatedRatio(d / "chart/v"));
+  }
+  // Seeded, so deterministic; the bounds are 4 standard errors of the paired mean (a chance
+  // failure of an unbiased estimator would be 6e-5), estimated from the seeds themselves.
+  const MeanSe c = Stats(compensated), u = Stats(uncompensated), e = Stats(explained);
+  std::printf("chart A / logged A over %d seeds: compensated %.4f +- %.4f, uncompensated %.4f +- %.4f, "
+              "uncompensated / predicted %.4f +- %.4f\n",
+              kSeeds, c.mean, c.se, u.mean, u.se, e.mean, e.se);
+  EXPECT_NEAR(c.mean, 1.0, 4 * c.se) << "compensated chart A / logged A over " << kSeeds << " seeds";
+  // The bias it removes is there (linear interpolation from points 0.18 m apart loses about
+  // 14 % of A over the band to the 0.36 m grid's Nyquist frequency, docs/spectral.md) and is
+  // what the recorded gain predicts.
+  EXPECT_LT(u.mean, 1.0 - 4 * u.se) << "uncompensated";
+  EXPECT_NEAR(e.mean, 1.0, 4 * e.se) << "uncompensated A / its prediction from the gain";
+  EXPECT_LT(c.se, 0.01);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace trackride
