@@ -98,6 +98,12 @@ struct RoughnessFit {
   double dof = 0;                        // sum of the bins' degrees of freedom
   double bin_variance_inflation = 1;     // pooled dof = dof / this (docs/fit.md)
   double log_likelihood = 0;             // Whittle log-likelihood at the estimate (no constant)
+  // A white reading-noise floor fitted with the law (docs/fit.md, "Reading noise on charts"):
+  // the model is A g(Omega) + N h(Omega) with h = 1 / (|H|^2 G) the floor's shape through the
+  // instrument and the resampling; N is the floor's density in the measured domain.
+  std::optional<double> noise_floor;  // N [noise_floor_unit]
+  std::string noise_floor_unit;       // e.g. "rad2/cpm"
+  double noise_share_top = 0;         // N h / model at the highest bin used (0..1)
   // Selection among {2, 3, 4}: log-likelihood of each (kSelected; empty otherwise).
   std::vector<std::pair<int, double>> candidate_log_likelihood;
 

@@ -71,6 +71,10 @@ std::string RoughnessFit::BriefReport() const {
     if (break_ci95) out << " (95 % CI " << (*break_ci95)[0] << " .. " << (*break_ci95)[1] << ")";
     else out << " (fixed)";
   }
+  if (noise_floor) {
+    out << "; reading-noise floor " << *noise_floor << " " << noise_floor_unit << " (" << 100 * noise_share_top
+        << " % of the model at the top bin)";
+  }
   if (!estimated) {
     out << "; band " << band_cpm[0] << " .. " << band_cpm[1] << " cycles/m, " << bins
         << " bins, " << dof << " dof; dispersion " << goodness.dispersion_index << ", KS p "
@@ -126,6 +130,14 @@ Json ToJson(const RoughnessFit& f) {
   j["dof"] = f.dof;
   j["bin_variance_inflation"] = f.bin_variance_inflation;
   j["log_likelihood"] = f.log_likelihood;
+  if (f.noise_floor) {
+    j["noise_floor"] = {{"density", *f.noise_floor},
+                        {"unit", f.noise_floor_unit},
+                        {"share_at_top_bin", f.noise_share_top},
+                        {"model", "A g(Omega) + N / (|H(Omega)|^2 G(Omega)): N white in the measured domain"}};
+  } else {
+    j["noise_floor"] = nullptr;
+  }
   j["candidate_log_likelihood"] = candidates;
   j["goodness_of_fit"] = Json{{"dispersion_index", f.goodness.dispersion_index},
                               {"ks_statistic", f.goodness.ks_statistic},
@@ -182,6 +194,12 @@ RoughnessFit RoughnessFitFromJson(const Json& j, const std::string& file) {
   f.dof = JsonMember<double>(j, "dof", file, w);
   f.bin_variance_inflation = JsonMember<double>(j, "bin_variance_inflation", file, w);
   f.log_likelihood = JsonMember<double>(j, "log_likelihood", file, w);
+  if (j.contains("noise_floor") && !j.at("noise_floor").is_null()) {
+    const Json nf = j.at("noise_floor");
+    f.noise_floor = JsonMember<double>(nf, "density", file, w + "noise_floor.");
+    f.noise_floor_unit = JsonMember<std::string>(nf, "unit", file, w + "noise_floor.");
+    f.noise_share_top = JsonMember<double>(nf, "share_at_top_bin", file, w + "noise_floor.");
+  }
   const Json candidates = JsonMember<Json>(j, "candidate_log_likelihood", file, w);
   for (const auto& [key, value] : candidates.items()) {
     f.candidate_log_likelihood.emplace_back(std::stoi(key), value.get<double>());

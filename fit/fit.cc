@@ -24,6 +24,7 @@ std::string Num(double v) { return FormatDouble(v); }
 // The bins of the band, with the likelihood's dof (nu_k / inflation).
 struct Bins {
   std::vector<double> omega, s, nu, nu_raw;
+  std::vector<double> h;  // noise-floor shape (1 / (|H|^2 G)), with a noise floor only
   double nu_total = 0;  // sum of nu (effective)
 };
 
@@ -215,9 +216,11 @@ std::array<double, 2> BandOf(const Spectrum& sp, const FitOptions& o) {
   return {*first, sp.frequency.back()};
 }
 
-Bins Gather(const Spectrum& sp, const std::vector<std::size_t>& idx, double inflation) {
+Bins Gather(const Spectrum& sp, const std::vector<std::size_t>& idx, double inflation,
+            std::span<const double> noise_shape) {
   Bins b;
   for (std::size_t k : idx) {
+    if (!noise_shape.empty()) b.h.push_back(noise_shape[k]);
     b.omega.push_back(sp.frequency[k]);
     b.s.push_back(sp.density[k]);
     b.nu_raw.push_back(sp.dof[k]);
@@ -225,6 +228,63 @@ Bins Gather(const Spectrum& sp, const std::vector<std::size_t>& idx, double infl
     b.nu_total += sp.dof[k] / inflation;
   }
   return b;
+}
+
+// The power law with a white reading-noise floor, E S_k = A Omega_k^-n + N h_k, as
+// A (Omega_k^-n + theta h_k) with theta = N / A: for each theta the likelihood's A is AHat's
+// closed form, so theta is profiled like n or the break. theta runs from a floor 1e-6 of the
+// law at every bin (no noise) to 1e3 times it at every bin (all noise), on a log grid. The
+// interval of A is the profile likelihood over theta; n fixed or the most likely of 2, 3, 4.
+// The floor is always kept once asked for: dropping it where a test finds it insignificant
+// would give intervals that undercover (88 % instead of 95 % in NoiseFloor.* for a floor of
+// 60 % at the top bin). The likelihood ratio against N = 0 is noted; its null distribution is
+// (chi2_0 + chi2_1) / 2 since N = 0 is on the boundary (Self & Liang 1987): 2.706 at 5 %.
+void FitWithNoiseFloor(const Bins& b, const FitOptions& o, RoughnessFit& f) {
+  struct Best {
+    double n = 0, theta = 0, l = -std::numeric_limits<double>::infinity(), lo = 0, hi = 0;
+  } best;
+  const auto noise_at = [&b](double om) {
+    return b.h[static_cast<std::size_t>(std::lower_bound(b.omega.begin(), b.omega.end(), om) - b.omega.begin())];
+  };
+  std::vector<double> candidates{o.n};
+  if (o.exponent_mode == ExponentMode::kSelected) candidates = {2, 3, 4};
+  for (double n : candidates) {
+    double rmin = std::numeric_limits<double>::infinity(), rmax = 0;
+    for (std::size_t k = 0; k < b.s.size(); ++k) {
+      const double r = std::pow(b.omega[k], -n) / b.h[k];
+      rmin = std::min(rmin, r);
+      rmax = std::max(rmax, r);
+    }
+    const Shape g = [n, &noise_at](double theta, double om) { return std::pow(om, -n) + theta * noise_at(om); };
+    const double lo = 1e-6 * rmin, hi = 1e3 * rmax;
+    const auto [theta, l] = Maximise([&](double t) { return ProfileLogLik(b, g, t); }, lo, hi, 121, true);
+    if (o.exponent_mode == ExponentMode::kSelected) f.candidate_log_likelihood.emplace_back(static_cast<int>(n), l);
+    if (l > best.l) best = {n, theta, l, lo, hi};
+  }
+  const double n = best.n;
+  const Shape plain = [](double nn, double om) { return std::pow(om, -nn); };
+  const double lr = 2 * (best.l - ProfileLogLik(b, plain, n));
+  constexpr double kBoundaryLrCritical = 2.706;  // 5 % of (chi2_0 + chi2_1) / 2
+  const Shape g = [n, &noise_at](double theta, double om) { return std::pow(om, -n) + theta * noise_at(om); };
+  f.exponent_mode = o.exponent_mode;
+  f.n = n;
+  f.method = o.exponent_mode == ExponentMode::kSelected ? "whittle_ml_n_selected_with_noise_floor"
+                                                        : "whittle_ml_fixed_n_with_noise_floor";
+  f.a = AHat(b, g, best.theta);
+  f.noise_floor = best.theta * f.a;
+  f.log_likelihood = best.l;
+  f.a_ci95 = ProfileIntervalOfA(b, g, f.a, best.l, best.lo, best.hi, 121, true);
+  f.a_ci_method = std::string("profile_likelihood_noise_floor_free") +
+                  (o.bin_variance_inflation == 1 ? "" : " (dof divided by the bin-variance inflation)");
+  if (best.hi - best.theta < 1e-3 * best.hi) {
+    f.notes.push_back("the reading-noise floor dominates every bin: A is not identified in this band");
+  }
+  f.notes.push_back("reading-noise floor fitted with the law: likelihood ratio " + Num(std::round(lr * 100) / 100) +
+                    " against none (" + (lr >= kBoundaryLrCritical ? "significant" : "not significant") +
+                    " at 5 %, critical 2.706); N is a nuisance estimate without an interval");
+  if (o.exponent_mode == ExponentMode::kSelected) {
+    f.notes.push_back("n selected from {2, 3, 4} by likelihood; the interval of A is conditional on it");
+  }
 }
 
 }  // namespace
@@ -251,6 +311,9 @@ void FitOptions::Validate() const {
     }
   }
   if (min_bins < 3) throw OptionError("--min-bins", "expected at least 3; got " + std::to_string(min_bins));
+  if (noise_floor && (law != RoughnessLaw::kPower || exponent_mode == ExponentMode::kFree)) {
+    throw OptionError("--noise-floor", "is fitted with a power law of fixed or selected n only");
+  }
   if (!(bin_variance_inflation >= 1) || !(bin_variance_inflation <= 10)) {
     throw OptionError("--bin-variance-inflation", "expected 1 .. 10; got " + Num(bin_variance_inflation));
   }
@@ -278,10 +341,19 @@ std::vector<std::size_t> SelectBins(const Spectrum& sp, const FitOptions& o) {
   return idx;
 }
 
-RoughnessFit FitRoughness(const Spectrum& sp, const FitOptions& o) {
+RoughnessFit FitRoughness(const Spectrum& sp, const FitOptions& o, std::span<const double> noise_shape) {
   o.Validate();
   const std::vector<std::size_t> idx = SelectBins(sp, o);
-  const Bins b = Gather(sp, idx, o.bin_variance_inflation);
+  if (o.noise_floor) {
+    bool ok = noise_shape.size() == sp.frequency.size();
+    for (std::size_t k : idx) ok = ok && std::isfinite(noise_shape[k]) && noise_shape[k] > 0;
+    if (!ok) {
+      throw InputError({.field = "spectrum " + sp.name},
+                       "expected the noise floor's shape 1 / (|H|^2 G) > 0 at every bin (columns response_sq "
+                       "and resampling_gain of trackride invert)");
+    }
+  }
+  const Bins b = Gather(sp, idx, o.bin_variance_inflation, o.noise_floor ? noise_shape : std::span<const double>{});
   double s_sum = 0;
   for (double s : b.s) s_sum += s;
   if (!(s_sum > 0)) {
@@ -322,6 +394,8 @@ RoughnessFit FitRoughness(const Spectrum& sp, const FitOptions& o) {
       f.a_ci95 = ProfileIntervalOfA(b, g, f.a, l_max, o.n_min, o.n_max, 61, false);
       f.a_ci_method = "profile_likelihood_n_free" + tag;
       f.notes.push_back("with n free, A is the density at 1 cycle/m and is correlated with n");
+    } else if (o.noise_floor) {
+      FitWithNoiseFloor(b, o, f);
     } else {
       double n = o.n;
       if (o.exponent_mode == ExponentMode::kSelected) {
@@ -382,8 +456,10 @@ RoughnessFit FitRoughness(const Spectrum& sp, const FitOptions& o) {
 
   std::vector<double> model(b.s.size());
   for (std::size_t k = 0; k < b.s.size(); ++k) {
-    model[k] = f.a * RoughnessShape(f.law, f.n, f.break_cpm.value_or(0), b.omega[k]);
+    model[k] = f.a * RoughnessShape(f.law, f.n, f.break_cpm.value_or(0), b.omega[k]) +
+               (f.noise_floor ? *f.noise_floor * b.h[k] : 0.0);
   }
+  if (f.noise_floor) f.noise_share_top = *f.noise_floor * b.h.back() / model.back();
   f.goodness = Goodness(b, model);
   // 2 / sqrt(K) is about twice the standard error of a lag-1 correlation of K white residuals.
   if (exact && f.goodness.residual_lag1_correlation > 2 / std::sqrt(static_cast<double>(f.bins))) {

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -37,6 +38,10 @@ struct FitOptions {
   // or untapered periodogram; 1 + 2 sum_l rho_l^2 for a tapered one (Hann: 1 + 2(4/9 + 1/36)).
   // The likelihood's dof are divided by it, widening every interval.
   double bin_variance_inflation = 1;
+  // Fit a white reading-noise floor with the law: E S_k = A Omega_k^-n + N h_k, h_k the floor's
+  // shape through the instrument and the resampling (FitRoughness's noise_shape). Power law
+  // with a fixed or selected n only.
+  bool noise_floor = false;
 
   // Throws OptionError naming the option ("--n", "--band-cpm", ...) and the allowed range.
   void Validate() const;
@@ -45,8 +50,12 @@ struct FitOptions {
 // Fits `spectrum` (a track-domain spectrum in cycles/m, m^2/(cycles/m)). Throws OptionError
 // ("--band-cpm") if the band lies outside the spectrum or holds fewer than min_bins unmasked
 // bins, and InputError for an unusable spectrum (wrong unit or domain, inconsistent sizes).
-// The result's source is left empty (the command fills it).
-RoughnessFit FitRoughness(const Spectrum& spectrum, const FitOptions& options);
+// The result's source is left empty (the command fills it). With options.noise_floor,
+// noise_shape holds h_k = 1 / (|H(Omega_k)|^2 G(Omega_k)) for every bin of the spectrum: the
+// track-domain density of a measured-domain white floor of unit density (the fitted N is then
+// in the measured unit, value_unit^2/(cycles/m)).
+RoughnessFit FitRoughness(const Spectrum& spectrum, const FitOptions& options,
+                          std::span<const double> noise_shape = {});
 
 // Indices of the bins a fit with these options uses (band, unmasked, Omega > 0, dof > 0).
 std::vector<std::size_t> SelectBins(const Spectrum& spectrum, const FitOptions& options);

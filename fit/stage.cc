@@ -27,6 +27,9 @@ void StageOptions::Validate() const {
     throw OptionError("--lateral-factor", "expected a factor > 0 (the thesis uses 100); got " +
                                               FormatDouble(lateral_factor));
   }
+  if (noise_floor != "auto" && noise_floor != "on" && noise_floor != "off") {
+    throw OptionError("--noise-floor", "expected auto, on or off; got \"" + noise_floor + "\"");
+  }
   if (!(comparison_spread > 1) || !std::isfinite(comparison_spread)) {
     throw OptionError("--comparison-spread", "expected a factor > 1; got " + FormatDouble(comparison_spread));
   }
@@ -67,7 +70,8 @@ Json StageOptions::ToJson() const {
          {"bin_variance_inflation", inflation_from_window ? Json("from the estimation window") : Json(base.bin_variance_inflation)},
          {"estimate_lateral", estimate_lateral},
          {"lateral_factor", lateral_factor},
-         {"comparison_spread", comparison_spread}};
+         {"comparison_spread", comparison_spread},
+         {"noise_floor", noise_floor}};
   if (base.law == RoughnessLaw::kBroken) {
     j["break_cpm"] = base.fit_break ? Json("fit") : Json(base.break_cpm);
   }
@@ -108,7 +112,23 @@ FitsArtefact FitStage(const std::vector<InputSpectrum>& inputs, const StageOptio
                          FormatDouble(fo.bin_variance_inflation) + ")";
       }
     }
-    RoughnessFit f = FitRoughness(in.spectrum, fo);
+    const bool law_allows = fo.law == RoughnessLaw::kPower && fo.exponent_mode != ExponentMode::kFree;
+    fo.noise_floor = options.noise_floor == "on" || (options.noise_floor == "auto" && in.chart && law_allows);
+    std::string noise_note;
+    if (fo.noise_floor && in.noise_shape.empty()) {
+      if (options.noise_floor == "on") {
+        throw InputError({.file = in.source, .field = "columns"},
+                         "expected the response_sq column of trackride invert to fit a noise floor (--noise-floor on)");
+      }
+      fo.noise_floor = false;
+      noise_note = "no instrument response in the spectrum: the reading-noise floor is not fitted";
+    }
+    if (options.noise_floor == "auto" && in.chart && !law_allows) {
+      noise_note = "a chart's reading-noise floor is fitted only with a power law of fixed or selected n";
+    }
+    RoughnessFit f = FitRoughness(in.spectrum, fo, in.noise_shape);
+    if (f.noise_floor) f.noise_floor_unit = in.noise_unit;
+    if (!noise_note.empty()) f.notes.push_back(noise_note);
     if (!inflation_note.empty()) f.notes.push_back(inflation_note);
     f.source = in.source;
     Done d;

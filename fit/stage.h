@@ -27,6 +27,10 @@ struct StageOptions {
   // (WindowBinVarianceInflation); an unknown window leaves base.bin_variance_inflation, with a
   // note. false: base.bin_variance_inflation for every spectrum.
   bool inflation_from_window = true;
+  // Reading-noise floor (FitOptions::noise_floor): "auto" (fitted for chart channels, whose
+  // reading noise is divided by |H|^2 and the resampling gain; not with a free n or the
+  // broken law), "on" (every spectrum), "off".
+  std::string noise_floor = "auto";
 
   // Throws OptionError naming the option: --n, --lateral-factor, --comparison-spread, and
   // those of FitOptions::Validate.
@@ -42,6 +46,11 @@ struct InputSpectrum {
   std::string source;  // artefact file name, relative to the input folder
   Spectrum spectrum;
   std::string window;  // estimation window named in the artefact ("hann", ...), empty if unknown
+  bool chart = false;  // the channel was a digitised chart
+  // Per bin: 1 / (|H|^2 G), the track-domain shape of a white measured-domain floor (empty:
+  // unknown, no noise floor can be fitted), and the measured density unit (e.g. "rad2/cpm").
+  std::vector<double> noise_shape;
+  std::string noise_unit;
 };
 
 // The estimation window named in a spectrum artefact's `estimation` block: its "window"

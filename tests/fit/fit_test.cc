@@ -7,6 +7,7 @@
 
 #include <boost/math/special_functions/digamma.hpp>
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.h"
 #include "tests/fit/synthetic.h"
@@ -295,6 +296,100 @@ TEST(WhittleFit, HannWelchIntervalWithTheWindowsInflationCoversOver200Records) {
   EXPECT_LE(covered_with, 198);
   // Binomial(200, ~0.83): 166 +- 5.3, so 182 or more has probability ~0.002: the inflation matters.
   EXPECT_LT(covered_without, 182);
+}
+
+// A chart's reading noise reaches the track spectrum as a white measured floor N divided by
+// |H|^2 G; here a rising shape h(Omega) = 1 + (Omega / 0.7)^2 stands for it, with N chosen so
+// that the floor is about 60 % of the total at the top bin.
+struct NoiseCase {
+  double n_floor;
+  int seeds;
+};
+void CheckNoiseFloorFit(const NoiseCase& c) {
+  const auto h = [](double om) { return 1 + (om / 0.7) * (om / 0.7); };
+  const auto s = [&](double om) { return kA2 / (om * om) + c.n_floor * h(om); };
+  FitOptions o = ChartBand();
+  o.noise_floor = true;
+  std::vector<double> ratio, floor_ratio;
+  int covered = 0;
+  for (int seed = 1; seed <= c.seeds; ++seed) {
+    const Spectrum sp = Periodogram(GaussianRecord(s, kChartN, kChartDx, seed), kChartDx, Quantity::kCrossLevel);
+    std::vector<double> shape(sp.frequency.size());
+    for (std::size_t k = 0; k < shape.size(); ++k) shape[k] = h(sp.frequency[k]);
+    const RoughnessFit f = FitRoughness(sp, o, shape);
+    ASSERT_TRUE(f.noise_floor.has_value());
+    ratio.push_back(f.a / kA2);
+    floor_ratio.push_back(*f.noise_floor * h(127 * kChartDOmega) / (kA2 / std::pow(127 * kChartDOmega, 2)));
+    if (f.a_ci95[0] <= kA2 && kA2 <= f.a_ci95[1]) ++covered;
+  }
+  const auto mean_se = [](const std::vector<double>& x) {
+    double m = 0, ss = 0;
+    for (double v : x) m += v / static_cast<double>(x.size());
+    for (double v : x) ss += (v - m) * (v - m);
+    return std::pair{m, std::sqrt(ss / static_cast<double>(x.size() - 1) / static_cast<double>(x.size()))};
+  };
+  const auto [m, se] = mean_se(ratio);
+  if (c.n_floor > 0) {
+    // With a floor inside the parameter space the ML estimate is unbiased to O(1/nu) =
+    // O(1/254), far inside 4 standard errors of the seeds' mean (estimated from the seeds).
+    EXPECT_NEAR(m, 1.0, 4 * se) << "N = " << c.n_floor;
+  } else {
+    // With none, N = 0 is on the boundary: N_hat >= 0 takes a share by chance and A comes out
+    // low by a fraction of one record's own spread (sd se sqrt(seeds), about 0.1; measured
+    // -2.9 %). The cost of fitting a floor that is not there: at most half that spread.
+    EXPECT_LT(m, 1.0);
+    EXPECT_GT(m, 1.0 - 0.5 * se * std::sqrt(static_cast<double>(c.seeds)));
+  }
+  std::printf("N = %g: mean A/A_true %.4f +- %.4f, coverage %d of %d\n", c.n_floor, m, se, covered, c.seeds);
+  // The floor itself where there is one (with none, N >= 0 sits on its bound and its mean is
+  // not 0: only A is checked then).
+  if (c.n_floor > 0) {
+    const auto [fm, fse] = mean_se(floor_ratio);
+    const double truth = c.n_floor * h(127 * kChartDOmega) / (kA2 / std::pow(127 * kChartDOmega, 2));
+    EXPECT_NEAR(fm, truth, 4 * fse) << "floor / law at the top bin";
+  }
+  // A profile-likelihood interval: 95 % asymptotically, so covered ~ Binomial(seeds, 0.95)
+  // within 2.6 sd (as the exact interval above).
+  const double sd = std::sqrt(c.seeds * 0.95 * 0.05);
+  EXPECT_GE(covered, 0.95 * c.seeds - 2.6 * sd);
+  EXPECT_LE(covered, 0.95 * c.seeds + 2.6 * sd);
+}
+
+TEST(NoiseFloor, RecoversAAndTheFloorOver200SinglePeriodograms) { CheckNoiseFloorFit({5e-9, 200}); }
+
+TEST(NoiseFloor, WhereThereIsNoNoiseCostsAFractionOfARecordsSpread) { CheckNoiseFloorFit({0, 200}); }
+
+TEST(NoiseFloor, WithoutItTheNoiseBiasesAHigh) {
+  // The same records fitted without the floor: A comes out high (the floor is counted as
+  // roughness), by far more than the 4 standard errors of the mean.
+  const auto h = [](double om) { return 1 + (om / 0.7) * (om / 0.7); };
+  const auto s = [&](double om) { return kA2 / (om * om) + 5e-9 * h(om); };
+  double sum = 0;
+  for (int seed = 1; seed <= 50; ++seed) {
+    const Spectrum sp = Periodogram(GaussianRecord(s, kChartN, kChartDx, seed), kChartDx, Quantity::kCrossLevel);
+    sum += FitRoughness(sp, ChartBand()).a / kA2;
+  }
+  // E[A_hat] / A = 1 + mean over the bins of N h Omega^2 / A (the estimator is the mean of
+  // S_k Omega_k^2): computed here in closed form.
+  double expect = 0;
+  for (int k = 1; k <= 127; ++k) {
+    const double om = k * kChartDOmega;
+    expect += (1 + 5e-9 * h(om) * om * om / kA2) / 127;
+  }
+  EXPECT_NEAR(sum / 50, expect, 4 * 0.0887 * expect / std::sqrt(50.0));
+  EXPECT_GT(expect, 1.3);  // the case is one where the floor matters (1.36 here)
+}
+
+TEST(NoiseFloor, IsRefusedWithAFreeExponent) {
+  FitOptions o;
+  o.exponent_mode = ExponentMode::kFree;
+  o.noise_floor = true;
+  try {
+    o.Validate();
+    FAIL() << "expected OptionError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().field, "--noise-floor");
+  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 // with the fit of the same track without interpolation, a paired ratio whose spread is small.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -88,7 +89,7 @@ MeanSe Stats(const std::vector<double>& x) {
 }
 
 TEST(ChartResampling, CompensationRemovesTheInterpolationBiasFromTheFittedA) {
-  const fs::path dir = fs::temp_directory_path() / "trackride_chart_resampling";
+  const fs::path dir = fs::temp_directory_path() / ("trackride_chart_resampling_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "chart.toml") << kSurvey << kChart;
@@ -104,10 +105,12 @@ TEST(ChartResampling, CompensationRemovesTheInterpolationBiasFromTheFittedA) {
       Trackride("ingest " + (k / "s").string() + " --out " + (k / "i").string());
       Trackride("psd " + (k / "i").string() + " --out " + (k / "p").string());
       Trackride("invert " + (k / "p").string() + " --out " + (k / "v").string());
-      Trackride("fit " + (k / "v").string() + " --no-lateral-estimate --out " + (k / "f").string());
+      // Noise-free: the resampling alone, without the reading-noise floor's own effect.
+      Trackride("fit " + (k / "v").string() + " --no-lateral-estimate --noise-floor off --out " + (k / "f").string());
     }
     Trackride("invert " + (d / "chart/p").string() + " --no-resampling-compensation --out " + (d / "chart/v0").string());
-    Trackride("fit " + (d / "chart/v0").string() + " --no-lateral-estimate --out " + (d / "chart/f0").string());
+    Trackride("fit " + (d / "chart/v0").string() + " --no-lateral-estimate --noise-floor off --out " +
+              (d / "chart/f0").string());
     if (HasFatalFailure()) return;
     const double logged = FittedA(d / "logged/f");
     compensated.push_back(FittedA(d / "chart/f") / logged);
@@ -127,6 +130,75 @@ TEST(ChartResampling, CompensationRemovesTheInterpolationBiasFromTheFittedA) {
   EXPECT_LT(u.mean, 1.0 - 4 * u.se) << "uncompensated";
   EXPECT_NEAR(e.mean, 1.0, 4 * e.se) << "uncompensated A / its prediction from the gain";
   EXPECT_LT(c.se, 0.01);
+  fs::remove_all(dir);
+}
+
+// Charts with the samples' reading noise (0.002 deg on cross-level, 0.005 deg on the gradient,
+// as samples/ellington-main-arterial): the noise is divided by |H|^2 G on the way to the
+// track, and the fit's reading-noise floor (fit --noise-floor auto, the default for charts;
+// docs/fit.md) takes it out again. Compared with the same tracks logged without noise.
+const char* const kNoisySurvey =
+    "[survey]\ncolliery = \"Test\"\nroad = \"Chart noise\"\ndate = 1983-10-04\ngauge_m = 0.762\n\n";
+std::string NoisyChannel(const std::string& name, const std::string& quantity, const std::string& instrument,
+                         const std::string& a, int n, const std::string& noise_deg, bool chart) {
+  return "[[channel]]\nname = \"" + name + "\"\nquantity = \"" + quantity + "\"\ninstrument = \"" + instrument +
+         "\"\na = " + a + "\nn = " + std::to_string(n) +
+         "\nlength_m = 92.16\nhalf_base_m = 1.25\nx_units = \"m\"\ny_units = \"deg\"\n" +
+         (chart ? "format = \"chart\"\npoint_spacing_m = 0.18\njitter = 0.5\ngrid_spacing_m = 0.36\n"
+                  "x_resolution = 0.001\ny_resolution = 0.0001\nreading_noise = " + noise_deg + "\n"
+                : std::string("format = \"logged\"\nsample_step = 0.36\nreading_noise = 0\n"));
+}
+
+double FittedA(const fs::path& fits, const std::string& quantity) {
+  std::ifstream in(fits / "fits.json");
+  const nlohmann::json j = nlohmann::json::parse(in);  // kept: a range-for over a temporary's member dangles
+  for (const nlohmann::json& f : j.at("fits")) {
+    if (f.at("quantity").get<std::string>() == quantity) return f.at("A").get<double>();
+  }
+  ADD_FAILURE() << "no " << quantity << " fit in " << fits;
+  return 1;
+}
+
+TEST(ChartNoise, TheFitsNoiseFloorTakesTheChartsReadingNoiseOut) {
+  const fs::path dir = fs::temp_directory_path() / ("trackride_chart_noise_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (bool chart : {true, false}) {
+    std::ofstream(dir / (chart ? "chart.toml" : "logged.toml"))
+        << kNoisySurvey << NoisyChannel("cross-level", "cross_level", "tilt", "3e-8", 2, "0.002", chart) << '\n'
+        << NoisyChannel("gradient", "vertical_profile", "gradient", "5e-8", 4, "0.005", chart);
+  }
+  constexpr int kSeeds = 30;
+  std::vector<double> xl_floor, xl_off, vp_floor, vp_off;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const fs::path d = dir / std::to_string(seed);
+    for (const char* kind : {"chart", "logged"}) {
+      const fs::path k = d / kind;
+      Trackride("synth " + (dir / (std::string(kind) + ".toml")).string() + " --out " + (k / "s").string() +
+                " --seed " + std::to_string(seed));
+      Trackride("ingest " + (k / "s").string() + " --out " + (k / "i").string() + " 2>/dev/null");
+      Trackride("psd " + (k / "i").string() + " --out " + (k / "p").string());
+      Trackride("invert " + (k / "p").string() + " --out " + (k / "v").string());
+    }
+    Trackride("fit " + (d / "logged/v").string() + " --no-lateral-estimate --noise-floor off --out " + (d / "lf").string());
+    Trackride("fit " + (d / "chart/v").string() + " --no-lateral-estimate --out " + (d / "fa").string());
+    Trackride("fit " + (d / "chart/v").string() + " --no-lateral-estimate --noise-floor off --out " + (d / "fo").string());
+    if (HasFatalFailure()) return;
+    xl_floor.push_back(FittedA(d / "fa", "cross_level") / FittedA(d / "lf", "cross_level"));
+    xl_off.push_back(FittedA(d / "fo", "cross_level") / FittedA(d / "lf", "cross_level"));
+    vp_floor.push_back(FittedA(d / "fa", "vertical_profile") / FittedA(d / "lf", "vertical_profile"));
+    vp_off.push_back(FittedA(d / "fo", "vertical_profile") / FittedA(d / "lf", "vertical_profile"));
+  }
+  const MeanSe xf = Stats(xl_floor), xo = Stats(xl_off), vf = Stats(vp_floor), vo = Stats(vp_off);
+  std::printf("noisy chart A / noise-free logged A over %d seeds: cross-level with floor %.4f +- %.4f, without "
+              "%.4f +- %.4f; vertical profile with floor %.4f +- %.4f, without %.4f +- %.4f\n",
+              kSeeds, xf.mean, xf.se, xo.mean, xo.se, vf.mean, vf.se, vo.mean, vo.se);
+  // With the floor: the truth within 4 standard errors of the paired mean.
+  EXPECT_NEAR(xf.mean, 1.0, 4 * xf.se);
+  EXPECT_NEAR(vf.mean, 1.0, 4 * vf.se);
+  // Without it the noise is counted as roughness: high by more than 4 standard errors.
+  EXPECT_GT(xo.mean, 1.0 + 4 * xo.se);
+  EXPECT_GT(vo.mean, 1.0 + 4 * vo.se);
   fs::remove_all(dir);
 }
 
