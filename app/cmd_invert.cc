@@ -66,6 +66,10 @@ int RunInvert(const std::vector<std::string>& args) {
     batch.one = [&](const std::string& item, const std::vector<InputFile>& inputs) {
       const fs::path path = in / item;
       const SpectrumArtefact m = ReadSpectrumArtefact(path);
+      if (m.channel.format == "chart" && !m.channel.resampling) {
+        std::cerr << "trackride invert: warning: " << item << ": a chart without its resampling response (ingested "
+                  << "by an older trackride): its interpolation's attenuation is not compensated; ingest it again\n";
+      }
       const auto response = inversion::MakeResponse(m.channel, m.survey, options.axle_correction, path.string());
       const inversion::InversionResult r =
           inversion::Invert(m.spectrum, *response, options, m.channel.speed_mps, m.channel.resampling);

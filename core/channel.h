@@ -38,9 +38,12 @@ struct Gap {
 
 // What putting a chart's digitised points on the grid did to the spectrum (docs/spectral.md,
 // "Chart resampling"). A grid sample interpolated linearly at position t in a gap of length L
-// between two points passes a component of spatial frequency f with power gain
+// between two points passes a component of spatial frequency f with mean-square gain
 // (1-t)^2 + t^2 + 2t(1-t) cos(2 pi f L) (random phase); power_gain is its mean over the grid
-// samples, tabulated from 0 to the grid's Nyquist frequency 1/(2 spacing).
+// samples, tabulated from 0 to the grid's Nyquist frequency 1/(2 spacing). It is the power the
+// component keeps, part of it scattered to other frequencies as interpolation error (the
+// coherent part is |mean H|^2); dividing by it is right while the points are dense against the
+// grid (docs/spectral.md, "Chart resampling").
 struct ResamplingResponse {
   std::string method;                  // "linear" | "pchip"
   double median_point_spacing_m = 0;   // of the digitised points
@@ -49,7 +52,8 @@ struct ResamplingResponse {
   bool compensate = false;             // true: invert divides the spectrum by power_gain
   std::string note;                    // why it is not compensated, if not
 
-  // power_gain at f [cycles/m], linear in the table (1 outside it or without one).
+  // power_gain at f [cycles/m], linear in the table (1 without one); throws std::out_of_range
+  // for f outside the table by more than rounding.
   double PowerGainAt(double f_cpm) const;
 };
 

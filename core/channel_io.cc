@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/csv.h"
 #include "core/error.h"
@@ -18,9 +19,15 @@ constexpr int kFormatVersion = 1;
 
 double ResamplingResponse::PowerGainAt(double f_cpm) const {
   const std::size_t n = frequency_cpm.size();
-  if (n < 2 || power_gain.size() != n || !(f_cpm >= frequency_cpm.front()) || !(f_cpm <= frequency_cpm.back())) {
-    return 1.0;
+  if (n < 2 || power_gain.size() != n) return 1.0;
+  // The table ends at the grid's Nyquist frequency; the psd's top bin n/2 * 1/(n dx) can land an
+  // ulp above it. Anything further outside is a table that does not cover its own grid.
+  const double tol = 1e-9 * frequency_cpm.back();
+  if (!(f_cpm >= frequency_cpm.front() - tol) || !(f_cpm <= frequency_cpm.back() + tol)) {
+    throw std::out_of_range("ResamplingResponse::PowerGainAt: " + FormatDouble(f_cpm) +
+                            " cycles/m lies outside the table");
   }
+  f_cpm = std::clamp(f_cpm, frequency_cpm.front(), frequency_cpm.back());
   const double step = (frequency_cpm.back() - frequency_cpm.front()) / static_cast<double>(n - 1);
   const double u = (f_cpm - frequency_cpm.front()) / step;
   const std::size_t i = std::min(static_cast<std::size_t>(u), n - 2);
@@ -41,17 +48,36 @@ Json ToJson(const ResamplingResponse& r) {
   return j;
 }
 
-ResamplingResponse ResamplingFromJson(const Json& j, const std::string& file, const std::string& prefix) {
+ResamplingResponse ResamplingFromJson(const Json& j, const std::string& file, const std::string& prefix,
+                                      double spacing_m) {
   ResamplingResponse r;
   r.method = JsonMember<std::string>(j, "method", file, prefix);
   r.median_point_spacing_m = JsonMember<double>(j, "median_point_spacing_m", file, prefix);
   r.compensate = JsonMember<bool>(j, "compensate", file, prefix);
   r.frequency_cpm = JsonMember<std::vector<double>>(j, "frequency_cpm", file, prefix);
   r.power_gain = JsonMember<std::vector<double>>(j, "power_gain", file, prefix);
-  r.note = j.value("note", "");
+  if (j.contains("note")) r.note = JsonMember<std::string>(j, "note", file, prefix);
+  if (r.method != "linear" && r.method != "pchip") {
+    throw InputError({.file = file, .field = prefix + "method"}, "expected linear | pchip");
+  }
+  if (!(r.median_point_spacing_m > 0) || !std::isfinite(r.median_point_spacing_m)) {
+    throw InputError({.file = file, .field = prefix + "median_point_spacing_m"}, "expected a spacing > 0 m");
+  }
   if (r.power_gain.size() != r.frequency_cpm.size() || (r.compensate && r.power_gain.size() < 2)) {
     throw InputError({.file = file, .field = prefix + "power_gain"},
                      "expected one gain per frequency_cpm value (at least 2 to compensate)");
+  }
+  // PowerGainAt interpolates in a uniform table from 0 to the grid's Nyquist frequency.
+  const std::size_t n = r.frequency_cpm.size();
+  if (n >= 2) {
+    const double nyquist = 0.5 / spacing_m, step = nyquist / static_cast<double>(n - 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!(std::abs(r.frequency_cpm[i] - step * static_cast<double>(i)) <= 1e-9 * nyquist)) {
+        throw InputError({.file = file, .field = prefix + "frequency_cpm"},
+                         "expected a uniform table from 0 to the grid's Nyquist frequency " + FormatDouble(nyquist) +
+                             " cycles/m");
+      }
+    }
   }
   for (double g : r.power_gain) {
     if (!(g > 0 && g <= 1 + 1e-12)) {
@@ -165,7 +191,7 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
   if (ch.contains("half_base_m")) c.half_base_m = JsonMember<double>(ch, "half_base_m", file);
   if (ch.contains("speed_mps")) c.speed_mps = JsonMember<double>(ch, "speed_mps", file);
   if (ch.contains("resampling")) {
-    c.resampling = ResamplingFromJson(ch.at("resampling"), file, "channel.resampling.");
+    c.resampling = ResamplingFromJson(ch.at("resampling"), file, "channel.resampling.", c.spacing_m);
   }
   for (const Json& g : JsonMember<Json>(j, "gaps", file)) {
     c.gaps.push_back({JsonMember<double>(g, "start_m", file), JsonMember<double>(g, "end_m", file),

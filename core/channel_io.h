@@ -41,7 +41,9 @@ StageIndex ReadStageIndex(const std::filesystem::path& dir, const std::string& e
 Json ToJson(const SurveyInfo& s);
 // A chart's resampling response, as the "resampling" member of a channel (both artefacts).
 Json ToJson(const ResamplingResponse& r);
-ResamplingResponse ResamplingFromJson(const Json& j, const std::string& file, const std::string& prefix);
+// Checks the table: uniform from 0 to the grid's Nyquist frequency 0.5 / spacing_m.
+ResamplingResponse ResamplingFromJson(const Json& j, const std::string& file, const std::string& prefix,
+                                      double spacing_m);
 SurveyInfo SurveyInfoFromJson(const Json& j, const std::string& file);
 
 }  // namespace trackride

@@ -197,7 +197,7 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
   if (ch.contains("half_base_m")) c.half_base_m = JsonMember<double>(ch, "half_base_m", file, "channel.");
   if (ch.contains("speed_mps")) c.speed_mps = JsonMember<double>(ch, "speed_mps", file, "channel.");
   if (ch.contains("resampling")) {
-    c.resampling = ResamplingFromJson(ch.at("resampling"), file, "channel.resampling.");
+    c.resampling = ResamplingFromJson(ch.at("resampling"), file, "channel.resampling.", c.spacing_m);
   }
   if (ch.contains("segments")) {
     for (const Json& seg : ch.at("segments")) {

@@ -95,9 +95,9 @@ Rows ReadRows(const Survey& survey, const ChannelSpec& spec, const IngestOptions
 // points are dense against the grid: with sparser points the interpolation error folded into
 // the band grows as large as the attenuation and dividing overshoots. In the Monte Carlo study
 // of docs/spectral.md the compensated A is +0.0 % at a point spacing of 0.25 grid steps,
-// +0.3 % at 0.5 and +14 % at 1; up to kMaxCompensatedSpacing (0.6, about +1 % by that trend)
-// the gain is divided out, beyond it recorded but not compensated. pchip has no closed-form
-// response and is not compensated.
+// +0.3 % at 0.5 and +14 % at 1; up to kMaxCompensatedSpacing (0.55: the studied 0.5 with room
+// for the median's scatter about a nominal half step) the gain is divided out, beyond it
+// recorded but not compensated. pchip has no closed-form response and is not compensated.
 ResamplingResponse ChartResamplingResponse(const LinearResamplingGain& gain, bool pchip, double median_m,
                                            double spacing_m) {
   ResamplingResponse r;
@@ -111,12 +111,16 @@ ResamplingResponse ChartResamplingResponse(const LinearResamplingGain& gain, boo
   const double nyquist = 0.5 / spacing_m;
   for (int i = 0; i <= kTable; ++i) r.frequency_cpm.push_back(nyquist * i / kTable);
   r.power_gain = gain.At(r.frequency_cpm);
-  constexpr double kMaxCompensatedSpacing = 0.6;  // median point spacing / grid step
+  // Rounded to 1e-12: std::cos may differ in the last bit between CPUs (glibc picks an FMA
+  // variant at run time), and the artefact's bytes should not.
+  for (double& g : r.power_gain) g = std::round(g * 1e12) / 1e12;
+  constexpr double kMaxCompensatedSpacing = 0.55;  // median point spacing / grid step
   r.compensate = median_m <= kMaxCompensatedSpacing * spacing_m;
   if (!r.compensate) {
-    r.note = "the digitised points (median spacing " + FormatDouble(median_m) + " m) are more than 0.6 grid steps (" +
-             FormatDouble(spacing_m) + " m) apart: the interpolation's attenuation is not compensated and the top of "
-             "the band reads low; a grid (spacing_m) of at least twice the point spacing lets it be compensated";
+    r.note = "the digitised points (median spacing " + FormatDouble(median_m) + " m) are more than 0.55 grid steps (" +
+             FormatDouble(spacing_m) + " m) apart: the interpolation's attenuation is not compensated and the band "
+             "reads low (at one point per grid step a fitted A comes out about 26 % low, docs/spectral.md); a grid "
+             "(spacing_m) of at least twice the point spacing lets it be compensated";
   }
   return r;
 }

@@ -67,8 +67,8 @@ InversionResult Invert(const Spectrum& measured, const Response& response, const
   r.response_sq.resize(n);
   r.reason.assign(n, 0);
   // A chart resampled on a distance grid: never a spectrum in Hz.
-  const bool compensate =
-      options.compensate_resampling && resampling && resampling->compensate && to_omega == 1.0;
+  const bool compensate = options.compensate_resampling && resampling && resampling->compensate &&
+                          measured.frequency_unit == FrequencyUnit::kCyclesPerMetre;
   if (compensate) r.resampling_gain.resize(n);
 
   for (std::size_t k = 0; k < n; ++k) {
@@ -83,8 +83,12 @@ InversionResult Invert(const Spectrum& measured, const Response& response, const
       r.reason[k] |= kBelowWaterLevel;
     }
     if (compensate) {
+      // Rule (d) on what is divided, |H|^2 G: the water level bounds the amplification of the
+      // measurement noise by both together.
       r.resampling_gain[k] = resampling->PowerGainAt(t.frequency[k]);
-      if (r.resampling_gain[k] < options.water_level * options.water_level) r.reason[k] |= kResamplingBelowWaterLevel;
+      if (rel * rel * r.resampling_gain[k] < options.water_level * options.water_level) {
+        r.reason[k] |= kResamplingBelowWaterLevel;
+      }
     }
   }
   // Rule (b): the bin nearest each zero, and guard_bins either side. Bins are centred on
@@ -134,7 +138,7 @@ InversionResult Invert(const Spectrum& measured, const Response& response, const
       {"masked_in_measured", "bins masked by psd stay masked (bin 0)"},
       {"near_zero", "the bin nearest each zero of H and guard_bins bins either side"},
       {"water_level", "|H| / nominal gain < water_level, or > 1 / water_level, at the bin centre"},
-      {"resampling", "a chart's resampling power gain G < water_level^2 (where it is divided out)"},
+      {"resampling", "(|H| / nominal gain)^2 G < water_level^2, G a chart's resampling gain (where divided out)"},
       {"water_level_value", options.water_level},
       {"guard_bins", options.guard_bins}};
   if (resampling) {

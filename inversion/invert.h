@@ -23,8 +23,8 @@ namespace trackride::inversion {
 //       1/|H|^2 > 1/water_level^2), or > 1 / water_level (only the axle accelerometer's
 //       vehicle correction exceeds its nominal gain: near the axle resonance the estimate is
 //       dominated by the model and by leakage of the resonant peak), or
-//   (d) a chart's resampling power gain (which is divided out with |H|^2) is below
-//       water_level^2, i.e. its amplitude gain below water_level.
+//   (d) where a chart's resampling gain G is divided out with |H|^2: (|H| / nominal)^2 G <
+//       water_level^2, so that the water level bounds what the two together amplify.
 struct InversionOptions {
   double water_level = 0.1;       // relative floor on |H|, [0, 1)
   std::size_t guard_bins = 1;     // <= 50

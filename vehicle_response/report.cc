@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include <Eigen/LU>
+
 #include "core/error.h"
 #include "core/units.h"
 #include "vehicle_response/catalogue.h"
@@ -455,20 +457,21 @@ std::string ValidationMarkdown() {
     const double wavelength = 2 * kPi * std::sqrt(r0 * a / lam * (1 + b * b / (a * a)));
     const LinearSystem s = Assemble(base);
     const ModesResult m = ComputeModes(s, v7);
+    // Static gain at s = 0 exactly: K q = D 1 for a unit shift of every input.
     double worst_gain = 0;
-    const Eigen::MatrixXcd h = ResponseCache(s, {1e-6}, v7).Outputs(v7);
-    for (std::size_t o = 0; o < s.outputs.size(); ++o) {
-      const double expect = s.outputs[o].unit == "m" ? 1.0 : 0.0;
-      worst_gain = std::max(worst_gain, std::abs(h(static_cast<long>(o), 0) - expect));
+    const Eigen::VectorXd ones = Eigen::VectorXd::Ones(s.p());
+    const Eigen::VectorXd q = s.K.fullPivLu().solve(s.D * ones);
+    for (const OutputRow& o : s.outputs) {
+      worst_gain = std::max(worst_gain, std::abs(o.q.dot(q) + o.u.dot(ones) - (o.unit == "m" ? 1.0 : 0.0)));
     }
     out << "## Unit train lateral cab model (§7.5, eq 7.2-7.5)\n\n"
            "The thesis states no resonance for this model (no table; §7.5.4 speaks of a \"sharp peak at a very\n"
            "low frequency\" and of drop-outs at f = NV/4b, eq 7.11; Figs 7.13-7.16 are missing). The model is the\n"
            "reconstruction of docs/vehicles.md (errata 19, 22-25), with the car-body's centre on the track under it\n"
            "(erratum 24). What it is checked against is physics.\n\n"
-           "Static gain, 7 mph, 1e-6 Hz: largest |H - 1| of a lateral output (|H| of a rotation) for a uniform shift of\n"
-           "the track = "
-        << Sci(worst_gain) << ".\n\n"
+           "Static gain (s = 0, K q = D 1): largest |H - 1| of a lateral output (|H| of a rotation) for a uniform shift\n"
+           "of the track "
+        << Below(worst_gain, 1e-12) << ".\n\n"
         << "Modes at 7 mph (3.13 m/s, the Bevercotes tests of §7.3.1):\n\n"
         << ModeList(s, m) << '\n'
         << "The sway-yaw mode against the kinematic oscillation of a rigid two-axle truck (Klingel):\n"

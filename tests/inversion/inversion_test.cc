@@ -6,7 +6,9 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <stdexcept>
 
+#include "core/channel_io.h"
 #include "core/error.h"
 #include "core/fft.h"
 #include "core/units.h"
@@ -256,7 +258,8 @@ TEST(Inversion, DefaultMaskIsTheZerosWithGuardAndTheWaterLevel) {
 
 TEST(Inversion, AChartsResamplingGainIsDividedOutAndMaskedBelowTheWaterLevel) {
   // A gain table falling linearly from 1 at 0 to 0.004 at 5 cycles/m: each unmasked bin comes
-  // out as S / (|H|^2 G(Omega)); where G < water_level^2 = 0.01 the bin is masked (bit 8).
+  // out as S / (|H|^2 G(Omega)); where what is divided is below the water level,
+  // (|H| / nominal)^2 G = cos^2(2 pi Omega b) G < 0.01, the bin is masked (bit 8).
   const Case c{Instrument::kTilt, Quantity::kCrossLevel, 1e-7, 2};
   const Channel ch = SyntheticChannel(c, 5);
   const spectral::PsdResult psd = spectral::EstimatePsd(ch, {});
@@ -280,7 +283,8 @@ TEST(Inversion, AChartsResamplingGainIsDividedOutAndMaskedBelowTheWaterLevel) {
       EXPECT_TRUE(comp.track.masked[k]);
       continue;
     }
-    if (gain < 0.01) {
+    const double rel = std::abs(std::cos(2 * kPi * om * kB));
+    if (rel * rel * gain < 0.01) {
       EXPECT_TRUE(comp.track.masked[k]) << om;
       EXPECT_TRUE(comp.reason[k] & kResamplingBelowWaterLevel);
       ++masked_by_gain;
@@ -302,6 +306,64 @@ TEST(Inversion, AChartsResamplingGainIsDividedOutAndMaskedBelowTheWaterLevel) {
   const InversionResult r = Invert(psd.spectrum, *h, off, std::nullopt, g);
   EXPECT_TRUE(r.resampling_gain.empty());
   EXPECT_FALSE(r.report["resampling"]["compensated"].get<bool>());
+}
+
+TEST(ResamplingResponse, TheTopBinAnUlpAboveNyquistGetsTheLastGainAndFurtherOutIsAnError) {
+  // psd's top bin (n/2) / (n dx) can exceed 0.5 / dx by an ulp (dx = 0.36 m, n = 102).
+  ResamplingResponse g;
+  g.method = "linear";
+  g.compensate = true;
+  const double dx = 0.36, nyquist = 0.5 / dx;
+  for (int i = 0; i <= 256; ++i) {
+    g.frequency_cpm.push_back(nyquist * i / 256);
+    g.power_gain.push_back(1 - 0.4 * i / 256.0);
+  }
+  const double top = 51.0 / (102 * dx);
+  EXPECT_NEAR(g.PowerGainAt(top), 0.6, 1e-12);
+  EXPECT_NEAR(g.PowerGainAt(0.5 * nyquist), 0.8, 1e-12);
+  EXPECT_THROW(g.PowerGainAt(1.01 * nyquist), std::out_of_range);
+}
+
+TEST(ResamplingResponse, AMalformedTableIsAnInputErrorNamingTheField) {
+  const double dx = 0.36, nyquist = 0.5 / dx;
+  Json ok{{"method", "linear"}, {"median_point_spacing_m", 0.18}, {"compensate", true}};
+  std::vector<double> f, gain;
+  for (int i = 0; i <= 8; ++i) {
+    f.push_back(nyquist * i / 8);
+    gain.push_back(1 - 0.04 * i);
+  }
+  ok["frequency_cpm"] = f;
+  ok["power_gain"] = gain;
+  EXPECT_NO_THROW(ResamplingFromJson(ok, "x.json", "channel.resampling.", dx));
+  auto field_of = [&](Json j) {
+    try {
+      ResamplingFromJson(j, "x.json", "channel.resampling.", dx);
+    } catch (const InputError& e) {
+      return e.where().field;
+    }
+    return std::string("no error");
+  };
+  Json bad = ok;
+  bad["note"] = 3;
+  EXPECT_EQ(field_of(bad), "channel.resampling.note");
+  bad = ok;
+  bad["frequency_cpm"][3] = 0.5;
+  EXPECT_EQ(field_of(bad), "channel.resampling.frequency_cpm");
+  EXPECT_EQ(field_of(ok), "no error");
+  bad = ok;
+  bad["power_gain"][2] = 1.5;
+  EXPECT_EQ(field_of(bad), "channel.resampling.power_gain");
+  bad = ok;
+  bad["median_point_spacing_m"] = 0;
+  EXPECT_EQ(field_of(bad), "channel.resampling.median_point_spacing_m");
+  EXPECT_EQ(field_of(ok), "no error");
+  // The grid of another spacing.
+  try {
+    ResamplingFromJson(ok, "x.json", "channel.resampling.", 0.5);
+    ADD_FAILURE() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().field, "channel.resampling.frequency_cpm");
+  }
 }
 
 TEST(TiltResponse, MagnitudeIsAbsCosOverGaugeNotTheScannedRoot) {

@@ -2,6 +2,7 @@
 // input, and a folder-to-folder run (the built executable, TRACKRIDE_BINARY).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -150,7 +151,7 @@ TEST(InvertCommand, BadGeometryExitsTwoNamingTheField) {
 // A bad item costs only itself: the others are written, the index lists only them, and the
 // exit code is 3 (README, exit codes); with every item bad it is 2.
 TEST(PsdCommand, APartialBatchWritesTheGoodItemsAndExitsThree) {
-  const fs::path dir = fs::temp_directory_path() / "trackride_cli_partial";
+  const fs::path dir = fs::temp_directory_path() / ("trackride_cli_partial_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "ingest");
   const SurveyInfo survey{"Test", "road", "2026-01-01", 0.762, ""};

@@ -3,6 +3,7 @@
 // sway-yaw mode against Klingel's formula for a rigid two-axle truck.
 #include <cmath>
 
+#include <Eigen/LU>
 #include <gtest/gtest.h>
 
 #include "core/units.h"
@@ -60,7 +61,8 @@ TEST(UnitTrainLateral, AssemblesEq72To74WithTheErrata) {
   EXPECT_LT((s.L0 + s.L1 / v - l).norm(), 1e-9 * l.norm());
   EXPECT_LT((s.K - k).norm(), 1e-9 * k.norm());
   // Right-hand side: front and rear wheelsets (eq 7.2-7.3, plus the moment +-b K_g of erratum
-  // 19), and the track under the car-body's centre (erratum 24) through K and I_b/b8^2.
+  // 19), and the track under the car-body's centre (erratum 24) through K; the car-body's yaw
+  // inertia is about a centre fixed in space (eq 7.2-7.3), so nothing acts through E.
   const double steer = 2 * f * kA * kLambda / kR0;
   Eigen::Matrix3d d, e;
   d.setZero();
@@ -72,21 +74,37 @@ TEST(UnitTrainLateral, AssemblesEq72To74WithTheErrata) {
   d(y, 2) = kK;
   d(psi, 2) = -kK * kB5;
   d(phi, 2) = -kK * kH;
-  e(y, 2) = ib;
-  e(psi, 2) = -ib * kB5;
   EXPECT_LT((s.D - d).norm(), 1e-9 * d.norm());
-  EXPECT_LT((s.E - e).norm(), 1e-9 * e.norm());
+  EXPECT_EQ(s.E.norm(), 0.0);
   EXPECT_LT(s.C.norm(), 1e-12);
 }
 
 TEST(UnitTrainLateral, EveryOutputFollowsAUniformShiftOfTheTrackExactly) {
+  // At s = 0 (no delays, no creep damping): K q = D 1 for a unit shift of every input; each
+  // lateral output must move by 1 and each rotation by 0, to rounding.
   const LinearSystem s = Assemble(LoadVehicle("unit_train_cab_lateral"));
-  for (double mph : {7.0, 25.0}) {
-    const double v = MphToMps(mph);
-    const Eigen::MatrixXcd h = ResponseCache(s, {1e-6}, v).Outputs(v);
-    for (std::size_t o = 0; o < s.outputs.size(); ++o) {
-      const double expect = s.outputs[o].unit == "m" ? 1.0 : 0.0;  // a shift moves, never turns
-      EXPECT_NEAR(std::abs(h(static_cast<long>(o), 0) - expect), 0, 1e-5) << s.outputs[o].name << " " << mph;
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(s.p());
+  const Eigen::VectorXd q = s.K.fullPivLu().solve(s.D * ones);
+  for (const OutputRow& o : s.outputs) {
+    const double expect = o.unit == "m" ? 1.0 : 0.0;  // a shift moves, never turns
+    EXPECT_NEAR(o.q.dot(q) + o.u.dot(ones), expect, 1e-12) << o.name;
+  }
+}
+
+TEST(UnitTrainLateral, TheCabsResponseRollsOffAboveItsModes) {
+  // With no input through E or C, far above the modes (omega^2 M >> omega L, K) each output's
+  // |H| tends to |g M^-1 D T| / omega^2 <= sum_i |(g M^-1 D)_i| / omega^2. At 1 and 2 kHz the
+  // creep damping (4 f22 / V = 8.8e5 N s/m at 7 mph against omega M = 1.5e7 N s/m) changes it
+  // by under 6 %: 1.2 bounds it. The cab must not follow the track's acceleration.
+  const LinearSystem s = Assemble(LoadVehicle("unit_train_cab_lateral"));
+  const double v = MphToMps(7);
+  const Eigen::MatrixXd minv_d = s.M.inverse() * s.D;
+  const Eigen::MatrixXcd h = ResponseCache(s, {1000.0, 2000.0}, v).Outputs(v);
+  for (std::size_t o = 0; o < s.outputs.size(); ++o) {
+    const double gain = (s.outputs[o].q * minv_d).cwiseAbs().sum();
+    for (int k = 0; k < 2; ++k) {
+      const double w = 2 * kPi * (k == 0 ? 1000.0 : 2000.0);
+      EXPECT_LE(std::abs(h(static_cast<long>(o), k)), 1.2 * gain / (w * w)) << s.outputs[o].name << " " << k;
     }
   }
 }
