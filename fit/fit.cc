@@ -500,6 +500,10 @@ RoughnessFit EstimateLateralFromCrossLevel(const RoughnessFit& cl, double factor
   f.a_ci95 = {cl.a_ci95[0] * factor, cl.a_ci95[1] * factor};
   f.a_ci_method = cl.a_ci_method + ", times the factor (conditional on it)";
   f.comparisons.clear();
+  // The floor belongs to the cross-level chart's reading, not to the estimated quantity.
+  f.noise_floor.reset();
+  f.noise_floor_unit.clear();
+  f.noise_share_top = 0;
   f.notes.push_back("ESTIMATE: no lateral-alignment measurement; A = " + Num(factor) +
                     " x cross-level A with the same n (thesis section 3.4: lateral irregularities taken as "
                     "ten times the cross-level ones, a judgement the thesis calls arbitrary)");

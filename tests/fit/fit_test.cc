@@ -236,6 +236,20 @@ TEST(FitOptions, RejectsABandWithTooFewUnmaskedBins) {
   }
 }
 
+TEST(LateralEstimate, DoesNotCarryTheCrossLevelChartsNoiseFloor) {
+  RoughnessFit cl;
+  cl.quantity = Quantity::kCrossLevel;
+  cl.a = 3e-8;
+  cl.a_ci95 = {2e-8, 4e-8};
+  cl.noise_floor = 1e-9;
+  cl.noise_floor_unit = "rad^2/(cycles/m)";
+  cl.noise_share_top = 0.5;
+  const RoughnessFit lat = EstimateLateralFromCrossLevel(cl, 100);
+  EXPECT_FALSE(lat.noise_floor.has_value());
+  EXPECT_EQ(lat.noise_share_top, 0);
+  EXPECT_DOUBLE_EQ(lat.a, 3e-6);
+}
+
 TEST(LateralEstimate, IsAHundredTimesCrossLevelAndMarkedEstimated) {
   const auto s = [](double om) { return kA2 / (om * om); };
   const Spectrum sp = Periodogram(GaussianRecord(s, kChartN, kChartDx, 2), kChartDx, Quantity::kCrossLevel);
