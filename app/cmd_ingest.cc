@@ -66,7 +66,7 @@ int RunIngest(const std::vector<std::string>& args) {
                   << " at Nyquist (invert divides it out)";
       }
       std::cout << '\n';
-      if (c.resampling && !c.resampling->compensate) {
+      if (c.resampling && !c.resampling->note.empty()) {
         std::cerr << "trackride ingest: warning: " << c.name << ": " << c.resampling->note << '\n';
       }
     }

@@ -50,7 +50,8 @@ struct ResamplingResponse {
   std::vector<double> frequency_cpm;   // uniform, 0 .. 1/(2 spacing_m); empty for pchip
   std::vector<double> power_gain;      // at frequency_cpm, in (0, 1]
   bool compensate = false;             // true: invert divides the spectrum by power_gain
-  std::string note;                    // why it is not compensated, if not
+  std::string note;                    // a caveat: why not compensated (pchip), or by how much
+                                       // it overshoots (points sparse against the grid)
 
   // power_gain at f [cycles/m], linear in the table (1 without one); throws std::out_of_range
   // for f outside the table by more than rounding.

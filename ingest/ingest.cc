@@ -91,13 +91,13 @@ Rows ReadRows(const Survey& survey, const ChannelSpec& spec, const IngestOptions
 
 // What the resampling did to the chart's spectrum (docs/spectral.md, "Chart resampling"): the
 // mean power gain of the linear interpolation, tabulated on 257 frequencies from 0 to the
-// grid's Nyquist frequency, which invert divides out. Dividing is right only while the
-// points are dense against the grid: with sparser points the interpolation error folded into
-// the band grows as large as the attenuation and dividing overshoots. In the Monte Carlo study
-// of docs/spectral.md the compensated A is +0.0 % at a point spacing of 0.25 grid steps,
-// +0.3 % at 0.5 and +14 % at 1; up to kMaxCompensatedSpacing (0.55: the studied 0.5 with room
-// for the median's scatter about a nominal half step) the gain is divided out, beyond it
-// recorded but not compensated. pchip has no closed-form response and is not compensated.
+// grid's Nyquist frequency, which invert divides out. Dividing is exact while the points are
+// dense against the grid; with sparser points the interpolation error folded into the band
+// grows and dividing overshoots. In the Monte Carlo study of docs/spectral.md the compensated A
+// is within 0.5 % of the truth up to a point spacing of 0.6 grid steps, +3 % at 0.7, +5 % at 0.8
+// and +14 % at 1, where uncompensated it is 21-26 % low: compensating is always the nearer and
+// the safe side, so it is always done, with a note (and ingest's warning) beyond
+// kExactUpToSpacing. pchip has no closed-form response and is not compensated.
 ResamplingResponse ChartResamplingResponse(const LinearResamplingGain& gain, bool pchip, double median_m,
                                            double spacing_m) {
   ResamplingResponse r;
@@ -114,13 +114,13 @@ ResamplingResponse ChartResamplingResponse(const LinearResamplingGain& gain, boo
   // Rounded to 1e-12: std::cos may differ in the last bit between CPUs (glibc picks an FMA
   // variant at run time), and the artefact's bytes should not.
   for (double& g : r.power_gain) g = std::round(g * 1e12) / 1e12;
-  constexpr double kMaxCompensatedSpacing = 0.55;  // median point spacing / grid step
-  r.compensate = median_m <= kMaxCompensatedSpacing * spacing_m;
-  if (!r.compensate) {
-    r.note = "the digitised points (median spacing " + FormatDouble(median_m) + " m) are more than 0.55 grid steps (" +
-             FormatDouble(spacing_m) + " m) apart: the interpolation's attenuation is not compensated and the band "
-             "reads low (at one point per grid step a fitted A comes out about 26 % low, docs/spectral.md); a grid "
-             "(spacing_m) of at least twice the point spacing lets it be compensated";
+  r.compensate = true;
+  constexpr double kExactUpToSpacing = 0.6;  // median point spacing / grid step
+  if (median_m > kExactUpToSpacing * spacing_m) {
+    r.note = "the digitised points (median spacing " + FormatDouble(median_m) + " m) are more than 0.6 grid steps (" +
+             FormatDouble(spacing_m) + " m) apart: the compensation of the interpolation's attenuation overshoots "
+             "(a fitted A about +3 % at 0.7 steps, +5 % at 0.8, +14 % at 1; without it 21-26 % low; "
+             "docs/spectral.md); a grid (spacing_m) of at least twice the point spacing avoids it";
   }
   return r;
 }

@@ -79,6 +79,40 @@ TEST(IngestChart, SplitsAtAHoleLongerThanTheGapLimit) {
   EXPECT_EQ(c.gaps[0].end_m, 30.0);
 }
 
+TEST(IngestChart, RecordsTheResamplingGainAndSaysWhenItOvershoots) {
+  // Points 0.18 m apart on a 0.36 m grid that starts on the first point: every sample lands on
+  // a point (t = 0), so the gain is 1 at every frequency, and the points are dense: no note.
+  std::string csv = "distance,roll\n";
+  for (int i = 0; i < 300; ++i) csv += FormatDouble(0.09 + 0.18 * i) + ",0.1\n";
+  std::string manifest = kTiltChartInFeet;
+  manifest.replace(manifest.find("\"ft\""), 4, "\"m\"");
+  const Channel c = IngestSurvey(MakeSurvey("chart_gain", manifest, {{"data/cl.csv", csv}}), IngestOptions{}).channels[0].channel;
+  ASSERT_TRUE(c.resampling.has_value());
+  EXPECT_EQ(c.resampling->method, "linear");
+  EXPECT_TRUE(c.resampling->compensate);
+  EXPECT_TRUE(c.resampling->note.empty());
+  ASSERT_EQ(c.resampling->frequency_cpm.size(), 257u);
+  EXPECT_NEAR(c.resampling->frequency_cpm.back(), 0.5 / 0.36, 1e-12);
+  EXPECT_NEAR(c.resampling->median_point_spacing_m, 0.18, 1e-12);
+  for (double g : c.resampling->power_gain) EXPECT_NEAR(g, 1.0, 1e-12);
+  // Sparse points (0.36 m apart, at the grid's own spacing, shifted by a third of a step):
+  // compensated, with the note saying how much that overshoots.
+  std::string sparse = "distance,roll\n";
+  for (int i = 0; i < 200; ++i) sparse += FormatDouble(0.12 * (i % 2) + 0.36 * i) + ",0.1\n";
+  const Channel d = IngestSurvey(MakeSurvey("chart_sparse", manifest, {{"data/cl.csv", sparse}}), IngestOptions{}).channels[0].channel;
+  ASSERT_TRUE(d.resampling.has_value());
+  EXPECT_TRUE(d.resampling->compensate);
+  EXPECT_NE(d.resampling->note.find("overshoots"), std::string::npos) << d.resampling->note;
+  // pchip: no closed form, not compensated, and it says so.
+  IngestOptions o;
+  o.resample = ResampleMethod::kPchip;
+  const Channel e = IngestSurvey(MakeSurvey("chart_pchip", manifest, {{"data/cl.csv", csv}}), o).channels[0].channel;
+  ASSERT_TRUE(e.resampling.has_value());
+  EXPECT_FALSE(e.resampling->compensate);
+  EXPECT_TRUE(e.resampling->power_gain.empty());
+  EXPECT_NE(e.resampling->note.find("pchip"), std::string::npos);
+}
+
 const char* kAccelByTime = R"([[channel]]
 name = "axle"
 file = "axle.csv"
