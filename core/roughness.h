@@ -104,6 +104,9 @@ struct RoughnessFit {
   std::optional<double> noise_floor;  // N [noise_floor_unit]
   std::string noise_floor_unit;       // e.g. "rad2/cpm"
   double noise_share_top = 0;         // N h / model at the highest bin used (0..1)
+  // 2 (l(A, N) - l(A, 0)): the likelihood ratio against no floor; its null distribution is
+  // (chi2_0 + chi2_1) / 2 (N = 0 on the boundary), 2.706 at 5 %.
+  double noise_floor_lr = 0;
   // Selection among {2, 3, 4}: log-likelihood of each (kSelected; empty otherwise).
   std::vector<std::pair<int, double>> candidate_log_likelihood;
 

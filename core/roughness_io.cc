@@ -73,7 +73,7 @@ std::string RoughnessFit::BriefReport() const {
   }
   if (noise_floor) {
     out << "; reading-noise floor " << *noise_floor << " " << noise_floor_unit << " (" << 100 * noise_share_top
-        << " % of the model at the top bin)";
+        << " % of the model at the top bin, likelihood ratio " << noise_floor_lr << ")";
   }
   if (!estimated) {
     out << "; band " << band_cpm[0] << " .. " << band_cpm[1] << " cycles/m, " << bins
@@ -134,6 +134,9 @@ Json ToJson(const RoughnessFit& f) {
     j["noise_floor"] = {{"density", *f.noise_floor},
                         {"unit", f.noise_floor_unit},
                         {"share_at_top_bin", f.noise_share_top},
+                        {"likelihood_ratio", f.noise_floor_lr},
+                        {"significant_at_5_percent", f.noise_floor_lr >= 2.706},
+                        {"interval", "none: N is a nuisance parameter"},
                         {"model", "A g(Omega) + N / (|H(Omega)|^2 G(Omega)): N white in the measured domain"}};
   } else {
     j["noise_floor"] = nullptr;
@@ -199,6 +202,7 @@ RoughnessFit RoughnessFitFromJson(const Json& j, const std::string& file) {
     f.noise_floor = JsonMember<double>(nf, "density", file, w + "noise_floor.");
     f.noise_floor_unit = JsonMember<std::string>(nf, "unit", file, w + "noise_floor.");
     f.noise_share_top = JsonMember<double>(nf, "share_at_top_bin", file, w + "noise_floor.");
+    f.noise_floor_lr = JsonMember<double>(nf, "likelihood_ratio", file, w + "noise_floor.");
   }
   const Json candidates = JsonMember<Json>(j, "candidate_log_likelihood", file, w);
   for (const auto& [key, value] : candidates.items()) {

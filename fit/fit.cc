@@ -264,7 +264,6 @@ void FitWithNoiseFloor(const Bins& b, const FitOptions& o, RoughnessFit& f) {
   const double n = best.n;
   const Shape plain = [](double nn, double om) { return std::pow(om, -nn); };
   const double lr = 2 * (best.l - ProfileLogLik(b, plain, n));
-  constexpr double kBoundaryLrCritical = 2.706;  // 5 % of (chi2_0 + chi2_1) / 2
   const Shape g = [n, &noise_at](double theta, double om) { return std::pow(om, -n) + theta * noise_at(om); };
   f.exponent_mode = o.exponent_mode;
   f.n = n;
@@ -279,9 +278,7 @@ void FitWithNoiseFloor(const Bins& b, const FitOptions& o, RoughnessFit& f) {
   if (best.hi - best.theta < 1e-3 * best.hi) {
     f.notes.push_back("the reading-noise floor dominates every bin: A is not identified in this band");
   }
-  f.notes.push_back("reading-noise floor fitted with the law: likelihood ratio " + Num(std::round(lr * 100) / 100) +
-                    " against none (" + (lr >= kBoundaryLrCritical ? "significant" : "not significant") +
-                    " at 5 %, critical 2.706); N is a nuisance estimate without an interval");
+  f.noise_floor_lr = lr;  // reported with N (fits.json noise_floor), not as a warning
   if (o.exponent_mode == ExponentMode::kSelected) {
     f.notes.push_back("n selected from {2, 3, 4} by likelihood; the interval of A is conditional on it");
   }
@@ -504,6 +501,7 @@ RoughnessFit EstimateLateralFromCrossLevel(const RoughnessFit& cl, double factor
   f.noise_floor.reset();
   f.noise_floor_unit.clear();
   f.noise_share_top = 0;
+  f.noise_floor_lr = 0;
   f.notes.push_back("ESTIMATE: no lateral-alignment measurement; A = " + Num(factor) +
                     " x cross-level A with the same n (thesis section 3.4: lateral irregularities taken as "
                     "ten times the cross-level ones, a judgement the thesis calls arbitrary)");

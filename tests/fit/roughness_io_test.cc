@@ -2,6 +2,7 @@
 #include "core/roughness.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -43,6 +44,10 @@ FitsArtefact Sample() {
   f.log_likelihood = -1234.5;
   f.goodness.dispersion_index = 1.01;
   f.goodness.ks_p_value = 0.4;
+  f.noise_floor = 1.1e-9;
+  f.noise_floor_unit = "rad^2/(cycles/m)";
+  f.noise_share_top = 0.705;
+  f.noise_floor_lr = 4.89;
   ReferenceComparison c;
   c.id = "thesis-cross-level-newly-laid";
   c.comparable = true;
@@ -68,7 +73,7 @@ FitsArtefact Sample() {
 }
 
 TEST(FitsJson, RoundTripsBitIdenticallyAndRewritesTheSameBytes) {
-  const auto dir = std::filesystem::temp_directory_path() / "trackride_fits_json_test";
+  const auto dir = std::filesystem::temp_directory_path() / ("trackride_fits_json_test_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const FitsArtefact a = Sample();
   WriteFitsArtefact(dir, a);
@@ -81,6 +86,11 @@ TEST(FitsJson, RoundTripsBitIdenticallyAndRewritesTheSameBytes) {
   EXPECT_FALSE(b.fits[0].comparisons[1].comparable);
   EXPECT_TRUE(b.fits[1].estimated);
   EXPECT_EQ(*b.fits[1].break_cpm, 0.2);
+  ASSERT_TRUE(b.fits[0].noise_floor.has_value());
+  EXPECT_EQ(*b.fits[0].noise_floor, 1.1e-9);
+  EXPECT_EQ(b.fits[0].noise_floor_unit, "rad^2/(cycles/m)");
+  EXPECT_EQ(b.fits[0].noise_share_top, 0.705);
+  EXPECT_EQ(b.fits[0].noise_floor_lr, 4.89);
   WriteFitsArtefact(dir, b);
   EXPECT_EQ(Slurp(dir / "fits.json"), first);
   // The required members are spelled out.

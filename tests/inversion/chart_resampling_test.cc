@@ -117,8 +117,9 @@ TEST(ChartResampling, CompensationRemovesTheInterpolationBiasFromTheFittedA) {
     uncompensated.push_back(FittedA(d / "chart/f0") / logged);
     explained.push_back(uncompensated.back() / PredictedUncompensatedRatio(d / "chart/v"));
   }
-  // Seeded, so deterministic; the bounds are 4 standard errors of the paired mean (a chance
-  // failure of an unbiased estimator would be 6e-5), estimated from the seeds themselves.
+  // Seeded, so deterministic; the bounds are 4 standard errors of the paired mean, estimated
+  // from the seeds themselves (for an unbiased estimator a chance failure, t with 29 dof, would
+  // be about 4e-4).
   const MeanSe c = Stats(compensated), u = Stats(uncompensated), e = Stats(explained);
   std::printf("chart A / logged A over %d seeds: compensated %.4f +- %.4f, uncompensated %.4f +- %.4f, "
               "uncompensated / predicted %.4f +- %.4f\n",
