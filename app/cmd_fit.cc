@@ -29,34 +29,6 @@ std::array<double, 2> ParsePair(const std::string& option, const std::string& te
   return v;
 }
 
-// The track-domain shape 1 / (|H|^2 G) of a white measured-domain noise floor, from the
-// diagnostic columns of trackride invert (response_sq, resampling_gain); a measured spectrum
-// of the direct instrument has shape 1. Left empty where the columns are missing.
-void NoiseShapeOf(const SpectrumArtefact& a, fit::InputSpectrum& in) {
-  const std::size_t n = in.spectrum.frequency.size();
-  const SpectrumColumn* response = nullptr;
-  const SpectrumColumn* gain = nullptr;
-  const SpectrumColumn* measured = nullptr;
-  for (const SpectrumColumn& c : a.extra_columns) {
-    if (c.name == "response_sq") response = &c;
-    if (c.name == "resampling_gain") gain = &c;
-    if (c.name == "measured_density") measured = &c;
-  }
-  if (response == nullptr) {
-    if (in.spectrum.domain == "measured") {
-      in.noise_shape.assign(n, 1.0);
-      in.noise_unit = DensityUnitName(in.spectrum.value_unit, FrequencyUnit::kCyclesPerMetre);
-    }
-    return;
-  }
-  in.noise_shape.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const double g = gain != nullptr ? gain->values[k] : 1.0;
-    in.noise_shape[k] = 1.0 / (response->values[k] * g);
-  }
-  if (measured != nullptr) in.noise_unit = measured->unit;
-}
-
 int RunFit(const std::vector<std::string>& args) {
   return RunGuarded("fit", [&] {
     CommandLine cl("fit", "INVERT_DIR --out DIR [options]",
@@ -153,10 +125,7 @@ int RunFit(const std::vector<std::string>& args) {
       const std::filesystem::path path = in_dir / item;
       SpectrumArtefact a = ReadSpectrumArtefact(path);
       for (InputFile& f : ArtefactFiles(in_dir, item)) prov.inputs.push_back(std::move(f));
-      fit::InputSpectrum in{item, std::move(a.spectrum), fit::FindEstimationWindow(a.estimation)};
-      in.chart = a.channel.format == "chart";
-      NoiseShapeOf(a, in);
-      inputs.push_back(std::move(in));
+      inputs.push_back(fit::InputSpectrumFromArtefact(item, std::move(a)));
     }
     if (inputs.empty()) {
       throw InputError({.file = (in_dir / "index.json").string(), .field = "items"},

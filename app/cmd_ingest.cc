@@ -62,8 +62,10 @@ int RunIngest(const std::vector<std::string>& args) {
         std::cout << ", " << ch.report.short_segments.size() << " segment(s) below --min-points";
       }
       if (c.resampling && c.resampling->compensate) {
-        std::cout << ", resampling gain " << FormatDouble(std::round(c.resampling->power_gain.back() * 1000) / 1000)
-                  << " at Nyquist (invert divides it out)";
+        std::cout << ", resampling mean-square gain "
+                  << FormatDouble(std::round(c.resampling->power_gain.back() * 1000) / 1000) << " at the Nyquist "
+                  << "frequency " << FormatDouble(std::round(c.resampling->frequency_cpm.back() * 1000) / 1000)
+                  << " cycles/m (invert divides it out)";
       }
       std::cout << '\n';
       if (c.resampling && !c.resampling->note.empty()) {

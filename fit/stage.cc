@@ -90,6 +90,33 @@ std::string FindEstimationWindow(const Json& e) {
   return {};
 }
 
+InputSpectrum InputSpectrumFromArtefact(std::string source, SpectrumArtefact a) {
+  InputSpectrum in{std::move(source), std::move(a.spectrum), FindEstimationWindow(a.estimation)};
+  in.chart = a.channel.format == "chart";
+  const std::size_t n = in.spectrum.frequency.size();
+  const SpectrumColumn* response = nullptr;
+  const SpectrumColumn* gain = nullptr;
+  const SpectrumColumn* measured = nullptr;
+  for (const SpectrumColumn& c : a.extra_columns) {
+    if (c.name == "response_sq") response = &c;
+    if (c.name == "resampling_gain") gain = &c;
+    if (c.name == "measured_density") measured = &c;
+  }
+  if (response == nullptr) {
+    if (in.spectrum.domain == "measured") {
+      in.noise_shape.assign(n, 1.0);
+      in.noise_unit = DensityUnitName(in.spectrum.value_unit, FrequencyUnit::kCyclesPerMetre);
+    }
+    return in;
+  }
+  in.noise_shape.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    in.noise_shape[k] = 1.0 / (response->values[k] * (gain != nullptr ? gain->values[k] : 1.0));
+  }
+  if (measured != nullptr) in.noise_unit = measured->unit;
+  return in;
+}
+
 FitsArtefact FitStage(const std::vector<InputSpectrum>& inputs, const StageOptions& options,
                       const ReferenceSet& references, const SurveyInfo& survey) {
   options.Validate();

@@ -9,6 +9,7 @@
 #include "core/artefact.h"
 #include "core/roughness.h"
 #include "core/spectrum.h"
+#include "core/spectrum_io.h"
 #include "fit/fit.h"
 #include "fit/references.h"
 
@@ -52,6 +53,12 @@ struct InputSpectrum {
   std::vector<double> noise_shape;
   std::string noise_unit;
 };
+
+// The fit's input from a spectrum artefact (from trackride invert): its spectrum, estimation
+// window, whether it was a chart, and the noise floor's shape 1 / (|H|^2 G) from the diagnostic
+// columns response_sq and resampling_gain (1 for a measured spectrum of the direct instrument;
+// empty where the columns are missing).
+InputSpectrum InputSpectrumFromArtefact(std::string source, SpectrumArtefact a);
 
 // The estimation window named in a spectrum artefact's `estimation` block: its "window"
 // member, or the first "window" string found in a nested object (an inverted spectrum may

@@ -38,10 +38,22 @@ void Trackride(const std::string& args) {
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd;
 }
 
-double FittedA(const fs::path& fits) {
+double FittedA(const fs::path& fits, const std::string& quantity) {
   std::ifstream in(fits / "fits.json");
-  const nlohmann::json j = nlohmann::json::parse(in);
-  return j.at("fits").at(0).at("A").get<double>();
+  const nlohmann::json j = nlohmann::json::parse(in);  // kept: a range-for over a temporary's member dangles
+  for (const nlohmann::json& f : j.at("fits")) {
+    if (f.at("quantity").get<std::string>() == quantity) return f.at("A").get<double>();
+  }
+  ADD_FAILURE() << "no " << quantity << " fit in " << fits;
+  return 1;
+}
+
+// synth SPEC --seed SEED, then ingest, psd and invert with their defaults, into dir/{s,i,p,v}.
+void RunToInvert(const fs::path& spec, const fs::path& dir, int seed) {
+  Trackride("synth " + spec.string() + " --out " + (dir / "s").string() + " --seed " + std::to_string(seed));
+  Trackride("ingest " + (dir / "s").string() + " --out " + (dir / "i").string() + " 2>/dev/null");
+  Trackride("psd " + (dir / "i").string() + " --out " + (dir / "p").string());
+  Trackride("invert " + (dir / "p").string() + " --out " + (dir / "v").string());
 }
 
 // What the resampling gain that ingest recorded predicts for the uncompensated fit: the fixed-n
@@ -98,13 +110,9 @@ TEST(ChartResampling, CompensationRemovesTheInterpolationBiasFromTheFittedA) {
   std::vector<double> compensated, uncompensated, explained;
   for (int seed = 1; seed <= kSeeds; ++seed) {
     const fs::path d = dir / std::to_string(seed);
-    const std::string s = " --seed " + std::to_string(seed);
     for (const char* kind : {"chart", "logged"}) {
       const fs::path k = d / kind;
-      Trackride("synth " + (dir / (std::string(kind) + ".toml")).string() + " --out " + (k / "s").string() + s);
-      Trackride("ingest " + (k / "s").string() + " --out " + (k / "i").string());
-      Trackride("psd " + (k / "i").string() + " --out " + (k / "p").string());
-      Trackride("invert " + (k / "p").string() + " --out " + (k / "v").string());
+      RunToInvert(dir / (std::string(kind) + ".toml"), k, seed);
       // Noise-free: the resampling alone, without the reading-noise floor's own effect.
       Trackride("fit " + (k / "v").string() + " --no-lateral-estimate --noise-floor off --out " + (k / "f").string());
     }
@@ -112,9 +120,9 @@ TEST(ChartResampling, CompensationRemovesTheInterpolationBiasFromTheFittedA) {
     Trackride("fit " + (d / "chart/v0").string() + " --no-lateral-estimate --noise-floor off --out " +
               (d / "chart/f0").string());
     if (HasFatalFailure()) return;
-    const double logged = FittedA(d / "logged/f");
-    compensated.push_back(FittedA(d / "chart/f") / logged);
-    uncompensated.push_back(FittedA(d / "chart/f0") / logged);
+    const double logged = FittedA(d / "logged/f", "cross_level");
+    compensated.push_back(FittedA(d / "chart/f", "cross_level") / logged);
+    uncompensated.push_back(FittedA(d / "chart/f0", "cross_level") / logged);
     explained.push_back(uncompensated.back() / PredictedUncompensatedRatio(d / "chart/v"));
   }
   // Seeded, so deterministic; the bounds are 4 standard errors of the paired mean, estimated
@@ -150,16 +158,6 @@ std::string NoisyChannel(const std::string& name, const std::string& quantity, c
                 : std::string("format = \"logged\"\nsample_step = 0.36\nreading_noise = 0\n"));
 }
 
-double FittedA(const fs::path& fits, const std::string& quantity) {
-  std::ifstream in(fits / "fits.json");
-  const nlohmann::json j = nlohmann::json::parse(in);  // kept: a range-for over a temporary's member dangles
-  for (const nlohmann::json& f : j.at("fits")) {
-    if (f.at("quantity").get<std::string>() == quantity) return f.at("A").get<double>();
-  }
-  ADD_FAILURE() << "no " << quantity << " fit in " << fits;
-  return 1;
-}
-
 TEST(ChartNoise, TheFitsNoiseFloorTakesTheChartsReadingNoiseOut) {
   const fs::path dir = fs::temp_directory_path() / ("trackride_chart_noise_" + std::to_string(getpid()));
   fs::remove_all(dir);
@@ -173,14 +171,7 @@ TEST(ChartNoise, TheFitsNoiseFloorTakesTheChartsReadingNoiseOut) {
   std::vector<double> xl_floor, xl_off, vp_floor, vp_off;
   for (int seed = 1; seed <= kSeeds; ++seed) {
     const fs::path d = dir / std::to_string(seed);
-    for (const char* kind : {"chart", "logged"}) {
-      const fs::path k = d / kind;
-      Trackride("synth " + (dir / (std::string(kind) + ".toml")).string() + " --out " + (k / "s").string() +
-                " --seed " + std::to_string(seed));
-      Trackride("ingest " + (k / "s").string() + " --out " + (k / "i").string() + " 2>/dev/null");
-      Trackride("psd " + (k / "i").string() + " --out " + (k / "p").string());
-      Trackride("invert " + (k / "p").string() + " --out " + (k / "v").string());
-    }
+    for (const char* kind : {"chart", "logged"}) RunToInvert(dir / (std::string(kind) + ".toml"), d / kind, seed);
     Trackride("fit " + (d / "logged/v").string() + " --no-lateral-estimate --noise-floor off --out " + (d / "lf").string());
     Trackride("fit " + (d / "chart/v").string() + " --no-lateral-estimate --out " + (d / "fa").string());
     Trackride("fit " + (d / "chart/v").string() + " --no-lateral-estimate --noise-floor off --out " + (d / "fo").string());

@@ -9,11 +9,13 @@
 #include "core/units.h"
 #include "vehicle_response/response.h"
 #include "vehicle_response/vehicle.h"
+#include "test_util.h"
 
 namespace trackride::vehicle_response {
 namespace {
 
 using ::testing::HasSubstr;
+using testing::ErrorOf;
 
 constexpr double kTwoPi = 2 * kPi;
 
@@ -105,15 +107,6 @@ TEST(Inertance, AtAnOffsetItCouplesBounceAndPitchAsTheKineticEnergySays) {
   // A uniform lift: an inertance to ground carries no static force, the bar follows exactly.
   const Eigen::MatrixXcd h = ResponseCache(s, {1e-5}).Outputs(5.0);
   EXPECT_NEAR(std::abs(h(0, 0)), 1.0, 1e-9);
-}
-
-std::string ErrorOf(const std::string& toml) {
-  try {
-    Assemble(ParseVehicleToml(toml, "bad.toml"));
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 // The same with the inertance from the mass to its wheel:

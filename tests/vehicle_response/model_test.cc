@@ -11,15 +11,7 @@ namespace trackride::vehicle_response {
 namespace {
 
 using ::testing::HasSubstr;
-
-std::string ErrorOf(const std::string& toml) {
-  try {
-    Assemble(ParseVehicleToml(toml, "bad.toml"));
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using testing::ErrorOf;
 
 const std::string kHead = "[vehicle]\nname = \"v\"\nplane = \"vertical\"\n";
 const std::string kBody = "[[body]]\nname = \"car\"\nmass_kg = 1000\n";

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "core/error.h"
 #include "vehicle_response/vehicle.h"
 
 namespace trackride::vehicle_response::testing {
@@ -15,6 +16,17 @@ inline std::string OneDofToml(double m, double k, double c) {
          "[[element]]\nname = \"suspension\"\nfrom = \"mass\"\nto = \"wheel\"\nstiffness = " +
          std::to_string(k) + "\ndamping = " + std::to_string(c) + "\n"
          "[[output]]\nname = \"mass\"\nbody = \"mass\"\n";
+}
+
+// The one-line error a malformed vehicle file is rejected with (read and assembled), or
+// "no error".
+inline std::string ErrorOf(const std::string& toml) {
+  try {
+    Assemble(ParseVehicleToml(toml, "bad.toml"));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
 }
 
 }  // namespace trackride::vehicle_response::testing
