@@ -19,6 +19,9 @@ struct SurveyInfo {
   std::string date;      // ISO 8601 date of the run, "1983-10-04"
   double gauge_m = 0;    // 2a, track gauge
   std::string bed;       // "concrete" | "ballast" | "floor", or empty if not stated
+  // Vehicle classes that run on the road (`vehicles = [...]`): class names or class files,
+  // as written; empty if not stated (speeds then takes --class, else every manriding class).
+  std::vector<std::string> vehicles;
 };
 
 // A stretch of record without a long gap: values[i] lies at start_m + i * spacing_m.

@@ -96,6 +96,7 @@ std::size_t Channel::total_samples() const {
 Json ToJson(const SurveyInfo& s) {
   Json j{{"colliery", s.colliery}, {"road", s.road}, {"date", s.date}, {"gauge_m", s.gauge_m}};
   if (!s.bed.empty()) j["bed"] = s.bed;
+  if (!s.vehicles.empty()) j["vehicles"] = s.vehicles;
   return j;
 }
 
@@ -106,6 +107,7 @@ SurveyInfo SurveyInfoFromJson(const Json& j, const std::string& file) {
   s.date = JsonMember<std::string>(j, "date", file);
   s.gauge_m = JsonMember<double>(j, "gauge_m", file);
   if (j.contains("bed")) s.bed = JsonMember<std::string>(j, "bed", file);
+  if (j.contains("vehicles")) s.vehicles = JsonMember<std::vector<std::string>>(j, "vehicles", file, "survey.");
   return s;
 }
 

@@ -70,6 +70,13 @@ struct ReferenceComparison {
   double ratio = 0;         // A_fit / A_reference; 0 if not comparable
 };
 
+// The fit's verdict on itself, from its goodness-of-fit statistics (docs/fit.md, "Verdict"):
+// kGood, the law describes the bins; kDoubtful, the statistics are unlikely under the law;
+// kRejected, the law does not describe the bins and A must not be used as if it were fine.
+enum class FitQuality { kGood, kDoubtful, kRejected };
+std::string_view FitQualityName(FitQuality q);  // "good" | "doubtful" | "rejected"
+std::optional<FitQuality> ParseFitQuality(std::string_view s);
+
 struct RoughnessFit {
   Quantity quantity = Quantity::kCrossLevel;
   std::string channel;  // channel name of the spectrum fitted (or of the cross-level source)
@@ -111,6 +118,13 @@ struct RoughnessFit {
   std::vector<std::pair<int, double>> candidate_log_likelihood;
 
   GoodnessOfFit goodness;
+  // Set by the fit stage; the default is the safe side for a fit nobody judged.
+  FitQuality quality = FitQuality::kDoubtful;
+  std::vector<std::string> quality_reasons;  // plain words: which statistic, likely causes
+  // false: A lies further from every reference spectrum the project holds than the documented
+  // factor (docs/fit.md, "Plausibility"), e.g. a unit slip; plausibility_note says which.
+  bool plausible = true;
+  std::string plausibility_note;
   std::vector<ReferenceComparison> comparisons;
   std::vector<std::string> notes;  // caveats that travel with the number
 

@@ -52,6 +52,22 @@ double RoughnessShape(RoughnessLaw law, double n, double break_cpm, double omega
                                 : break_cpm * break_cpm / std::pow(omega_cpm, 4);
 }
 
+std::string_view FitQualityName(FitQuality q) {
+  switch (q) {
+    case FitQuality::kGood: return "good";
+    case FitQuality::kDoubtful: return "doubtful";
+    case FitQuality::kRejected: return "rejected";
+  }
+  return "?";
+}
+
+std::optional<FitQuality> ParseFitQuality(std::string_view s) {
+  if (s == "good") return FitQuality::kGood;
+  if (s == "doubtful") return FitQuality::kDoubtful;
+  if (s == "rejected") return FitQuality::kRejected;
+  return std::nullopt;
+}
+
 std::string RoughnessFit::AUnit() const {
   return "m^2 (cycles/m)^" + FormatDouble(n - 1);
 }
@@ -147,6 +163,8 @@ Json ToJson(const RoughnessFit& f) {
                               {"ks_p_value", f.goodness.ks_p_value},
                               {"residual_lag1_correlation", f.goodness.residual_lag1_correlation},
                               {"fraction_outside_90", f.goodness.fraction_outside_90}};
+  j["quality"] = {{"verdict", std::string(FitQualityName(f.quality))}, {"reasons", f.quality_reasons}};
+  j["plausibility"] = {{"plausible", f.plausible}, {"note", f.plausibility_note}};
   j["comparisons"] = comparisons;
   j["notes"] = f.notes;
   return j;
@@ -215,6 +233,16 @@ RoughnessFit RoughnessFitFromJson(const Json& j, const std::string& file) {
   f.goodness.ks_p_value = JsonMember<double>(g, "ks_p_value", file, wg);
   f.goodness.residual_lag1_correlation = JsonMember<double>(g, "residual_lag1_correlation", file, wg);
   f.goodness.fraction_outside_90 = JsonMember<double>(g, "fraction_outside_90", file, wg);
+  {
+    const Json jq = JsonMember<Json>(j, "quality", file, w);
+    const auto verdict = ParseFitQuality(JsonMember<std::string>(jq, "verdict", file, w + "quality."));
+    if (!verdict) throw InputError({.file = file, .field = w + "quality.verdict"}, "expected good | doubtful | rejected");
+    f.quality = *verdict;
+    f.quality_reasons = JsonMember<std::vector<std::string>>(jq, "reasons", file, w + "quality.");
+    const Json jp = JsonMember<Json>(j, "plausibility", file, w);
+    f.plausible = JsonMember<bool>(jp, "plausible", file, w + "plausibility.");
+    f.plausibility_note = JsonMember<std::string>(jp, "note", file, w + "plausibility.");
+  }
   const std::string wc = w + "comparisons[].";
   for (const Json& c : JsonMember<Json>(j, "comparisons", file, w)) {
     ReferenceComparison rc;

@@ -169,7 +169,7 @@ Survey ReadManifest(const fs::path& path) {
     throw InputError({.file = file, .field = "survey"}, "expected a [survey] table");
   }
   TableReader s(*survey_node->as_table(), file, "survey.",
-                {"colliery", "road", "date", "gauge_m", "bed"});
+                {"colliery", "road", "date", "gauge_m", "bed", "vehicles"});
   SurveyInfo& info = survey.info;
   info.colliery = s.String("colliery", true);
   info.road = s.String("road", true);
@@ -191,6 +191,19 @@ Survey ReadManifest(const fs::path& path) {
   info.bed = s.String("bed", false);
   if (!info.bed.empty() && info.bed != "concrete" && info.bed != "ballast" && info.bed != "floor") {
     throw s.Error("bed", "expected concrete | ballast | floor, got \"" + info.bed + "\"");
+  }
+  if (const toml::node* v = s.Get("vehicles")) {
+    const toml::array* list = v->as_array();
+    if (list == nullptr) throw s.Error("vehicles", "expected a list of vehicle class names, e.g. [\"two_axle_car\"]");
+    for (const toml::node& e : *list) {
+      const auto name = e.value<std::string>();
+      if (!name || name->empty()) throw s.Error("vehicles", "expected a list of non-empty strings (vehicle class names or class files)");
+      if (std::find(info.vehicles.begin(), info.vehicles.end(), *name) != info.vehicles.end()) {
+        throw s.Error("vehicles", "names \"" + *name + "\" twice");
+      }
+      info.vehicles.push_back(*name);
+    }
+    if (info.vehicles.empty()) throw s.Error("vehicles", "expected at least one vehicle class (or leave the key out)");
   }
 
   const toml::node* channels_node = top.Get("channel");

@@ -1,0 +1,98 @@
+#include "core/data_dir.h"
+
+#include <cstdlib>
+#include <mutex>
+#include <string>
+#include <system_error>
+
+#include "core/error.h"
+
+#ifndef TRACKRIDE_SOURCE_TREE
+#define TRACKRIDE_SOURCE_TREE ""
+#endif
+
+namespace trackride {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::mutex& OverrideMutex() {
+  static std::mutex m;
+  return m;
+}
+fs::path& Override() {
+  static fs::path p;
+  return p;
+}
+
+// The source tree's folder of each kind (a build that was not installed).
+fs::path SourceTreePath(DataKind k) {
+  const fs::path top = TRACKRIDE_SOURCE_TREE;
+  if (top.empty()) return {};
+  switch (k) {
+    case DataKind::kVehicles: return top / "vehicle_response" / "catalogue";
+    case DataKind::kCriteria: return top / "data" / "criteria";
+    case DataKind::kClasses: return top / "data" / "classes";
+    case DataKind::kReferences: return top / "data" / "references";
+  }
+  return {};
+}
+
+fs::path ExecutableDir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path() : exe.parent_path();
+}
+
+bool IsDir(const fs::path& p) {
+  std::error_code ec;
+  return !p.empty() && fs::is_directory(p, ec);
+}
+
+}  // namespace
+
+std::string_view DataKindName(DataKind k) {
+  switch (k) {
+    case DataKind::kVehicles: return "vehicles";
+    case DataKind::kCriteria: return "criteria";
+    case DataKind::kClasses: return "classes";
+    case DataKind::kReferences: return "references";
+  }
+  return "?";
+}
+
+void SetDataDir(const fs::path& dir) {
+  std::lock_guard<std::mutex> lock(OverrideMutex());
+  Override() = dir;
+}
+
+fs::path DataPath(DataKind kind) {
+  const std::string sub(DataKindName(kind));
+  fs::path chosen;
+  {
+    std::lock_guard<std::mutex> lock(OverrideMutex());
+    chosen = Override();
+  }
+  std::string origin = "--data-dir";
+  if (chosen.empty()) {
+    if (const char* env = std::getenv("TRACKRIDE_DATA"); env != nullptr && *env != 0) {
+      chosen = env;
+      origin = "TRACKRIDE_DATA";
+    }
+  }
+  if (!chosen.empty()) {
+    if (IsDir(chosen / sub)) return chosen / sub;
+    throw InputError(InputLocation{.field = "--data-dir"},
+                     origin + " names \"" + chosen.string() + "\", which has no " + sub + "/ folder");
+  }
+  if (const fs::path exe = ExecutableDir(); !exe.empty()) {
+    const fs::path installed = exe.parent_path() / "share" / "trackride" / sub;
+    if (IsDir(installed)) return installed;
+  }
+  if (const fs::path src = SourceTreePath(kind); IsDir(src)) return src;
+  throw InputError(InputLocation{.field = "--data-dir"},
+                   "cannot find trackride's " + sub + " data; give --data-dir or set TRACKRIDE_DATA to the "
+                   "folder that holds " + sub + "/ (an installed tree has it in share/trackride/)");
+}
+
+}  // namespace trackride

@@ -1,0 +1,25 @@
+// Where trackride finds the data it ships with: the vehicle catalogue, the acceptability
+// criteria, the vehicle classes and the reference spectra. Installed, they live in
+// <prefix>/share/trackride/<kind>/; in a build tree, in the source tree.
+#pragma once
+
+#include <filesystem>
+#include <string_view>
+
+namespace trackride {
+
+enum class DataKind { kVehicles, kCriteria, kClasses, kReferences };
+std::string_view DataKindName(DataKind k);  // "vehicles" | "criteria" | "classes" | "references"
+
+// Overrides the search (the commands' --data-dir). An empty path clears the override.
+void SetDataDir(const std::filesystem::path& dir);
+
+// The folder of one kind of shipped data, the first that exists of:
+//   <SetDataDir>/<kind>, $TRACKRIDE_DATA/<kind>,
+//   <folder of the running executable>/../share/trackride/<kind> (an installed tree, wherever
+//   it was moved), and the source tree this build came from.
+// With an override or $TRACKRIDE_DATA set, only that folder is tried. Throws InputError
+// (field "--data-dir") if no folder exists.
+std::filesystem::path DataPath(DataKind kind);
+
+}  // namespace trackride
