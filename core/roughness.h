@@ -31,11 +31,16 @@ enum class ExponentMode {
 };
 std::string_view ExponentModeName(ExponentMode m);  // "fixed" | "free" | "selected"
 
+// v rounded for the fit's text output, to about `significant` significant digits with trailing
+// zeros dropped: fixed notation from 1e-4 to 1e6 ("0.9", "1.389", "236"), else scientific
+// without "+" or leading zeros ("3.14e-8"). Artefacts keep full precision (FormatDouble).
+std::string RoundForPeople(double v, int significant = 4);
+
 // The fitted spectrum, relative to A: S(Omega) / A  [(cycles/m)^-n].
 double RoughnessShape(RoughnessLaw law, double n, double break_cpm, double omega_cpm);
 
 // How well the fitted law describes the bins: under the model the ratios r_k = S_k / S(Omega_k)
-// are chi2_nu_k / nu_k.
+// are chi2_nu_k / nu_k. docs/fit.md, "Goodness of fit" and "Verdict".
 struct GoodnessOfFit {
   // Mean of nu_k (r_k - 1)^2 / 2 over the bins: 1 under the model (Var r_k = 2 / nu_k);
   // above 1 when the law misses structure or the bins scatter more than their dof say.
@@ -50,6 +55,62 @@ struct GoodnessOfFit {
   double residual_lag1_correlation = 0;
   // Fraction of bins outside the central 90 % of chi2_nu / nu (0.10 expected).
   double fraction_outside_90 = 0;
+  // The verdict's statistics. Normal scores z_k = Phi^-1(u_k) are N(0, 1) under the law;
+  // Z = sum z_k^2 is c chi2_(K/c) with c = 1 + (inflation - 1)^2 / 2 for correlated bins.
+  double normal_score_dispersion = 0;  // Z / K (1 under the law)
+  double dispersion_correlation_factor = 1;  // c
+  double dispersion_p_above = 1;  // P(Z >= observed): bins scatter more than the law allows
+  double dispersion_p_below = 1;  // P(Z <= observed): bins scatter less than their dof say
+  // Rao score test of the spectrum's shape against the law over the band: "slope" (a change of
+  // exponent; fixed, selected n, the broken law) or "curvature" (free n). shape_score is the
+  // standardised score (N(0, 1) under the law): > 0 the spectrum rises above the law towards
+  // the top of the band (curvature: bends up), < 0 it falls below it (bends down).
+  std::string shape_test;
+  double shape_score = 0;
+  double shape_p_value = 1;  // two-sided
+  // The bin of largest |z_k|: its centre [cycles/m] and S_k / model there.
+  double largest_departure_cpm = 0;
+  double largest_departure_ratio = 1;
+  // Bonferroni over the two tests: min(1, 2 min(dispersion_p_above, shape_p_value)).
+  double verdict_p_value = 1;
+};
+
+// One bin of a fit: the spectrum, the fitted model and their ratio (residuals.csv).
+struct FitBin {
+  double omega_cpm = 0;
+  double density = 0;     // S_k [m^2/(cycles/m)]
+  double dof = 0;         // nu_k of the spectrum
+  double model = 0;       // fitted E S_k: law + floor [m^2/(cycles/m)]
+  double law = 0;         // the law's part A g(Omega_k)
+  double floor = 0;       // the reading-noise floor's part N h_k (0 without one)
+  double ratio = 0;       // S_k / model
+  double normal_score = 0;  // z_k
+};
+
+// The reading-noise floor (docs/fit.md, "Reading noise on charts"): the fit with the floor and
+// the fit without it, and which of them A is.
+struct NoiseFloorTest {
+  bool used = false;      // A, its interval and the model are the fit with the floor
+  std::string rule;       // "on" (always used) | "auto" (used where significant)
+  double density = 0;     // N of the fit with the floor [unit], white in the measured domain
+  std::string unit;       // e.g. "rad^2/(cycles/m)"
+  double share_top = 0;   // N h / model at the highest bin, in the fit with the floor (0..1)
+  // 2 (l(A, N) - l(A, 0)); null distribution (chi2_0 + chi2_1) / 2 (N = 0 on the boundary).
+  double likelihood_ratio = 0;
+  double n_with = 2, a_with = 0;
+  std::array<double, 2> a_ci95_with{0, 0};
+  double n_without = 2, a_without = 0;
+  std::array<double, 2> a_ci95_without{0, 0};
+};
+
+// Where the default band's top stopped (docs/fit.md, "Default band"): above `top_cpm` the
+// spectrum falls below the law fitted under it by `tail_ratio`.
+struct ContentEdge {
+  bool applied = false;     // the default band was cut here (false: found, band as requested)
+  double top_cpm = 0;       // last bin kept
+  double next_cpm = 0;      // first bin above it
+  double tail_ratio = 0;    // A of the bins above / A of the bins below (same shape)
+  double p_value = 0;       // one-sided F test, Bonferroni over the cuts scanned
 };
 
 // A comparison of a fit with a reference track, as the ratio of roughness coefficients.
@@ -107,30 +168,39 @@ struct RoughnessFit {
   double log_likelihood = 0;             // Whittle log-likelihood at the estimate (no constant)
   // A white reading-noise floor fitted with the law (docs/fit.md, "Reading noise on charts"):
   // the model is A g(Omega) + N h(Omega) with h = 1 / (|H|^2 G) the floor's shape through the
-  // instrument and the resampling; N is the floor's density in the measured domain.
-  std::optional<double> noise_floor;  // N [noise_floor_unit]
-  std::string noise_floor_unit;       // e.g. "rad2/cpm"
-  double noise_share_top = 0;         // N h / model at the highest bin used (0..1)
-  // 2 (l(A, N) - l(A, 0)): the likelihood ratio against no floor; its null distribution is
-  // (chi2_0 + chi2_1) / 2 (N = 0 on the boundary), 2.706 at 5 %.
-  double noise_floor_lr = 0;
+  // instrument and the resampling; N is the floor's density in the measured domain. Set where
+  // it was tried (charts with --noise-floor auto, every spectrum with on): both fits, and
+  // which of them A is.
+  std::optional<NoiseFloorTest> noise_floor;
+  // The default band's top, where it stopped short of the spectrum's last bin.
+  std::optional<ContentEdge> content_edge;
   // Selection among {2, 3, 4}: log-likelihood of each (kSelected; empty otherwise).
   std::vector<std::pair<int, double>> candidate_log_likelihood;
 
   GoodnessOfFit goodness;
-  // Set by the fit stage; the default is the safe side for a fit nobody judged.
+  // Set by the fit from `goodness` (docs/fit.md, "Verdict"); the default is the safe side for a
+  // fit nobody judged.
   FitQuality quality = FitQuality::kDoubtful;
   std::vector<std::string> quality_reasons;  // plain words: which statistic, likely causes
   // false: A lies further from every reference spectrum the project holds than the documented
   // factor (docs/fit.md, "Plausibility"), e.g. a unit slip; plausibility_note says which.
   bool plausible = true;
   std::string plausibility_note;
+  // The fitted spectrum against each reference of its quantity over the fit's bins (geometric
+  // mean of S_fit / S_ref: A / A_ref for the same law), and the factor beyond the range of all
+  // of them that makes a fit implausible (0: not assessed, e.g. no reference).
+  std::vector<std::pair<std::string, double>> reference_band_ratios;
+  double plausibility_factor = 0;
   std::vector<ReferenceComparison> comparisons;
   std::vector<std::string> notes;  // caveats that travel with the number
+  // The bins fitted (not in fits.json: written to residuals.csv; empty for an estimate).
+  std::vector<FitBin> residuals;
 
   // "m^2 (cycles/m)^1" style unit of A for this n.
   std::string AUnit() const;
-  // One or two lines: quantity, A [unit] (95 % CI), n, band, bins, dof, fit quality.
+  // A few lines for people (numbers to 4 significant digits, units attached): quantity, A
+  // (95 % CI), n, verdict; band, bins, dof, goodness; the noise floor with the other fit; the
+  // comparable references as "1.05x <label>".
   std::string BriefReport() const;
 };
 
@@ -143,10 +213,12 @@ struct FitsArtefact {
 };
 
 inline constexpr char kFitsFileName[] = "fits.json";
+inline constexpr char kResidualsFileName[] = "residuals.csv";
 
 Json ToJson(const RoughnessFit& f);
 RoughnessFit RoughnessFitFromJson(const Json& j, const std::string& file);
-// Writes "<dir>/fits.json" atomically (reproducible bytes); returns the file name.
+// Writes "<dir>/fits.json" and its "residuals.csv" (one row per fitted bin of each fit that has
+// residuals) atomically (reproducible bytes); returns the JSON's file name.
 std::string WriteFitsArtefact(const std::filesystem::path& dir, const FitsArtefact& a);
 // Reads a fits.json; numbers read back bit-identical. Throws InputError naming the field.
 FitsArtefact ReadFitsArtefact(const std::filesystem::path& json_path);

@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -28,6 +30,14 @@ std::optional<std::array<double, 2>> GetOptionalPair(const Json& j, const char* 
                                                      const std::string& where) {
   if (!j.contains(key) || j.at(key).is_null()) return std::nullopt;
   return GetPair(j, key, file, where);
+}
+
+// A CSV field: quoted (quotes doubled) where it holds a comma, a quote or a line break.
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
 }
 
 }  // namespace
@@ -72,29 +82,88 @@ std::string RoughnessFit::AUnit() const {
   return "m^2 (cycles/m)^" + FormatDouble(n - 1);
 }
 
+std::string RoundForPeople(double v, int significant) {
+  if (!std::isfinite(v)) return v > 0 ? "inf" : v < 0 ? "-inf" : "nan";
+  if (v == 0) return "0";
+  const double mag = std::abs(v);
+  char buf[64];
+  const auto trim = [](std::string m) {
+    if (m.find('.') != std::string::npos) {
+      while (m.back() == '0') m.pop_back();
+      if (m.back() == '.') m.pop_back();
+    }
+    return m;
+  };
+  if (mag >= 1e-4 && mag < 1e6) {
+    const int digits = static_cast<int>(std::floor(std::log10(mag)));
+    const int decimals = std::max(0, significant - 1 - digits);
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    std::string out = trim(buf);
+    return out == "-0" ? "0" : out;
+  }
+  std::snprintf(buf, sizeof buf, "%.*e", significant - 1, v);
+  const std::string text = buf;
+  const auto e = text.find('e');
+  const int exponent = std::stoi(text.substr(e + 1));
+  return trim(text.substr(0, e)) + "e" + std::to_string(exponent);
+}
+
 std::string RoughnessFit::BriefReport() const {
+  const auto p = [](double v) { return RoundForPeople(v); };
+  const auto ci = [&p](const std::array<double, 2>& c) { return "95 % CI " + p(c[0]) + " .. " + p(c[1]); };
   std::ostringstream out;
-  out.precision(3);
   out << QuantityName(quantity);
   if (!channel.empty()) out << " [" << channel << "]";
-  if (estimated) out << " (ESTIMATED from " << estimated_from << " x " << estimate_factor << ")";
-  out << ": A = " << a << " " << AUnit() << " (95 % CI " << a_ci95[0] << " .. " << a_ci95[1]
-      << "), n = " << n << " (" << ExponentModeName(exponent_mode);
-  if (n_ci95) out << ", 95 % CI " << (*n_ci95)[0] << " .. " << (*n_ci95)[1];
+  if (estimated) out << " (ESTIMATED from " << estimated_from << " x " << p(estimate_factor) << ")";
+  out << ": A = " << p(a) << " " << AUnit() << " (" << ci(a_ci95) << "), n = " << p(n) << " ("
+      << ExponentModeName(exponent_mode);
+  if (n_ci95) out << ", 95 % CI " << p((*n_ci95)[0]) << " .. " << p((*n_ci95)[1]);
   out << ")";
   if (law == RoughnessLaw::kBroken && break_cpm) {
-    out << ", broken law, Omega_c = " << *break_cpm << " cycles/m";
-    if (break_ci95) out << " (95 % CI " << (*break_ci95)[0] << " .. " << (*break_ci95)[1] << ")";
+    out << ", broken law, Omega_c = " << p(*break_cpm) << " cycles/m";
+    if (break_ci95) out << " (95 % CI " << p((*break_ci95)[0]) << " .. " << p((*break_ci95)[1]) << ")";
     else out << " (fixed)";
   }
-  if (noise_floor) {
-    out << "; reading-noise floor " << *noise_floor << " " << noise_floor_unit << " (" << 100 * noise_share_top
-        << " % of the model at the top bin, likelihood ratio " << noise_floor_lr << ")";
-  }
+  out << "; fit " << (quality == FitQuality::kGood ? "good" : quality == FitQuality::kDoubtful ? "DOUBTFUL" : "REJECTED");
+  if (!plausible) out << ", IMPLAUSIBLE magnitude";
   if (!estimated) {
-    out << "; band " << band_cpm[0] << " .. " << band_cpm[1] << " cycles/m, " << bins
-        << " bins, " << dof << " dof; dispersion " << goodness.dispersion_index << ", KS p "
-        << goodness.ks_p_value;
+    out << "\n  band " << p(band_cpm[0]) << " .. " << p(band_cpm[1]) << " cycles/m";
+    if (content_edge && content_edge->applied) out << " (stopped where the spectrum falls below the law)";
+    out << ", " << bins << " bins, " << p(dof) << " dof; dispersion " << p(goodness.normal_score_dispersion)
+        << " per bin (1 expected), " << goodness.shape_test << " score " << p(goodness.shape_score)
+        << ", KS p " << p(goodness.ks_p_value);
+  }
+  if (noise_floor) {
+    const NoiseFloorTest& t = *noise_floor;
+    out << "\n  reading-noise floor: ";
+    if (t.used) {
+      out << "used" << (t.rule == "on" ? " (--noise-floor on)" : "") << ", " << p(t.density) << " " << t.unit << " ("
+          << p(100 * t.share_top) << " % of the model at the top bin, likelihood ratio " << p(t.likelihood_ratio)
+          << "); without it A = " << p(t.a_without) << " (" << ci(t.a_ci95_without) << ")";
+      if (t.n_without != t.n_with) out << " with n = " << p(t.n_without);
+    } else {
+      out << "not significant (likelihood ratio " << p(t.likelihood_ratio) << " < " << p(2.705543454095404)
+          << "), not used; with it A = " << p(t.a_with) << " (" << ci(t.a_ci95_with) << ")";
+      if (t.n_without != t.n_with) out << " with n = " << p(t.n_with);
+    }
+  }
+  std::vector<std::string> compared;
+  for (const ReferenceComparison& c : comparisons) {
+    if (c.comparable) compared.push_back(p(c.ratio) + " x " + c.label + (c.confirmed ? "" : " (UNCONFIRMED)"));
+  }
+  if (!compared.empty()) {
+    out << "\n  A is ";
+    for (std::size_t i = 0; i < compared.size(); ++i) out << (i ? "; " : "") << compared[i];
+  } else if (!reference_band_ratios.empty()) {
+    // No reference is of this law: say how the spectra compare over the bins instead.
+    out << "\n  no reference of this law; over the fit's bins the spectrum is ";
+    for (std::size_t i = 0; i < reference_band_ratios.size(); ++i) {
+      std::string label = reference_band_ratios[i].first;
+      for (const ReferenceComparison& c : comparisons) {
+        if (c.id == label) label = c.label;
+      }
+      out << (i ? "; " : "") << p(reference_band_ratios[i].second) << " x " << label;
+    }
   }
   return out.str();
 }
@@ -147,24 +216,56 @@ Json ToJson(const RoughnessFit& f) {
   j["bin_variance_inflation"] = f.bin_variance_inflation;
   j["log_likelihood"] = f.log_likelihood;
   if (f.noise_floor) {
-    j["noise_floor"] = {{"density", *f.noise_floor},
-                        {"unit", f.noise_floor_unit},
-                        {"share_at_top_bin", f.noise_share_top},
-                        {"likelihood_ratio", f.noise_floor_lr},
-                        {"significant_at_5_percent", f.noise_floor_lr >= 2.706},
+    const NoiseFloorTest& t = *f.noise_floor;
+    j["noise_floor"] = {{"used", t.used},
+                        {"rule", t.rule == "on" ? "on: A is the fit with the floor"
+                                                : "auto: A is the fit with the floor where its likelihood ratio is "
+                                                  "significant at 5 % (>= 2.706)"},
+                        {"density", t.density},
+                        {"unit", t.unit},
+                        {"share_at_top_bin", t.share_top},
+                        {"likelihood_ratio", t.likelihood_ratio},
+                        {"significant_at_5_percent", t.likelihood_ratio >= 2.705543454095404},
+                        {"with_floor", {{"n", t.n_with}, {"A", t.a_with}, {"A_ci95", Pair(t.a_ci95_with)}}},
+                        {"without_floor", {{"n", t.n_without}, {"A", t.a_without}, {"A_ci95", Pair(t.a_ci95_without)}}},
                         {"interval", "none: N is a nuisance parameter"},
                         {"model", "A g(Omega) + N / (|H(Omega)|^2 G(Omega)): N white in the measured domain"}};
   } else {
     j["noise_floor"] = nullptr;
+  }
+  if (f.content_edge) {
+    const ContentEdge& e = *f.content_edge;
+    j["content_edge"] = {{"applied", e.applied},
+                         {"top_cpm", e.top_cpm},
+                         {"next_cpm", e.next_cpm},
+                         {"tail_ratio", e.tail_ratio},
+                         {"p_value", e.p_value}};
+  } else {
+    j["content_edge"] = nullptr;
   }
   j["candidate_log_likelihood"] = candidates;
   j["goodness_of_fit"] = Json{{"dispersion_index", f.goodness.dispersion_index},
                               {"ks_statistic", f.goodness.ks_statistic},
                               {"ks_p_value", f.goodness.ks_p_value},
                               {"residual_lag1_correlation", f.goodness.residual_lag1_correlation},
-                              {"fraction_outside_90", f.goodness.fraction_outside_90}};
+                              {"fraction_outside_90", f.goodness.fraction_outside_90},
+                              {"normal_score_dispersion", f.goodness.normal_score_dispersion},
+                              {"dispersion_correlation_factor", f.goodness.dispersion_correlation_factor},
+                              {"dispersion_p_above", f.goodness.dispersion_p_above},
+                              {"dispersion_p_below", f.goodness.dispersion_p_below},
+                              {"shape_test", f.goodness.shape_test},
+                              {"shape_score", f.goodness.shape_score},
+                              {"shape_p_value", f.goodness.shape_p_value},
+                              {"largest_departure_cpm", f.goodness.largest_departure_cpm},
+                              {"largest_departure_ratio", f.goodness.largest_departure_ratio},
+                              {"verdict_p_value", f.goodness.verdict_p_value}};
   j["quality"] = {{"verdict", std::string(FitQualityName(f.quality))}, {"reasons", f.quality_reasons}};
-  j["plausibility"] = {{"plausible", f.plausible}, {"note", f.plausibility_note}};
+  Json ratios = Json::array();
+  for (const auto& [id, r] : f.reference_band_ratios) ratios.push_back({{"id", id}, {"ratio", r}});
+  j["plausibility"] = {{"plausible", f.plausible},
+                       {"note", f.plausibility_note},
+                       {"factor", f.plausibility_factor},
+                       {"band_ratios", ratios}};
   j["comparisons"] = comparisons;
   j["notes"] = f.notes;
   return j;
@@ -217,10 +318,32 @@ RoughnessFit RoughnessFitFromJson(const Json& j, const std::string& file) {
   f.log_likelihood = JsonMember<double>(j, "log_likelihood", file, w);
   if (j.contains("noise_floor") && !j.at("noise_floor").is_null()) {
     const Json nf = j.at("noise_floor");
-    f.noise_floor = JsonMember<double>(nf, "density", file, w + "noise_floor.");
-    f.noise_floor_unit = JsonMember<std::string>(nf, "unit", file, w + "noise_floor.");
-    f.noise_share_top = JsonMember<double>(nf, "share_at_top_bin", file, w + "noise_floor.");
-    f.noise_floor_lr = JsonMember<double>(nf, "likelihood_ratio", file, w + "noise_floor.");
+    const std::string wn = w + "noise_floor.";
+    NoiseFloorTest t;
+    t.used = JsonMember<bool>(nf, "used", file, wn);
+    t.rule = JsonMember<std::string>(nf, "rule", file, wn).rfind("on", 0) == 0 ? "on" : "auto";
+    t.density = JsonMember<double>(nf, "density", file, wn);
+    t.unit = JsonMember<std::string>(nf, "unit", file, wn);
+    t.share_top = JsonMember<double>(nf, "share_at_top_bin", file, wn);
+    t.likelihood_ratio = JsonMember<double>(nf, "likelihood_ratio", file, wn);
+    const Json with = JsonMember<Json>(nf, "with_floor", file, wn);
+    const Json without = JsonMember<Json>(nf, "without_floor", file, wn);
+    t.n_with = JsonMember<double>(with, "n", file, wn + "with_floor.");
+    t.a_with = JsonMember<double>(with, "A", file, wn + "with_floor.");
+    t.a_ci95_with = GetPair(with, "A_ci95", file, wn + "with_floor.");
+    t.n_without = JsonMember<double>(without, "n", file, wn + "without_floor.");
+    t.a_without = JsonMember<double>(without, "A", file, wn + "without_floor.");
+    t.a_ci95_without = GetPair(without, "A_ci95", file, wn + "without_floor.");
+    f.noise_floor = t;
+  }
+  if (j.contains("content_edge") && !j.at("content_edge").is_null()) {
+    const Json ce = j.at("content_edge");
+    const std::string we = w + "content_edge.";
+    f.content_edge = ContentEdge{.applied = JsonMember<bool>(ce, "applied", file, we),
+                                 .top_cpm = JsonMember<double>(ce, "top_cpm", file, we),
+                                 .next_cpm = JsonMember<double>(ce, "next_cpm", file, we),
+                                 .tail_ratio = JsonMember<double>(ce, "tail_ratio", file, we),
+                                 .p_value = JsonMember<double>(ce, "p_value", file, we)};
   }
   const Json candidates = JsonMember<Json>(j, "candidate_log_likelihood", file, w);
   for (const auto& [key, value] : candidates.items()) {
@@ -233,6 +356,19 @@ RoughnessFit RoughnessFitFromJson(const Json& j, const std::string& file) {
   f.goodness.ks_p_value = JsonMember<double>(g, "ks_p_value", file, wg);
   f.goodness.residual_lag1_correlation = JsonMember<double>(g, "residual_lag1_correlation", file, wg);
   f.goodness.fraction_outside_90 = JsonMember<double>(g, "fraction_outside_90", file, wg);
+  // The verdict's statistics (absent from fits written before the verdict existed).
+  if (g.contains("verdict_p_value")) {
+    f.goodness.normal_score_dispersion = JsonMember<double>(g, "normal_score_dispersion", file, wg);
+    f.goodness.dispersion_correlation_factor = JsonMember<double>(g, "dispersion_correlation_factor", file, wg);
+    f.goodness.dispersion_p_above = JsonMember<double>(g, "dispersion_p_above", file, wg);
+    f.goodness.dispersion_p_below = JsonMember<double>(g, "dispersion_p_below", file, wg);
+    f.goodness.shape_test = JsonMember<std::string>(g, "shape_test", file, wg);
+    f.goodness.shape_score = JsonMember<double>(g, "shape_score", file, wg);
+    f.goodness.shape_p_value = JsonMember<double>(g, "shape_p_value", file, wg);
+    f.goodness.largest_departure_cpm = JsonMember<double>(g, "largest_departure_cpm", file, wg);
+    f.goodness.largest_departure_ratio = JsonMember<double>(g, "largest_departure_ratio", file, wg);
+    f.goodness.verdict_p_value = JsonMember<double>(g, "verdict_p_value", file, wg);
+  }
   {
     const Json jq = JsonMember<Json>(j, "quality", file, w);
     const auto verdict = ParseFitQuality(JsonMember<std::string>(jq, "verdict", file, w + "quality."));
@@ -242,6 +378,13 @@ RoughnessFit RoughnessFitFromJson(const Json& j, const std::string& file) {
     const Json jp = JsonMember<Json>(j, "plausibility", file, w);
     f.plausible = JsonMember<bool>(jp, "plausible", file, w + "plausibility.");
     f.plausibility_note = JsonMember<std::string>(jp, "note", file, w + "plausibility.");
+    if (jp.contains("factor")) {
+      f.plausibility_factor = JsonMember<double>(jp, "factor", file, w + "plausibility.");
+      for (const Json& r : JsonMember<Json>(jp, "band_ratios", file, w + "plausibility.")) {
+        f.reference_band_ratios.emplace_back(JsonMember<std::string>(r, "id", file, w + "plausibility.band_ratios[]."),
+                                             JsonMember<double>(r, "ratio", file, w + "plausibility.band_ratios[]."));
+      }
+    }
   }
   const std::string wc = w + "comparisons[].";
   for (const Json& c : JsonMember<Json>(j, "comparisons", file, w)) {
@@ -269,6 +412,21 @@ RoughnessFit RoughnessFitFromJson(const Json& j, const std::string& file) {
 std::string WriteFitsArtefact(const std::filesystem::path& dir, const FitsArtefact& a) {
   Json fits = Json::array();
   for (const RoughnessFit& f : a.fits) fits.push_back(ToJson(f));
+  // The residuals, one row per fitted bin (docs/formats.md, "residuals.csv").
+  std::string csv =
+      "fit,quantity,channel,frequency_cpm,density,dof,model,law,floor,ratio,normal_score\n";
+  for (std::size_t i = 0; i < a.fits.size(); ++i) {
+    const RoughnessFit& f = a.fits[i];
+    for (const FitBin& b : f.residuals) {
+      csv += std::to_string(i) + "," + std::string(QuantityName(f.quantity)) + "," + CsvField(f.channel);
+      for (double v : {b.omega_cpm, b.density, b.dof, b.model, b.law, b.floor, b.ratio, b.normal_score}) {
+        csv += ",";
+        AppendDouble(csv, v);
+      }
+      csv += "\n";
+    }
+  }
+  WriteFileAtomically(dir / kResidualsFileName, csv);
   Json j{{"artefact", kFitsArtefact},
          {"format_version", kFitsFormatVersion},
          {"conventions",
@@ -278,6 +436,7 @@ std::string WriteFitsArtefact(const std::filesystem::path& dir, const FitsArtefa
            {"intervals", "95 % two-sided"}}},
          {"survey", ToJson(a.survey)},
          {"fits", fits},
+         {"residuals_csv", kResidualsFileName},
          {"warnings", a.warnings},
          {"provenance", a.provenance}};
   WriteFileAtomically(dir / kFitsFileName, j.dump(2) + "\n");

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "fit/quality.h"
 
 namespace trackride::fit {
 namespace {
@@ -21,9 +22,9 @@ const double kLrq = boost::math::quantile(boost::math::chi_squared_distribution<
 
 std::string Num(double v) { return FormatDouble(v); }
 
-// The bins of the band, with the likelihood's dof (nu_k / inflation).
-struct Bins {
-  std::vector<double> omega, s, nu, nu_raw;
+// The bins of the band, with the likelihood's dof (nu_k / inflation); the model and the shape
+// test's directions are filled in once fitted.
+struct Bins : JudgedBins {
   std::vector<double> h;  // noise-floor shape (1 / (|H|^2 G)), with a noise floor only
   double nu_total = 0;  // sum of nu (effective)
 };
@@ -93,14 +94,14 @@ std::optional<double> LrCrossing(const std::function<double(double)>& f, double 
   return std::nullopt;
 }
 
+using LogLik = std::function<double(double a, double theta)>;
+
 // Profile-likelihood interval of ln A when theta is also estimated: l*(a) = max_theta l(e^a, theta).
-std::array<double, 2> ProfileIntervalOfA(const Bins& b, const Shape& g, double a_hat, double l_max,
+std::array<double, 2> ProfileIntervalOfA(const Bins& b, const LogLik& loglik, double a_hat, double l_max,
                                          double theta_lo, double theta_hi, int grid, bool log_grid) {
   const auto profile = [&](double ln_a) {
     const double a = std::exp(ln_a);
-    return Maximise([&](double th) { return FullLogLik(b, g, a, th); }, theta_lo, theta_hi, grid,
-                    log_grid)
-        .second;
+    return Maximise([&](double th) { return loglik(a, th); }, theta_lo, theta_hi, grid, log_grid).second;
   };
   const double la = std::log(a_hat);
   std::array<double, 2> out{};
@@ -129,52 +130,6 @@ std::array<double, 2> PivotIntervalOfA(double a_hat, double nu_total) {
   const boost::math::chi_squared_distribution<double> chi2(nu_total);
   return {nu_total * a_hat / boost::math::quantile(chi2, 0.5 + kLevel / 2),
           nu_total * a_hat / boost::math::quantile(chi2, 0.5 - kLevel / 2)};
-}
-
-// Kolmogorov's asymptotic tail Q(lambda) = 2 sum (-1)^(j-1) exp(-2 j^2 lambda^2), with
-// Stephens' small-sample argument lambda = (sqrt K + 0.12 + 0.11 / sqrt K) D.
-double KsPValue(double d, std::size_t k) {
-  const double rk = std::sqrt(static_cast<double>(k));
-  const double lambda = (rk + 0.12 + 0.11 / rk) * d;
-  if (lambda < 0.3) return 1.0;
-  double sum = 0;
-  for (int j = 1; j <= 100; ++j) {
-    const double term = std::exp(-2.0 * j * j * lambda * lambda);
-    sum += (j % 2 == 1 ? 1.0 : -1.0) * term;
-    if (term < 1e-16) break;
-  }
-  return std::clamp(2.0 * sum, 0.0, 1.0);
-}
-
-GoodnessOfFit Goodness(const Bins& b, const std::vector<double>& model) {
-  GoodnessOfFit g;
-  const std::size_t k = b.s.size();
-  std::vector<double> u(k), e(k);
-  double disp = 0, outside = 0;
-  for (std::size_t i = 0; i < k; ++i) {
-    const double nu = b.nu_raw[i], r = b.s[i] / model[i];
-    e[i] = r - 1;
-    disp += nu * e[i] * e[i] / 2;
-    // chi2_nu CDF at nu r is the regularised gamma P(nu/2, nu r/2).
-    u[i] = boost::math::gamma_p(nu / 2, nu * r / 2);
-    if (u[i] < 0.05 || u[i] > 0.95) outside += 1;
-  }
-  g.dispersion_index = disp / static_cast<double>(k);
-  g.fraction_outside_90 = outside / static_cast<double>(k);
-  std::sort(u.begin(), u.end());
-  double d = 0;
-  for (std::size_t i = 0; i < k; ++i) {
-    d = std::max({d, static_cast<double>(i + 1) / k - u[i], u[i] - static_cast<double>(i) / k});
-  }
-  g.ks_statistic = d;
-  g.ks_p_value = KsPValue(d, k);
-  double num = 0, den = 0;
-  for (std::size_t i = 0; i < k; ++i) {
-    den += e[i] * e[i];
-    if (i + 1 < k) num += e[i] * e[i + 1];
-  }
-  g.residual_lag1_correlation = den > 0 ? num / den : 0;
-  return g;
 }
 
 void CheckSpectrum(const Spectrum& sp) {
@@ -230,58 +185,245 @@ Bins Gather(const Spectrum& sp, const std::vector<std::size_t>& idx, double infl
   return b;
 }
 
-// The power law with a white reading-noise floor, E S_k = A Omega_k^-n + N h_k, as
-// A (Omega_k^-n + theta h_k) with theta = N / A: for each theta the likelihood's A is AHat's
-// closed form, so theta is profiled like n or the break. theta runs from a floor 1e-6 of the
-// law at every bin (no noise) to 1e3 times it at every bin (all noise), on a log grid. The
-// interval of A is the profile likelihood over theta; n fixed or the most likely of 2, 3, 4.
-// The floor is always kept once asked for: dropping it where a test finds it insignificant
-// would give intervals that undercover (88 % instead of 95 % in NoiseFloor.* for a floor of
-// 60 % at the top bin). The likelihood ratio against N = 0 is noted; its null distribution is
-// (chi2_0 + chi2_1) / 2 since N = 0 is on the boundary (Self & Liang 1987): 2.706 at 5 %.
-void FitWithNoiseFloor(const Bins& b, const FitOptions& o, RoughnessFit& f) {
-  struct Best {
-    double n = 0, theta = 0, l = -std::numeric_limits<double>::infinity(), lo = 0, hi = 0;
-  } best;
-  const auto noise_at = [&b](double om) {
-    return b.h[static_cast<std::size_t>(std::lower_bound(b.omega.begin(), b.omega.end(), om) - b.omega.begin())];
-  };
+// The power law with a white reading-noise floor, E S_k = A (p_k + theta h_k) with p_k =
+// Omega_k^-n and theta = N / A: for each theta the likelihood's A is the closed form of a fixed
+// shape, so theta is profiled like n or the break: a log grid from a floor 1e-6 of the law at
+// every bin (no noise) to 1e3 times it at every bin (all noise), then Brent. The interval of A is
+// the profile likelihood over theta; n fixed or the most likely of 2, 3, 4.
+struct FloorFit {
+  double n = 0, theta = 0, a = 0, l = -std::numeric_limits<double>::infinity();
+  double theta_lo = 0, theta_hi = 0;
+  std::array<double, 2> a_ci95{0, 0};
+  std::vector<std::pair<int, double>> candidates;
+  std::vector<double> p;  // Omega_k^-n of the selected n
+};
+
+double FloorAHat(const Bins& b, const std::vector<double>& p, double theta) {
+  double num = 0;
+  for (std::size_t k = 0; k < b.s.size(); ++k) num += b.nu[k] * b.s[k] / (p[k] + theta * b.h[k]);
+  return num / b.nu_total;
+}
+
+double FloorLogLik(const Bins& b, const std::vector<double>& p, double theta, double a) {
+  double l = 0;
+  for (std::size_t k = 0; k < b.s.size(); ++k) {
+    const double m = a * (p[k] + theta * b.h[k]);
+    l += 0.5 * b.nu[k] * (-std::log(m) - b.s[k] / m);
+  }
+  return l;
+}
+
+FloorFit FitFloor(const Bins& b, const FitOptions& o) {
+  FloorFit best;
   std::vector<double> candidates{o.n};
   if (o.exponent_mode == ExponentMode::kSelected) candidates = {2, 3, 4};
   for (double n : candidates) {
+    std::vector<double> p(b.s.size());
     double rmin = std::numeric_limits<double>::infinity(), rmax = 0;
     for (std::size_t k = 0; k < b.s.size(); ++k) {
-      const double r = std::pow(b.omega[k], -n) / b.h[k];
-      rmin = std::min(rmin, r);
-      rmax = std::max(rmax, r);
+      p[k] = std::pow(b.omega[k], -n);
+      rmin = std::min(rmin, p[k] / b.h[k]);
+      rmax = std::max(rmax, p[k] / b.h[k]);
     }
-    const Shape g = [n, &noise_at](double theta, double om) { return std::pow(om, -n) + theta * noise_at(om); };
     const double lo = 1e-6 * rmin, hi = 1e3 * rmax;
-    const auto [theta, l] = Maximise([&](double t) { return ProfileLogLik(b, g, t); }, lo, hi, 121, true);
-    if (o.exponent_mode == ExponentMode::kSelected) f.candidate_log_likelihood.emplace_back(static_cast<int>(n), l);
-    if (l > best.l) best = {n, theta, l, lo, hi};
+    const auto [theta, l] = Maximise([&](double t) { return FloorLogLik(b, p, t, FloorAHat(b, p, t)); }, lo, hi, 121, true);
+    if (o.exponent_mode == ExponentMode::kSelected) best.candidates.emplace_back(static_cast<int>(n), l);
+    if (l > best.l) {
+      best.n = n, best.theta = theta, best.l = l, best.theta_lo = lo, best.theta_hi = hi;
+      best.p = std::move(p);
+    }
   }
-  const double n = best.n;
-  const Shape plain = [](double nn, double om) { return std::pow(om, -nn); };
-  const double lr = 2 * (best.l - ProfileLogLik(b, plain, n));
-  const Shape g = [n, &noise_at](double theta, double om) { return std::pow(om, -n) + theta * noise_at(om); };
-  f.exponent_mode = o.exponent_mode;
-  f.n = n;
-  f.method = o.exponent_mode == ExponentMode::kSelected ? "whittle_ml_n_selected_with_noise_floor"
-                                                        : "whittle_ml_fixed_n_with_noise_floor";
-  f.a = AHat(b, g, best.theta);
-  f.noise_floor = best.theta * f.a;
-  f.log_likelihood = best.l;
-  f.a_ci95 = ProfileIntervalOfA(b, g, f.a, best.l, best.lo, best.hi, 121, true);
-  f.a_ci_method = std::string("profile_likelihood_noise_floor_free") +
-                  (o.bin_variance_inflation == 1 ? "" : " (dof divided by the bin-variance inflation)");
-  if (best.hi - best.theta < 1e-3 * best.hi) {
-    f.notes.push_back("the reading-noise floor dominates every bin: A is not identified in this band");
+  best.a = FloorAHat(b, best.p, best.theta);
+  best.a_ci95 = ProfileIntervalOfA(
+      b, [&](double a, double t) { return FloorLogLik(b, best.p, t, a); }, best.a, best.l, best.theta_lo,
+      best.theta_hi, 121, true);
+  return best;
+}
+
+// The law alone (power with n fixed, free or selected; broken with the break fixed or fitted).
+void FitLaw(const Bins& b, const FitOptions& o, RoughnessFit& f, Identification& id) {
+  const bool exact = o.bin_variance_inflation == 1;
+  const std::string pivot_method = exact ? "exact_chi2_pooled_dof" : "chi2_pooled_dof_over_inflation";
+  const std::string tag = exact ? "" : " (dof divided by the bin-variance inflation)";
+  if (o.law == RoughnessLaw::kPower) {
+    const Shape g = [](double n, double om) { return std::pow(om, -n); };
+    if (o.exponent_mode == ExponentMode::kFree) {
+      // l_p(n) is concave (minus a log-sum-exp plus a linear term): one maximum.
+      const auto lp = [&](double n) { return ProfileLogLik(b, g, n); };
+      const auto [n_hat, l_max] = Maximise(lp, o.n_min, o.n_max, 61, false);
+      f.exponent_mode = ExponentMode::kFree;
+      f.method = "whittle_ml_free_n";
+      f.n = n_hat;
+      f.a = AHat(b, g, n_hat);
+      f.log_likelihood = l_max;
+      const auto lo = LrCrossing(lp, n_hat, l_max, o.n_min, 200);
+      const auto hi = LrCrossing(lp, n_hat, l_max, o.n_max, 200);
+      f.n_ci95 = std::array<double, 2>{lo.value_or(o.n_min), hi.value_or(o.n_max)};
+      if (!lo || !hi) f.notes.push_back("the 95 % interval of n reaches the search range (--n-range)");
+      id.n_at_range_edge = n_hat - o.n_min < 1e-3 || o.n_max - n_hat < 1e-3;
+      f.a_ci95 = ProfileIntervalOfA(
+          b, [&](double a, double n) { return FullLogLik(b, g, a, n); }, f.a, l_max, o.n_min, o.n_max, 61, false);
+      f.a_ci_method = "profile_likelihood_n_free" + tag;
+      f.notes.push_back("with n free, A is the density at 1 cycle/m and is correlated with n");
+      return;
+    }
+    double n = o.n;
+    if (o.exponent_mode == ExponentMode::kSelected) {
+      // Same number of parameters for each candidate: the largest likelihood wins.
+      double best = -std::numeric_limits<double>::infinity();
+      for (int c : {2, 3, 4}) {
+        const double l = ProfileLogLik(b, g, c);
+        f.candidate_log_likelihood.emplace_back(c, l);
+        if (l > best) best = l, n = c;
+      }
+      f.notes.push_back("n selected from {2, 3, 4} by likelihood; the interval of A is conditional on it");
+    }
+    f.exponent_mode = o.exponent_mode;
+    f.method = o.exponent_mode == ExponentMode::kSelected ? "whittle_ml_n_selected" : "whittle_ml_fixed_n";
+    f.n = n;
+    f.a = AHat(b, g, n);
+    f.log_likelihood = ProfileLogLik(b, g, n);
+    f.a_ci95 = PivotIntervalOfA(f.a, b.nu_total);
+    f.a_ci_method = pivot_method;
+    return;
   }
-  f.noise_floor_lr = lr;  // reported with N (fits.json noise_floor), not as a warning
-  if (o.exponent_mode == ExponentMode::kSelected) {
-    f.notes.push_back("n selected from {2, 3, 4} by likelihood; the interval of A is conditional on it");
+  const Shape g = [](double wc, double om) { return RoughnessShape(RoughnessLaw::kBroken, 2, wc, om); };
+  f.n = 2;
+  f.exponent_mode = ExponentMode::kFixed;
+  if (o.fit_break) {
+    // Omega_c must have bins on both sides to be identified.
+    const double lo = b.omega.front(), hi = b.omega.back();
+    const auto lp = [&](double wc) { return ProfileLogLik(b, g, wc); };
+    const auto [wc_hat, l_max] = Maximise(lp, lo, hi, 401, true);
+    f.method = "whittle_ml_broken_law_fitted_break";
+    f.break_cpm = wc_hat;
+    f.break_fitted = true;
+    f.a = AHat(b, g, wc_hat);
+    f.log_likelihood = l_max;
+    const auto c_lo = LrCrossing(lp, wc_hat, l_max, lo, 400);
+    const auto c_hi = LrCrossing(lp, wc_hat, l_max, hi, 400);
+    f.break_ci95 = std::array<double, 2>{c_lo.value_or(lo), c_hi.value_or(hi)};
+    if (!c_lo || !c_hi) f.notes.push_back("the 95 % interval of the break reaches the band's edge");
+    id.break_at_band_edge = (wc_hat - lo) / lo < 1e-3 || (hi - wc_hat) / hi < 1e-3;
+    f.a_ci95 = ProfileIntervalOfA(
+        b, [&](double a, double wc) { return FullLogLik(b, g, a, wc); }, f.a, l_max, lo, hi, 201, true);
+    f.a_ci_method = "profile_likelihood_break_free" + tag;
+    return;
   }
+  f.method = "whittle_ml_broken_law_fixed_break";
+  f.break_cpm = o.break_cpm;
+  if (!(o.break_cpm > b.omega.front() && o.break_cpm < b.omega.back())) {
+    throw OptionError("--break-cpm", "expected the break " + Num(o.break_cpm) + " cycles/m inside the bins used, " +
+                                         Num(b.omega.front()) + " .. " + Num(b.omega.back()) + " cycles/m");
+  }
+  f.a = AHat(b, g, o.break_cpm);
+  f.log_likelihood = ProfileLogLik(b, g, o.break_cpm);
+  f.a_ci95 = PivotIntervalOfA(f.a, b.nu_total);
+  f.a_ci_method = pivot_method;
+}
+
+struct Fitted {
+  RoughnessFit f;
+  Identification id;
+};
+
+// The fit over the bins idx: the law, with the floor where asked and (kIfSignificant) where its
+// likelihood ratio is significant, the other fit beside it; the model, residuals and goodness.
+Fitted FitBins(const Spectrum& sp, const std::vector<std::size_t>& idx, const FitOptions& o,
+               std::span<const double> noise_shape) {
+  const bool floor = o.noise_floor != NoiseFloorMode::kOff;
+  const Bins b = Gather(sp, idx, o.bin_variance_inflation, floor ? noise_shape : std::span<const double>{});
+  double s_sum = 0;
+  for (double s : b.s) s_sum += s;
+  if (!(s_sum > 0)) {
+    throw InputError({.field = "spectrum " + sp.name}, "expected some density > 0 in the band");
+  }
+  Fitted out;
+  RoughnessFit& f = out.f;
+  f.quantity = sp.quantity;
+  f.channel = sp.name;
+  f.law = o.law;
+  f.band_cpm = BandOf(sp, o);
+  f.bins_cpm = {b.omega.front(), b.omega.back()};
+  f.bins = static_cast<std::int64_t>(b.s.size());
+  for (double nu : b.nu_raw) f.dof += nu;
+  f.bin_variance_inflation = o.bin_variance_inflation;
+  FitLaw(b, o, f, out.id);
+
+  double theta = 0;  // N / A of the model A is from
+  if (floor) {
+    const FloorFit ff = FitFloor(b, o);
+    NoiseFloorTest t;
+    t.rule = o.noise_floor == NoiseFloorMode::kAlways ? "on" : "auto";
+    const Shape plain = [](double n, double om) { return std::pow(om, -n); };
+    t.likelihood_ratio = std::max(0.0, 2 * (ff.l - ProfileLogLik(b, plain, ff.n)));
+    t.used = o.noise_floor == NoiseFloorMode::kAlways || t.likelihood_ratio >= kNoiseFloorThreshold;
+    t.density = ff.theta * ff.a;
+    t.share_top = ff.theta * b.h.back() / (ff.p.back() + ff.theta * b.h.back());
+    t.n_with = ff.n, t.a_with = ff.a, t.a_ci95_with = ff.a_ci95;
+    t.n_without = f.n, t.a_without = f.a, t.a_ci95_without = f.a_ci95;
+    if (t.used) {
+      f.n = ff.n;
+      f.a = ff.a;
+      f.a_ci95 = ff.a_ci95;
+      f.log_likelihood = ff.l;
+      f.candidate_log_likelihood = ff.candidates;
+      f.method = o.exponent_mode == ExponentMode::kSelected ? "whittle_ml_n_selected_with_noise_floor"
+                                                            : "whittle_ml_fixed_n_with_noise_floor";
+      f.a_ci_method = std::string("profile_likelihood_noise_floor_free") +
+                      (o.bin_variance_inflation == 1 ? "" : " (dof divided by the bin-variance inflation)");
+      theta = ff.theta;
+      out.id.floor_dominates = ff.theta_hi - ff.theta < 1e-3 * ff.theta_hi;
+    }
+    f.noise_floor = t;
+  }
+
+  JudgedBins jb = b;  // the bins, without the floor's shape
+  jb.inflation = o.bin_variance_inflation;
+  const std::size_t k_bins = b.s.size();
+  std::vector<double> law(k_bins), noise(k_bins, 0.0), ones(k_bins, 1.0), ln_omega(k_bins);
+  jb.model.resize(k_bins);
+  for (std::size_t k = 0; k < k_bins; ++k) {
+    law[k] = f.a * RoughnessShape(f.law, f.n, f.break_cpm.value_or(0), b.omega[k]);
+    if (theta > 0) noise[k] = theta * f.a * b.h[k];
+    jb.model[k] = law[k] + noise[k];
+    ln_omega[k] = std::log(b.omega[k]);
+  }
+  jb.nuisance.push_back(ones);  // ln A
+  if (f.law == RoughnessLaw::kPower && f.exponent_mode == ExponentMode::kFree) {
+    // n is fitted: the test looks for curvature in log-log, d ln model / d (ln Omega)^2.
+    jb.nuisance.push_back(ln_omega);
+    jb.shape_test = "curvature";
+    for (double x : ln_omega) jb.shape_direction.push_back(x * x);
+  } else {
+    // A change of the law's exponent: d ln model / d(-n) = (law / model) ln Omega.
+    jb.shape_test = "slope";
+    std::vector<double> share(k_bins);
+    for (std::size_t k = 0; k < k_bins; ++k) {
+      jb.shape_direction.push_back(law[k] / jb.model[k] * ln_omega[k]);
+      share[k] = noise[k] / jb.model[k];
+    }
+    if (theta > 0) jb.nuisance.push_back(share);  // d ln model / d ln N
+    if (f.break_fitted) {
+      std::vector<double> above(k_bins);
+      for (std::size_t k = 0; k < k_bins; ++k) above[k] = b.omega[k] > *f.break_cpm ? 2.0 : 0.0;
+      jb.nuisance.push_back(above);  // d ln model / d ln Omega_c
+    }
+  }
+  std::vector<double> z;
+  f.goodness = Goodness(jb, &z);
+  f.residuals.resize(k_bins);
+  for (std::size_t k = 0; k < k_bins; ++k) {
+    f.residuals[k] = {.omega_cpm = b.omega[k], .density = b.s[k], .dof = b.nu_raw[k], .model = jb.model[k],
+                      .law = law[k], .floor = noise[k], .ratio = b.s[k] / jb.model[k], .normal_score = z[k]};
+  }
+  // 2 / sqrt(K) is about twice the standard error of a lag-1 correlation of K white residuals.
+  if (o.bin_variance_inflation == 1 && f.goodness.residual_lag1_correlation > 2 / std::sqrt(static_cast<double>(f.bins))) {
+    f.notes.push_back("adjacent bins are correlated (lag-1 " + RoundForPeople(f.goodness.residual_lag1_correlation) +
+                      "): the intervals assume independent bins and are too narrow; set "
+                      "--bin-variance-inflation (docs/fit.md)");
+  }
+  return out;
 }
 
 }  // namespace
@@ -308,7 +450,7 @@ void FitOptions::Validate() const {
     }
   }
   if (min_bins < 3) throw OptionError("--min-bins", "expected at least 3; got " + std::to_string(min_bins));
-  if (noise_floor && (law != RoughnessLaw::kPower || exponent_mode == ExponentMode::kFree)) {
+  if (noise_floor != NoiseFloorMode::kOff && (law != RoughnessLaw::kPower || exponent_mode == ExponentMode::kFree)) {
     throw OptionError("--noise-floor", "is fitted with a power law of fixed or selected n only");
   }
   if (!(bin_variance_inflation >= 1) || !(bin_variance_inflation <= 10)) {
@@ -341,7 +483,7 @@ std::vector<std::size_t> SelectBins(const Spectrum& sp, const FitOptions& o) {
 RoughnessFit FitRoughness(const Spectrum& sp, const FitOptions& o, std::span<const double> noise_shape) {
   o.Validate();
   const std::vector<std::size_t> idx = SelectBins(sp, o);
-  if (o.noise_floor) {
+  if (o.noise_floor != NoiseFloorMode::kOff) {
     bool ok = noise_shape.size() == sp.frequency.size();
     for (std::size_t k : idx) ok = ok && std::isfinite(noise_shape[k]) && noise_shape[k] > 0;
     if (!ok) {
@@ -350,121 +492,38 @@ RoughnessFit FitRoughness(const Spectrum& sp, const FitOptions& o, std::span<con
                        "and resampling_gain of trackride invert)");
     }
   }
-  const Bins b = Gather(sp, idx, o.bin_variance_inflation, o.noise_floor ? noise_shape : std::span<const double>{});
-  double s_sum = 0;
-  for (double s : b.s) s_sum += s;
-  if (!(s_sum > 0)) {
-    throw InputError({.field = "spectrum " + sp.name}, "expected some density > 0 in the band");
+  Fitted fit = FitBins(sp, idx, o, noise_shape);
+  // Where the spectrum falls below the law at the top (docs/fit.md, "Default band"), for the
+  // shape of the model fitted over the whole band.
+  std::vector<double> omega, s, nu, g;
+  for (const FitBin& r : fit.f.residuals) {
+    omega.push_back(r.omega_cpm);
+    s.push_back(r.density);
+    nu.push_back(r.dof / o.bin_variance_inflation);
+    g.push_back(r.model / fit.f.a);
   }
-
-  RoughnessFit f;
-  f.quantity = sp.quantity;
-  f.channel = sp.name;
-  f.law = o.law;
-  f.band_cpm = BandOf(sp, o);
-  f.bins_cpm = {b.omega.front(), b.omega.back()};
-  f.bins = static_cast<std::int64_t>(b.s.size());
-  for (double nu : b.nu_raw) f.dof += nu;
-  f.bin_variance_inflation = o.bin_variance_inflation;
-  const bool exact = o.bin_variance_inflation == 1;
-  const std::string pivot_method = exact ? "exact_chi2_pooled_dof" : "chi2_pooled_dof_over_inflation";
-  const std::string tag = exact ? "" : " (dof divided by the bin-variance inflation)";
-
-  if (o.law == RoughnessLaw::kPower) {
-    const Shape g = [](double n, double om) { return std::pow(om, -n); };
-    if (o.exponent_mode == ExponentMode::kFree) {
-      // l_p(n) is concave (minus a log-sum-exp plus a linear term): one maximum.
-      const auto lp = [&](double n) { return ProfileLogLik(b, g, n); };
-      const auto [n_hat, l_max] = Maximise(lp, o.n_min, o.n_max, 61, false);
-      f.exponent_mode = ExponentMode::kFree;
-      f.method = "whittle_ml_free_n";
-      f.n = n_hat;
-      f.a = AHat(b, g, n_hat);
-      f.log_likelihood = l_max;
-      const auto lo = LrCrossing(lp, n_hat, l_max, o.n_min, 200);
-      const auto hi = LrCrossing(lp, n_hat, l_max, o.n_max, 200);
-      f.n_ci95 = std::array<double, 2>{lo.value_or(o.n_min), hi.value_or(o.n_max)};
-      if (!lo || !hi) f.notes.push_back("the 95 % interval of n reaches the search range (--n-range)");
-      if (n_hat - o.n_min < 1e-3 || o.n_max - n_hat < 1e-3) {
-        f.notes.push_back("n is at the edge of the search range: a bound, not an estimate");
+  std::optional<ContentEdge> edge = FindContentEdge(omega, s, nu, g, o.min_bins);
+  if (edge && edge->p_value < kContentEdgeLevel) {
+    if (!o.band_cpm && o.stop_at_content_edge) {
+      std::vector<std::size_t> kept;
+      for (std::size_t k : idx) {
+        if (sp.frequency[k] <= edge->top_cpm) kept.push_back(k);
       }
-      f.a_ci95 = ProfileIntervalOfA(b, g, f.a, l_max, o.n_min, o.n_max, 61, false);
-      f.a_ci_method = "profile_likelihood_n_free" + tag;
-      f.notes.push_back("with n free, A is the density at 1 cycle/m and is correlated with n");
-    } else if (o.noise_floor) {
-      FitWithNoiseFloor(b, o, f);
-    } else {
-      double n = o.n;
-      if (o.exponent_mode == ExponentMode::kSelected) {
-        // Same number of parameters for each candidate: the largest likelihood wins.
-        double best = -std::numeric_limits<double>::infinity();
-        for (int c : {2, 3, 4}) {
-          const double l = ProfileLogLik(b, g, c);
-          f.candidate_log_likelihood.emplace_back(c, l);
-          if (l > best) best = l, n = c;
-        }
-        f.notes.push_back("n selected from {2, 3, 4} by likelihood; the interval of A is conditional on it");
-      }
-      f.exponent_mode = o.exponent_mode;
-      f.method = o.exponent_mode == ExponentMode::kSelected ? "whittle_ml_n_selected" : "whittle_ml_fixed_n";
-      f.n = n;
-      f.a = AHat(b, g, n);
-      f.log_likelihood = ProfileLogLik(b, g, n);
-      f.a_ci95 = PivotIntervalOfA(f.a, b.nu_total);
-      f.a_ci_method = pivot_method;
+      const double last = sp.frequency[idx.back()];
+      fit = FitBins(sp, kept, o, noise_shape);
+      edge->applied = true;
+      fit.f.band_cpm[1] = edge->top_cpm;
+      fit.f.notes.push_back("the default band stops at " + RoundForPeople(edge->top_cpm) + " cycles/m, below the last bin (" +
+                            RoundForPeople(last) + " cycles/m): above it the spectrum is " +
+                            RoundForPeople(edge->tail_ratio) + " x the law fitted below (p = " +
+                            RoundForPeople(edge->p_value) +
+                            "), so the record holds no roughness there (a band-limited or filtered record); "
+                            "--band-cpm sets the band");
     }
-  } else {
-    const Shape g = [](double wc, double om) { return RoughnessShape(RoughnessLaw::kBroken, 2, wc, om); };
-    f.n = 2;
-    f.exponent_mode = ExponentMode::kFixed;
-    if (o.fit_break) {
-      // Omega_c must have bins on both sides to be identified.
-      const double lo = b.omega.front(), hi = b.omega.back();
-      const auto lp = [&](double wc) { return ProfileLogLik(b, g, wc); };
-      const auto [wc_hat, l_max] = Maximise(lp, lo, hi, 401, true);
-      f.method = "whittle_ml_broken_law_fitted_break";
-      f.break_cpm = wc_hat;
-      f.break_fitted = true;
-      f.a = AHat(b, g, wc_hat);
-      f.log_likelihood = l_max;
-      const auto c_lo = LrCrossing(lp, wc_hat, l_max, lo, 400);
-      const auto c_hi = LrCrossing(lp, wc_hat, l_max, hi, 400);
-      f.break_ci95 = std::array<double, 2>{c_lo.value_or(lo), c_hi.value_or(hi)};
-      if (!c_lo || !c_hi) f.notes.push_back("the 95 % interval of the break reaches the band's edge");
-      if ((wc_hat - lo) / lo < 1e-3 || (hi - wc_hat) / hi < 1e-3) {
-        f.notes.push_back("the break is at the band's edge: not identified in this band");
-      }
-      f.a_ci95 = ProfileIntervalOfA(b, g, f.a, l_max, lo, hi, 201, true);
-      f.a_ci_method = "profile_likelihood_break_free" + tag;
-    } else {
-      f.method = "whittle_ml_broken_law_fixed_break";
-      f.break_cpm = o.break_cpm;
-      if (!(o.break_cpm > b.omega.front() && o.break_cpm < b.omega.back())) {
-        throw OptionError("--break-cpm", "expected the break " + Num(o.break_cpm) +
-                                             " cycles/m inside the bins used, " + Num(b.omega.front()) + " .. " +
-                                             Num(b.omega.back()) + " cycles/m");
-      }
-      f.a = AHat(b, g, o.break_cpm);
-      f.log_likelihood = ProfileLogLik(b, g, o.break_cpm);
-      f.a_ci95 = PivotIntervalOfA(f.a, b.nu_total);
-      f.a_ci_method = pivot_method;
-    }
+    fit.f.content_edge = edge;
   }
-
-  std::vector<double> model(b.s.size());
-  for (std::size_t k = 0; k < b.s.size(); ++k) {
-    model[k] = f.a * RoughnessShape(f.law, f.n, f.break_cpm.value_or(0), b.omega[k]) +
-               (f.noise_floor ? *f.noise_floor * b.h[k] : 0.0);
-  }
-  if (f.noise_floor) f.noise_share_top = *f.noise_floor * b.h.back() / model.back();
-  f.goodness = Goodness(b, model);
-  // 2 / sqrt(K) is about twice the standard error of a lag-1 correlation of K white residuals.
-  if (exact && f.goodness.residual_lag1_correlation > 2 / std::sqrt(static_cast<double>(f.bins))) {
-    f.notes.push_back("adjacent bins are correlated (lag-1 " + Num(f.goodness.residual_lag1_correlation) +
-                      "): the intervals assume independent bins and are too narrow; set "
-                      "--bin-variance-inflation (docs/fit.md)");
-  }
-  return f;
+  Judge(fit.f, fit.id);
+  return fit.f;
 }
 
 std::optional<double> WindowBinVarianceInflation(std::string_view window) {
@@ -497,15 +556,18 @@ RoughnessFit EstimateLateralFromCrossLevel(const RoughnessFit& cl, double factor
   f.a_ci95 = {cl.a_ci95[0] * factor, cl.a_ci95[1] * factor};
   f.a_ci_method = cl.a_ci_method + ", times the factor (conditional on it)";
   f.comparisons.clear();
-  // The floor belongs to the cross-level chart's reading, not to the estimated quantity.
+  // The floor belongs to the cross-level chart's reading, not to the estimated quantity; the
+  // bins are the cross-level's (in its residuals).
   f.noise_floor.reset();
-  f.noise_floor_unit.clear();
-  f.noise_share_top = 0;
-  f.noise_floor_lr = 0;
+  f.residuals.clear();
+  f.plausible = true;
+  f.plausibility_note.clear();
+  f.reference_band_ratios.clear();
+  f.plausibility_factor = 0;
   f.notes.push_back("ESTIMATE: no lateral-alignment measurement; A = " + Num(factor) +
                     " x cross-level A with the same n (thesis section 3.4: lateral irregularities taken as "
                     "ten times the cross-level ones, a judgement the thesis calls arbitrary)");
-  f.notes.push_back("bins, dof and goodness_of_fit are those of the cross-level fit");
+  f.notes.push_back("bins, dof, goodness_of_fit and the verdict are those of the cross-level fit");
   return f;
 }
 

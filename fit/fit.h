@@ -20,6 +20,25 @@
 
 namespace trackride::fit {
 
+// The reading-noise floor (docs/fit.md, "Reading noise on charts").
+enum class NoiseFloorMode {
+  kOff,            // the law alone
+  kAlways,         // A is the fit with the floor (--noise-floor on)
+  kIfSignificant,  // both fitted; A is the floor's fit only where its likelihood ratio is
+                   // significant at 5 % (kNoiseFloorThreshold); charts with --noise-floor auto
+};
+
+// The verdict's levels (docs/fit.md, "Verdict"): a fit whose Bonferroni-combined p-value of
+// its two tests (dispersion above, shape) is below kDoubtfulLevel is doubtful, below
+// kRejectedLevel rejected. Under the law a fit is doubtful or worse with probability 1 % and
+// rejected with probability 0.1 % (in the null's approximations).
+inline constexpr double kDoubtfulLevel = 0.01;
+inline constexpr double kRejectedLevel = 0.001;
+// The floor's likelihood ratio at 5 %: (chi2_0 + chi2_1) / 2 exceeds it with probability 0.05.
+inline constexpr double kNoiseFloorThreshold = 2.705543454095404;
+// The default band's top stops at a fall below the law whose Bonferroni p is below this.
+inline constexpr double kContentEdgeLevel = 0.01;
+
 struct FitOptions {
   RoughnessLaw law = RoughnessLaw::kPower;
   // kPower: kFixed uses `n`; kFree estimates n in [n_min, n_max]; kSelected picks the most
@@ -38,32 +57,39 @@ struct FitOptions {
   // or untapered periodogram; 1 + 2 sum_l rho_l^2 for a tapered one (Hann: 1 + 2(4/9 + 1/36)).
   // The likelihood's dof are divided by it, widening every interval.
   double bin_variance_inflation = 1;
-  // Fit a white reading-noise floor with the law: E S_k = A Omega_k^-n + N h_k, h_k the floor's
+  // A white reading-noise floor with the law: E S_k = A Omega_k^-n + N h_k, h_k the floor's
   // shape through the instrument and the resampling (FitRoughness's noise_shape). Power law
   // with a fixed or selected n only.
-  bool noise_floor = false;
+  NoiseFloorMode noise_floor = NoiseFloorMode::kOff;
+  // With band_cpm unset, the band's top stops where the spectrum falls below the law (the data
+  // hold no roughness above: a band-limited or filtered record; docs/fit.md, "Default band").
+  bool stop_at_content_edge = true;
 
   // Throws OptionError naming the option ("--n", "--band-cpm", ...) and the allowed range.
   void Validate() const;
 };
 
-// Fits `spectrum` (a track-domain spectrum in cycles/m, m^2/(cycles/m)). Throws OptionError
-// ("--band-cpm") if the band lies outside the spectrum or holds fewer than min_bins unmasked
-// bins, and InputError for an unusable spectrum (wrong unit or domain, inconsistent sizes).
-// The result's source is left empty (the command fills it). With options.noise_floor,
-// noise_shape holds h_k = 1 / (|H(Omega_k)|^2 G(Omega_k)) for every bin of the spectrum: the
-// track-domain density of a measured-domain white floor of unit density (the fitted N is then
-// in the measured unit, value_unit^2/(cycles/m)).
+// Fits `spectrum` (a track-domain spectrum in cycles/m, m^2/(cycles/m)) and judges the fit: its
+// goodness of fit, verdict (quality, quality_reasons), residuals, and where the default band
+// stopped (content_edge). Throws OptionError ("--band-cpm") if the band lies outside the
+// spectrum or holds fewer than min_bins unmasked bins, and InputError for an unusable spectrum
+// (wrong unit or domain, inconsistent sizes). The result's source is left empty (the command
+// fills it), and so is the plausibility (the stage's, against the references). With a noise
+// floor, noise_shape holds h_k = 1 / (|H(Omega_k)|^2 G(Omega_k)) for every bin of the spectrum:
+// the track-domain density of a measured-domain white floor of unit density (the fitted N is
+// then in the measured unit, value_unit^2/(cycles/m)).
 RoughnessFit FitRoughness(const Spectrum& spectrum, const FitOptions& options,
                           std::span<const double> noise_shape = {});
 
-// Indices of the bins a fit with these options uses (band, unmasked, Omega > 0, dof > 0).
+// Indices of the bins inside the options' band (band, unmasked, Omega > 0, dof > 0); with the
+// default band the fit may stop below the last of them (RoughnessFit::content_edge).
 std::vector<std::size_t> SelectBins(const Spectrum& spectrum, const FitOptions& options);
 
 // The lateral alignment estimated from a cross-level fit as in the thesis (section 3.4:
 // lateral irregularities taken as ten times the cross-level ones, so A x 100 with the same
 // n): A and its interval are multiplied by `factor`, estimated = true. The interval is
-// conditional on the factor, which is a judgement, not a measurement (a note says so).
+// conditional on the factor, which is a judgement, not a measurement (a note says so). The
+// verdict is the cross-level fit's; residuals are not copied.
 // Throws OptionError ("--lateral-factor") unless factor > 0 and the fit is of cross-level.
 RoughnessFit EstimateLateralFromCrossLevel(const RoughnessFit& cross_level, double factor);
 

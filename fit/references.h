@@ -61,4 +61,16 @@ std::vector<ReferenceComparison> CompareWithReferences(const RoughnessFit& fit,
                                                        const ReferenceSet& references,
                                                        double max_spread = 2);
 
+// The magnitude check (docs/fit.md, "Plausibility"). For each reference of the fit's quantity,
+// R = exp(mean over the bins of ln(S_fit(Omega_k) / S_ref(Omega_k))), S_fit the fitted law
+// (A / A_ref when the reference is of the fit's law). The fit is implausible when every R lies
+// beyond kPlausibilityFactor on the same side (A more than 10 times rougher than the roughest
+// reference, or smoother than the smoothest by that much): then plausible = false and the
+// note names the usual unit slips for the instrument with their factors in A (a slip by k in
+// amplitude is k^2 in A), those that would explain the fit first. Sets reference_band_ratios
+// and plausibility_factor (0 where no reference is of the fit's quantity: not assessed).
+inline constexpr double kPlausibilityFactor = 10;
+void AssessPlausibility(RoughnessFit& fit, std::span<const double> omega_cpm, const ReferenceSet& references,
+                        Instrument instrument);
+
 }  // namespace trackride::fit

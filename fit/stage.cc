@@ -7,13 +7,33 @@
 namespace trackride::fit {
 namespace {
 
-std::vector<double> Weights(const Spectrum& sp, const std::vector<std::size_t>& idx, std::vector<double>& omega) {
-  std::vector<double> w;
-  for (std::size_t k : idx) {
-    omega.push_back(sp.frequency[k]);
-    w.push_back(sp.dof[k]);
+// The fitted bins' frequencies and dof, for the comparisons and the magnitude check.
+struct FittedBins {
+  std::vector<double> omega, weights;
+};
+
+FittedBins BinsOf(const RoughnessFit& f) {
+  FittedBins b;
+  for (const FitBin& r : f.residuals) {
+    b.omega.push_back(r.omega_cpm);
+    b.weights.push_back(r.dof);
   }
-  return w;
+  return b;
+}
+
+std::string Label(const RoughnessFit& f) {
+  return std::string(QuantityName(f.quantity)) + " [" + f.channel + "]";
+}
+
+// The verdict and the magnitude check as warnings, in the words fits.json carries.
+void Warn(const RoughnessFit& f, std::vector<std::string>& warnings) {
+  if (f.quality != FitQuality::kGood) {
+    std::string w = Label(f) + ": " + (f.quality == FitQuality::kRejected ? "POOR FIT, rejected" : "DOUBTFUL FIT") +
+                    (f.estimated ? " (the verdict of the cross-level fit it is estimated from)" : "") + ": ";
+    for (std::size_t i = 0; i < f.quality_reasons.size(); ++i) w += (i ? "; " : "") + f.quality_reasons[i];
+    warnings.push_back(w);
+  }
+  if (!f.plausible) warnings.push_back(Label(f) + ": IMPLAUSIBLE magnitude: " + f.plausibility_note);
 }
 
 }  // namespace
@@ -65,7 +85,10 @@ Json StageOptions::ToJson() const {
   Json j{{"law", std::string(RoughnessLawName(base.law))},
          {"n", n_rule},
          {"n_range", Json::array({base.n_min, base.n_max})},
-         {"band_cpm", base.band_cpm ? Json::array({(*base.band_cpm)[0], (*base.band_cpm)[1]}) : Json("all bins above 0")},
+         {"band_cpm", base.band_cpm ? Json::array({(*base.band_cpm)[0], (*base.band_cpm)[1]})
+                                    : Json(base.stop_at_content_edge
+                                               ? "every bin above 0, the top stopping where the spectrum falls below the law"
+                                               : "every bin above 0")},
          {"min_bins", base.min_bins},
          {"bin_variance_inflation", inflation_from_window ? Json("from the estimation window") : Json(base.bin_variance_inflation)},
          {"estimate_lateral", estimate_lateral},
@@ -123,10 +146,7 @@ FitsArtefact FitStage(const std::vector<InputSpectrum>& inputs, const StageOptio
   FitsArtefact out;
   out.survey = survey;
   bool lateral_measured = false;
-  struct Done {
-    std::vector<double> omega, weights;
-  };
-  std::vector<Done> bins;
+  std::vector<Instrument> instruments;  // of each measured fit
   for (const InputSpectrum& in : inputs) {
     FitOptions fo = OptionsFor(in.spectrum.quantity, options);
     std::string inflation_note;
@@ -140,43 +160,46 @@ FitsArtefact FitStage(const std::vector<InputSpectrum>& inputs, const StageOptio
       }
     }
     const bool law_allows = fo.law == RoughnessLaw::kPower && fo.exponent_mode != ExponentMode::kFree;
-    fo.noise_floor = options.noise_floor == "on" || (options.noise_floor == "auto" && in.chart && law_allows);
+    fo.noise_floor = options.noise_floor == "on"                             ? NoiseFloorMode::kAlways
+                     : options.noise_floor == "auto" && in.chart && law_allows ? NoiseFloorMode::kIfSignificant
+                                                                               : NoiseFloorMode::kOff;
     std::string noise_note;
-    if (fo.noise_floor && in.noise_shape.empty()) {
+    if (fo.noise_floor != NoiseFloorMode::kOff && in.noise_shape.empty()) {
       if (options.noise_floor == "on") {
         throw InputError({.file = in.source, .field = "columns"},
                          "expected the response_sq column of trackride invert to fit a noise floor (--noise-floor on)");
       }
-      fo.noise_floor = false;
+      fo.noise_floor = NoiseFloorMode::kOff;
       noise_note = "no instrument response in the spectrum: the reading-noise floor is not fitted";
     }
     if (options.noise_floor == "auto" && in.chart && !law_allows) {
       noise_note = "a chart's reading-noise floor is fitted only with a power law of fixed or selected n";
     }
     RoughnessFit f = FitRoughness(in.spectrum, fo, in.noise_shape);
-    if (f.noise_floor) f.noise_floor_unit = in.noise_unit;
+    if (f.noise_floor) f.noise_floor->unit = in.noise_unit;
     if (!noise_note.empty()) f.notes.push_back(noise_note);
     if (!inflation_note.empty()) f.notes.push_back(inflation_note);
     f.source = in.source;
-    Done d;
-    d.weights = Weights(in.spectrum, SelectBins(in.spectrum, fo), d.omega);
+    const FittedBins d = BinsOf(f);
     f.comparisons = CompareWithReferences(f, d.omega, d.weights, references, options.comparison_spread);
+    AssessPlausibility(f, d.omega, references, in.spectrum.instrument);
     if (f.quantity == Quantity::kLateralAlignment) lateral_measured = true;
-    for (const std::string& note : f.notes) {
-      out.warnings.push_back(std::string(QuantityName(f.quantity)) + " [" + f.channel + "]: " + note);
-    }
+    Warn(f, out.warnings);
+    for (const std::string& note : f.notes) out.warnings.push_back(Label(f) + ": " + note);
     out.fits.push_back(std::move(f));
-    bins.push_back(std::move(d));
+    instruments.push_back(in.spectrum.instrument);
   }
   if (!lateral_measured && options.estimate_lateral) {
     const std::size_t measured = out.fits.size();
     for (std::size_t i = 0; i < measured; ++i) {
       if (out.fits[i].quantity != Quantity::kCrossLevel) continue;
+      const FittedBins d = BinsOf(out.fits[i]);
       RoughnessFit lat = EstimateLateralFromCrossLevel(out.fits[i], options.lateral_factor);
-      lat.comparisons =
-          CompareWithReferences(lat, bins[i].omega, bins[i].weights, references, options.comparison_spread);
+      lat.comparisons = CompareWithReferences(lat, d.omega, d.weights, references, options.comparison_spread);
+      AssessPlausibility(lat, d.omega, references, instruments[i]);
       out.warnings.push_back("lateral_alignment [" + lat.channel + "]: ESTIMATED from cross-level x " +
                              FormatDouble(options.lateral_factor) + " (no lateral-alignment measurement)");
+      Warn(lat, out.warnings);
       out.fits.push_back(std::move(lat));
     }
   }

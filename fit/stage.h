@@ -28,9 +28,10 @@ struct StageOptions {
   // (WindowBinVarianceInflation); an unknown window leaves base.bin_variance_inflation, with a
   // note. false: base.bin_variance_inflation for every spectrum.
   bool inflation_from_window = true;
-  // Reading-noise floor (FitOptions::noise_floor): "auto" (fitted for chart channels, whose
-  // reading noise is divided by |H|^2 and the resampling gain; not with a free n or the
-  // broken law), "on" (every spectrum), "off".
+  // Reading-noise floor (FitOptions::noise_floor): "auto" (chart channels, whose reading noise
+  // is divided by |H|^2 and the resampling gain: fitted with and without the floor, A from the
+  // floor's fit only where its likelihood ratio is significant at 5 %; not with a free n or the
+  // broken law), "on" (every spectrum, A always from the floor's fit), "off".
   std::string noise_floor = "auto";
 
   // Throws OptionError naming the option: --n, --lateral-factor, --comparison-spread, and
@@ -65,7 +66,9 @@ InputSpectrum InputSpectrumFromArtefact(std::string source, SpectrumArtefact a);
 // carry its psd estimation inside). Empty if none.
 std::string FindEstimationWindow(const Json& estimation);
 
-// Fits each spectrum (in the given order), then the lateral estimates, then the comparisons.
+// Fits each spectrum (in the given order), then the lateral estimates; compares each with the
+// references and checks its magnitude against them (AssessPlausibility). A fit that is not
+// good, or not plausible, adds a warning with its reasons.
 // Any spectrum that cannot be fitted makes it throw (OptionError / InputError naming the band,
 // option and spectrum): a road's table is not produced from part of its spectra.
 FitsArtefact FitStage(const std::vector<InputSpectrum>& inputs, const StageOptions& options,

@@ -241,12 +241,9 @@ TEST(LateralEstimate, DoesNotCarryTheCrossLevelChartsNoiseFloor) {
   cl.quantity = Quantity::kCrossLevel;
   cl.a = 3e-8;
   cl.a_ci95 = {2e-8, 4e-8};
-  cl.noise_floor = 1e-9;
-  cl.noise_floor_unit = "rad^2/(cycles/m)";
-  cl.noise_share_top = 0.5;
+  cl.noise_floor = NoiseFloorTest{.used = true, .density = 1e-9, .unit = "rad^2/(cycles/m)", .share_top = 0.5};
   const RoughnessFit lat = EstimateLateralFromCrossLevel(cl, 100);
   EXPECT_FALSE(lat.noise_floor.has_value());
-  EXPECT_EQ(lat.noise_share_top, 0);
   EXPECT_DOUBLE_EQ(lat.a, 3e-6);
 }
 
@@ -323,7 +320,7 @@ void CheckNoiseFloorFit(const NoiseCase& c) {
   const auto h = [](double om) { return 1 + (om / 0.7) * (om / 0.7); };
   const auto s = [&](double om) { return kA2 / (om * om) + c.n_floor * h(om); };
   FitOptions o = ChartBand();
-  o.noise_floor = true;
+  o.noise_floor = NoiseFloorMode::kAlways;
   std::vector<double> ratio, floor_ratio;
   int covered = 0;
   for (int seed = 1; seed <= c.seeds; ++seed) {
@@ -331,9 +328,9 @@ void CheckNoiseFloorFit(const NoiseCase& c) {
     std::vector<double> shape(sp.frequency.size());
     for (std::size_t k = 0; k < shape.size(); ++k) shape[k] = h(sp.frequency[k]);
     const RoughnessFit f = FitRoughness(sp, o, shape);
-    ASSERT_TRUE(f.noise_floor.has_value());
+    ASSERT_TRUE(f.noise_floor.has_value() && f.noise_floor->used);
     ratio.push_back(f.a / kA2);
-    floor_ratio.push_back(*f.noise_floor * h(127 * kChartDOmega) / (kA2 / std::pow(127 * kChartDOmega, 2)));
+    floor_ratio.push_back(f.noise_floor->density * h(127 * kChartDOmega) / (kA2 / std::pow(127 * kChartDOmega, 2)));
     if (f.a_ci95[0] <= kA2 && kA2 <= f.a_ci95[1]) ++covered;
   }
   const auto mean_se = [](const std::vector<double>& x) {
@@ -397,7 +394,7 @@ TEST(NoiseFloor, WithoutItTheNoiseBiasesAHigh) {
 TEST(NoiseFloor, IsRefusedWithAFreeExponent) {
   FitOptions o;
   o.exponent_mode = ExponentMode::kFree;
-  o.noise_floor = true;
+  o.noise_floor = NoiseFloorMode::kAlways;
   try {
     o.Validate();
     FAIL() << "expected OptionError";

@@ -44,10 +44,28 @@ FitsArtefact Sample() {
   f.log_likelihood = -1234.5;
   f.goodness.dispersion_index = 1.01;
   f.goodness.ks_p_value = 0.4;
-  f.noise_floor = 1.1e-9;
-  f.noise_floor_unit = "rad^2/(cycles/m)";
-  f.noise_share_top = 0.705;
-  f.noise_floor_lr = 4.89;
+  NoiseFloorTest t;
+  t.used = true;
+  t.rule = "auto";
+  t.density = 1.1e-9;
+  t.unit = "rad^2/(cycles/m)";
+  t.share_top = 0.705;
+  t.likelihood_ratio = 4.89;
+  t.a_with = 3.0000000000000004e-8;
+  t.a_without = 3.3e-8;
+  t.a_ci95_without = {2.6e-8, 4.1e-8};
+  f.noise_floor = t;
+  f.content_edge = ContentEdge{.applied = true, .top_cpm = 0.9, .next_cpm = 0.91, .tail_ratio = 1e-3, .p_value = 1e-20};
+  f.quality = FitQuality::kDoubtful;
+  f.quality_reasons = {"the spectrum falls below the law"};
+  f.goodness.verdict_p_value = 0.004;
+  f.goodness.shape_test = "slope";
+  f.plausible = false;
+  f.plausibility_note = "too smooth";
+  f.plausibility_factor = 10;
+  f.reference_band_ratios = {{"thesis-cross-level-newly-laid", 0.011}};
+  f.residuals.push_back({.omega_cpm = 0.0108, .density = 2e-4, .dof = 2, .model = 2.5e-4, .law = 2.4e-4,
+                         .floor = 1e-5, .ratio = 0.8, .normal_score = -0.2});
   ReferenceComparison c;
   c.id = "thesis-cross-level-newly-laid";
   c.comparable = true;
@@ -60,7 +78,7 @@ FitsArtefact Sample() {
   c.reason = "different n";
   f.comparisons.push_back(c);
   a.fits.push_back(f);
-  RoughnessFit lat = f;
+  RoughnessFit lat = f;  // (an estimate has no residuals of its own; here it keeps them to test the CSV)
   lat.quantity = Quantity::kLateralAlignment;
   lat.estimated = true;
   lat.estimated_from = "cross_level";
@@ -87,10 +105,23 @@ TEST(FitsJson, RoundTripsBitIdenticallyAndRewritesTheSameBytes) {
   EXPECT_TRUE(b.fits[1].estimated);
   EXPECT_EQ(*b.fits[1].break_cpm, 0.2);
   ASSERT_TRUE(b.fits[0].noise_floor.has_value());
-  EXPECT_EQ(*b.fits[0].noise_floor, 1.1e-9);
-  EXPECT_EQ(b.fits[0].noise_floor_unit, "rad^2/(cycles/m)");
-  EXPECT_EQ(b.fits[0].noise_share_top, 0.705);
-  EXPECT_EQ(b.fits[0].noise_floor_lr, 4.89);
+  EXPECT_TRUE(b.fits[0].noise_floor->used);
+  EXPECT_EQ(b.fits[0].noise_floor->density, 1.1e-9);
+  EXPECT_EQ(b.fits[0].noise_floor->unit, "rad^2/(cycles/m)");
+  EXPECT_EQ(b.fits[0].noise_floor->share_top, 0.705);
+  EXPECT_EQ(b.fits[0].noise_floor->likelihood_ratio, 4.89);
+  EXPECT_EQ(b.fits[0].noise_floor->a_without, 3.3e-8);
+  ASSERT_TRUE(b.fits[0].content_edge.has_value());
+  EXPECT_EQ(b.fits[0].content_edge->top_cpm, 0.9);
+  EXPECT_EQ(b.fits[0].quality, FitQuality::kDoubtful);
+  EXPECT_EQ(b.fits[0].goodness.verdict_p_value, 0.004);
+  EXPECT_FALSE(b.fits[0].plausible);
+  EXPECT_EQ(b.fits[0].reference_band_ratios, a.fits[0].reference_band_ratios);
+  // The residuals go to residuals.csv, one row per bin, at full precision.
+  const std::string csv = Slurp(dir / kResidualsFileName);
+  EXPECT_EQ(csv, "fit,quantity,channel,frequency_cpm,density,dof,model,law,floor,ratio,normal_score\n"
+                 "0,cross_level,xl,0.0108,2e-04,2,0.00025,0.00024,1e-05,0.8,-0.2\n"
+                 "1,lateral_alignment,xl,0.0108,2e-04,2,0.00025,0.00024,1e-05,0.8,-0.2\n");
   WriteFitsArtefact(dir, b);
   EXPECT_EQ(Slurp(dir / "fits.json"), first);
   // The required members are spelled out.
