@@ -27,13 +27,31 @@ std::string Num(double v) { return FormatDouble(v); }
 struct Bins : JudgedBins {
   std::vector<double> h;  // noise-floor shape (1 / (|H|^2 G)), with a noise floor only
   double nu_total = 0;  // sum of nu (effective)
+  // The window's main lobe (FitOptions::window_neighbour_weight): bin k's expectation is
+  // c0 g(Omega_k) + w_lo g(lo_k) + w_hi g(hi_k), the neighbours' weights carried through
+  // h_k / h_neighbour from the measured domain; a weight is 0 where the neighbour is bin 0 or
+  // a zero of the instrument.
+  double c0 = 1;
+  std::vector<double> lo, hi, w_lo, w_hi;
+  // 1/2 at the Nyquist bin (the spectrum's last, with half its neighbour's dof): a real DFT bin,
+  // given without the one-sided factor 2 (Parseval; docs/spectral.md), so half the density of a
+  // continuous spectrum there; 1 elsewhere. h carries it too.
+  std::vector<double> edge;
 };
 
 using Shape = std::function<double(double theta, double omega)>;
 
+// The law's shape as the estimate sees it at bin k (docs/fit.md, "The window's main lobe").
+double Smoothed(const Bins& b, const Shape& g, double theta, std::size_t k) {
+  double v = b.c0 * g(theta, b.omega[k]);
+  if (b.w_lo[k] > 0) v += b.w_lo[k] * g(theta, b.lo[k]);
+  if (b.w_hi[k] > 0) v += b.w_hi[k] * g(theta, b.hi[k]);
+  return b.edge[k] * v;
+}
+
 double AHat(const Bins& b, const Shape& g, double theta) {
   double num = 0;
-  for (std::size_t k = 0; k < b.s.size(); ++k) num += b.nu[k] * b.s[k] / g(theta, b.omega[k]);
+  for (std::size_t k = 0; k < b.s.size(); ++k) num += b.nu[k] * b.s[k] / Smoothed(b, g, theta, k);
   return num / b.nu_total;
 }
 
@@ -42,7 +60,7 @@ double AHat(const Bins& b, const Shape& g, double theta) {
 double FullLogLik(const Bins& b, const Shape& g, double a, double theta) {
   double l = 0;
   for (std::size_t k = 0; k < b.s.size(); ++k) {
-    const double m = a * g(theta, b.omega[k]);
+    const double m = a * Smoothed(b, g, theta, k);
     l += 0.5 * b.nu[k] * (-std::log(m) - b.s[k] / m);
   }
   return l;
@@ -164,23 +182,43 @@ void CheckSpectrum(const Spectrum& sp) {
 
 std::array<double, 2> BandOf(const Spectrum& sp, const FitOptions& o) {
   if (o.band_cpm) return *o.band_cpm;
-  const auto first = std::upper_bound(sp.frequency.begin(), sp.frequency.end(), 0.0);
+  // A tapered window's main lobe spans two bins either side: bins 1 and 2 then hold power from
+  // below bin 1, which the record does not resolve and its detrend partly removes; the
+  // default band starts at bin 3 (docs/fit.md, "Default band").
+  const double low = o.window_neighbour_weight > 0 ? 2.5 * sp.bin_width : 0.0;
+  const auto first = std::upper_bound(sp.frequency.begin(), sp.frequency.end(), low);
   if (first == sp.frequency.end()) {
     throw InputError({.field = "spectrum " + sp.name}, "expected bins above 0 cycles/m");
   }
   return {*first, sp.frequency.back()};
 }
 
-Bins Gather(const Spectrum& sp, const std::vector<std::size_t>& idx, double inflation,
-            std::span<const double> noise_shape) {
+// The bins idx of the spectrum. shape (1 / (|H|^2 G) per bin, or empty for 1) carries the window's
+// neighbour weight into the track domain; the floor's h is kept only with a floor.
+Bins Gather(const Spectrum& sp, const std::vector<std::size_t>& idx, const FitOptions& o,
+            std::span<const double> shape, bool floor) {
   Bins b;
+  const double w = o.window_neighbour_weight, d = sp.bin_width;
+  b.c0 = 1 - 2 * w;
+  const auto h_at = [&shape](std::size_t k) { return shape.empty() ? 1.0 : shape[k]; };
+  const std::size_t last = sp.frequency.size() - 1;
   for (std::size_t k : idx) {
-    if (!noise_shape.empty()) b.h.push_back(noise_shape[k]);
+    const bool nyquist = k == last && k > 0 && sp.dof[k] < 0.75 * sp.dof[k - 1];
+    b.edge.push_back(nyquist ? 0.5 : 1.0);
+    if (floor) b.h.push_back(b.edge.back() * shape[k]);
     b.omega.push_back(sp.frequency[k]);
     b.s.push_back(sp.density[k]);
     b.nu_raw.push_back(sp.dof[k]);
-    b.nu.push_back(sp.dof[k] / inflation);
-    b.nu_total += sp.dof[k] / inflation;
+    b.nu.push_back(sp.dof[k] / o.bin_variance_inflation);
+    b.nu_total += sp.dof[k] / o.bin_variance_inflation;
+    // Bin 0 holds only what the detrend left: no power of the law. Above the last bin (the
+    // Nyquist frequency of a real record) the DFT mirrors the bin below it.
+    const bool has_lo = k > 0 && sp.frequency[k] - d > 0.5 * d;
+    const std::size_t up = k + 1 < sp.frequency.size() ? k + 1 : k - 1;
+    b.lo.push_back(sp.frequency[k] - d);
+    b.hi.push_back(sp.frequency[up]);
+    b.w_lo.push_back(w > 0 && has_lo ? w * h_at(k) / h_at(k - 1) : 0.0);
+    b.w_hi.push_back(w > 0 && k > 0 ? w * h_at(k) / h_at(up) : 0.0);
   }
   return b;
 }
@@ -221,7 +259,7 @@ FloorFit FitFloor(const Bins& b, const FitOptions& o) {
     std::vector<double> p(b.s.size());
     double rmin = std::numeric_limits<double>::infinity(), rmax = 0;
     for (std::size_t k = 0; k < b.s.size(); ++k) {
-      p[k] = std::pow(b.omega[k], -n);
+      p[k] = Smoothed(b, [](double nn, double om) { return std::pow(om, -nn); }, n, k);
       rmin = std::min(rmin, p[k] / b.h[k]);
       rmax = std::max(rmax, p[k] / b.h[k]);
     }
@@ -332,7 +370,7 @@ struct Fitted {
 Fitted FitBins(const Spectrum& sp, const std::vector<std::size_t>& idx, const FitOptions& o,
                std::span<const double> noise_shape) {
   const bool floor = o.noise_floor != NoiseFloorMode::kOff;
-  const Bins b = Gather(sp, idx, o.bin_variance_inflation, floor ? noise_shape : std::span<const double>{});
+  const Bins b = Gather(sp, idx, o, noise_shape, floor);
   double s_sum = 0;
   for (double s : b.s) s_sum += s;
   if (!(s_sum > 0)) {
@@ -382,9 +420,10 @@ Fitted FitBins(const Spectrum& sp, const std::vector<std::size_t>& idx, const Fi
   jb.inflation = o.bin_variance_inflation;
   const std::size_t k_bins = b.s.size();
   std::vector<double> law(k_bins), noise(k_bins, 0.0), ones(k_bins, 1.0), ln_omega(k_bins);
+  const Shape law_shape = [&f](double, double om) { return RoughnessShape(f.law, f.n, f.break_cpm.value_or(0), om); };
   jb.model.resize(k_bins);
   for (std::size_t k = 0; k < k_bins; ++k) {
-    law[k] = f.a * RoughnessShape(f.law, f.n, f.break_cpm.value_or(0), b.omega[k]);
+    law[k] = f.a * Smoothed(b, law_shape, 0, k);
     if (theta > 0) noise[k] = theta * f.a * b.h[k];
     jb.model[k] = law[k] + noise[k];
     ln_omega[k] = std::log(b.omega[k]);
@@ -453,6 +492,9 @@ void FitOptions::Validate() const {
   if (noise_floor != NoiseFloorMode::kOff && (law != RoughnessLaw::kPower || exponent_mode == ExponentMode::kFree)) {
     throw OptionError("--noise-floor", "is fitted with a power law of fixed or selected n only");
   }
+  if (!(window_neighbour_weight >= 0) || !(window_neighbour_weight < 0.5)) {
+    throw std::logic_error("FitOptions: window_neighbour_weight must lie in [0, 0.5)");
+  }
   if (!(bin_variance_inflation >= 1) || !(bin_variance_inflation <= 10)) {
     throw OptionError("--bin-variance-inflation", "expected 1 .. 10; got " + Num(bin_variance_inflation));
   }
@@ -483,7 +525,7 @@ std::vector<std::size_t> SelectBins(const Spectrum& sp, const FitOptions& o) {
 RoughnessFit FitRoughness(const Spectrum& sp, const FitOptions& o, std::span<const double> noise_shape) {
   o.Validate();
   const std::vector<std::size_t> idx = SelectBins(sp, o);
-  if (o.noise_floor != NoiseFloorMode::kOff) {
+  if (o.noise_floor != NoiseFloorMode::kOff || !noise_shape.empty()) {
     bool ok = noise_shape.size() == sp.frequency.size();
     for (std::size_t k : idx) ok = ok && std::isfinite(noise_shape[k]) && noise_shape[k] > 0;
     if (!ok) {
@@ -495,15 +537,16 @@ RoughnessFit FitRoughness(const Spectrum& sp, const FitOptions& o, std::span<con
   Fitted fit = FitBins(sp, idx, o, noise_shape);
   // Where the spectrum falls below the law at the top (docs/fit.md, "Default band"), for the
   // shape of the model fitted over the whole band.
-  std::vector<double> omega, s, nu, g;
+  std::vector<double> omega, s, nu, nu_raw, g;
   for (const FitBin& r : fit.f.residuals) {
     omega.push_back(r.omega_cpm);
     s.push_back(r.density);
     nu.push_back(r.dof / o.bin_variance_inflation);
+    nu_raw.push_back(r.dof);
     g.push_back(r.model / fit.f.a);
   }
-  std::optional<ContentEdge> edge = FindContentEdge(omega, s, nu, g, o.min_bins);
-  if (edge && edge->p_value < kContentEdgeLevel) {
+  std::optional<ContentEdge> edge = FindContentEdge(omega, s, nu, nu_raw, g, o.min_bins);
+  if (edge && edge->p_value < kContentEdgeLevel && edge->tail_ratio < kContentEdgeRatio) {
     if (!o.band_cpm && o.stop_at_content_edge) {
       std::vector<std::size_t> kept;
       for (std::size_t k : idx) {
@@ -526,17 +569,34 @@ RoughnessFit FitRoughness(const Spectrum& sp, const FitOptions& o, std::span<con
   return fit.f;
 }
 
-std::optional<double> WindowBinVarianceInflation(std::string_view window) {
-  // Cosine-sum windows a0 - a1 cos(2 pi j / n): DFT coefficients (-a1/2, a0, -a1/2).
+namespace {
+
+// The DFT coefficients (-a1/2, a0, -a1/2) of a periodic cosine-sum window a0 - a1 cos(2 pi j / n).
+std::optional<std::array<double, 3>> CosineSumDft(std::string_view window) {
   double a0 = 0, a1 = 0;
   if (window == "rectangular") a0 = 1, a1 = 0;
   else if (window == "hann") a0 = 0.5, a1 = 0.5;
   else if (window == "hamming") a0 = 0.54, a1 = 0.46;
   else return std::nullopt;
-  const double w[3] = {-a1 / 2, a0, -a1 / 2};
-  const double r0 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-  const double r1 = (w[0] * w[1] + w[1] * w[2]) / r0, r2 = w[0] * w[2] / r0;
+  return std::array<double, 3>{-a1 / 2, a0, -a1 / 2};
+}
+
+}  // namespace
+
+std::optional<double> WindowBinVarianceInflation(std::string_view window) {
+  const auto w = CosineSumDft(window);
+  if (!w) return std::nullopt;
+  const auto [w0, w1, w2] = *w;
+  const double r0 = w0 * w0 + w1 * w1 + w2 * w2;
+  const double r1 = (w0 * w1 + w1 * w2) / r0, r2 = w0 * w2 / r0;
   return 1 + 2 * (r1 * r1 + r2 * r2);
+}
+
+std::optional<double> WindowNeighbourWeight(std::string_view window) {
+  const auto w = CosineSumDft(window);
+  if (!w) return std::nullopt;
+  const auto [w0, w1, w2] = *w;
+  return w0 * w0 / (w0 * w0 + w1 * w1 + w2 * w2);
 }
 
 RoughnessFit EstimateLateralFromCrossLevel(const RoughnessFit& cl, double factor) {

@@ -36,8 +36,12 @@ inline constexpr double kDoubtfulLevel = 0.01;
 inline constexpr double kRejectedLevel = 0.001;
 // The floor's likelihood ratio at 5 %: (chi2_0 + chi2_1) / 2 exceeds it with probability 0.05.
 inline constexpr double kNoiseFloorThreshold = 2.705543454095404;
-// The default band's top stops at a fall below the law whose Bonferroni p is below this.
+// The default band's top stops at a fall below the law whose Bonferroni p is below
+// kContentEdgeLevel and which leaves the bins above with less than kContentEdgeRatio of the
+// law's power: where a record's content ends the spectrum drops by orders of magnitude, while
+// a smaller departure is the shape test's to judge.
 inline constexpr double kContentEdgeLevel = 0.01;
+inline constexpr double kContentEdgeRatio = 0.5;
 
 struct FitOptions {
   RoughnessLaw law = RoughnessLaw::kPower;
@@ -57,6 +61,12 @@ struct FitOptions {
   // or untapered periodogram; 1 + 2 sum_l rho_l^2 for a tapered one (Hann: 1 + 2(4/9 + 1/36)).
   // The likelihood's dof are divided by it, widening every interval.
   double bin_variance_inflation = 1;
+  // A tapered estimate's bin k holds its neighbours' power too: E S_k = (1 - 2w) S(Omega_k) +
+  // w [S(Omega_k-1) + S(Omega_k+1)] in the measured domain, w = |W_1|^2 / sum |W_l|^2 of the
+  // window's DFT coefficients (Hann 1/6, Hamming 0.133, rectangular 0; WindowNeighbourWeight).
+  // The fit's model is the law seen so (docs/fit.md, "The window's main lobe"): without it the
+  // low bins of a steep spectrum are high by about n (n + 1) w / k^2.
+  double window_neighbour_weight = 0;
   // A white reading-noise floor with the law: E S_k = A Omega_k^-n + N h_k, h_k the floor's
   // shape through the instrument and the resampling (FitRoughness's noise_shape). Power law
   // with a fixed or selected n only.
@@ -77,7 +87,8 @@ struct FitOptions {
 // fills it), and so is the plausibility (the stage's, against the references). With a noise
 // floor, noise_shape holds h_k = 1 / (|H(Omega_k)|^2 G(Omega_k)) for every bin of the spectrum:
 // the track-domain density of a measured-domain white floor of unit density (the fitted N is
-// then in the measured unit, value_unit^2/(cycles/m)).
+// then in the measured unit, value_unit^2/(cycles/m)). Without a floor noise_shape is optional;
+// given, it carries a window_neighbour_weight's neighbours through the instrument.
 RoughnessFit FitRoughness(const Spectrum& spectrum, const FitOptions& options,
                           std::span<const double> noise_shape = {});
 
@@ -101,5 +112,9 @@ inline constexpr double kThesisLateralFactor = 100;  // section 3.4, amplitudes 
 // spectrum, W the window's DFT coefficients (Hann: -1/4, 1/2, -1/4 -> 1.944; Hamming: -0.23,
 // 0.54, -0.23 -> 1.817; rectangular: 1).
 std::optional<double> WindowBinVarianceInflation(std::string_view window);
+
+// window_neighbour_weight for a periodic cosine-sum window (nullopt for another name):
+// |W_1|^2 / (W_0^2 + 2 |W_1|^2), W the window's DFT coefficients (Hann: 1/16 / (3/8) = 1/6).
+std::optional<double> WindowNeighbourWeight(std::string_view window);
 
 }  // namespace trackride::fit

@@ -143,7 +143,7 @@ GoodnessOfFit Goodness(const JudgedBins& b, std::vector<double>* normal_scores) 
 void Judge(RoughnessFit& f, const Identification& id) {
   const GoodnessOfFit& g = f.goodness;
   // A content edge found inside an explicit band is a third test of the family.
-  const bool edge = f.content_edge && !f.content_edge->applied;
+  const bool edge = f.content_edge && !f.content_edge->applied;  // (only kept where below kContentEdgeRatio)
   const double tests = edge ? 3 : 2;
   double p = std::min(1.0, tests * std::min(g.dispersion_p_above, g.shape_p_value));
   if (edge) p = std::min(p, tests * f.content_edge->p_value);
@@ -213,7 +213,7 @@ void Judge(RoughnessFit& f, const Identification& id) {
                       P(g.normal_score_dispersion) + " per bin, " + PText(g.dispersion_p_below) +
                       "): the ordinates are smoother than a Gaussian process's (a record synthesised with exact "
                       "amplitudes, or dof understated); A is not affected and its interval is conservative" +
-                      (g.ks_p_value < kDoubtfulLevel ? "; the Kolmogorov-Smirnov p of " + P(g.ks_p_value) + " says the same"
+                      (g.ks_p_value < 0.05 ? "; it is also what makes the Kolmogorov-Smirnov p small (" + P(g.ks_p_value) + ")"
                                                      : std::string()));
   } else if (g.ks_p_value < kDoubtfulLevel && f.quality == FitQuality::kGood) {
     f.notes.push_back("the distribution of the bins about the law departs from chi2 (Kolmogorov-Smirnov p = " +
@@ -223,8 +223,8 @@ void Judge(RoughnessFit& f, const Identification& id) {
 }
 
 std::optional<ContentEdge> FindContentEdge(std::span<const double> omega, std::span<const double> s,
-                                           std::span<const double> nu, std::span<const double> g,
-                                           int min_bins) {
+                                           std::span<const double> nu, std::span<const double> nu_raw,
+                                           std::span<const double> g, int min_bins) {
   const std::size_t k = s.size();
   const auto first = static_cast<std::size_t>(std::max(min_bins, 1));
   if (k <= first) return std::nullopt;
@@ -251,10 +251,24 @@ std::optional<ContentEdge> FindContentEdge(std::span<const double> omega, std::s
   const double ratio = std::max((y_all - y_head[best]) / nt, 0.0) / (y_head[best] / nh);
   const boost::math::fisher_f_distribution<double> fisher(nt, nh);
   const double p = ratio > 0 ? boost::math::cdf(fisher, ratio) : 0.0;
+  // The step model's likelihood prefers a tail of the lowest bins, and leaves in the head the
+  // bins just above the content that the window's leakage holds at a fraction of the law. So
+  // the top is lowered past every bin that is itself below the law of the bins under it at 1 %
+  // (its chi2 of its own dof), re-estimating that law as it goes.
+  std::size_t top = best;
+  double y = y_head[top], n = n_head[top];
+  while (top > first) {
+    const std::size_t i = top - 1;
+    const double r = s[i] / (y / n * g[i]);
+    if (!(boost::math::gamma_p(nu_raw[i] / 2, nu_raw[i] * r / 2) < 0.01)) break;
+    y -= nu[i] * s[i] / g[i];
+    n -= nu[i];
+    top = i;
+  }
   ContentEdge e;
-  e.top_cpm = omega[best - 1];
-  e.next_cpm = omega[best];
-  e.tail_ratio = ratio;
+  e.top_cpm = omega[top - 1];
+  e.next_cpm = omega[top];
+  e.tail_ratio = std::max((y_all - y_head[top]) / (n_all - n_head[top]), 0.0) / (y_head[top] / n_head[top]);
   e.p_value = std::min(1.0, static_cast<double>(k - first) * p);
   return e;
 }

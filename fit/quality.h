@@ -56,9 +56,11 @@ void Judge(RoughnessFit& f, const Identification& id);
 // fitted shape g_k (likelihood dof nu_k); the cut of the largest likelihood ratio with the bins
 // above lower is taken, and tested one-sided by A_above / A_below ~ F(sum nu above, sum nu
 // below) (exact for independent bins and a fixed shape), Bonferroni over the cuts scanned.
-// nullopt if no cut has the bins above lower.
+// The top then comes down past every bin that is itself below the law of the bins under it at
+// 1 % (chi2 of its own dof nu_raw): the bins just above a record's content hold the window's
+// leakage, a fraction of the law. nullopt if no cut has the bins above lower.
 std::optional<ContentEdge> FindContentEdge(std::span<const double> omega, std::span<const double> s,
-                                           std::span<const double> nu, std::span<const double> g,
-                                           int min_bins);
+                                           std::span<const double> nu, std::span<const double> nu_raw,
+                                           std::span<const double> g, int min_bins);
 
 }  // namespace trackride::fit

@@ -159,6 +159,7 @@ FitsArtefact FitStage(const std::vector<InputSpectrum>& inputs, const StageOptio
                          FormatDouble(fo.bin_variance_inflation) + ")";
       }
     }
+    fo.window_neighbour_weight = WindowNeighbourWeight(in.window).value_or(0);
     const bool law_allows = fo.law == RoughnessLaw::kPower && fo.exponent_mode != ExponentMode::kFree;
     fo.noise_floor = options.noise_floor == "on"                             ? NoiseFloorMode::kAlways
                      : options.noise_floor == "auto" && in.chart && law_allows ? NoiseFloorMode::kIfSignificant

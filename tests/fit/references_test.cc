@@ -137,5 +137,74 @@ TEST(References, RejectsAUnitThatDoesNotMatchN) {
   std::filesystem::remove_all(dir);
 }
 
+// The thesis's chart bins (N = 256, 0.36 m): 1 .. 128 x 0.01085 cycles/m.
+std::vector<double> ChartBins() {
+  std::vector<double> om;
+  for (int k = 1; k <= 128; ++k) om.push_back(k / (256 * 0.36));
+  return om;
+}
+
+RoughnessFit CrossLevelFit(double a) {
+  RoughnessFit f;
+  f.quantity = Quantity::kCrossLevel;
+  f.n = 2;
+  f.a = a;
+  return f;
+}
+
+TEST(Plausibility, AFitBetweenTheReferencesIsPlausibleWithItsBandRatios) {
+  RoughnessFit f = CrossLevelFit(1e-7);
+  AssessPlausibility(f, ChartBins(), Shipped(), Instrument::kTilt);
+  EXPECT_TRUE(f.plausible);
+  EXPECT_TRUE(f.plausibility_note.empty());
+  EXPECT_EQ(f.plausibility_factor, kPlausibilityFactor);
+  // Same law: the band ratio is A / A_ref exactly (1e-7 / 3e-8 for the newly laid track).
+  bool seen = false;
+  for (const auto& [id, r] : f.reference_band_ratios) {
+    if (id != "thesis-cross-level-newly-laid") continue;
+    seen = true;
+    EXPECT_NEAR(r, 1e-7 / 3e-8, 1e-12);
+  }
+  EXPECT_TRUE(seen);
+}
+
+TEST(Plausibility, ATiltChartInDegreesDeclaredAsMradIsImplausibleAndTheSlipIsNamed) {
+  // The case: A = 3.3e-10 (the newly laid track's 3e-8 over 17.45^2 = 304.6 would be
+  // 9.8e-11; the chart's own 1e-7 / 304.6 = 3.3e-10). The smoothest cross-level reference over
+  // the chart's bins is BR jointed track (n = 3: 7e-9 / Omega^3), about 0.45 of the newly laid
+  // one: 3.3e-10 is 1/20 of it, beyond the factor 10.
+  RoughnessFit f = CrossLevelFit(3.3e-10);
+  AssessPlausibility(f, ChartBins(), Shipped(), Instrument::kTilt);
+  EXPECT_FALSE(f.plausible);
+  EXPECT_NE(f.plausibility_note.find("smoother than every reference spectrum"), std::string::npos);
+  EXPECT_NE(f.plausibility_note.find("readings in deg declared as mrad (A 304.6 x too small)"), std::string::npos)
+      << f.plausibility_note;
+  // All five usual slips are listed with their factors, in A as k^2.
+  for (const char* slip : {"mrad <-> deg 17.45 (304.6 in A)", "mrad <-> rad 1000 (1e6 in A)", "mm <-> m 1000 (1e6 in A)",
+                           "ft <-> m 3.281 (10.76 in A)", "m/s2 <-> g 9.807 (96.17 in A)"}) {
+    EXPECT_NE(f.plausibility_note.find(slip), std::string::npos) << slip;
+  }
+  // rad declared as mrad would make A 1e6 too small: it is not offered as the explanation here.
+  EXPECT_EQ(f.plausibility_note.find("readings in rad declared as mrad"), std::string::npos);
+}
+
+TEST(Plausibility, ARecordInMradDeclaredAsDegreesIsImplausiblyRough) {
+  RoughnessFit f = CrossLevelFit(3e-8 * 304.6);
+  AssessPlausibility(f, ChartBins(), Shipped(), Instrument::kTilt);
+  EXPECT_FALSE(f.plausible);
+  EXPECT_NE(f.plausibility_note.find("rougher than every reference spectrum"), std::string::npos);
+  EXPECT_NE(f.plausibility_note.find("readings in mrad declared as deg (A 304.6 x too large)"), std::string::npos)
+      << f.plausibility_note;
+}
+
+TEST(Plausibility, WithoutAReferenceOfTheQuantityItIsNotAssessed) {
+  RoughnessFit f = CrossLevelFit(1e-3);
+  f.quantity = Quantity::kGauge;
+  AssessPlausibility(f, ChartBins(), Shipped(), Instrument::kDirect);
+  EXPECT_TRUE(f.plausible);
+  EXPECT_EQ(f.plausibility_factor, 0);
+  EXPECT_NE(f.plausibility_note.find("not checked"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace trackride::fit
