@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "core/csv.h"
 #include "core/error.h"
@@ -96,8 +97,10 @@ Rows ReadRows(const Survey& survey, const ChannelSpec& spec, const IngestOptions
 // grows and dividing overshoots. In the Monte Carlo study of docs/spectral.md the compensated A
 // is within 0.5 % of the truth up to a point spacing of 0.6 grid steps, +3 % at 0.7, +5 % at 0.8
 // and +14 % at 1, where uncompensated it is 21-26 % low: compensating is always the nearer and
-// the safe side, so it is always done, with a note (and ingest's warning) beyond
-// kExactUpToSpacing. pchip has no closed-form response and is not compensated.
+// the safe side, so it is always done, with a note (and ingest's warning) where the overshoot
+// this layout's gain predicts (CompensationSize x OvershootShare) reaches 1 %: points on the
+// grid are passed exactly and predict none. pchip has no closed-form response and is not
+// compensated.
 ResamplingResponse ChartResamplingResponse(const LinearResamplingGain& gain, bool pchip, double median_m,
                                            double spacing_m) {
   ResamplingResponse r;
@@ -115,12 +118,21 @@ ResamplingResponse ChartResamplingResponse(const LinearResamplingGain& gain, boo
   // variant at run time), and the artefact's bytes should not.
   for (double& g : r.power_gain) g = std::round(g * 1e12) / 1e12;
   r.compensate = true;
-  constexpr double kExactUpToSpacing = 0.6;  // median point spacing / grid step
-  if (median_m > kExactUpToSpacing * spacing_m) {
-    r.note = "the digitised points (median spacing " + FormatDouble(median_m) + " m) are more than 0.6 grid steps (" +
-             FormatDouble(spacing_m) + " m) apart: the compensation of the interpolation's attenuation overshoots "
-             "(a fitted A about +3 % at 0.7 steps, +5 % at 0.8, +14 % at 1; without it 21-26 % low; "
-             "docs/spectral.md); a grid (spacing_m) of at least twice the point spacing avoids it";
+  const double size = CompensationSize(r.power_gain);
+  const double overshoot = size * OvershootShare(median_m / spacing_m);
+  if (overshoot >= 0.01) {
+    const auto percent = [](double v) { return std::to_string(static_cast<int>(std::lround(100 * v))); };
+    const auto round4 = [](double v) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.4g", v);
+      return std::string(buf);
+    };
+    const std::string steps = round4(median_m / spacing_m);
+    r.note = "the digitised points (median spacing " + round4(median_m) + " m) are " + steps +
+             (steps == "1" ? " grid step (" : " grid steps (") + round4(spacing_m) +
+             " m) apart: the compensation of the interpolation's attenuation raises a fitted A by about " +
+             percent(size) + " %, of which about " + percent(overshoot) +
+             " % overshoots (docs/spectral.md); a grid (spacing_m) of at least twice the point spacing avoids it";
   }
   return r;
 }
@@ -139,7 +151,7 @@ void IngestChart(Rows& rows, const Survey& survey, const ChannelSpec& spec,
     throw InputError({.file = spec.file_display},
                      "expected a chart of at least 2 distinct points, found " + std::to_string(p.x.size()));
   }
-  c.spacing_m = spec.spacing_m.value_or(median);
+  c.spacing_m = spec.spacing_m ? *spec.spacing_m : DefaultChartSpacing(p);
   const double span = p.x.back() - p.x.front();
   if (span / c.spacing_m > 50.0 * static_cast<double>(p.x.size()) + 1e6) {
     throw InputError({.file = survey.manifest_display, .line = spec.manifest_line, .field = "channel.spacing_m"},

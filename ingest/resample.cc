@@ -1,6 +1,7 @@
 #include "ingest/resample.h"
 
 #include <algorithm>
+#include <array>
 // clang-format off
 // Boost 1.74 pchip.hpp calls isnan unqualified; fpclassify.hpp declares boost::math::isnan.
 #include <boost/math/special_functions/fpclassify.hpp>
@@ -125,6 +126,40 @@ std::vector<double> LinearResamplingGain::At(const std::vector<double>& freq_cpm
     gain[i] = 1 - 2 * w_total + 2 * c;
   }
   return gain;
+}
+
+double CompensationSize(const std::vector<double>& gain) {
+  if (gain.empty()) return 0;
+  double sum = 0;
+  for (double g : gain) sum += 1 / g - 1;
+  return sum / static_cast<double>(gain.size());
+}
+
+double OvershootShare(double ratio) {
+  // (point spacing / grid step, overshoot / compensation) from docs/spectral.md's study: the
+  // compensated A's excess (0.3 % or less up to 0.6 steps, within its standard error of 0;
+  // +2.6 %, +5.3 %, +14 %) over the mean of 1/G - 1 of such layouts (0.392, 0.499, 0.670).
+  constexpr std::array<std::array<double, 2>, 4> kStudy{
+      {{0.6, 0.0}, {0.7, 0.026 / 0.392}, {0.8, 0.053 / 0.499}, {1.0, 0.14 / 0.670}}};
+  if (!(ratio > kStudy.front()[0])) return 0;
+  for (std::size_t i = 1; i < kStudy.size(); ++i) {
+    if (ratio <= kStudy[i][0]) {
+      const double u = (ratio - kStudy[i - 1][0]) / (kStudy[i][0] - kStudy[i - 1][0]);
+      return kStudy[i - 1][1] + u * (kStudy[i][1] - kStudy[i - 1][1]);
+    }
+  }
+  return kStudy.back()[1];
+}
+
+double DefaultChartSpacing(const Points& p) {
+  const double median = MedianSpacing(p.x);
+  if (p.x.size() < 2 || !(median > 0)) return median;
+  LinearResamplingGain gain;
+  gain.Add(p, median);
+  std::vector<double> f;
+  constexpr int kTable = 256;
+  for (int i = 0; i <= kTable; ++i) f.push_back(0.5 / median * i / kTable);
+  return CompensationSize(gain.At(f)) < 0.01 ? median : 2 * median;
 }
 
 std::vector<std::pair<std::size_t, std::size_t>> SplitAtHoles(const std::vector<double>& x,

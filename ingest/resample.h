@@ -43,6 +43,27 @@ class LinearResamplingGain {
   std::size_t samples_ = 0;
 };
 
+// What dividing by the gain adds to a fitted A: the mean of 1/G - 1 over a gain table (a
+// fixed-n fit of a spectrum that follows the law weighs every bin alike). 0 where the grid
+// falls on the points (G = 1).
+double CompensationSize(const std::vector<double>& gain);
+
+// The share of the compensation that overshoots where the points are sparse against the grid
+// (docs/spectral.md, "Chart resampling"): the interpolation error folded into the band is then
+// as large as the attenuation. From the Monte Carlo study there (jittered points, noise-free
+// charts, the compensated A against the same track logged on the grid): the compensated A's
+// excess over CompensationSize of such layouts, 0 up to 0.6 grid steps (within its standard
+// error), 0.026 / 0.392 = 0.066 at 0.7, 0.053 / 0.499 = 0.106 at 0.8 and 0.14 / 0.670 = 0.209
+// at 1; linear between, and at 1 beyond.
+double OvershootShare(double point_spacing_per_grid_step);
+
+// The default grid step of a chart (manifest spacing_m unset): the median spacing of the sorted,
+// distinct points where the points lie on that grid (its compensation below 1 %: nothing is
+// interpolated off them), else twice it, where the points lie half a step apart on average and
+// the compensation is exact to 0.3 % (the thesis's charts: points about 0.18 m apart on a
+// 0.36 m grid).
+double DefaultChartSpacing(const Points& sorted_points);
+
 // Splits sorted points at holes longer than max_hole: returns the index ranges
 // [begin, end) of the pieces.
 std::vector<std::pair<std::size_t, std::size_t>> SplitAtHoles(const std::vector<double>& x,

@@ -1,11 +1,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <vector>
 
+#include "core/artefact.h"
 #include "core/units.h"
+#include "ingest/ingest.h"
 #include "ingest/resample.h"
+#include "survey_fixture.h"
 
 namespace trackride::ingest {
 namespace {
@@ -135,6 +139,101 @@ TEST(LinearResamplingGain, IsThePowerThatResamplingLeavesOfAComplexExponential) 
     EXPECT_NEAR(g.At({f})[0], power, 1e-12) << f;
     EXPECT_LT(power, 1.0);
   }
+}
+
+// Jittered digitisation as synth writes charts: mean spacing `mean_m`, each step +-50 %.
+Points Jittered(double mean_m, int count) {
+  std::uint64_t state = 777;
+  Points p;
+  double x = 0;
+  for (int i = 0; i < count; ++i) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    p.x.push_back(x);
+    p.y.push_back(0);
+    x += mean_m * (0.5 + static_cast<double>(state >> 11) * 0x1.0p-53);
+  }
+  return p;
+}
+
+TEST(CompensationSize, IsZeroWhereTheGridFallsOnThePointsAndTheOvershootShareFollowsTheStudy) {
+  EXPECT_EQ(CompensationSize(std::vector<double>(257, 1.0)), 0.0);
+  EXPECT_NEAR(CompensationSize({1.0, 0.5}), 0.5, 1e-15);  // (0 + 1) / 2
+  // docs/spectral.md's study: the compensated A's excess over the mean of 1/G - 1 of jittered
+  // layouts at that spacing (0.392, 0.499, 0.670 over 20 layouts of Jittered's kind).
+  EXPECT_EQ(OvershootShare(0.5), 0.0);
+  EXPECT_EQ(OvershootShare(0.6), 0.0);
+  EXPECT_NEAR(OvershootShare(0.7), 0.026 / 0.392, 0.001);
+  EXPECT_NEAR(OvershootShare(0.8), 0.053 / 0.499, 0.001);
+  EXPECT_NEAR(OvershootShare(1.0), 0.14 / 0.670, 0.001);
+  EXPECT_NEAR(OvershootShare(0.9), (0.053 / 0.499 + 0.14 / 0.670) / 2, 0.001);  // linear between
+  EXPECT_EQ(OvershootShare(1.5), OvershootShare(1.0));
+}
+
+TEST(DefaultChartSpacing, IsTheMedianWherePointsLieOnItsGridAndTwiceItElse) {
+  Points grid;
+  for (int i = 0; i < 256; ++i) {
+    grid.x.push_back(0.36 * i);
+    grid.y.push_back(0);
+  }
+  EXPECT_NEAR(DefaultChartSpacing(grid), 0.36, 1e-12);
+  const Points jittered = Jittered(0.18, 512);
+  EXPECT_DOUBLE_EQ(DefaultChartSpacing(jittered), 2 * MedianSpacing(jittered.x));
+}
+
+const char* kTiltChart = R"([[channel]]
+name = "cross-level"
+file = "cl.csv"
+quantity = "cross_level"
+instrument = "tilt"
+format = "chart"
+x = { column = "distance", units = "m" }
+y = { column = "roll", units = "deg" }
+half_base_m = 1.25
+)";
+
+std::string Csv(const Points& p) {
+  std::string csv = "distance,roll\n";
+  for (std::size_t i = 0; i < p.x.size(); ++i) csv += FormatDouble(p.x[i]) + "," + FormatDouble(0.1 * std::sin(0.7 * p.x[i])) + "\n";
+  return csv;
+}
+
+// The issue's false alarm: points exactly on the default grid (the median spacing) are passed
+// exactly (G = 1), so nothing is compensated and nothing can overshoot: no note. Jittered
+// points with the default grid: twice the median spacing, where compensation is exact, so no
+// note either; the same points on a grid of their own spacing do overshoot, and the note says
+// by how much (a fifth of a compensation of about two thirds: +14 %, docs/spectral.md).
+TEST(ChartResamplingNote, AppearsOnlyWhereTheCompensationOvershootsWithItsSize) {
+  Points on_grid;
+  for (int i = 0; i < 256; ++i) {
+    on_grid.x.push_back(0.36 * i);
+    on_grid.y.push_back(0);
+  }
+  const Channel a = IngestSurvey(testing::MakeSurvey("note_on_grid", kTiltChart, {{"cl.csv", Csv(on_grid)}}), {})
+                        .channels[0].channel;
+  EXPECT_NEAR(a.spacing_m, 0.36, 1e-12);
+  ASSERT_TRUE(a.resampling.has_value());
+  EXPECT_TRUE(a.resampling->note.empty()) << a.resampling->note;
+  for (double g : a.resampling->power_gain) EXPECT_NEAR(g, 1.0, 1e-12);
+
+  const Points jittered = Jittered(0.18, 512);
+  const Channel b = IngestSurvey(testing::MakeSurvey("note_jittered", kTiltChart, {{"cl.csv", Csv(jittered)}}), {})
+                        .channels[0].channel;
+  EXPECT_NEAR(b.spacing_m, 2 * b.resampling->median_point_spacing_m, 1e-12);
+  EXPECT_TRUE(b.resampling->note.empty()) << b.resampling->note;
+
+  const std::string own = std::string(kTiltChart) + "spacing_m = " + FormatDouble(MedianSpacing(jittered.x)) + "\n";
+  const Channel c = IngestSurvey(testing::MakeSurvey("note_sparse", own, {{"cl.csv", Csv(jittered)}}), {})
+                        .channels[0].channel;
+  const double size = CompensationSize(c.resampling->power_gain);
+  EXPECT_GT(size, 0.3);
+  EXPECT_NE(c.resampling->note.find("raises a fitted A by about " + std::to_string(std::lround(100 * size)) + " %"),
+            std::string::npos)
+      << c.resampling->note;
+  EXPECT_NE(c.resampling->note.find("of which about " + std::to_string(std::lround(100 * size * OvershootShare(1.0))) +
+                                    " % overshoots"),
+            std::string::npos)
+      << c.resampling->note;
+  std::printf("%s\n", c.resampling->note.c_str());
 }
 
 }  // namespace
