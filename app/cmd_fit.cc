@@ -65,7 +65,7 @@ int RunFit(const std::vector<std::string>& args) {
          "folder of reference spectra (*.toml); default: the source tree's data/references")
         ("noise-floor", po::value<std::string>()->default_value(d.noise_floor),
          "a white reading-noise floor with the law: auto (chart channels, power law of fixed or selected n: "
-         "used where significant at 5 %, the fit without it reported beside), on (always used), off (docs/fit.md)")
+         "used where significant at 1 %, the other fit reported beside), on (always used), off (docs/fit.md)")
         ("comparison-spread", po::value<double>()->default_value(d.comparison_spread),
          "a reference is compared only if it departs from the fitted law by at most this factor "
          "(max/min over the bins)");

@@ -97,6 +97,7 @@ struct NoiseFloorTest {
   double share_top = 0;   // N h / model at the highest bin, in the fit with the floor (0..1)
   // 2 (l(A, N) - l(A, 0)); null distribution (chi2_0 + chi2_1) / 2 (N = 0 on the boundary).
   double likelihood_ratio = 0;
+  double threshold = 0;  // the ratio at which "auto" uses the floor (1 %: 5.412)
   double n_with = 2, a_with = 0;
   std::array<double, 2> a_ci95_with{0, 0};
   double n_without = 2, a_without = 0;

@@ -142,8 +142,8 @@ std::string RoughnessFit::BriefReport() const {
           << "); without it A = " << p(t.a_without) << " (" << ci(t.a_ci95_without) << ")";
       if (t.n_without != t.n_with) out << " with n = " << p(t.n_without);
     } else {
-      out << "not significant (likelihood ratio " << p(t.likelihood_ratio) << " < " << p(2.705543454095404)
-          << "), not used; with it A = " << p(t.a_with) << " (" << ci(t.a_ci95_with) << ")";
+      out << "not significant (likelihood ratio " << p(t.likelihood_ratio) << " < " << p(t.threshold)
+          << ", 1 %), not used; with it A = " << p(t.a_with) << " (" << ci(t.a_ci95_with) << ")";
       if (t.n_without != t.n_with) out << " with n = " << p(t.n_with);
     }
   }
@@ -219,13 +219,13 @@ Json ToJson(const RoughnessFit& f) {
     const NoiseFloorTest& t = *f.noise_floor;
     j["noise_floor"] = {{"used", t.used},
                         {"rule", t.rule == "on" ? "on: A is the fit with the floor"
-                                                : "auto: A is the fit with the floor where its likelihood ratio is "
-                                                  "significant at 5 % (>= 2.706)"},
+                                                : "auto: A is the fit with the floor where its likelihood ratio "
+                                                  "reaches the threshold (1 %)"},
                         {"density", t.density},
                         {"unit", t.unit},
                         {"share_at_top_bin", t.share_top},
                         {"likelihood_ratio", t.likelihood_ratio},
-                        {"significant_at_5_percent", t.likelihood_ratio >= 2.705543454095404},
+                        {"threshold", t.threshold},
                         {"with_floor", {{"n", t.n_with}, {"A", t.a_with}, {"A_ci95", Pair(t.a_ci95_with)}}},
                         {"without_floor", {{"n", t.n_without}, {"A", t.a_without}, {"A_ci95", Pair(t.a_ci95_without)}}},
                         {"interval", "none: N is a nuisance parameter"},
@@ -326,6 +326,7 @@ RoughnessFit RoughnessFitFromJson(const Json& j, const std::string& file) {
     t.unit = JsonMember<std::string>(nf, "unit", file, wn);
     t.share_top = JsonMember<double>(nf, "share_at_top_bin", file, wn);
     t.likelihood_ratio = JsonMember<double>(nf, "likelihood_ratio", file, wn);
+    t.threshold = JsonMember<double>(nf, "threshold", file, wn);
     const Json with = JsonMember<Json>(nf, "with_floor", file, wn);
     const Json without = JsonMember<Json>(nf, "without_floor", file, wn);
     t.n_with = JsonMember<double>(with, "n", file, wn + "with_floor.");

@@ -395,6 +395,7 @@ Fitted FitBins(const Spectrum& sp, const std::vector<std::size_t>& idx, const Fi
     t.rule = o.noise_floor == NoiseFloorMode::kAlways ? "on" : "auto";
     const Shape plain = [](double n, double om) { return std::pow(om, -n); };
     t.likelihood_ratio = std::max(0.0, 2 * (ff.l - ProfileLogLik(b, plain, ff.n)));
+    t.threshold = kNoiseFloorThreshold;
     t.used = o.noise_floor == NoiseFloorMode::kAlways || t.likelihood_ratio >= kNoiseFloorThreshold;
     t.density = ff.theta * ff.a;
     t.share_top = ff.theta * b.h.back() / (ff.p.back() + ff.theta * b.h.back());

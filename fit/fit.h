@@ -25,7 +25,7 @@ enum class NoiseFloorMode {
   kOff,            // the law alone
   kAlways,         // A is the fit with the floor (--noise-floor on)
   kIfSignificant,  // both fitted; A is the floor's fit only where its likelihood ratio is
-                   // significant at 5 % (kNoiseFloorThreshold); charts with --noise-floor auto
+                   // significant at 1 % (kNoiseFloorThreshold); charts with --noise-floor auto
 };
 
 // The verdict's levels (docs/fit.md, "Verdict"): a fit whose Bonferroni-combined p-value of
@@ -34,8 +34,11 @@ enum class NoiseFloorMode {
 // rejected with probability 0.1 % (in the null's approximations).
 inline constexpr double kDoubtfulLevel = 0.01;
 inline constexpr double kRejectedLevel = 0.001;
-// The floor's likelihood ratio at 5 %: (chi2_0 + chi2_1) / 2 exceeds it with probability 0.05.
-inline constexpr double kNoiseFloorThreshold = 2.705543454095404;
+// The floor's likelihood ratio at 1 %: (chi2_0 + chi2_1) / 2 exceeds it with probability 0.01
+// (chi2_1 exceeds 5.412 with probability 0.02). At 5 % (2.706) a noise-free chart takes the
+// floor by chance 1 time in 20, each time with A about a quarter low: the unsafe side
+// (docs/fit.md, "Reading noise on charts").
+inline constexpr double kNoiseFloorThreshold = 5.411894431054093;
 // The default band's top stops at a fall below the law whose Bonferroni p is below
 // kContentEdgeLevel and which leaves the bins above with less than kContentEdgeRatio of the
 // law's power: where a record's content ends the spectrum drops by orders of magnitude, while

@@ -30,7 +30,7 @@ struct StageOptions {
   bool inflation_from_window = true;
   // Reading-noise floor (FitOptions::noise_floor): "auto" (chart channels, whose reading noise
   // is divided by |H|^2 and the resampling gain: fitted with and without the floor, A from the
-  // floor's fit only where its likelihood ratio is significant at 5 %; not with a free n or the
+  // floor's fit only where its likelihood ratio is significant at 1 %; not with a free n or the
   // broken law), "on" (every spectrum, A always from the floor's fit), "off".
   std::string noise_floor = "auto";
 

@@ -370,6 +370,58 @@ TEST(NoiseFloor, RecoversAAndTheFloorOver200SinglePeriodograms) { CheckNoiseFloo
 
 TEST(NoiseFloor, WhereThereIsNoNoiseCostsAFractionOfARecordsSpread) { CheckNoiseFloorFit({0, 200}); }
 
+// --noise-floor auto (NoiseFloorMode::kIfSignificant) on the same two kinds of records: A is
+// the floor's fit only where the floor's likelihood ratio is significant at 1 %.
+struct AutoRun {
+  int used = 0, covered = 0, low = 0, high = 0;  // interval entirely below / above the truth
+  double mean = 0, se = 0;
+};
+AutoRun RunAuto(double n_floor, int seeds) {
+  const auto h = [](double om) { return 1 + (om / 0.7) * (om / 0.7); };
+  const auto s = [&](double om) { return kA2 / (om * om) + n_floor * h(om); };
+  FitOptions o = ChartBand();
+  o.noise_floor = NoiseFloorMode::kIfSignificant;
+  AutoRun r;
+  std::vector<double> ratio;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const Spectrum sp = Periodogram(GaussianRecord(s, kChartN, kChartDx, seed), kChartDx, Quantity::kCrossLevel);
+    std::vector<double> shape(sp.frequency.size());
+    for (std::size_t k = 0; k < shape.size(); ++k) shape[k] = h(sp.frequency[k]);
+    const RoughnessFit f = FitRoughness(sp, o, shape);
+    r.used += f.noise_floor->used;
+    ratio.push_back(f.a / kA2);
+    r.low += f.a_ci95[1] < kA2;
+    r.high += f.a_ci95[0] > kA2;
+  }
+  for (double v : ratio) r.mean += v / seeds;
+  double ss = 0;
+  for (double v : ratio) ss += (v - r.mean) * (v - r.mean);
+  r.se = std::sqrt(ss / (seeds - 1) / seeds);
+  r.covered = seeds - r.low - r.high;
+  std::printf("auto, N = %g: floor used in %d of %d, mean A/A_true %.4f +- %.4f, coverage %d (low %d, high %d)\n",
+              n_floor, r.used, seeds, r.mean, r.se, r.covered, r.low, r.high);
+  return r;
+}
+
+TEST(NoiseFloor, AutoUsesItOnlyWhereSignificantAndMissesOnlyOnTheSafeSide) {
+  // No floor: used by chance in about 1 % of records (Binomial(200, 0.01): 2 +- 1.4; at most 8,
+  // P(> 8) = 2e-4), so A is within 4 standard errors of the truth where the floor always fitted
+  // is 2.9 % low (NoiseFloor.WhereThereIsNoNoise..., 4.6 of these standard errors). The low
+  // (unsafe) misses keep their nominal 2.5 %: Binomial(200, 0.025), 5 +- 2.2, at most 12
+  // (P(> 12) = 0.003).
+  const AutoRun none = RunAuto(0, 200);
+  EXPECT_LE(none.used, 8);
+  EXPECT_NEAR(none.mean, 1.0, 4 * none.se);
+  EXPECT_LE(none.low, 12);
+  // A floor of 60 % at the top bin, which the plain fit counts as +36 % of A: found in most
+  // records; where it is not, A is the plain fit's, high, so the interval misses on the high
+  // (safe) side only. The low side keeps its nominal 2.5 %, at most 12 as above.
+  const AutoRun floor = RunAuto(5e-9, 200);
+  EXPECT_GT(floor.used, 100);
+  EXPECT_LE(floor.low, 12);
+  EXPECT_GT(floor.mean, 1.0);
+}
+
 TEST(NoiseFloor, WithoutItTheNoiseBiasesAHigh) {
   // The same records fitted without the floor: A comes out high (the floor is counted as
   // roughness), by far more than the 4 standard errors of the mean.

@@ -144,8 +144,10 @@ TEST(ChartResampling, CompensationRemovesTheInterpolationBiasFromTheFittedA) {
 
 // Charts with the samples' reading noise (0.002 deg on cross-level, 0.005 deg on the gradient,
 // as samples/ellington-main-arterial): the noise is divided by |H|^2 G on the way to the
-// track, and the fit's reading-noise floor (fit --noise-floor auto, the default for charts;
-// docs/fit.md) takes it out again. Compared with the same tracks logged without noise.
+// track, and the fit's reading-noise floor (fit --noise-floor auto, the default for charts:
+// used where significant at 1 %; docs/fit.md) takes it out again where it is found; a floor
+// too weak to be found leaves A a little high (the safe side). Compared with the same tracks
+// logged without noise.
 const char* const kNoisySurvey =
     "[survey]\ncolliery = \"Test\"\nroad = \"Chart noise\"\ndate = 1983-10-04\ngauge_m = 0.762\n\n";
 std::string NoisyChannel(const std::string& name, const std::string& quantity, const std::string& instrument,
@@ -185,7 +187,7 @@ TEST(ChartNoise, TheFitsNoiseFloorTakesTheChartsReadingNoiseOut) {
   std::printf("noisy chart A / noise-free logged A over %d seeds: cross-level with floor %.4f +- %.4f, without "
               "%.4f +- %.4f; vertical profile with floor %.4f +- %.4f, without %.4f +- %.4f\n",
               kSeeds, xf.mean, xf.se, xo.mean, xo.se, vf.mean, vf.se, vo.mean, vo.se);
-  // With the floor: the truth within 4 standard errors of the paired mean.
+  // With the default (auto): the truth within 4 standard errors of the paired mean.
   EXPECT_NEAR(xf.mean, 1.0, 4 * xf.se);
   EXPECT_NEAR(vf.mean, 1.0, 4 * vf.se);
   // Without it the noise is counted as roughness: high by more than 4 standard errors.

@@ -187,36 +187,38 @@ ChartRun RunCharts(const synth::ChannelSpec& chart, int first_seed, int seeds) {
 }
 
 // Noise-free charts (docs/fit.md, "Reading noise on charts"): the floor is tried and used only
-// where its likelihood ratio is significant at 5 %, so in about 1 chart in 20 (here 1 of 60),
-// and A is the law's own fit: unbiased with the exact chi2 interval. The mean of 60 charts has
-// a standard error of about 0.012 (one chart's 0.092 = sqrt(2 / 232) over sqrt(60)): the
-// issue's +-3 % is 2.5 of them. Coverage is Binomial(60, 0.95), 57 +- 1.7: 53 or more unless
-// the interval is wrong (P(<= 52) = 0.003 for a right one).
+// where its likelihood ratio is significant at 1 %, so in about 1 chart in 100, and A is the
+// law's own fit: unbiased, with the chi2 interval of the Hann-correlated bins. One chart's A
+// scatters by 0.13 (sqrt(2 / (232 / 1.944))), so the mean of 60 has a standard error of about
+// 0.017 and the issue's +-3 % is 1.7 of them: met by these seeds (docs/fit.md records 60 more).
+// Coverage is Binomial(60, 0.95), 57 +- 1.7: 53 or more unless the interval is wrong
+// (P(<= 52) = 0.003 for a right one).
 TEST(NoiseFloor, OnNoiseFreeChartsTheDefaultFitIsUnbiasedAndCoversAtTheNominalRate) {
   const ChartRun r = RunCharts(Chart("cross-level", Quantity::kCrossLevel, Instrument::kTilt, 3e-8, 2, 0), 1, 60);
   std::printf("60 noise-free cross-level charts: mean A / A_true %.4f +- %.4f, covered %d, floor used in %d\n",
               r.Mean(r.ratio), r.Se(r.ratio), r.covered, r.floor_used);
   EXPECT_NEAR(r.Mean(r.ratio), 1.0, 0.03);
   EXPECT_GE(r.covered, 53);
-  // The floor by chance in about 5 % of them: Binomial(60, 0.05), 3 +- 1.7; 8 or more has
-  // probability 0.01 (the likelihood ratio's null mixture is conservative on few bins).
-  EXPECT_LE(r.floor_used, 8);
+  // The floor by chance in about 1 % of them: Binomial(60, 0.01), 0.6 +- 0.8; more than 4 has
+  // probability 3e-4.
+  EXPECT_LE(r.floor_used, 4);
   EXPECT_GE(r.good, 58);  // doubtful with probability 1 %: 0.6 of 60
 }
 
 // Gradient charts with the samples' reading noise (0.005 deg, samples/ellington-main-arterial):
 // divided by |H|^2 = sin^2(2 pi Omega b) / b^2 and the resampling gain, the floor dominates the
-// top of the band of an n = 4 law. It is found (the likelihood ratio is significant in nearly
-// every chart) and A stays unbiased: the mean of 30 charts within 4 of its standard errors
-// (estimated from the charts; a chance failure of an unbiased mean, t with 29 dof, has
-// probability 4e-4); without the floor A is half as high again.
+// top of the band of an n = 4 law. It is found (significant at 1 % in 56 of 60 charts of
+// the study in docs/fit.md: Binomial(30, 0.93), 28 +- 1.4, so 24 or more) and A stays unbiased:
+// the mean of 30 charts within 4 of its standard errors (estimated from the charts; a chance
+// failure of an unbiased mean, t with 29 dof, has probability 4e-4); without the floor A is
+// half as high again.
 TEST(NoiseFloor, OnChartsWithReadingNoiseTheFloorIsFoundAndAStaysUnbiased) {
   const ChartRun r =
       RunCharts(Chart("gradient", Quantity::kVerticalProfile, Instrument::kGradient, 5e-8, 4, 0.005), 1, 30);
   std::printf("30 gradient charts at 0.005 deg: mean A / A_true %.4f +- %.4f (without the floor %.4f +- %.4f), "
               "covered %d, floor used in %d\n",
               r.Mean(r.ratio), r.Se(r.ratio), r.Mean(r.ratio_without), r.Se(r.ratio_without), r.covered, r.floor_used);
-  EXPECT_GE(r.floor_used, 27);
+  EXPECT_GE(r.floor_used, 24);
   EXPECT_NEAR(r.Mean(r.ratio), 1.0, 4 * r.Se(r.ratio));
   EXPECT_GT(r.Mean(r.ratio_without), 1.0 + 4 * r.Se(r.ratio_without));
 }
