@@ -95,6 +95,33 @@ TEST_F(FitCommand, WritesFitsWithAnEstimatedLateralEntryAndTheSameBytesTwice) {
   EXPECT_EQ(Slurp(root_ / "out/fits.json"), first);
 }
 
+// The text output is for people: about 4 significant digits (counts such as bins and dof are
+// whole numbers), the verdict, and the references in words; residuals.csv has a row per bin.
+TEST_F(FitCommand, PrintsNumbersRoundedForPeopleAndWritesTheResiduals) {
+  const CommandRun r = Trackride("fit " + in_.string() + " --out " + (root_ / "out").string(), root_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string out = Slurp(root_ / "stdout.txt");
+  EXPECT_NE(out.find("n = 2 (fixed); fit good"), std::string::npos) << out;
+  EXPECT_NE(out.find(" x Mine track, cross-level, newly laid (thesis, n = 2)"), std::string::npos) << out;
+  std::istringstream words(out);
+  for (std::string w; words >> w;) {
+    const auto start = w.find_first_of("0123456789");
+    if (start == std::string::npos) continue;
+    std::string number = w.substr(start, w.find_first_not_of("0123456789.e-", start) - start);
+    if (number.find('.') == std::string::npos && number.find('e') == std::string::npos) continue;  // a count
+    std::string mantissa = number.substr(0, number.find('e'));
+    std::erase(mantissa, '.');
+    mantissa.erase(0, mantissa.find_first_not_of('0'));
+    EXPECT_LE(mantissa.size(), 4u) << number << " in: " << out;
+  }
+  const FitsArtefact a = ReadFitsArtefact(root_ / "out/fits.json");
+  std::ifstream csv(root_ / "out/residuals.csv");
+  std::string line;
+  int rows = -1;  // the header
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, a.fits[0].bins);  // the lateral estimate has no bins of its own
+}
+
 TEST_F(FitCommand, ExitsTwoNamingTheOptionForAnExponentOutsideTwoToFour) {
   const CommandRun r = Trackride("fit " + in_.string() + " --out " + (root_ / "out").string() + " --n 5", root_);
   EXPECT_EQ(r.code, 2);

@@ -155,5 +155,19 @@ TEST(RoughnessShape, BrokenLawIsContinuousAtTheBreak) {
   EXPECT_DOUBLE_EQ(RoughnessShape(RoughnessLaw::kBroken, 2, 0.2, 0.4), 0.04 / std::pow(0.4, 4));
 }
 
+TEST(RoundForPeople, KeepsAboutFourSignificantDigitsAndDropsTrailingZeros) {
+  EXPECT_EQ(RoundForPeople(0.9), "0.9");
+  EXPECT_EQ(RoundForPeople(2), "2");
+  EXPECT_EQ(RoundForPeople(1.3888888), "1.389");
+  EXPECT_EQ(RoundForPeople(0.010850694), "0.01085");
+  EXPECT_EQ(RoundForPeople(236), "236");
+  EXPECT_EQ(RoundForPeople(18136.4), "18136");
+  EXPECT_EQ(RoundForPeople(3.0000000000000004e-8), "3e-8");
+  EXPECT_EQ(RoundForPeople(3.14159e-8), "3.142e-8");
+  EXPECT_EQ(RoundForPeople(-4.5e-98), "-4.5e-98");
+  EXPECT_EQ(RoundForPeople(1e6), "1e6");
+  EXPECT_EQ(RoundForPeople(0), "0");
+}
+
 }  // namespace
 }  // namespace trackride

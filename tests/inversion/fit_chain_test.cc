@@ -102,6 +102,30 @@ TEST(DefaultBand, StopsWhereABandLimitedRecordsContentEnds) {
   }
 }
 
+// The study docs/fit.md records: three seeds of each instrument and fraction.
+TEST(DefaultBandStudy, DISABLED_ThreeSeedsOfEach) {
+  for (Instrument inst : {Instrument::kGradient, Instrument::kAxleAccelerometer, Instrument::kTilt}) {
+    const bool tilt = inst == Instrument::kTilt;
+    for (double fraction : {0.3, 0.6, 0.95}) {
+      for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        const double a = tilt ? 1e-7 : 5e-8;
+        const Channel ch = LoggedChannel(inst, tilt ? Quantity::kCrossLevel : Quantity::kVerticalProfile, a,
+                                         tilt ? 2 : 4, fraction * 5.0, 2000, 0.1, seed);
+        fit::StageOptions o;
+        o.estimate_lateral = false;
+        const RoughnessFit f = FitChannels({ch}, kSurvey, o).fits[0];
+        o.base.band_cpm = std::array<double, 2>{0.03, 5.0};
+        const RoughnessFit g = FitChannels({ch}, kSurvey, o).fits[0];
+        std::printf("%s, content to %.2f of Nyquist, seed %d: default band to %.4g cycles/m, A / A_true %.4f (%s); "
+                    "to the Nyquist frequency %.4f (%s, p %.3g)\n",
+                    ch.name.c_str(), fraction, static_cast<int>(seed), f.band_cpm[1], f.a / a,
+                    std::string(FitQualityName(f.quality)).c_str(), g.a / a,
+                    std::string(FitQualityName(g.quality)).c_str(), g.goodness.verdict_p_value);
+      }
+    }
+  }
+}
+
 // A tilt record whose manifest gives the wrong half base (1.0 m where the vehicle's is 1.25 m):
 // the instrument's zeros are masked in the wrong places and the bins near the true zeros are
 // divided by the wrong |H|^2. The fit is rejected and the reasons name half_base_m.
@@ -148,8 +172,8 @@ fs::path TempDir(const std::string& name) {
 }
 
 struct ChartRun {
-  std::vector<double> ratio, ratio_without;
-  int covered = 0, floor_used = 0, good = 0;
+  std::vector<double> ratio, ratio_without, ratio_with;
+  int covered = 0, floor_used = 0, good = 0, lowered = 0;  // lowered: the floor's fit 0.1 % or more below the plain one
   double Mean(const std::vector<double>& x) const {
     double m = 0;
     for (double v : x) m += v / static_cast<double>(x.size());
@@ -179,6 +203,8 @@ ChartRun RunCharts(const synth::ChannelSpec& chart, int first_seed, int seeds) {
     const double truth = chart.law.a;
     run.ratio.push_back(f.a / truth);
     run.ratio_without.push_back(f.noise_floor->a_without / truth);
+    run.ratio_with.push_back(f.noise_floor->a_with / truth);
+    run.lowered += f.noise_floor->a_with < f.noise_floor->a_without * (1 - 1e-3);
     run.covered += f.a_ci95[0] <= truth && truth <= f.a_ci95[1];
     run.floor_used += f.noise_floor->used;
     run.good += f.quality == FitQuality::kGood;
@@ -267,10 +293,11 @@ TEST(NoiseFloorStudy, DISABLED_SixtyChartsOfEachKind) {
           kind == 0 ? Chart("cross-level", Quantity::kCrossLevel, Instrument::kTilt, 3e-8, 2, 0.002 * noise)
                     : Chart("gradient", Quantity::kVerticalProfile, Instrument::kGradient, 5e-8, 4, 0.005 * noise);
       const ChartRun r = RunCharts(c, 1001, 60);
-      std::printf("%s, reading noise %s: mean A / A_true %.4f +- %.4f (without the floor %.4f +- %.4f), covered %d "
-                  "of 60, floor used in %d, good %d\n",
+      std::printf("%s, reading noise %s: mean A / A_true %.4f +- %.4f (without the floor %.4f +- %.4f, always with it "
+                  "%.4f +- %.4f, below the plain fit in %d), covered %d of 60, floor used in %d, good %d\n",
                   c.name.c_str(), noise > 0 ? "as the samples" : "none", r.Mean(r.ratio), r.Se(r.ratio),
-                  r.Mean(r.ratio_without), r.Se(r.ratio_without), r.covered, r.floor_used, r.good);
+                  r.Mean(r.ratio_without), r.Se(r.ratio_without), r.Mean(r.ratio_with), r.Se(r.ratio_with), r.lowered,
+                  r.covered, r.floor_used, r.good);
     }
   }
 }
