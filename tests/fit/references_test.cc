@@ -169,10 +169,10 @@ TEST(Plausibility, AFitBetweenTheReferencesIsPlausibleWithItsBandRatios) {
 }
 
 TEST(Plausibility, ATiltChartInDegreesDeclaredAsMradIsImplausibleAndTheSlipIsNamed) {
-  // The case: A = 3.3e-10 (the newly laid track's 3e-8 over 17.45^2 = 304.6 would be
-  // 9.8e-11; the chart's own 1e-7 / 304.6 = 3.3e-10). The smoothest cross-level reference over
-  // the chart's bins is BR jointed track (n = 3: 7e-9 / Omega^3), about 0.45 of the newly laid
-  // one: 3.3e-10 is 1/20 of it, beyond the factor 10.
+  // A cross-level chart in degrees declared as mrad: A = 3.3e-10 (a track of 1e-7 over
+  // 17.45^2 = 304.6). The smoothest cross-level reference over the chart's bins is BR jointed
+  // track (n = 3: 7e-9 / Omega^3), about 0.42 of the newly laid one (3e-8): 3.3e-10 is 1/38 of
+  // it, beyond the factor 10.
   RoughnessFit f = CrossLevelFit(3.3e-10);
   AssessPlausibility(f, ChartBins(), Shipped(), Instrument::kTilt);
   EXPECT_FALSE(f.plausible);

@@ -93,7 +93,7 @@ TEST(VerdictStudy, DISABLED_FalseAlarmRatesOnRecordsThatFollowTheLaw) {
 // single Hann segments and 300 Welch records of 50 segments (2300 records, seeds apart from
 // the study's): doubtful or worse ~ Binomial(2300, 0.01), 23 +- 4.8, so 8 .. 40 (-3.1 / +3.6 sd;
 // the lower bound shows the verdict does respond at its level, P(<= 7) = 2e-4); rejected at most
-// 1 % of the records (the bound; 2.3 expected, P(> 23) < 1e-12 at the design rate, so it
+// 1 % of the records (the required bound; 2.3 expected, P(> 23) < 1e-12 at the design rate, so it
 // fails for a rate above about 0.6 %).
 TEST(Verdict, FalseAlarmsOnRecordsThatFollowTheLawAreAtTheDesignRate) {
   Counts all;

@@ -197,7 +197,7 @@ std::string Csv(const Points& p) {
   return csv;
 }
 
-// The false alarm: points exactly on the default grid (the median spacing) are passed
+// A false alarm no more: points exactly on the default grid (the median spacing) are passed
 // exactly (G = 1), so nothing is compensated and nothing can overshoot: no note. Jittered
 // points with the default grid: twice the median spacing, where compensation is exact, so no
 // note either; the same points on a grid of their own spacing do overshoot, and the note says

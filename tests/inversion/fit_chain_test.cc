@@ -216,7 +216,7 @@ ChartRun RunCharts(const synth::ChannelSpec& chart, int first_seed, int seeds) {
 // where its likelihood ratio is significant at 1 %, so in about 1 chart in 100, and A is the
 // law's own fit: unbiased, with the chi2 interval of the Hann-correlated bins. One chart's A
 // scatters by 0.13 (sqrt(2 / (232 / 1.944))), so the mean of 60 has a standard error of about
-// 0.017 and the issue's +-3 % is 1.7 of them: met by these seeds (docs/fit.md records 60 more).
+// 0.017 and the required +-3 % is 1.7 of them: met by these seeds (docs/fit.md records 60 more).
 // Coverage is Binomial(60, 0.95), 57 +- 1.7: 53 or more unless the interval is wrong
 // (P(<= 52) = 0.003 for a right one).
 TEST(NoiseFloor, OnNoiseFreeChartsTheDefaultFitIsUnbiasedAndCoversAtTheNominalRate) {
@@ -249,7 +249,7 @@ TEST(NoiseFloor, OnChartsWithReadingNoiseTheFloorIsFoundAndAStaysUnbiased) {
   EXPECT_GT(r.Mean(r.ratio_without), 1.0 + 4 * r.Se(r.ratio_without));
 }
 
-// The unit slip: a cross-level chart digitised in degrees, declared as mrad in
+// The usual unit slip: a cross-level chart digitised in degrees, declared as mrad in
 // survey.toml. Every reading is taken 17.45 times too small, A 304.6 times: the fit is
 // implausibly smooth, and says which slip explains it (docs/fit.md, "Plausibility").
 TEST(Plausibility, ATiltChartInDegreesDeclaredAsMradIsCaught) {
