@@ -26,7 +26,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_package(Threads REQUIRED)
 
-# Stage libraries stand on core/ and never include one another; only app/ composes them.
+# Stage libraries stand on core/ and never include one another; only pipeline/ and app/ compose them.
 add_subdirectory(core)
 add_subdirectory(ingest)
 add_subdirectory(synth)
@@ -34,6 +34,8 @@ add_subdirectory(spectral)
 add_subdirectory(inversion)
 add_subdirectory(fit)
 add_subdirectory(vehicle_response)
+add_subdirectory(speeds)
+add_subdirectory(pipeline)
 add_subdirectory(app)
 
 if(TRACKRIDE_BUILD_TESTS)

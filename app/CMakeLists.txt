@@ -4,5 +4,6 @@ file(GLOB TRACKRIDE_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_executable(trackride main.cc cli.cc batch.cc ${TRACKRIDE_COMMAND_SOURCES})
 target_link_libraries(trackride PRIVATE trackride_core trackride_ingest trackride_synth
                                         trackride_spectral trackride_inversion trackride_fit
-                                        trackride_vehicle_response Boost::program_options)
+                                        trackride_vehicle_response trackride_speeds trackride_pipeline
+                                        Boost::program_options)
 trackride_target_defaults(trackride)

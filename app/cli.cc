@@ -1,6 +1,8 @@
 #include "app/cli.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <iostream>
 #include <sstream>
 
@@ -71,6 +73,22 @@ int RunGuarded(std::string_view command, const std::function<int()>& body) {
     std::cerr << prefix << "internal error (please report): " << e.what() << '\n';
     return static_cast<int>(ExitCode::kInternal);
   }
+}
+
+std::array<double, 2> ParseNumberPair(const std::string& option, const std::string& text) {
+  const auto comma = text.find(',');
+  std::array<double, 2> v{};
+  const auto parse = [&](std::string_view s, double& out) {
+    while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+    while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+    return ec == std::errc() && end == s.data() + s.size() && !s.empty() && std::isfinite(out);
+  };
+  if (comma == std::string::npos || !parse(std::string_view(text).substr(0, comma), v[0]) ||
+      !parse(std::string_view(text).substr(comma + 1), v[1])) {
+    throw OptionError(option, "expected two numbers LOW,HIGH; got \"" + text + "\"");
+  }
+  return v;
 }
 
 }  // namespace trackride::app

@@ -2,6 +2,7 @@
 // help text, mapping errors to exit codes). Subcommands only parse, call a library, write.
 #pragma once
 
+#include <array>
 #include <boost/program_options.hpp>
 #include <functional>
 #include <string>
@@ -51,5 +52,8 @@ struct CommandLine {
 // Runs a subcommand body and maps what it throws to the documented exit codes, printing
 // one line to stderr: UsageError and po::error -> 1, InputError -> 2, anything else -> 4.
 int RunGuarded(std::string_view command, const std::function<int()>& body);
+
+// "LOW,HIGH" -> {LOW, HIGH}; OptionError naming `option` otherwise.
+std::array<double, 2> ParseNumberPair(const std::string& option, const std::string& text);
 
 }  // namespace trackride::app

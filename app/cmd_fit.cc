@@ -12,23 +12,6 @@
 namespace trackride::app {
 namespace {
 
-// "LO,HI" -> {LO, HI}; OptionError naming `option` otherwise.
-std::array<double, 2> ParsePair(const std::string& option, const std::string& text) {
-  const auto comma = text.find(',');
-  std::array<double, 2> v{};
-  const auto parse = [&](std::string_view s, double& out) {
-    while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
-    while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
-    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
-    return ec == std::errc() && end == s.data() + s.size() && !s.empty();
-  };
-  if (comma == std::string::npos || !parse(std::string_view(text).substr(0, comma), v[0]) ||
-      !parse(std::string_view(text).substr(comma + 1), v[1])) {
-    throw OptionError(option, "expected two numbers LOW,HIGH; got \"" + text + "\"");
-  }
-  return v;
-}
-
 int RunFit(const std::vector<std::string>& args) {
   return RunGuarded("fit", [&] {
     CommandLine cl("fit", "INVERT_DIR --out DIR [options]",
@@ -74,9 +57,9 @@ int RunFit(const std::vector<std::string>& args) {
 
     fit::StageOptions o;
     const auto& v = cl.values;
-    if (v.count("band-cpm")) o.base.band_cpm = ParsePair("--band-cpm", v["band-cpm"].as<std::string>());
+    if (v.count("band-cpm")) o.base.band_cpm = ParseNumberPair("--band-cpm", v["band-cpm"].as<std::string>());
     o.n_rule = v["n"].as<std::string>();
-    const auto range = ParsePair("--n-range", v["n-range"].as<std::string>());
+    const auto range = ParseNumberPair("--n-range", v["n-range"].as<std::string>());
     o.base.n_min = range[0];
     o.base.n_max = range[1];
     const std::string law = v["law"].as<std::string>();

@@ -229,29 +229,36 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<doubl
   FlangeResponse r;
   r.dofs.resize(s.n(), static_cast<long>(freqs.size()));
   r.outputs.resize(static_cast<long>(s.outputs.size()), static_cast<long>(freqs.size()));
-  const Eigen::MatrixXd ggt = fc.g * fc.g.transpose();
   for (std::size_t k = 0; k < freqs.size(); ++k) {
     const double f = freqs[k], w = kTwoPi * f;
     const Eigen::VectorXcd t = Delays(s, w, v);
     FlangePoint pt;
     pt.freq_hz = f;
     pt.input_amplitude_m = std::sqrt(2 * alignment.TailVariance(f / v));  // eq 5.22-5.24
-    Eigen::VectorXcd hq;
+    // The flange adds dn = N(B) - K_gt on one wheelset: dn g g^T to A and dn g to the input's
+    // column of B, a rank-one change. With A0 the tread-only matrix, x0 = A0^-1 B0 t and
+    // y = A0^-1 g, Sherman-Morrison gives exactly
+    //   q(dn) = x0 + dn y (t_in - g.x0) / (1 + dn g.y),   t_in - g.q(dn) = (t_in - g.x0) / (1 + dn g.y),
+    // so each trial B costs a few complex operations instead of a factorisation.
+    Eigen::MatrixXcd a0(s.n(), s.n());
+    a0.real() = s.K - s.M * (w * w);
+    a0.imag() = l * w;
+    Eigen::MatrixXcd b0(s.n(), s.p());
+    b0.real() = s.D - s.E * (w * w);
+    b0.imag() = s.C * w;
+    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(a0);
+    if (!(lu.rcond() > kSingularRcond)) Singular(s, f);
+    const Eigen::VectorXcd x0 = lu.solve(b0 * t);
+    const Eigen::VectorXcd y = lu.solve(fc.g.cast<Complex>());
+    const Complex t_in = t(fc.input);
+    const Complex rel0 = t_in - fc.g.cast<Complex>().dot(x0);  // dot: g is real
+    const Complex gy = fc.g.cast<Complex>().dot(y);
+    auto dn_of = [&](double b) { return DescribingFunction(b, fc.kg_tread, fc.kg_flange, fc.clearance_m) - fc.kg_tread; };
     auto solve = [&](double b) {
-      const double dn = DescribingFunction(b, fc.kg_tread, fc.kg_flange, fc.clearance_m) - fc.kg_tread;
-      Eigen::MatrixXcd a(s.n(), s.n());
-      a.real() = s.K + dn * ggt - s.M * (w * w);
-      a.imag() = l * w;
-      Eigen::MatrixXd d = s.D;
-      d.col(fc.input) += dn * fc.g;
-      Eigen::MatrixXcd bm(s.n(), s.p());
-      bm.real() = d - s.E * (w * w);
-      bm.imag() = s.C * w;
-      const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(a);
-      if (!(lu.rcond() > kSingularRcond)) Singular(s, f);
-      hq = lu.solve(bm * t);
-      // Relative motion rail - wheelset per unit input (eq 5.27): T_i - g.H.
-      return std::abs(t(fc.input) - fc.g.cast<Complex>().dot(hq));
+      const Complex denom = 1.0 + dn_of(b) * gy;
+      // A(B) singular where 1 + dn g.y vanishes: the response is unbounded there.
+      if (!(std::abs(denom) > 1e-12)) Singular(s, f);
+      return std::abs(rel0 / denom);  // eq 5.27: |T_i - g.H|
     };
     const double ba = pt.input_amplitude_m;
     auto residual = [&](double b) { return b - ba * solve(b); };
@@ -276,7 +283,7 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<doubl
     } else {
       boost::uintmax_t iters = static_cast<boost::uintmax_t>(o.max_iterations);
       const double flo = residual(lo);
-      auto tol = [&](double x, double y) { return std::abs(x - y) <= o.tolerance * std::max(std::abs(x), std::abs(y)); };
+      auto tol = [&](double p, double q) { return std::abs(p - q) <= o.tolerance * std::max(std::abs(p), std::abs(q)); };
       const auto root = boost::math::tools::toms748_solve(residual, lo, hi, flo, fhi, tol, iters);
       if (static_cast<int>(iters) >= o.max_iterations) {
         throw InputError(InputLocation{.field = "--input"},
@@ -287,7 +294,9 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<doubl
       pt.iterations = static_cast<int>(iters) + grow;
     }
     pt.amplitude_m = b;
-    pt.residual_m = std::abs(residual(b));  // also leaves hq at the solution
+    pt.residual_m = std::abs(residual(b));
+    const double dn = dn_of(b);
+    const Eigen::VectorXcd hq = x0 + (dn * rel0 / (1.0 + dn * gy)) * y;
     pt.stiffness_n_per_m = DescribingFunction(b, fc.kg_tread, fc.kg_flange, fc.clearance_m);
     pt.contact = b > fc.clearance_m;
     if (!(pt.residual_m <= 1e-6 * std::max(ba, 1e-12))) {

@@ -17,6 +17,12 @@ InputSpectrum InputSpectrum::PowerLaw(std::string quantity, double a, double n) 
   return s;
 }
 
+InputSpectrum InputSpectrum::Broken(std::string quantity, double a, double break_cpm) {
+  InputSpectrum s = PowerLaw(std::move(quantity), a, 2);
+  s.break_cpm_ = break_cpm;
+  return s;
+}
+
 InputSpectrum InputSpectrum::Table(const Spectrum& sp, const std::string& path) {
   const InputLocation where{.file = path};
   if (sp.domain != "track") throw InputError(where, "expected a spectrum of domain \"track\" (trackride invert or fit output), got \"" + sp.domain + "\"");
@@ -39,6 +45,9 @@ InputSpectrum InputSpectrum::Table(const Spectrum& sp, const std::string& path) 
 
 std::optional<double> InputSpectrum::Spatial(double omega) const {
   if (!(omega > 0)) return std::nullopt;
+  if (is_broken()) {
+    return omega <= break_cpm_ ? a_ / (omega * omega) : a_ * break_cpm_ * break_cpm_ / std::pow(omega, 4);
+  }
   if (is_power_law()) return a_ / std::pow(omega, n_);
   if (omega < table_omega_.front() || omega > table_omega_.back()) return std::nullopt;
   const auto it = std::upper_bound(table_omega_.begin(), table_omega_.end(), omega);
@@ -59,6 +68,12 @@ double InputSpectrum::TailVariance(double omega) const {
   if (!is_power_law() || !(n_ > 1)) {
     throw OptionError("--input", "the describing-function amplitude (eq 5.22) needs a power law with n > 1");
   }
+  if (is_broken()) {
+    // Integral of eq 3.33 from omega: A (1/omega - 1/Omega_c) below the break, and the -4 branch
+    // A Omega_c^2 / (3 x^3) from max(omega, Omega_c).
+    const double c = break_cpm_, x = std::max(omega, c);
+    return (omega < c ? a_ * (1 / omega - 1 / c) : 0.0) + a_ * c * c / (3 * x * x * x);
+  }
   return a_ * std::pow(omega, 1 - n_) / (n_ - 1);
 }
 
@@ -66,6 +81,10 @@ std::string InputSpectrum::Describe() const {
   if (!is_power_law()) {
     return quantity_ + ": tabulated spectrum \"" + table_name_ + "\", " +
            FormatDouble(table_omega_.front()) + " to " + FormatDouble(table_omega_.back()) + " cycles/m";
+  }
+  if (is_broken()) {
+    return quantity_ + ": S(Omega) = " + FormatDouble(a_) + " / Omega^2 below Omega_c = " + FormatDouble(break_cpm_) +
+           " cycles/m, A Omega_c^2 / Omega^4 above (eq 3.33; A in m^2 cycles/m)";
   }
   return quantity_ + ": S(Omega) = " + FormatDouble(a_) + " / Omega^" + FormatDouble(n_) +
          " m^2/(cycles/m), Omega in cycles/m (A in m^2 (cycles/m)^" + FormatDouble(n_ - 1) + ")";

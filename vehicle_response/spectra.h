@@ -15,6 +15,9 @@ namespace trackride::vehicle_response {
 class InputSpectrum {
  public:
   static InputSpectrum PowerLaw(std::string quantity, double a, double n);
+  // The broken law of eq 3.33: A / Omega^2 up to Omega_c, A Omega_c^2 / Omega^4 above
+  // (A in m^2 cycles/m, Omega_c in cycles/m).
+  static InputSpectrum Broken(std::string quantity, double a, double break_cpm);
   // Throws InputError if the spectrum is not a track-domain density in cycles/m with at least
   // two unmasked bins of positive density.
   static InputSpectrum Table(const Spectrum& s, const std::string& display_path);
@@ -26,7 +29,9 @@ class InputSpectrum {
   // Integral of S from Omega to infinity [m^2]; power law with n > 1 only (eq 5.22).
   double TailVariance(double omega_cpm) const;
 
+  // An analytic law (power or broken), not a table.
   bool is_power_law() const { return table_omega_.empty(); }
+  bool is_broken() const { return break_cpm_ > 0; }
   double a() const { return a_; }
   double n() const { return n_; }
   const std::string& quantity() const { return quantity_; }
@@ -35,6 +40,7 @@ class InputSpectrum {
  private:
   std::string quantity_;
   double a_ = 0, n_ = 0;
+  double break_cpm_ = 0;  // > 0: the broken law (n_ = 2 below the break)
   std::vector<double> table_omega_, table_log_s_;
   std::string table_name_;
 };

@@ -1,0 +1,205 @@
+#include "core/toml_reader.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/artefact.h"
+
+namespace trackride {
+namespace {
+
+InputLocation At(const std::string& file, const toml::source_region& src, const std::string& field) {
+  return {.file = file,
+          .line = static_cast<std::int64_t>(src.begin.line),
+          .column = static_cast<int>(src.begin.column),
+          .field = field};
+}
+
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string Range(double lo, double hi) { return "[" + FormatDouble(lo) + ", " + FormatDouble(hi) + "]"; }
+
+}  // namespace
+
+std::optional<std::string> ClosestWord(const std::string& word, const std::vector<std::string>& allowed) {
+  std::optional<std::string> best;
+  std::size_t best_d = 0;
+  for (const std::string& a : allowed) {
+    const std::size_t d = EditDistance(word, a);
+    if (!best || d < best_d) {
+      best = a;
+      best_d = d;
+    }
+  }
+  if (!best || best_d == 0 || best_d > 3 || 3 * best_d > std::max(word.size(), best->size())) return std::nullopt;
+  return best;
+}
+
+toml::table ParseTomlFile(const std::filesystem::path& path, const std::string& display) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError({.file = display}, "expected a TOML file");
+  try {
+    return toml::parse_file(path.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(At(display, e.source(), ""), "expected valid TOML: " + std::string(e.description()));
+  }
+}
+
+TomlTable::TomlTable(const toml::table& table, std::string file, std::string prefix,
+                     std::initializer_list<const char*> allowed)
+    : table_(table), file_(std::move(file)), prefix_(std::move(prefix)) {
+  const std::vector<std::string> names(allowed.begin(), allowed.end());
+  for (const auto& [key, node] : table_) {
+    const std::string k(key.str());
+    if (std::find(names.begin(), names.end(), k) != names.end()) continue;
+    std::string problem = "unknown key";
+    if (const auto close = ClosestWord(k, names)) problem += "; did you mean \"" + *close + "\"?";
+    else {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      problem += "; expected one of " + list;
+    }
+    throw InputError(At(file_, key.source(), prefix_ + k), problem);
+  }
+}
+
+InputError TomlTable::Error(const std::string& key, const std::string& problem) const {
+  const toml::node* node = table_.get(key);
+  return InputError(At(file_, node ? node->source() : table_.source(), prefix_ + key), problem);
+}
+
+std::optional<std::string> TomlTable::OptionalString(const std::string& key) const {
+  const toml::node* node = Get(key);
+  if (node == nullptr) return std::nullopt;
+  const auto v = node->value<std::string>();
+  if (!v || v->empty()) throw Error(key, "expected a non-empty string");
+  return v;
+}
+
+std::string TomlTable::String(const std::string& key) const {
+  const auto v = OptionalString(key);
+  if (!v) throw Error(key, "expected this key (a string)");
+  return *v;
+}
+
+std::optional<bool> TomlTable::OptionalBool(const std::string& key) const {
+  const toml::node* node = Get(key);
+  if (node == nullptr) return std::nullopt;
+  if (!node->is_boolean()) throw Error(key, "expected true or false");
+  return node->as_boolean()->get();
+}
+
+bool TomlTable::Bool(const std::string& key) const {
+  const auto v = OptionalBool(key);
+  if (!v) throw Error(key, "expected this key (true or false)");
+  return *v;
+}
+
+std::optional<double> TomlTable::OptionalNumber(const std::string& key, double lo, double hi,
+                                                const std::string& what) const {
+  const toml::node* node = Get(key);
+  if (node == nullptr) return std::nullopt;
+  double v = 0;
+  if (const auto* i = node->as_integer()) {
+    // Integers beyond 2^53 have no exact double; none is a plausible value of any key here.
+    const std::int64_t x = i->get();
+    if (x > (std::int64_t{1} << 53) || x < -(std::int64_t{1} << 53)) {
+      throw Error(key, "expected " + what + " in " + Range(lo, hi) + ", got " + std::to_string(x));
+    }
+    v = static_cast<double>(x);
+  } else if (const auto* f = node->as_floating_point()) {
+    v = f->get();
+  } else {
+    throw Error(key, "expected a number (" + what + ")");
+  }
+  if (!std::isfinite(v) || v < lo || v > hi) {
+    throw Error(key, "expected " + what + " in " + Range(lo, hi) + ", got " + FormatDouble(v));
+  }
+  return v;
+}
+
+double TomlTable::Number(const std::string& key, double lo, double hi, const std::string& what) const {
+  const auto v = OptionalNumber(key, lo, hi, what);
+  if (!v) throw Error(key, "expected this key (" + what + ")");
+  return *v;
+}
+
+std::int64_t TomlTable::Integer(const std::string& key, std::int64_t lo, std::int64_t hi) const {
+  const toml::node* node = Get(key);
+  if (node == nullptr) throw Error(key, "expected this key (an integer)");
+  const auto* i = node->as_integer();
+  if (i == nullptr) throw Error(key, "expected an integer");
+  if (i->get() < lo || i->get() > hi) {
+    throw Error(key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                         std::to_string(i->get()));
+  }
+  return i->get();
+}
+
+std::vector<double> TomlTable::NumberList(const std::string& key, double lo, double hi,
+                                          const std::string& what) const {
+  const toml::node* node = Get(key);
+  if (node == nullptr) throw Error(key, "expected this key (a list of " + what + ")");
+  const toml::array* a = node->as_array();
+  if (a == nullptr || a->empty()) throw Error(key, "expected a non-empty list of " + what);
+  std::vector<double> out;
+  for (const toml::node& e : *a) {
+    double v = 0;
+    if (const auto* i = e.as_integer()) v = static_cast<double>(i->get());
+    else if (const auto* f = e.as_floating_point()) v = f->get();
+    else throw InputError(At(file_, e.source(), prefix_ + key), "expected numbers (" + what + ")");
+    if (!std::isfinite(v) || v < lo || v > hi) {
+      throw InputError(At(file_, e.source(), prefix_ + key),
+                       "expected " + what + " in " + Range(lo, hi) + ", got " + FormatDouble(v));
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::vector<std::string> TomlTable::StringList(const std::string& key) const {
+  const toml::node* node = Get(key);
+  if (node == nullptr) throw Error(key, "expected this key (a list of strings)");
+  const toml::array* a = node->as_array();
+  if (a == nullptr || a->empty()) throw Error(key, "expected a non-empty list of strings");
+  std::vector<std::string> out;
+  for (const toml::node& e : *a) {
+    const auto v = e.value<std::string>();
+    if (!v || v->empty()) throw InputError(At(file_, e.source(), prefix_ + key), "expected non-empty strings");
+    out.push_back(*v);
+  }
+  return out;
+}
+
+TomlTable TomlTable::Table(const std::string& key, std::initializer_list<const char*> allowed) const {
+  const toml::node* node = Get(key);
+  if (node == nullptr || !node->is_table()) throw Error(key, "expected a [" + prefix_ + key + "] table");
+  return TomlTable(*node->as_table(), file_, prefix_ + key + ".", allowed);
+}
+
+std::vector<const toml::table*> TomlTable::Tables(const std::string& key, bool required) const {
+  const toml::node* node = Get(key);
+  if (node == nullptr) {
+    if (required) throw Error(key, "expected at least one [[" + prefix_ + key + "]] table");
+    return {};
+  }
+  if (!node->is_array_of_tables()) throw Error(key, "expected [[" + prefix_ + key + "]] tables");
+  std::vector<const toml::table*> out;
+  for (const toml::node& e : *node->as_array()) out.push_back(e.as_table());
+  return out;
+}
+
+}  // namespace trackride

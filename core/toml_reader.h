@@ -1,0 +1,65 @@
+// Reading trackride's TOML data files (criteria, vehicle classes) with located errors: every
+// problem is one InputError naming the file, line, column and the key's full name, and a key
+// that is not allowed is named as unknown (with the closest allowed key) before any missing
+// key is reported.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "core/error.h"
+
+namespace trackride {
+
+// Parses a whole TOML file. Throws InputError (file, line, column) if it cannot be read or
+// is not TOML. `display` is the path used in messages.
+toml::table ParseTomlFile(const std::filesystem::path& path, const std::string& display);
+
+class TomlTable {
+ public:
+  // `prefix` is prepended to key names in messages ("vehicle_class.", "occupant[2].").
+  // Throws for the first key of `table` not in `allowed`.
+  TomlTable(const toml::table& table, std::string file, std::string prefix,
+            std::initializer_list<const char*> allowed);
+
+  InputError Error(const std::string& key, const std::string& problem) const;
+  const toml::node* Get(const std::string& key) const { return table_.get(key); }
+  bool Has(const std::string& key) const { return table_.contains(key); }
+
+  std::string String(const std::string& key) const;  // required, non-empty
+  std::optional<std::string> OptionalString(const std::string& key) const;
+  bool Bool(const std::string& key) const;
+  std::optional<bool> OptionalBool(const std::string& key) const;
+  // A finite number (TOML integer or float) in [lo, hi]; `what` says what it is, with its unit.
+  double Number(const std::string& key, double lo, double hi, const std::string& what) const;
+  std::optional<double> OptionalNumber(const std::string& key, double lo, double hi,
+                                       const std::string& what) const;
+  // A TOML integer in [lo, hi] (never read through a double).
+  std::int64_t Integer(const std::string& key, std::int64_t lo, std::int64_t hi) const;
+  std::vector<double> NumberList(const std::string& key, double lo, double hi, const std::string& what) const;
+  std::vector<std::string> StringList(const std::string& key) const;
+  // A required sub-table, and an array of tables (empty if the key is absent and !required).
+  TomlTable Table(const std::string& key, std::initializer_list<const char*> allowed) const;
+  std::vector<const toml::table*> Tables(const std::string& key, bool required) const;
+
+  const std::string& file() const { return file_; }
+  const std::string& prefix() const { return prefix_; }
+  const toml::table& table() const { return table_; }
+
+ private:
+  const toml::table& table_;
+  std::string file_;
+  std::string prefix_;
+};
+
+// The allowed word closest to `word` by edit distance, if it is close enough to be a slip
+// (at most a third of its letters, and at most 3 edits). For "did you mean ..." messages.
+std::optional<std::string> ClosestWord(const std::string& word, const std::vector<std::string>& allowed);
+
+}  // namespace trackride

@@ -1,0 +1,80 @@
+#include "pipeline/vehicle_model.h"
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace trackride::pipeline {
+
+namespace vr = vehicle_response;
+
+// A(omega) this close to singular (LU's reciprocal condition estimate) gives transfer functions
+// with no correct digits; such a model is refused rather than its numbers printed.
+constexpr double kMinRcond = 1e-13;
+
+vr::InputSpectrum ToInputSpectrum(const speeds::TrackInput& t) {
+  const std::string q(QuantityName(t.quantity));
+  if (t.law == RoughnessLaw::kBroken) return vr::InputSpectrum::Broken(q, t.a, t.break_cpm.value_or(0));
+  return vr::InputSpectrum::PowerLaw(q, t.a, t.n);
+}
+
+VehicleResponseModel::VehicleResponseModel(vr::Vehicle v, const vr::BandOptions& bands)
+    : vehicle_(std::move(v)), system_(vr::Assemble(vehicle_)), grid_(vr::MakeBandGrid(bands)) {
+  const auto q = ParseQuantity(vehicle_.input_quantity);
+  if (!q) throw InputError({.file = vehicle_.file, .field = "input_quantity"}, "unknown quantity");
+  quantity_ = *q;
+  for (const vr::Band& b : grid_.bands) bands_.push_back({.nominal_hz = b.nominal_hz, .centre_hz = b.centre_hz});
+  for (const vr::OutputRow& o : system_.outputs) names_.push_back(o.name);
+  if (!system_.SpeedDependent() && system_.flanges.empty()) {
+    cache_.emplace(system_, grid_.freq_hz);
+    if (!(cache_->min_rcond() > kMinRcond)) {
+      throw InputError({.file = vehicle_.file, .field = "vehicle"},
+                       "the model's dynamic matrix is singular to working precision at a band frequency (rcond " +
+                           FormatDouble(cache_->min_rcond()) + "): its response cannot be trusted");
+    }
+  }
+}
+
+Eigen::MatrixXcd VehicleResponseModel::Transfer(double v, const vr::InputSpectrum& input) const {
+  if (!system_.flanges.empty()) return vr::SolveFlangeContact(system_, grid_.freq_hz, v, input).outputs;
+  std::lock_guard<std::mutex> lock(last_mutex_);
+  if (last_ && last_->first == v) return last_->second;
+  Eigen::MatrixXcd h;
+  if (cache_) {
+    h = cache_->Outputs(v);
+  } else {
+    const vr::ResponseCache at_speed(system_, grid_.freq_hz, v);
+    if (!(at_speed.min_rcond() > kMinRcond)) {
+      throw InputError({.file = vehicle_.file, .field = "vehicle"},
+                       "the model's dynamic matrix is singular to working precision at " + FormatDouble(v) +
+                           " m/s: its response cannot be trusted");
+    }
+    h = at_speed.Outputs(v);
+  }
+  last_ = {v, h};
+  return h;
+}
+
+std::vector<speeds::OutputRms> VehicleResponseModel::Evaluate(double v, const speeds::TrackInput& t) const {
+  if (t.quantity != quantity_) {
+    throw std::logic_error("vehicle " + vehicle_.name + " driven by the wrong quantity");
+  }
+  const vr::InputSpectrum input = ToInputSpectrum(t);
+  const vr::BandRmsResult r = vr::BandRms(system_, grid_, Transfer(v, input), input, v);
+  std::vector<speeds::OutputRms> out;
+  out.reserve(r.outputs.size());
+  for (const vr::OutputBands& o : r.outputs) {
+    speeds::OutputRms x{.band_rms = o.rms, .total_rms = o.total_rms};
+    for (double b : x.band_rms) {
+      if (!std::isfinite(b)) {
+        throw InputError({.file = vehicle_.file, .field = "--input"},
+                         "the response of \"" + o.name + "\" to " + input.Describe() + " at " + FormatDouble(v) +
+                             " m/s is not a finite number");
+      }
+    }
+    out.push_back(std::move(x));
+  }
+  return out;
+}
+
+}  // namespace trackride::pipeline

@@ -1,0 +1,355 @@
+#include "speeds/table.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "core/channel_io.h"
+#include "core/units.h"
+
+namespace trackride::speeds {
+namespace {
+
+constexpr char kSpeedsArtefact[] = "trackride.speeds";
+constexpr int kSpeedsFormatVersion = 1;
+
+double Kmh(double mph) { return MpsToKmh(MphToMps(mph)); }
+
+std::string Fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+Json SpeedJson(double mph) { return Json{{"mph", mph}, {"km_per_h", Kmh(mph)}}; }
+
+Json MarginJson(const Margin& m, CriterionKind k) {
+  Json j{{"margin", std::isfinite(m.margin) ? Json(m.margin) : Json(nullptr)}};
+  if (k == CriterionKind::kRide) {
+    j["band_hz"] = m.band_hz ? Json(*m.band_hz) : Json(nullptr);
+    j["rms_mps2"] = m.value;
+    j["limit_mps2"] = m.limit;
+  } else {
+    j["dominant_hz"] = m.freq_hz;
+    j[k == CriterionKind::kWheelClimb ? "q_over_p" : "delta_p_over_p"] = m.value;
+    j["limit"] = m.limit;
+  }
+  return j;
+}
+
+Json LimitJson(const SpeedLimit& s, CriterionKind k) {
+  Json j{{"below_min_speed", s.below_min}, {"at_max_speed", s.at_max}};
+  j["speed"] = s.below_min ? Json(nullptr) : SpeedJson(s.speed_mph);
+  j["at_limit"] = MarginJson(s.at_limit, k);
+  j["at_first_failure"] = s.at_failure ? MarginJson(*s.at_failure, k) : Json(nullptr);
+  Json w = Json::array();
+  for (const auto& p : s.passing_windows_mph) w.push_back({p[0], p[1]});
+  j["faster_passing_windows_mph"] = w;
+  return j;
+}
+
+std::string CriterionLabel(const Check& c) {
+  if (c.kind == CriterionKind::kRide) {
+    return "ride " + std::string(RideAxisName(c.axis)) + " " + c.exposure.label;
+  }
+  return c.kind == CriterionKind::kWheelClimb ? "wheel climb Q/P" : "wheel lift dP/P";
+}
+
+// What limits a check at its permissible speed: the band (ride) or frequency (wheels).
+std::string Where(const CheckResult& r) {
+  const SpeedLimit& s = r.conservative;
+  const Margin& m = s.at_failure ? *s.at_failure : s.at_limit;
+  if (r.check.kind == CriterionKind::kRide) return m.band_hz ? "band " + HumanNumber(*m.band_hz) + " Hz" : "";
+  return "all bands (dominant " + HumanNumber(m.freq_hz) + " Hz)";
+}
+
+std::string SpeedCell(const SpeedLimit& s) {
+  if (s.below_min) return "none";
+  return (s.at_max ? ">= " : "") + Fixed(s.speed_mph, 2);
+}
+
+std::string Join(const std::vector<std::string>& v, const std::string& sep) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : sep) + s;
+  return out;
+}
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string CsvNumber(std::optional<double> v) { return v ? FormatDouble(*v) : ""; }
+
+std::vector<std::string> RowFlags(const ClassResult& c, const CheckResult& k) {
+  std::vector<std::string> f = k.flags;
+  for (const std::string& x : c.flags) {
+    if ((x == "KINEMATIC" || x == "MISSING INPUT") && std::find(f.begin(), f.end(), x) == f.end()) f.insert(f.begin(), x);
+  }
+  if (k.conservative.at_max) f.push_back("AT SCAN MAX");
+  if (k.conservative.below_min) f.push_back("NOT PERMITTED");
+  if (!k.conservative.passing_windows_mph.empty()) f.push_back("FASTER WINDOW");
+  return f;
+}
+
+bool KinematicChecked(const ClassResult& c) {
+  for (const KinematicResult& k : c.kinematic) {
+    if (k.checked) return true;
+  }
+  return false;
+}
+
+std::string ClassSpeedText(const ClassResult& c) {
+  if (!c.permissible_mph) return "none";
+  return (c.at_max ? ">= " : "") + HumanSpeed(*c.permissible_mph);
+}
+
+std::string Governing(const ClassResult& c) {
+  if (c.checks.empty()) return "";
+  const CheckResult& k = c.checks[c.governing_check];
+  return CriterionLabel(k.check) + " at " + k.check.name + " (" + k.check.output + "), " + Where(k);
+}
+
+}  // namespace
+
+std::string HumanNumber(double v) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+std::string HumanSpeed(double mph) { return Fixed(mph, 2) + " mph (" + Fixed(Kmh(mph), 2) + " km/h)"; }
+
+std::string SpeedsJson(const SpeedsArtefact& a) {
+  Json inputs = Json::array();
+  for (const Roughness& r : a.inputs) {
+    const Quantity q = r.fitted.quantity;
+    Json upper = Json::array();
+    for (const TrackInput& t : r.upper) upper.push_back({{"A", t.a}, {"n", t.n}});
+    inputs.push_back({{"quantity", std::string(QuantityName(q))},
+                      {"law", std::string(RoughnessLawName(r.fitted.law))},
+                      {"A", r.fitted.a},
+                      {"A_unit", "m^2 (cycles/m)^" + FormatDouble(r.fitted.n - 1)},
+                      {"n", r.fitted.n},
+                      {"break_cpm", r.fitted.break_cpm ? Json(*r.fitted.break_cpm) : Json(nullptr)},
+                      {"conservative_inputs", upper},
+                      {"source", r.source},
+                      {"estimated", r.estimated},
+                      {"fit_quality", std::string(FitQualityName(r.quality))},
+                      {"fit_quality_reasons", r.quality_reasons},
+                      {"plausible", r.plausible}});
+  }
+  Json classes = Json::array();
+  for (const ClassResult& c : a.classes) {
+    Json checks = Json::array();
+    for (const CheckResult& k : c.checks) {
+      Json jc{{"name", k.check.name},
+              {"criterion", std::string(CriterionName(k.check.kind))},
+              {"model", std::string(ModelPlaneName(k.check.model))},
+              {"output", k.check.output}};
+      if (k.check.kind == CriterionKind::kRide) {
+        jc["role"] = std::string(RoleName(k.check.role));
+        jc["axis"] = std::string(RideAxisName(k.check.axis));
+        jc["exposure"] = k.check.exposure.label;
+      } else {
+        jc["force_mass_kg"] = k.check.force_mass_kg;
+        jc["wheel_load_n"] = k.check.wheel_load_n;
+      }
+      jc["input"] = k.input;
+      jc["permissible"] = LimitJson(k.conservative, k.check.kind);
+      jc["at_fitted_A"] = LimitJson(k.at_fitted, k.check.kind);
+      jc["flags"] = RowFlags(c, k);
+      if (!k.amax.empty()) {
+        Json rows = Json::array();
+        for (const auto& r : k.amax) {
+          rows.push_back({{"speed_mph", r.speed_mph}, {"speed_km_per_h", Kmh(r.speed_mph)}, {"A_max", r.a_max},
+                          {"band_hz", r.band_hz}});
+        }
+        jc["A_max"] = {{"unit", k.amax_unit}, {"rows", rows}};
+      }
+      checks.push_back(std::move(jc));
+    }
+    Json kin = Json::array();
+    for (const KinematicResult& k : c.kinematic) kin.push_back(k.ToJson());
+    Json jc{{"class", c.vehicle_class.ToJson()},
+            {"permissible", c.permissible_mph ? SpeedJson(*c.permissible_mph) : Json(nullptr)},
+            {"permissible_rule", "the lowest over the checks of each check's limit at the conservative end of the "
+                                 "roughness interval (A at its upper 95 % bound, and each end of n's interval where n was fitted)"},
+            {"at_max_speed", c.at_max},
+            {"at_fitted_A", c.checks.empty() || c.below_min || !c.gap.empty() ? Json(nullptr) : SpeedJson(c.at_fitted_mph.value_or(0))},
+            {"governing", c.checks.empty() ? Json(nullptr) : Json(Governing(c))},
+            {"flags", c.flags},
+            {"gap", c.gap.empty() ? Json(nullptr) : Json(c.gap)},
+            {"kinematic", kin},
+            {"checks", checks}};
+    classes.push_back(std::move(jc));
+  }
+  Json j{{"artefact", kSpeedsArtefact},
+         {"format_version", kSpeedsFormatVersion},
+         {"conventions",
+          {{"speed", "mph and km/h (1 mph = 0.44704 m/s)"},
+           {"roughness", "S(Omega) = A / Omega^n, Omega in cycles/m, one-sided; A in m^2 (cycles/m)^(n-1)"},
+           {"rms", "m/s^2 in base-10 one-third-octave bands, integrated over the band edges (eq 4.1)"},
+           {"margin", "limit / value at the speed named: >= 1 passes"}}},
+         {"survey", a.survey ? ToJson(*a.survey) : Json(nullptr)},
+         {"inputs", inputs},
+         {"bands", a.bands},
+         {"search", a.options.ToJson()},
+         {"criteria", a.criteria},
+         {"classes", classes},
+         {"warnings", a.warnings},
+         {"provenance", a.provenance}};
+  return j.dump(2) + "\n";
+}
+
+std::string SpeedsCsv(const SpeedsArtefact& a) {
+  std::string out =
+      "colliery,road,survey_date,class,check,output,criterion,axis,exposure,permissible_mph,permissible_kmh,"
+      "at_fitted_mph,at_fitted_kmh,governing,margin,class_permissible_mph,class_permissible_kmh,governs_class,flags,note\n";
+  const std::string colliery = a.survey ? a.survey->colliery : "";
+  const std::string road = a.survey ? a.survey->road : "";
+  const std::string date = a.survey ? a.survey->date : "";
+  for (const ClassResult& c : a.classes) {
+    const std::optional<double> cls = c.permissible_mph;
+    const auto speed = [&](const SpeedLimit& s) {
+      return c.gap.empty() && !s.below_min ? std::optional<double>(s.speed_mph) : std::nullopt;
+    };
+    if (c.checks.empty()) {
+      out += CsvField(colliery) + "," + CsvField(road) + "," + date + "," + CsvField(c.vehicle_class.name) +
+             ",,,,,,,,,,,,,,," + CsvField(Join(c.flags, ";")) + "," + CsvField(c.gap) + "\n";
+      continue;
+    }
+    for (std::size_t i = 0; i < c.checks.size(); ++i) {
+      const CheckResult& k = c.checks[i];
+      const bool ride = k.check.kind == CriterionKind::kRide;
+      const auto p = speed(k.conservative), f = speed(k.at_fitted);
+      std::string note = c.gap;
+      if (note.empty() && k.conservative.at_max) note = "no criterion fails up to the scan's end";
+      if (!k.conservative.passing_windows_mph.empty()) {
+        std::string w;
+        for (const auto& x : k.conservative.passing_windows_mph) {
+          w += (w.empty() ? "" : " ") + FormatDouble(x[0]) + "-" + FormatDouble(x[1]);
+        }
+        note += (note.empty() ? "" : "; ") + std::string("passes again at ") + w + " mph (not offered)";
+      }
+      out += CsvField(colliery) + "," + CsvField(road) + "," + date + "," + CsvField(c.vehicle_class.name) + "," +
+             CsvField(k.check.name) + "," + CsvField(k.check.output) + "," + std::string(CriterionName(k.check.kind)) +
+             "," + (ride ? std::string(RideAxisName(k.check.axis)) : "") + "," + (ride ? k.check.exposure.label : "") +
+             "," + CsvNumber(p) + "," + CsvNumber(p ? std::optional<double>(Kmh(*p)) : std::nullopt) + "," +
+             CsvNumber(f) + "," + CsvNumber(f ? std::optional<double>(Kmh(*f)) : std::nullopt) + "," +
+             CsvField(Where(k)) + "," +
+             CsvNumber(std::isfinite(k.conservative.at_limit.margin) ? std::optional<double>(k.conservative.at_limit.margin)
+                                                                    : std::nullopt) +
+             "," + CsvNumber(cls) + "," + CsvNumber(cls ? std::optional<double>(Kmh(*cls)) : std::nullopt) + "," +
+             (i == c.governing_check && c.gap.empty() ? "yes" : "no") + "," + CsvField(Join(RowFlags(c, k), ";")) +
+             "," + CsvField(note) + "\n";
+    }
+  }
+  return out;
+}
+
+std::string AmaxCsv(const SpeedsArtefact& a) {
+  std::string out = "class,check,output,axis,exposure,n,speed_mph,speed_kmh,A_max,A_unit,band_hz\n";
+  for (const ClassResult& c : a.classes) {
+    for (const CheckResult& k : c.checks) {
+      for (const auto& r : k.amax) {
+        out += CsvField(c.vehicle_class.name) + "," + CsvField(k.check.name) + "," + CsvField(k.check.output) + "," +
+               std::string(RideAxisName(k.check.axis)) + "," + k.check.exposure.label + "," +
+               FormatDouble(k.amax_n) +
+               "," + FormatDouble(r.speed_mph) + "," + FormatDouble(Kmh(r.speed_mph)) + "," + FormatDouble(r.a_max) +
+               "," + CsvField(k.amax_unit) + "," + FormatDouble(r.band_hz) + "\n";
+      }
+    }
+  }
+  return out;
+}
+
+std::string SpeedsMarkdown(const SpeedsArtefact& a) {
+  std::ostringstream out;
+  if (a.survey) {
+    out << "# Permissible speeds: " << a.survey->colliery << ", " << a.survey->road << "\n\n";
+    out << "Survey of " << a.survey->date << ", gauge " << HumanNumber(a.survey->gauge_m) << " m"
+        << (a.survey->bed.empty() ? "" : ", " + a.survey->bed + " bed") << ".\n\n";
+  } else {
+    out << "# Permissible speeds: design study\n\n";
+  }
+  out << "## Track inputs\n\n| quantity | A | n | conservative A (95 % upper) | fit | source |\n|---|---|---|---|---|---|\n";
+  for (const Roughness& r : a.inputs) {
+    const Quantity q = r.fitted.quantity;
+    std::string fit = std::string(FitQualityName(r.quality));
+    if (r.estimated) fit += ", ESTIMATED from " + r.estimated_from;
+    if (!r.plausible) fit += ", IMPLAUSIBLE";
+    out << "| " << QuantityName(q) << " | " << HumanNumber(r.fitted.a) << " m^2 (cycles/m)^" << HumanNumber(r.fitted.n - 1)
+        << " | " << HumanNumber(r.fitted.n) << " | " << HumanNumber(r.upper.front().a) << " | " << fit << " | "
+        << r.source << " |\n";
+  }
+  out << "\n## Permissible speed by class\n\n"
+      << "The permissible speed is the highest at which every criterion holds at every speed from "
+      << HumanNumber(a.options.min_speed_mph) << " mph up, at the conservative end of the roughness's 95 % interval; "
+      << "the speed at the fitted roughness is shown beside it.\n\n"
+      << "| class | permissible | at fitted A | governed by | flags |\n|---|---|---|---|---|\n";
+  for (const ClassResult& c : a.classes) {
+    out << "| " << c.vehicle_class.name << " | " << ClassSpeedText(c) << " | "
+        << (c.gap.empty() && c.at_fitted_mph ? HumanSpeed(*c.at_fitted_mph) : std::string("-")) << " | "
+        << (c.gap.empty() ? Governing(c) : c.gap) << " | " << Join(c.flags, ", ") << " |\n";
+  }
+  for (const ClassResult& c : a.classes) {
+    out << "\n### " << c.vehicle_class.name << "\n\n" << c.vehicle_class.description << " (" << c.vehicle_class.source
+        << "; " << c.vehicle_class.file << ").\n\n";
+    if (!c.checks.empty()) {
+      out << "| check | output | criterion | permissible [mph] | at fitted A [mph] | governing | margin | flags |\n"
+          << "|---|---|---|---|---|---|---|---|\n";
+      for (const CheckResult& k : c.checks) {
+        out << "| " << k.check.name << " | " << k.check.output << " | " << CriterionLabel(k.check) << " | "
+            << SpeedCell(k.conservative) << " | " << SpeedCell(k.at_fitted) << " | " << Where(k) << " | "
+            << HumanNumber(k.conservative.at_limit.margin) << " | " << Join(RowFlags(c, k), ", ") << " |\n";
+      }
+      for (const CheckResult& k : c.checks) {
+        for (const auto& w : k.conservative.passing_windows_mph) {
+          out << "\n" << k.check.name << ": passes again from " << Fixed(w[0], 2) << " to " << Fixed(w[1], 2)
+              << " mph, above a failing speed; not offered as a limit.";
+        }
+      }
+      out << "\n";
+    }
+    for (const KinematicResult& k : c.kinematic) out << "\n- " << k.Summary();
+    if (!c.kinematic.empty() || !KinematicChecked(c)) out << "\n";
+    if (!KinematicChecked(c)) out << "\n- kinematic limits not checked: no track record was given.\n";
+    for (const std::string& n : c.vehicle_class.notes) out << "\n- " << n;
+    if (!c.vehicle_class.notes.empty()) out << "\n";
+  }
+  out << "\n## Criteria\n\n- ride: " << a.criteria["ride"]["name"].get<std::string>() << " ("
+      << a.criteria["ride"]["file"].get<std::string>() << "; " << a.criteria["ride"]["caveat"].get<std::string>()
+      << "), " << a.bands << "\n"
+      << "- wheel climb: Q/P <= " << HumanNumber(a.criteria["wheel_climb"]["steady_limit"].get<double>())
+      << " (eq 4.20), or " << HumanNumber(a.criteria["wheel_climb"]["impulse_limit_s"].get<double>())
+      << " s / t1 for an oscillation of frequency f, t1 = 1/(2f) (eq 4.23, 4.26)\n"
+      << "- wheel lift: dP/P <= " << HumanNumber(a.criteria["wheel_lift"]["limit"].get<double>()) << " (eq 4.28)\n";
+  if (!a.warnings.empty()) {
+    out << "\n## Warnings\n\n";
+    for (const std::string& w : a.warnings) out << "- " << w << "\n";
+  }
+  return out.str();
+}
+
+std::string SpeedsText(const SpeedsArtefact& a) {
+  std::ostringstream out;
+  for (const ClassResult& c : a.classes) {
+    out << c.vehicle_class.name << ": " << ClassSpeedText(c);
+    if (c.gap.empty()) {
+      if (c.at_fitted_mph) out << "; at the fitted A " << HumanSpeed(*c.at_fitted_mph);
+      out << "; governed by " << Governing(c);
+    } else {
+      out << " (" << c.gap << ")";
+    }
+    if (!c.flags.empty()) out << " [" << Join(c.flags, ", ") << "]";
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace trackride::speeds
