@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/units.h"
 
 namespace trackride::pipeline {
 
@@ -60,7 +61,12 @@ std::vector<speeds::OutputRms> VehicleResponseModel::Evaluate(double v, const sp
     throw std::logic_error("vehicle " + vehicle_.name + " driven by the wrong quantity");
   }
   const vr::InputSpectrum input = ToInputSpectrum(t);
-  const vr::BandRmsResult r = vr::BandRms(system_, grid_, Transfer(v, input), input, v);
+  return Rms(v, input, Transfer(v, input));
+}
+
+std::vector<speeds::OutputRms> VehicleResponseModel::Rms(double v, const vr::InputSpectrum& input,
+                                                         const Eigen::MatrixXcd& h) const {
+  const vr::BandRmsResult r = vr::BandRms(system_, grid_, h, input, v);
   std::vector<speeds::OutputRms> out;
   out.reserve(r.outputs.size());
   for (const vr::OutputBands& o : r.outputs) {
@@ -75,6 +81,28 @@ std::vector<speeds::OutputRms> VehicleResponseModel::Evaluate(double v, const sp
     out.push_back(std::move(x));
   }
   return out;
+}
+
+std::vector<speeds::OutputRms> DirectResponseModel::Evaluate(double v, const speeds::TrackInput& t) const {
+  if (!linear()) return VehicleResponseModel::Evaluate(v, t);
+  const vr::InputSpectrum input = ToInputSpectrum(t);
+  const vr::LinearSystem& s = system();
+  const std::vector<double>& f = grid().freq_hz;
+  Eigen::MatrixXcd h(static_cast<long>(s.outputs.size()), static_cast<long>(f.size()));
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    const Eigen::VectorXcd q = vr::SolveDirect(s, f[k], v);
+    const double w = 2 * kPi * f[k];
+    for (std::size_t o = 0; o < s.outputs.size(); ++o) {
+      // The output row (vehicle.h): q coefficients on the DOFs, u on the delayed inputs.
+      std::complex<double> x = 0;
+      for (int i = 0; i < s.n(); ++i) x += s.outputs[o].q(i) * q(i);
+      for (int i = 0; i < s.p(); ++i) {
+        x += s.outputs[o].u(i) * std::exp(std::complex<double>(0, -w * s.input_distance_m[static_cast<std::size_t>(i)] / v));
+      }
+      h(static_cast<long>(o), static_cast<long>(k)) = x;
+    }
+  }
+  return Rms(v, input, h);
 }
 
 }  // namespace trackride::pipeline

@@ -34,6 +34,12 @@ class VehicleResponseModel : public speeds::ResponseModel {
   const vehicle_response::Vehicle& vehicle_data() const { return vehicle_; }
   const vehicle_response::LinearSystem& system() const { return system_; }
 
+ protected:
+  // Band rms of every output from its transfer functions at the band grid's nodes.
+  std::vector<speeds::OutputRms> Rms(double speed_mps, const vehicle_response::InputSpectrum& input,
+                                     const Eigen::MatrixXcd& h) const;
+  const vehicle_response::BandGrid& grid() const { return grid_; }
+
  private:
   Eigen::MatrixXcd Transfer(double speed_mps, const vehicle_response::InputSpectrum& input) const;
 
@@ -48,6 +54,15 @@ class VehicleResponseModel : public speeds::ResponseModel {
   // one speed).
   mutable std::mutex last_mutex_;
   mutable std::optional<std::pair<double, Eigen::MatrixXcd>> last_;
+};
+
+// The reference path for the benchmark and the tests: the same model, every transfer function
+// built and solved afresh at every frequency and speed (vehicle_response::SolveDirect, eq 2.38),
+// nothing reused. A model with flange contact is solved as VehicleResponseModel solves it.
+class DirectResponseModel : public VehicleResponseModel {
+ public:
+  using VehicleResponseModel::VehicleResponseModel;
+  std::vector<speeds::OutputRms> Evaluate(double speed_mps, const speeds::TrackInput& input) const override;
 };
 
 // The speeds stage's view of a roughness input as vehicle_response's spectrum.
