@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "app/cli.h"
+#include "pipeline/validation.h"
 #include "core/artefact.h"
 #include "core/units.h"
 #include "vehicle_response/catalogue.h"
@@ -27,7 +28,7 @@ int RunModes(const std::vector<std::string>& args) {
     cl.positional.add("vehicle", 1);
     if (!cl.Parse(args)) return 0;
     if (cl.values["validation"].as<bool>()) {
-      const std::string md = vehicle_response::ValidationMarkdown();
+      const std::string md = pipeline::ValidationMarkdown();
       if (cl.values.count("out")) {
         WriteFileAtomically(cl.values["out"].as<std::string>(), md);
       } else {

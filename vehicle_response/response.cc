@@ -163,6 +163,24 @@ BandRmsResult BandRms(const LinearSystem& s, const BandGrid& grid, const Eigen::
   r.speed_mps = v;
   r.bands = grid.bands;
   const int p = grid.points_per_band;
+  // Per node, shared by every output: (2 pi f)^4 S_u(f) times its composite-Simpson weight
+  // (eq 2.63), so that an output costs one |H|^2 per node.
+  std::vector<double> weighted(grid.freq_hz.size(), 0.0);
+  std::vector<bool> band_covered(grid.bands.size(), true);
+  for (std::size_t b = 0; b < grid.bands.size(); ++b) {
+    for (int i = 0; i <= p; ++i) {
+      const std::size_t j = b * static_cast<std::size_t>(p + 1) + static_cast<std::size_t>(i);
+      const double f = grid.freq_hz[j];
+      const auto su = input.Temporal(f, v);
+      if (!su) {
+        band_covered[b] = false;
+        break;
+      }
+      const double w2 = (kTwoPi * f) * (kTwoPi * f);
+      const double weight = (i == 0 || i == p) ? 1 : (i % 2 ? 4 : 2);  // Simpson
+      weighted[j] = weight * w2 * w2 * *su;
+    }
+  }
   for (int o = 0; o < h.rows(); ++o) {
     OutputBands ob;
     ob.name = s.outputs[o].name;
@@ -173,24 +191,16 @@ BandRmsResult BandRms(const LinearSystem& s, const BandGrid& grid, const Eigen::
       const Band& band = grid.bands[b];
       const double step = (band.upper_hz - band.lower_hz) / p;
       double sum = 0;
-      bool covered = true;
-      for (int i = 0; i <= p; ++i) {
-        const long j = static_cast<long>(b) * (p + 1) + i;
-        const double f = grid.freq_hz[j];
-        const auto su = input.Temporal(f, v);
-        if (!su) {
-          covered = false;
-          break;
+      if (band_covered[b]) {
+        for (int i = 0; i <= p; ++i) {
+          const long j = static_cast<long>(b) * (p + 1) + i;
+          sum += std::norm(h(o, j)) * weighted[static_cast<std::size_t>(j)];
         }
-        const double w = kTwoPi * f;
-        const double sqdd = std::pow(w, 4) * std::norm(h(o, j)) * *su;  // eq 2.63
-        const double weight = (i == 0 || i == p) ? 1 : (i % 2 ? 4 : 2);  // Simpson
-        sum += weight * sqdd;
       }
       const double integral = sum * step / 3;
-      ob.covered.push_back(covered);
-      ob.rms.push_back(covered ? std::sqrt(integral) : std::nan(""));
-      if (covered) total += integral; else all = false;
+      ob.covered.push_back(band_covered[b]);
+      ob.rms.push_back(band_covered[b] ? std::sqrt(integral) : std::nan(""));
+      if (band_covered[b]) total += integral; else all = false;
     }
     ob.total_rms = all ? std::sqrt(total) : std::nan("");
     if (s.outputs[o].force_mass_kg > 0 && all) {
@@ -253,12 +263,15 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<doubl
     const Complex t_in = t(fc.input);
     const Complex rel0 = t_in - fc.g.cast<Complex>().dot(x0);  // dot: g is real
     const Complex gy = fc.g.cast<Complex>().dot(y);
+    const double rel0_abs = std::abs(rel0);
     auto dn_of = [&](double b) { return DescribingFunction(b, fc.kg_tread, fc.kg_flange, fc.clearance_m) - fc.kg_tread; };
     auto solve = [&](double b) {
-      const Complex denom = 1.0 + dn_of(b) * gy;
+      // |1 + dn g.y| in real arithmetic: this runs at every trial B.
+      const double dn = dn_of(b), re = 1 + dn * gy.real(), im = dn * gy.imag();
+      const double denom = std::sqrt(re * re + im * im);
       // A(B) singular where 1 + dn g.y vanishes: the response is unbounded there.
-      if (!(std::abs(denom) > 1e-12)) Singular(s, f);
-      return std::abs(rel0 / denom);  // eq 5.27: |T_i - g.H|
+      if (!(denom > 1e-12)) Singular(s, f);
+      return rel0_abs / denom;  // eq 5.27: |T_i - g.H|
     };
     const double ba = pt.input_amplitude_m;
     auto residual = [&](double b) { return b - ba * solve(b); };
