@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job on the bundled samples: installs what is missing, builds, and runs the
-# pipeline (ingest -> psd -> invert -> fit) on every sample survey run in samples/,
-# printing each road's fitted roughness and where the outputs are.
+# pipeline (ingest -> psd -> invert -> fit -> speeds) on every sample survey run in samples/,
+# printing each road's fitted roughness, its permissible speeds and where the outputs are.
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 "$top/scripts/install-deps.sh"
@@ -23,7 +23,9 @@ for survey in "$top"/samples/*/survey.toml; do
   "$trackride" psd "$o/1-ingest" --out "$o/2-psd" > /dev/null
   "$trackride" invert "$o/2-psd" --out "$o/3-invert" > /dev/null
   "$trackride" fit "$o/3-invert" --out "$o/4-fit"
+  "$trackride" speeds "$o/4-fit" --ingest "$o/1-ingest" --out "$o/5-speeds"
 done
 echo
-echo "outputs: $out/<sample>/{1-ingest,2-psd,3-invert,4-fit}/ (formats: docs/formats.md);"
+echo "outputs: $out/<sample>/{1-ingest,2-psd,3-invert,4-fit,5-speeds}/ (formats: docs/formats.md);"
+echo "each road's speed table: $out/<sample>/5-speeds/speeds.md (method: docs/speeds.md);"
 echo "each sample's true A and n are in samples/<sample>/truth.json"
