@@ -171,9 +171,11 @@ std::string KinematicResult::Summary() const {
   for (const Exceedance& e : exceedances) {
     if (e.ratio > worst->ratio) worst = &e;
   }
-  return what + " over the limit on " + channel + " at " + std::to_string(exceedances.size()) +
-         " stretch(es); worst 1 deg in " + Fixed(MetresPerDegree(worst->peak_rad_per_m), 2) + " m at " +
-         Fixed(worst->peak_at_m, 1) + " m (" + limit + ", " + Fixed(worst->ratio, 2) + "x)";
+  const std::size_t n = exceedances.size();
+  return what + " over the limit on " + channel + " along " + std::to_string(n) + (n == 1 ? " stretch" : " stretches") +
+         "; worst 1 deg in " + Fixed(MetresPerDegree(worst->peak_rad_per_m), 2) + " m between " +
+         Fixed(worst->peak_at_m, 1) + " and " + Fixed(worst->peak_at_m + base_m, 1) + " m (" + limit + ", " +
+         Fixed(worst->ratio, 2) + " x the limit)";
 }
 
 }  // namespace trackride::speeds

@@ -16,7 +16,7 @@ std::string_view KinematicKindName(KinematicKind k);  // "twist" | "gradient_cha
 // A stretch of the record over the limit.
 struct Exceedance {
   double from_m = 0, to_m = 0;  // chainage of the stretch (windows over the limit, with their base)
-  double peak_at_m = 0;         // start of the window with the highest rate
+  double peak_at_m = 0;         // start of the window with the highest rate (it spans base_m)
   double peak_rad_per_m = 0;
   double ratio = 0;             // peak / limit
 };
@@ -34,7 +34,8 @@ struct KinematicResult {
 
   bool exceeded() const { return !exceedances.empty(); }
   Json ToJson() const;
-  // "twist 1 deg in 0.9 m at 123.4 m (limit 1 deg in 1.33 m, 1.48x)" or "... within the limit".
+  // "twist over the limit on CHANNEL along 1 stretch; worst 1 deg in 0.9 m between 123.4 and
+  // 124.8 m (limit 1 deg in 1.33 m, 1.48 x the limit)", or "... within the limit ...".
   std::string Summary() const;
 };
 

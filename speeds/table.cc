@@ -241,9 +241,10 @@ std::string SpeedsCsv(const SpeedsArtefact& a) {
              "," + (ride ? std::string(RideAxisName(k.check.axis)) : "") + "," + (ride ? k.check.exposure.label : "") +
              "," + CsvNumber(p) + "," + CsvNumber(p ? std::optional<double>(Kmh(*p)) : std::nullopt) + "," +
              CsvNumber(f) + "," + CsvNumber(f ? std::optional<double>(Kmh(*f)) : std::nullopt) + "," +
-             CsvField(Where(k)) + "," +
-             CsvNumber(std::isfinite(k.conservative.at_limit.margin) ? std::optional<double>(k.conservative.at_limit.margin)
-                                                                    : std::nullopt) +
+             CsvField(p ? Where(k) : "") + "," +
+             CsvNumber(p && std::isfinite(k.conservative.at_limit.margin)
+                           ? std::optional<double>(k.conservative.at_limit.margin)
+                           : std::nullopt) +
              "," + CsvNumber(cls) + "," + CsvNumber(cls ? std::optional<double>(Kmh(*cls)) : std::nullopt) + "," +
              (i == c.governing_check && c.gap.empty() ? "yes" : "no") + "," + CsvField(Join(RowFlags(c, k), ";")) +
              "," + CsvField(note) + "\n";

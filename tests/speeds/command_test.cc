@@ -170,3 +170,68 @@ TEST(SpeedsErrors, UsageErrorsAreExitOne) {
 }
 
 }  // namespace
+
+namespace {
+
+// A survey whose cross-level jumps by 40 mm over 0.5 m at 220 m: over the two-axle car's
+// wheelbase (1.38 m) a change of 0.04 / 0.762 rad, a rate of 0.0380 rad/m against its limit
+// h/(4ab) = 0.025 / (4 * 0.381 * 0.69) = 0.0238 rad/m: 1.60 x.
+TEST(SpeedsKinematic, ATwistOverTheLimitRemovesTheSpeedAndSaysWhere) {
+  const fs::path root = fs::temp_directory_path() / ("trackride_speeds_twist_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root / "s");
+  std::ofstream xl(root / "s" / "xl.csv"), vp(root / "s" / "vp.csv");
+  xl << "x,c\n";
+  vp << "x,z\n";
+  std::uint64_t state = 12345;
+  double a = 0, b = 0;
+  for (int i = 0; i < 8000; ++i) {
+    const double x = 0.05 * i;
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;  // a fixed pseudo-random walk
+    const double u = static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5;
+    a = 0.98 * a + 0.5 * u;
+    b = 0.995 * b + 0.3 * u;
+    const double ramp = x < 220 ? 0 : (x < 220.5 ? 80 * (x - 220) : 40);
+    xl << x << "," << a + ramp << "\n";
+    vp << x << "," << b << "\n";
+  }
+  xl.close();
+  vp.close();
+  std::ofstream(root / "s" / "survey.toml")
+      << "[survey]\ncolliery = \"Test colliery\"\nroad = \"Twisted road\"\ndate = 2020-01-01\ngauge_m = 0.762\n"
+         "vehicles = [\"two_axle_car\"]\n"
+      << "[[channel]]\nname = \"cross-level\"\nfile = \"xl.csv\"\nquantity = \"cross_level\"\ninstrument = \"direct\"\n"
+         "format = \"logged\"\nx = { column = \"x\", units = \"m\" }\ny = { column = \"c\", units = \"mm\" }\n"
+      << "[[channel]]\nname = \"profile\"\nfile = \"vp.csv\"\nquantity = \"vertical_profile\"\ninstrument = \"direct\"\n"
+         "format = \"logged\"\nx = { column = \"x\", units = \"m\" }\ny = { column = \"z\", units = \"mm\" }\n";
+  const std::string d = root.string();
+  for (const std::string& step : {"ingest " + d + "/s --out " + d + "/a", "psd " + d + "/a --out " + d + "/b",
+                                  "invert " + d + "/b --out " + d + "/c", "fit " + d + "/c --out " + d + "/d"}) {
+    const CommandRun r = Trackride(step);
+    ASSERT_EQ(r.code, 0) << step << "\n" << r.out;
+  }
+  const CommandRun r = Trackride("speeds " + d + "/d --ingest " + d + "/a --out " + d + "/e");
+  ASSERT_EQ(r.code, 0) << r.out;
+  // The survey names its vehicles: only the two-axle car is assessed, and it gets no speed.
+  EXPECT_THAT(r.out, HasSubstr("two_axle_car: none (no dynamic speed: twist over the limit on cross-level"));
+  EXPECT_THAT(r.out, ::testing::Not(HasSubstr("gondola_car")));
+  const auto j = nlohmann::json::parse(Slurp(root / "e" / "speeds.json"));
+  const auto& car = j["classes"][0];
+  EXPECT_TRUE(car["permissible"].is_null());
+  EXPECT_EQ(car["flags"][0], "KINEMATIC");
+  const auto& twist = car["kinematic"][0];
+  ASSERT_EQ(twist["exceedances"].size(), 1u);
+  const auto& e = twist["exceedances"][0];
+  // The worst window holds the ramp: it starts within a wheelbase before its end.
+  EXPECT_GE(e["peak_at_m"].get<double>(), 220.5 - 1.38 - 0.05);
+  EXPECT_LE(e["peak_at_m"].get<double>(), 220.0 + 0.05);
+  // The ramp's rate over the wheelbase, 1.60 x the limit, give or take the walk's own twist
+  // (its steps are below 0.25 mm per sample: at most a few per cent here).
+  EXPECT_NEAR(e["ratio_to_limit"].get<double>(), (0.04 / 0.762 / 1.38) / (0.025 / (4 * 0.381 * 0.69)), 0.1);
+  const std::string csv = Slurp(root / "e" / "speeds.csv");
+  EXPECT_THAT(csv, HasSubstr("KINEMATIC"));
+  EXPECT_THAT(csv, HasSubstr("between 21"));
+  if (std::getenv("TRACKRIDE_KEEP_TEST_DIRS") == nullptr) fs::remove_all(root);
+}
+
+}  // namespace
