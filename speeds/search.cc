@@ -74,6 +74,11 @@ SpeedLimit Search(Evaluator& ev, const ResponseModel& model, const Check& check,
   const SpeedGrid g = MakeGrid(o);
   const auto margin_at = [&](long t) { return CheckMargin(check, ev.At(t, g), model.bands(), criteria); };
   SpeedLimit r;
+  const auto keep_rms = [&](long t) {
+    const OutputRms& out = ev.At(t, g).at(check.output_index);
+    r.band_rms_at_limit = out.band_rms;
+    r.total_rms_at_limit = out.total_rms;
+  };
   long first_fail = -1;
   for (long t = g.min_ticks; t <= g.max_ticks; t += g.step_ticks) {
     if (margin_at(t).margin < 1) {
@@ -88,6 +93,7 @@ SpeedLimit Search(Evaluator& ev, const ResponseModel& model, const Check& check,
     r.at_max = true;
     r.speed_mph = g.Mph(last);
     r.at_limit = margin_at(last);
+    keep_rms(last);
     return r;
   }
   if (first_fail == g.min_ticks) {
@@ -95,6 +101,7 @@ SpeedLimit Search(Evaluator& ev, const ResponseModel& model, const Check& check,
     r.speed_mph = 0;
     r.at_failure = margin_at(first_fail);
     r.at_limit = *r.at_failure;
+    keep_rms(first_fail);
   } else {
     // Refine between the last passing grid speed and the first failing one, tick by tick: the
     // first failing tick is found exactly, not by a bisection that assumes one crossing.
@@ -109,6 +116,7 @@ SpeedLimit Search(Evaluator& ev, const ResponseModel& model, const Check& check,
     r.speed_mph = g.Mph(pass);
     r.at_limit = margin_at(pass);
     r.at_failure = margin_at(first_fail);
+    keep_rms(pass);
   }
   // Faster windows that pass again (information only).
   std::optional<long> open;
@@ -162,6 +170,7 @@ CheckResult SearchCheck(const ResponseModel& model, const Check& k, RoughnessEva
   CheckResult cr;
   cr.check = k;
   cr.input = rough.fitted.Describe();
+  cr.bands = model.bands();
   cr.at_fitted = Search(ev.fitted, model, k, criteria, o);
   for (std::size_t i = 0; i < ev.upper.size(); ++i) {
     const SpeedLimit s = Search(ev.upper[i], model, k, criteria, o);

@@ -130,6 +130,10 @@ struct SpeedLimit {
   bool at_max = false;            // passes up to the scan's end: at least max_speed_mph
   double speed_mph = 0;           // permissible (below_min: 0)
   Margin at_limit;                // at the permissible speed (the governing band, its margin)
+  // The check's output at the permissible speed (at walking pace when below_min): rms per band
+  // of the model [m/s^2], and over all bands.
+  std::vector<double> band_rms_at_limit;
+  double total_rms_at_limit = 0;
   std::optional<Margin> at_failure;  // at the first failing speed (speed_mph + refine)
   std::vector<std::array<double, 2>> passing_windows_mph;  // faster speeds that pass again
 };
@@ -139,6 +143,7 @@ struct CheckResult {
   SpeedLimit at_fitted;
   SpeedLimit conservative;  // the lowest over Roughness::upper
   std::string input;        // TrackInput::Describe() of the fitted input
+  std::vector<BandInfo> bands;  // of the check's model
   std::vector<std::string> flags;  // ESTIMATED, POOR FIT, DOUBTFUL FIT, IMPLAUSIBLE
   // A_max(V) for a ride check: the largest A at which the ride is acceptable at V, at the
   // fitted n (eq 4.1 with rms proportional to sqrt(A) for a linear model).

@@ -37,10 +37,20 @@ Json MarginJson(const Margin& m, CriterionKind k) {
   return j;
 }
 
-Json LimitJson(const SpeedLimit& s, CriterionKind k) {
+Json LimitJson(const SpeedLimit& s, const Check& c, const std::vector<BandInfo>& bands) {
+  const CriterionKind k = c.kind;
   Json j{{"below_min_speed", s.below_min}, {"at_max_speed", s.at_max}};
   j["speed"] = s.below_min ? Json(nullptr) : SpeedJson(s.speed_mph);
   j["at_limit"] = MarginJson(s.at_limit, k);
+  // The output's rms in every band at the permissible speed (at walking pace if it fails there).
+  Json b = Json::array();
+  for (std::size_t i = 0; i < s.band_rms_at_limit.size() && i < bands.size(); ++i) {
+    Json x{{"nominal_hz", bands[i].nominal_hz}, {"rms_mps2", s.band_rms_at_limit[i]}};
+    if (k == CriterionKind::kRide) x["limit_mps2"] = c.band_limit_mps2[i];
+    b.push_back(std::move(x));
+  }
+  j["bands_at_limit"] = b;
+  j["total_rms_at_limit_mps2"] = s.total_rms_at_limit;
   j["at_first_failure"] = s.at_failure ? MarginJson(*s.at_failure, k) : Json(nullptr);
   Json w = Json::array();
   for (const auto& p : s.passing_windows_mph) w.push_back({p[0], p[1]});
@@ -160,8 +170,8 @@ std::string SpeedsJson(const SpeedsArtefact& a) {
         jc["wheel_load_n"] = k.check.wheel_load_n;
       }
       jc["input"] = k.input;
-      jc["permissible"] = LimitJson(k.conservative, k.check.kind);
-      jc["at_fitted_A"] = LimitJson(k.at_fitted, k.check.kind);
+      jc["permissible"] = LimitJson(k.conservative, k.check, k.bands);
+      jc["at_fitted_A"] = LimitJson(k.at_fitted, k.check, k.bands);
       jc["flags"] = RowFlags(c, k);
       if (!k.amax.empty()) {
         Json rows = Json::array();
