@@ -322,16 +322,18 @@ std::string SpeedsMarkdown(const SpeedsArtefact& a) {
       for (const CheckResult& k : c.checks) {
         for (const auto& w : k.conservative.passing_windows_mph) {
           out << "\n" << k.check.name << ": passes again from " << Fixed(w[0], 2) << " to " << Fixed(w[1], 2)
-              << " mph, above a failing speed; not offered as a limit.";
+              << " mph, above a failing speed; not offered as a limit.\n";
         }
       }
-      out << "\n";
     }
-    for (const KinematicResult& k : c.kinematic) out << "\n- " << k.Summary();
-    if (!c.kinematic.empty() || !KinematicChecked(c)) out << "\n";
-    if (!KinematicChecked(c)) out << "\n- kinematic limits not checked: no track record was given.\n";
-    for (const std::string& n : c.vehicle_class.notes) out << "\n- " << n;
-    if (!c.vehicle_class.notes.empty()) out << "\n";
+    if (!c.gap.empty()) out << "\nNo speed: " << c.gap << ".\n";
+    out << "\nKinematic limits:\n\n";
+    for (const KinematicResult& k : c.kinematic) out << "- " << k.Summary() << "\n";
+    if (!KinematicChecked(c)) out << "- not checked: no survey record was given\n";
+    if (!c.vehicle_class.notes.empty()) {
+      out << "\nNotes:\n\n";
+      for (const std::string& n : c.vehicle_class.notes) out << "- " << n << "\n";
+    }
   }
   out << "\n## Criteria\n\n- ride: " << a.criteria["ride"]["name"].get<std::string>() << " ("
       << a.criteria["ride"]["file"].get<std::string>() << "; " << a.criteria["ride"]["caveat"].get<std::string>()
