@@ -139,6 +139,8 @@ TEST(Verdict, RejectsATiltRecordInvertedWithTheWrongHalfBase) {
   EXPECT_EQ(a.fits[0].quality, FitQuality::kRejected);
   EXPECT_TRUE(Contains(a.fits[0].quality_reasons, "half_base_m")) << a.fits[0].quality_reasons.front();
   EXPECT_TRUE(Contains(a.warnings, "residuals.csv"));
+  std::printf("half base 1.0 m for 1.25 m: A / A_true %.3f, normal-score dispersion %.3g per bin, slope score %.3g\n",
+              a.fits[0].a / 1e-7, a.fits[0].goodness.normal_score_dispersion, a.fits[0].goodness.shape_score);
 }
 
 }  // namespace
