@@ -5,6 +5,7 @@
 #include "app/batch.h"
 #include "app/cli.h"
 #include "core/channel_io.h"
+#include "core/output_folder.h"
 #include "core/roughness.h"
 #include "core/spectrum_io.h"
 #include "fit/stage.h"
@@ -41,7 +42,8 @@ int RunFit(const std::vector<std::string>& args) {
     const fit::StageOptions d;
     cl.options.add_options()
         ("input", po::value<std::string>()->required(), "folder written by trackride invert")
-        ("out", po::value<std::string>()->required(), "output folder (created if missing)")
+        ("out", po::value<std::string>()->required(), "output folder: created, or replaced as a whole if trackride wrote it "
+         "(docs/output-folders.md)")
         ("band-cpm", po::value<std::string>(),
          "fit band LOW,HIGH [cycles/m]; default: every bin above 0; must lie within the spectrum")
         ("n", po::value<std::string>()->default_value(d.n_rule),
@@ -114,6 +116,7 @@ int RunFit(const std::vector<std::string>& args) {
     const std::filesystem::path out_dir = v["out"].as<std::string>();
     const std::filesystem::path ref_dir =
         v.count("references") ? std::filesystem::path(v["references"].as<std::string>()) : fit::DefaultReferenceDir();
+    OutputFolder folder(out_dir, {in_dir, ref_dir});
     const fit::ReferenceSet refs = fit::LoadReferences(ref_dir);
 
     const StageIndex index = ReadStageIndex(in_dir, "invert");
@@ -122,10 +125,8 @@ int RunFit(const std::vector<std::string>& args) {
     prov.options = o.ToJson();
     std::vector<fit::InputSpectrum> inputs;
     for (const std::string& item : index.items) {
-      const std::filesystem::path path = in_dir / item;
-      SpectrumArtefact a = ReadSpectrumArtefact(path);
-      for (InputFile& f : ArtefactFiles(in_dir, item)) prov.inputs.push_back(std::move(f));
-      inputs.push_back(fit::InputSpectrumFromArtefact(item, std::move(a)));
+      for (InputFile& f : ArtefactFiles(in_dir, index, item)) prov.inputs.push_back(std::move(f));
+      inputs.push_back(fit::InputSpectrumFromArtefact(item, ReadSpectrumItem(in_dir, index, item)));
     }
     if (inputs.empty()) {
       throw InputError({.file = (in_dir / "index.json").string(), .field = "items"},
@@ -135,9 +136,12 @@ int RunFit(const std::vector<std::string>& args) {
 
     FitsArtefact fits = fit::FitStage(inputs, o, refs, index.survey);
     fits.provenance = ToJson(prov);
-    EnsureOutputDir(out_dir);
-    const std::string name = WriteFitsArtefact(out_dir, fits);
-    WriteStageIndex(out_dir, {.stage = "fit", .survey = index.survey, .items = {name}, .provenance = fits.provenance});
+    folder.SetWriteBasis(prov);
+    fits.write_id = folder.write_id();
+    const std::string name = WriteFitsArtefact(folder.staging(), fits);
+    WriteStageIndex(folder.staging(), {.stage = "fit", .survey = index.survey, .items = {name},
+                                       .provenance = fits.provenance, .write_id = folder.write_id()});
+    folder.Commit();
 
     for (const RoughnessFit& f : fits.fits) std::cout << f.BriefReport() << '\n';
     for (const std::string& w : fits.warnings) std::cout << "warning: " << w << '\n';

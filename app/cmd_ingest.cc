@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "app/cli.h"
+#include "core/output_folder.h"
 #include "core/units.h"
 #include "ingest/ingest.h"
 
@@ -19,7 +20,8 @@ int RunIngest(const std::vector<std::string>& args) {
     ingest::IngestOptions defaults;
     cl.options.add_options()
         ("survey", po::value<std::string>()->required(), "survey folder or its survey.toml")
-        ("out", po::value<std::string>()->required(), "output folder (created if missing)")
+        ("out", po::value<std::string>()->required(), "output folder: created, or replaced as a whole if trackride wrote it "
+         "(docs/output-folders.md)")
         ("resample", po::value<std::string>()->default_value("linear"),
          "how charts are resampled onto the grid: linear | pchip (monotone cubic)")
         ("max-gap-samples", po::value<int>()->default_value(defaults.max_gap_samples),
@@ -45,9 +47,17 @@ int RunIngest(const std::vector<std::string>& args) {
     options.min_points = cl.values["min-points"].as<int>();
     options.check_magnitudes = cl.values.count("no-magnitude-check") == 0;
 
-    const auto result = ingest::IngestSurvey(cl.values["survey"].as<std::string>(), options);
+    // The survey folder holds the manifest and every data file (they must resolve inside it).
+    const std::filesystem::path survey = cl.values["survey"].as<std::string>();
     const std::filesystem::path out = cl.values["out"].as<std::string>();
-    ingest::WriteIngestOutput(result, options, out);
+    OutputFolder folder(out, {std::filesystem::is_regular_file(survey) ? std::filesystem::absolute(survey).parent_path()
+                                                                        : survey});
+    const auto result = ingest::IngestSurvey(survey, options);
+    Provenance basis{"ingest", options.ToJson(), {{"survey.toml", result.manifest_sha256}}};
+    for (const auto& ch : result.channels) basis.inputs.push_back(ch.input);
+    folder.SetWriteBasis(basis);
+    ingest::WriteIngestOutput(result, options, folder.staging(), folder.write_id());
+    folder.Commit();
 
     const SurveyInfo& s = result.survey.info;
     std::cout << s.colliery << " / " << s.road << " (" << s.date << "), gauge " << s.gauge_m << " m\n";

@@ -45,7 +45,8 @@ int RunInvert(const std::vector<std::string>& args) {
                    "in m^2/(cycles/m), with the measured density, |H|^2 and the mask beside it.");
     cl.options.add_options()
         ("input", po::value<std::string>()->required(), "folder written by trackride psd")
-        ("out", po::value<std::string>()->required(), "output folder (created if missing)")
+        ("out", po::value<std::string>()->required(), "output folder: created, or replaced as a whole if trackride wrote it "
+         "(docs/output-folders.md)")
         ("water-level", po::value<double>()->default_value(0.1, "0.1"),
          "mask bins where |H| / nominal gain < this (or > its inverse), [0, 1)")
         ("guard-bins", po::value<long long>()->default_value(1), "mask this many bins either side of a zero of H")
@@ -63,11 +64,11 @@ int RunInvert(const std::vector<std::string>& args) {
     const fs::path in = cl.values["input"].as<std::string>();
     const fs::path out = cl.values["out"].as<std::string>();
     ItemBatch batch{.command = "invert", .noun = "spectrum", .nouns = "spectra", .one = {}};
-    batch.one = [&](const std::string& item, const std::vector<InputFile>& inputs) {
-      const fs::path path = in / item;
-      const SpectrumArtefact m = ReadSpectrumArtefact(path);
+    batch.one = [&](const BatchItem& item) {
+      const fs::path path = in / item.name;
+      const SpectrumArtefact m = ReadSpectrumItem(item.dir, item.index, item.name);
       if (m.channel.format == "chart" && !m.channel.resampling) {
-        std::cerr << "trackride invert: warning: " << item << ": a chart without its resampling response (ingested "
+        std::cerr << "trackride invert: warning: " << item.name << ": a chart without its resampling response (ingested "
                   << "by an older trackride): its interpolation's attenuation is not compensated; ingest it again\n";
       }
       const auto response = inversion::MakeResponse(m.channel, m.survey, options.axle_correction, path.string());
@@ -79,14 +80,15 @@ int RunInvert(const std::vector<std::string>& args) {
       a.segment_samples = m.segment_samples;
       a.spectrum = r.track;
       a.estimation = {{"psd", m.estimation}, {"inversion", r.report}};
-      a.provenance = ToJson(Provenance{.command = "invert", .options = options.ToJson(), .inputs = inputs});
+      a.provenance = ToJson(Provenance{.command = "invert", .options = options.ToJson(), .inputs = item.inputs});
+      a.write_id = item.out.write_id();
       std::vector<double> reason(r.reason.begin(), r.reason.end());
       a.extra_columns = {
           {"measured_density", DensityUnitName(m.spectrum.value_unit, FrequencyUnit::kCyclesPerMetre), r.measured},
           {"response_sq", response->SquaredUnit(), r.response_sq},
           {"mask_reason", "bits: 1 measured, 2 near a zero, 4 water level, 8 resampling gain", reason}};
       if (!r.resampling_gain.empty()) a.extra_columns.push_back({"resampling_gain", "1", r.resampling_gain});
-      const std::string name = WriteSpectrumArtefact(out, a);
+      const std::string name = WriteSpectrumArtefact(item.out.staging(), a);
       std::cout << "invert: " << m.spectrum.name << " (" << response->Name() << "): " << r.bins_used
                 << " bins used, " << r.bins_masked << " masked, surviving nu = " << FormatDouble(r.dof_surviving)
                 << (r.resampling_gain.empty() ? "" : ", chart resampling gain divided out") << '\n';

@@ -51,7 +51,8 @@ int RunPsd(const std::vector<std::string>& args) {
                    "by time). Method and defaults: docs/spectral.md.");
     cl.options.add_options()
         ("input", po::value<std::string>()->required(), "folder written by trackride ingest")
-        ("out", po::value<std::string>()->required(), "output folder (created if missing)")
+        ("out", po::value<std::string>()->required(), "output folder: created, or replaced as a whole if trackride wrote it "
+         "(docs/output-folders.md)")
         ("method", po::value<std::string>()->default_value("welch"), "welch | periodogram")
         ("segment-m", po::value<double>(),
          "Welch segment length [m of track] (default 100 m; a shorter record is one tapered segment)")
@@ -68,10 +69,10 @@ int RunPsd(const std::vector<std::string>& args) {
     const fs::path in = cl.values["input"].as<std::string>();
     const fs::path out = cl.values["out"].as<std::string>();
     ItemBatch batch{.command = "psd", .noun = "channel", .nouns = "channels", .one = {}};
-    batch.one = [&](const std::string& item, const std::vector<InputFile>& inputs) {
-      const ChannelArtefact ch = ReadChannelArtefact(in / item);
+    batch.one = [&](const BatchItem& item) {
+      const ChannelArtefact ch = ReadChannelItem(item.dir, item.index, item.name);
       if (!InstrumentMeasures(ch.channel.instrument, ch.channel.quantity)) {
-        throw InputError({.file = (in / item).string(), .field = "channel.instrument"},
+        throw InputError({.file = (in / item.name).string(), .field = "channel.instrument"},
                          "instrument " + std::string(InstrumentName(ch.channel.instrument)) +
                              " cannot measure " + std::string(QuantityName(ch.channel.quantity)) +
                              "; it measures " + QuantitiesMeasuredBy(ch.channel.instrument));
@@ -82,7 +83,7 @@ int RunPsd(const std::vector<std::string>& args) {
       } catch (const InputError& e) {  // name the channel's file too
         if (!e.where().file.empty()) throw;
         InputLocation where = e.where();
-        where.file = (in / item).string();
+        where.file = (in / item.name).string();
         throw InputError(where, e.problem());
       }
       SpectrumArtefact a;
@@ -90,8 +91,9 @@ int RunPsd(const std::vector<std::string>& args) {
       a.channel = ch.channel;
       a.spectrum = r.spectrum;
       a.estimation = r.estimation;
-      a.provenance = ToJson(Provenance{.command = "psd", .options = options.ToJson(), .inputs = inputs});
-      const std::string name = WriteSpectrumArtefact(out, a);
+      a.provenance = ToJson(Provenance{.command = "psd", .options = options.ToJson(), .inputs = item.inputs});
+      a.write_id = item.out.write_id();
+      const std::string name = WriteSpectrumArtefact(item.out.staging(), a);
       std::cout << "psd: " << ch.channel.name << ": " << r.averages << " segment(s) of " << r.segment_samples
                 << " samples, nu = " << FormatDouble(r.dof) << (r.note.empty() ? "" : " (" + r.note + ")") << '\n';
       return name;

@@ -10,6 +10,7 @@
 #include "app/cli.h"
 #include "core/artefact.h"
 #include "core/error.h"
+#include "core/output_folder.h"
 #include "synth/synth.h"
 
 namespace trackride::app {
@@ -40,7 +41,7 @@ int RunSynth(const std::vector<std::string>& args) {
         ("spec", po::value<std::string>()->required(),
          "synthesis spec (TOML): [survey], seed, and one [[channel]] per record")
         ("out", po::value<std::string>()->required(),
-         "output folder, created if missing; existing files of the same names are replaced")
+         "output folder: created, or replaced as a whole if trackride wrote it (docs/output-folders.md)")
         ("seed", po::value<std::string>(),
          "random seed, an integer in [0, 2^63 - 1], overriding the spec's `seed`; default: the "
          "spec's (1 if it has none)");
@@ -48,6 +49,7 @@ int RunSynth(const std::vector<std::string>& args) {
     if (!cl.Parse(args)) return 0;  // --help printed
     const std::filesystem::path spec_path = cl.values["spec"].as<std::string>();
     const std::filesystem::path out = cl.values["out"].as<std::string>();
+    OutputFolder folder(out, {spec_path});
     synth::SurveySpec spec = synth::ReadSurveySpec(spec_path);
     if (cl.values.count("seed")) spec.seed = ParseSeed(cl.values["seed"].as<std::string>());
     // Provenance names the spec by its file name only: no absolute paths in artefacts.
@@ -55,7 +57,9 @@ int RunSynth(const std::vector<std::string>& args) {
         .command = "synth",
         .options = Json{{"spec", spec_path.filename().string()}, {"seed", spec.seed}},
         .inputs = {InputFile{.path = spec_path.filename().string(), .sha256 = Sha256File(spec_path)}}};
-    const std::vector<std::string> files = synth::WriteSurvey(spec, out, ToJson(provenance));
+    folder.SetWriteBasis(provenance);
+    const std::vector<std::string> files = synth::WriteSurvey(spec, folder.staging(), ToJson(provenance));
+    folder.Commit();
     std::cout << "trackride synth: wrote survey run " << (out / "survey.toml").string() << " ("
               << spec.channels.size() << " channel" << (spec.channels.size() == 1 ? "" : "s")
               << ", seed " << spec.seed << "):";

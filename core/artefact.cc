@@ -1,13 +1,20 @@
 #include "core/artefact.h"
 
+#include <fcntl.h>
 #include <openssl/evp.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <array>
+#include <cerrno>
 #include <charconv>
-#include <cstdio>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <system_error>
+#include <thread>
 
 #include "core/error.h"
 #include "core/version.h"
@@ -16,14 +23,112 @@ namespace trackride {
 
 std::string_view TrackrideVersion() { return kTrackrideVersionString; }
 
+namespace {
+
+// The parser's message without its "[json.exception...]" tag and without the bytes it last
+// read: a file that is not what it claims to be must not have its contents echoed.
+std::string ParseProblem(const Json::parse_error& e) {
+  std::string what = e.what();
+  if (const auto tag = what.find("] "); what.starts_with("[json.exception") && tag != std::string::npos) {
+    what.erase(0, tag + 2);
+  }
+  if (const auto last = what.find("; last read"); last != std::string::npos) what.erase(last);
+  return what;
+}
+
+// Writes all of `contents` to `fd`; false with errno set on failure.
+bool WriteAll(int fd, std::string_view contents) {
+  while (!contents.empty()) {
+    const ssize_t n = ::write(fd, contents.data(), contents.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      if (n == 0) errno = EIO;
+      return false;
+    }
+    contents.remove_prefix(static_cast<std::size_t>(n));
+  }
+  return true;
+}
+
+// Writes `contents` to a new `path`, and with `sync` flushes it to disk. Throws InputError.
+void WriteNewFile(const std::filesystem::path& path, std::string_view contents, bool sync) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    throw InputError({.file = path.string(), .field = "--out"},
+                     std::string("expected a writable output folder (cannot create the file: ") +
+                         std::strerror(errno) + ")");
+  }
+  bool ok = WriteAll(fd, contents) && (!sync || ::fsync(fd) == 0);
+  const int error = errno;
+  ok = ::close(fd) == 0 && ok;
+  if (!ok) {
+    ::unlink(path.c_str());
+    throw InputError({.file = path.string(), .field = "--out"},
+                     std::string("could not write the file completely: ") + std::strerror(error ? error : errno));
+  }
+  WriteDelayForTests();
+}
+
+}  // namespace
+
 Json ReadJsonFile(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw InputError({.file = path.string()}, "expected a readable JSON file");
   try {
     return Json::parse(in);
   } catch (const Json::parse_error& e) {
-    throw InputError({.file = path.string()}, std::string("expected valid JSON: ") + e.what());
+    throw InputError({.file = path.string()}, "expected valid JSON: " + ParseProblem(e));
   }
+}
+
+std::uint64_t JsonCount(const Json& j, const char* key, const std::string& file, const std::string& prefix,
+                        std::uint64_t max) {
+  const InputError bad({.file = file, .field = prefix + key},
+                       "expected a whole number from 0 to " + std::to_string(max));
+  if (!j.is_object() || !j.contains(key)) {
+    throw InputError({.file = file, .field = prefix + key}, "expected this member");
+  }
+  const Json& v = j.at(key);
+  if (v.is_number_unsigned()) {
+    if (v.get<std::uint64_t>() > max) throw bad;
+    return v.get<std::uint64_t>();
+  }
+  if (v.is_number_integer()) throw bad;  // negative: a signed integer that is not unsigned
+  if (v.is_number_float()) {
+    // 1e3 is a whole number written as a float; compare as doubles, convert only in range.
+    const double d = v.get<double>();
+    if (!(d >= 0 && d <= static_cast<double>(max) && d == std::floor(d))) throw bad;
+    return static_cast<std::uint64_t>(d);
+  }
+  throw bad;
+}
+
+std::filesystem::path FileInFolder(const std::filesystem::path& dir, const std::string& name,
+                                   const std::string& file, const std::string& field) {
+  if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
+      name.find('\0') != std::string::npos) {
+    throw ForeignFileError({.file = file, .field = field},
+                           "expected a file name in the artefact's folder (no folder part); got \"" + name + "\"");
+  }
+  const std::filesystem::path path = dir / name;
+  std::error_code ec;
+  if (std::filesystem::is_symlink(std::filesystem::symlink_status(path, ec))) {
+    const std::filesystem::path real = std::filesystem::canonical(path, ec);
+    const std::filesystem::path folder = std::filesystem::canonical(dir, ec);
+    if (ec || real.parent_path() != folder) {
+      throw ForeignFileError({.file = file, .field = field},
+                             "expected a file in the artefact's folder; \"" + name + "\" links out of it");
+    }
+  }
+  return path;
+}
+
+void WriteDelayForTests() {
+  static const long delay_ms = [] {
+    const char* v = std::getenv("TRACKRIDE_TEST_WRITE_DELAY_MS");
+    return v == nullptr ? 0L : std::strtol(v, nullptr, 10);
+  }();
+  if (delay_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
 }
 
 void EnsureOutputDir(const std::filesystem::path& dir, const std::string& option) {
@@ -35,26 +140,36 @@ void EnsureOutputDir(const std::filesystem::path& dir, const std::string& option
   }
 }
 
+void WriteFile(const std::filesystem::path& path, std::string_view contents) {
+  WriteNewFile(path, contents, /*sync=*/false);
+}
+
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view contents) {
-  const std::filesystem::path tmp =
-      path.string() + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) {
-    throw InputError({.file = path.string(), .field = "--out"},
-                     "expected a writable output folder (cannot create a temporary file)");
-  }
-  const bool written = std::fwrite(contents.data(), 1, contents.size(), f) == contents.size();
-  const bool flushed = std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-  const bool closed = std::fclose(f) == 0;
-  if (!written || !flushed || !closed) {
-    std::remove(tmp.c_str());
-    throw InputError({.file = path.string(), .field = "--out"},
-                     "could not write the file completely (disk full?)");
-  }
+  namespace fs = std::filesystem;
+  const std::string prefix = path.filename().string() + ".tmp-";
   std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
+  for (fs::directory_iterator it(path.parent_path().empty() ? "." : path.parent_path(), ec), end; !ec && it != end;
+       it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (!name.starts_with(prefix)) continue;
+    long pid = 0;
+    const char* digits = name.data() + prefix.size();
+    const auto [last, err] = std::from_chars(digits, name.data() + name.size(), pid);
+    if (err == std::errc() && last == name.data() + name.size() && pid > 0 && ::kill(pid, 0) != 0 &&
+        errno == ESRCH) {
+      std::error_code ignored;
+      fs::remove(it->path(), ignored);  // left by a killed writer
+    }
+  }
+  const fs::path tmp = path.string() + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
+  try {
+    WriteNewFile(tmp, contents, /*sync=*/true);
+  } catch (const InputError& e) {
+    throw InputError({.file = path.string(), .field = "--out"}, e.problem());
+  }
+  fs::rename(tmp, path, ec);
   if (ec) {
-    std::remove(tmp.c_str());
+    fs::remove(tmp, ec);
     throw InputError({.file = path.string(), .field = "--out"},
                      "could not rename the finished file into place: " + ec.message());
   }
@@ -97,6 +212,12 @@ std::string Sha256::HexDigest() {
     hex += kHex[digest[i] & 0xf];
   }
   return hex;
+}
+
+std::string Sha256Hex(std::string_view bytes) {
+  Sha256 hash;
+  hash.Update(bytes.data(), bytes.size());
+  return hash.HexDigest();
 }
 
 std::string Sha256File(const std::filesystem::path& path) {

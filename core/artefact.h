@@ -32,12 +32,39 @@ T JsonMember(const Json& j, const char* key, const std::string& file, const std:
   }
 }
 
+// A required member `key` of `j` that counts something (samples, bins): a whole number from 0
+// to `max`, checked before it can size anything (-1, 2.5 or 1e18 are refused, not converted).
+// Throws InputError naming the file and the field (`prefix` + key) otherwise.
+std::uint64_t JsonCount(const Json& j, const char* key, const std::string& file, const std::string& prefix = "",
+                        std::uint64_t max = std::uint64_t{1} << 53);
+
+// A file that does not belong where it is read from: a name leading out of its artefact's
+// folder, a file of another write than the folder's index, or a CSV other than the one its
+// JSON was written with. The folder as a whole is refused (exit 2), never skipped as one item.
+class ForeignFileError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+// The path of `name` in `dir`, for a file an artefact names (an index item, a CSV): `name` must
+// be a plain file name (no folder part, not "." or "..") and, if it is a link, lead to a file
+// in `dir`. Throws ForeignFileError naming `file` and `field` otherwise, without opening it.
+std::filesystem::path FileInFolder(const std::filesystem::path& dir, const std::string& name,
+                                   const std::string& file, const std::string& field);
+
 // trackride's version ("0.1.0"), recorded in every artefact.
 std::string_view TrackrideVersion();
 
+// Writes `contents` to `path` (replacing a file of that name), checking every step, without
+// flushing it to disk: for the files of an OutputFolder's staging folder, which its Commit
+// flushes. Throws InputError (field "--out") naming the file and the system's reason.
+void WriteFile(const std::filesystem::path& path, std::string_view contents);
+
 // Writes `contents` to `path` so that a reader sees either the old file or the whole new
 // one: it writes "<path>.tmp-<pid>" in the same folder, flushes it and renames it over
-// `path`. Throws InputError (field "--out") if the folder cannot be written.
+// `path`; a temporary of `path` left by a killed process (its pid gone) is removed. For a
+// single output file; a folder is written with OutputFolder. Throws InputError (field
+// "--out") if the folder cannot be written.
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view contents);
 
 // Creates `dir` (and parents) if missing; throws InputError naming `option` otherwise.
@@ -65,6 +92,8 @@ class Sha256 {
 
 // SHA-256 of a whole file, as lower-case hex. Throws InputError if it cannot be read.
 std::string Sha256File(const std::filesystem::path& path);
+// SHA-256 of `bytes`, as lower-case hex.
+std::string Sha256Hex(std::string_view bytes);
 
 // The provenance block every artefact carries: what made it, from what, with which options.
 struct InputFile {
@@ -77,6 +106,10 @@ struct Provenance {
   std::vector<InputFile> inputs;
 };
 Json ToJson(const Provenance& p);  // adds "trackride_version"
+
+// Test hook: sleeps TRACKRIDE_TEST_WRITE_DELAY_MS milliseconds (if that variable is set) after
+// each file written and each step of a folder's commit, so that a test's kill lands mid-write.
+void WriteDelayForTests();
 
 // Makes a file-name-safe stem from a channel name: keeps [A-Za-z0-9._-], maps others to '_'.
 std::string SafeFileStem(std::string_view name);

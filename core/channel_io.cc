@@ -13,7 +13,16 @@ namespace trackride {
 namespace {
 
 constexpr const char* kChannelArtefact = "trackride.channel";
-constexpr int kFormatVersion = 1;
+constexpr const char* kStageIndexArtefact = "trackride.stage_index";
+
+// Checks `format_version` of the artefact `j` read from `file`.
+void CheckFormatVersion(const Json& j, const std::string& file) {
+  if (JsonCount(j, "format_version", file) != static_cast<std::uint64_t>(kChannelFormatVersion)) {
+    throw InputError({.file = file, .field = "format_version"},
+                     "expected " + std::to_string(kChannelFormatVersion) +
+                         " (a folder written by another trackride version: run its stage again)");
+  }
+}
 
 }  // namespace
 
@@ -154,17 +163,19 @@ std::string WriteChannelArtefact(const std::filesystem::path& dir, const Channel
   if (c.speed_mps) channel["speed_mps"] = *c.speed_mps;
   if (c.resampling) channel["resampling"] = ToJson(*c.resampling);
   Json j{{"artefact", kChannelArtefact},
-         {"format_version", kFormatVersion},
+         {"format_version", kChannelFormatVersion},
+         {"write_id", a.write_id},
          {"survey", ToJson(a.survey)},
          {"channel", channel},
          {"csv", csv_name},
+         {"csv_sha256", Sha256Hex(csv)},
          {"samples", c.total_samples()},
          {"segments", segments},
          {"gaps", gaps},
          {"report", a.report.is_null() ? Json::object() : a.report},
          {"provenance", a.provenance}};
-  WriteFileAtomically(dir / csv_name, csv);
-  WriteFileAtomically(dir / (stem + ".json"), j.dump(2) + "\n");
+  WriteFile(dir / csv_name, csv);
+  WriteFile(dir / (stem + ".json"), j.dump(2) + "\n");
   return stem;
 }
 
@@ -175,7 +186,9 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
     throw InputError({.file = file, .field = "artefact"},
                      std::string("expected \"") + kChannelArtefact + "\" (is this an ingest output?)");
   }
+  CheckFormatVersion(j, file);
   ChannelArtefact a;
+  a.write_id = JsonMember<std::string>(j, "write_id", file);
   a.survey = SurveyInfoFromJson(JsonMember<Json>(j, "survey", file), file);
   const Json ch = JsonMember<Json>(j, "channel", file);
   Channel& c = a.channel;
@@ -197,18 +210,31 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
   }
   for (const Json& g : JsonMember<Json>(j, "gaps", file)) {
     c.gaps.push_back({JsonMember<double>(g, "start_m", file), JsonMember<double>(g, "end_m", file),
-                      JsonMember<std::int64_t>(g, "samples", file), JsonMember<bool>(g, "interpolated", file)});
+                      static_cast<std::int64_t>(JsonCount(g, "samples", file, "gaps.")),
+                      JsonMember<bool>(g, "interpolated", file)});
   }
   a.report = j.value("report", Json::object());
   a.provenance = j.value("provenance", Json::object());
 
-  const std::filesystem::path csv_path = json_path.parent_path() / JsonMember<std::string>(j, "csv", file);
-  const CsvColumns cols = ReadCsvColumns(csv_path, csv_path.string(), {c.value_column(), "segment"});
+  // The counts the JSON states are checked against the CSV's rows; memory is sized by the rows.
+  const std::uint64_t samples = JsonCount(j, "samples", file);
   const Json segs = JsonMember<Json>(j, "segments", file);
+  if (!segs.is_array()) throw InputError({.file = file, .field = "segments"}, "expected an array");
+  std::vector<std::uint64_t> seg_samples;
+  for (const Json& seg : segs) seg_samples.push_back(JsonCount(seg, "samples", file, "segments."));
+  const std::filesystem::path csv_path =
+      FileInFolder(json_path.parent_path(), JsonMember<std::string>(j, "csv", file), file, "csv");
+  const std::string csv_sha256 = JsonMember<std::string>(j, "csv_sha256", file);
+  const CsvColumns cols = ReadCsvColumns(csv_path, csv_path.string(), {c.value_column(), "segment"});
+  if (cols.rows() != samples) {
+    throw InputError({.file = file, .field = "samples"},
+                     "expected the " + std::to_string(cols.rows()) + " rows of " + csv_path.filename().string() +
+                         ", found " + std::to_string(samples));
+  }
   c.segments.resize(segs.size());
   for (std::size_t k = 0; k < segs.size(); ++k) {
     c.segments[k].start_m = JsonMember<double>(segs[k], "start_m", file);
-    c.segments[k].values.reserve(JsonMember<std::size_t>(segs[k], "samples", file));
+    c.segments[k].values.reserve(std::min<std::uint64_t>(seg_samples[k], cols.rows()));
   }
   for (std::size_t r = 0; r < cols.rows(); ++r) {
     const double seg = cols.values[1][r];
@@ -221,22 +247,25 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
     c.segments[static_cast<std::size_t>(seg)].values.push_back(v);
   }
   for (std::size_t k = 0; k < segs.size(); ++k) {
-    if (c.segments[k].values.size() != JsonMember<std::size_t>(segs[k], "samples", file)) {
+    if (c.segments[k].values.size() != seg_samples[k]) {
       throw InputError({.file = csv_path.string(), .field = "segment " + std::to_string(k)},
                        "expected as many samples as " + file + " lists");
     }
   }
+  // Last, so that a malformed CSV is reported by what is wrong in it.
+  CheckCsvHash(cols.sha256, csv_sha256, file, csv_path.filename().string());
   return a;
 }
 
 void WriteStageIndex(const std::filesystem::path& dir, const StageIndex& index) {
-  Json j{{"artefact", "trackride.stage_index"},
-         {"format_version", kFormatVersion},
+  Json j{{"artefact", kStageIndexArtefact},
+         {"format_version", kChannelFormatVersion},
+         {"write_id", index.write_id},
          {"stage", index.stage},
          {"survey", ToJson(index.survey)},
          {"items", index.items},
          {"provenance", index.provenance}};
-  WriteFileAtomically(dir / "index.json", j.dump(2) + "\n");
+  WriteFile(dir / "index.json", j.dump(2) + "\n");
 }
 
 StageIndex ReadStageIndex(const std::filesystem::path& dir, const std::string& expected_stage) {
@@ -249,16 +278,53 @@ StageIndex ReadStageIndex(const std::filesystem::path& dir, const std::string& e
                          (expected_stage.empty() ? std::string() : " (from trackride " + expected_stage + ")"));
   }
   const Json j = ReadJsonFile(path);
+  if (!j.is_object() || j.value("artefact", "") != kStageIndexArtefact) {
+    throw InputError({.file = file, .field = "artefact"},
+                     std::string("expected \"") + kStageIndexArtefact + "\" (is this a trackride output folder?)");
+  }
+  CheckFormatVersion(j, file);
   StageIndex index;
   index.stage = JsonMember<std::string>(j, "stage", file);
   if (!expected_stage.empty() && index.stage != expected_stage) {
     throw InputError({.file = file, .field = "stage"},
                      "expected output of trackride " + expected_stage + ", found " + index.stage);
   }
+  index.write_id = JsonMember<std::string>(j, "write_id", file);
   index.survey = SurveyInfoFromJson(JsonMember<Json>(j, "survey", file), file);
   index.items = JsonMember<std::vector<std::string>>(j, "items", file);
+  for (std::size_t i = 0; i < index.items.size(); ++i) {
+    FileInFolder(dir, index.items[i], file, "items");
+    if (std::find(index.items.begin(), index.items.begin() + static_cast<std::ptrdiff_t>(i), index.items[i]) !=
+        index.items.begin() + static_cast<std::ptrdiff_t>(i)) {
+      throw InputError({.file = file, .field = "items"}, "expected distinct items; \"" + index.items[i] + "\" is listed twice");
+    }
+  }
   index.provenance = j.value("provenance", Json::object());
   return index;
+}
+
+void CheckSameWrite(const StageIndex& index, const std::string& write_id, const std::string& file) {
+  if (write_id != index.write_id) {
+    throw ForeignFileError({.file = file, .field = "write_id"},
+                           "expected " + index.write_id + ", the write of the folder's index.json; found " +
+                               write_id + ": the folder mixes files of two writes (write it again)");
+  }
+}
+
+void CheckCsvHash(const std::string& read_sha256, const std::string& written_sha256, const std::string& file,
+                  const std::string& csv_name) {
+  if (read_sha256 != written_sha256) {
+    throw ForeignFileError({.file = file, .field = "csv_sha256"},
+                           "expected the SHA-256 of the CSV written with this file; " + csv_name +
+                               " is another (from another write, or changed since)");
+  }
+}
+
+ChannelArtefact ReadChannelItem(const std::filesystem::path& dir, const StageIndex& index, const std::string& item) {
+  const std::filesystem::path path = FileInFolder(dir, item, (dir / "index.json").string(), "items");
+  ChannelArtefact a = ReadChannelArtefact(path);
+  CheckSameWrite(index, a.write_id, path.string());
+  return a;
 }
 
 }  // namespace trackride

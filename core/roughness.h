@@ -140,6 +140,7 @@ struct FitsArtefact {
   std::vector<RoughnessFit> fits;
   std::vector<std::string> warnings;
   Json provenance;  // ToJson(Provenance)
+  std::string write_id;  // the write of the folder it is in (OutputFolder::write_id)
 };
 
 inline constexpr char kFitsFileName[] = "fits.json";

@@ -10,7 +10,7 @@ namespace trackride {
 namespace {
 
 constexpr char kFitsArtefact[] = "trackride.fits";
-constexpr int kFitsFormatVersion = 1;
+constexpr int kFitsFormatVersion = 2;  // 2: the write id
 
 Json Pair(const std::array<double, 2>& p) { return Json::array({p[0], p[1]}); }
 
@@ -271,6 +271,7 @@ std::string WriteFitsArtefact(const std::filesystem::path& dir, const FitsArtefa
   for (const RoughnessFit& f : a.fits) fits.push_back(ToJson(f));
   Json j{{"artefact", kFitsArtefact},
          {"format_version", kFitsFormatVersion},
+         {"write_id", a.write_id},
          {"conventions",
           {{"frequency", "spatial frequency Omega in cycles/m"},
            {"density", "one-sided: integral over Omega >= 0 of S = variance; S in m^2/(cycles/m)"},
@@ -295,6 +296,7 @@ FitsArtefact ReadFitsArtefact(const std::filesystem::path& json_path) {
                      "expected " + std::to_string(kFitsFormatVersion));
   }
   FitsArtefact a;
+  a.write_id = JsonMember<std::string>(j, "write_id", file, "");
   a.survey = SurveyInfoFromJson(JsonMember<Json>(j, "survey", file, ""), file);
   for (const Json& f : JsonMember<Json>(j, "fits", file, "")) a.fits.push_back(RoughnessFitFromJson(f, file));
   a.warnings = JsonMember<std::vector<std::string>>(j, "warnings", file, "");

@@ -11,7 +11,6 @@ namespace trackride {
 namespace {
 
 constexpr const char* kSpectrumArtefact = "trackride.spectrum";
-constexpr int kFormatVersion = 1;
 
 // A value that could not be computed (NaN, e.g. an inverted density at a masked bin) is
 // written as an empty field, never as a number.
@@ -154,16 +153,18 @@ std::string WriteSpectrumArtefact(const std::filesystem::path& dir, const Spectr
   if (limits) spectrum["confidence_level"] = s.confidence_level;
 
   Json j{{"artefact", kSpectrumArtefact},
-         {"format_version", kFormatVersion},
+         {"format_version", kSpectrumFormatVersion},
+         {"write_id", a.write_id},
          {"survey", ToJson(a.survey)},
          {"channel", channel},
          {"spectrum", spectrum},
          {"csv", csv_name},
+         {"csv_sha256", Sha256Hex(csv)},
          {"columns", columns},
          {"estimation", a.estimation.is_null() ? Json::object() : a.estimation},
          {"provenance", a.provenance.is_null() ? Json::object() : a.provenance}};
-  WriteFileAtomically(dir / csv_name, csv);
-  WriteFileAtomically(dir / json_name, j.dump(2) + "\n");
+  WriteFile(dir / csv_name, csv);
+  WriteFile(dir / json_name, j.dump(2) + "\n");
   return json_name;
 }
 
@@ -175,11 +176,13 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
                      std::string("expected \"") + kSpectrumArtefact +
                          "\" (is this an output of trackride psd or invert?)");
   }
-  if (JsonMember<int>(j, "format_version", file) != kFormatVersion) {
+  if (JsonCount(j, "format_version", file) != static_cast<std::uint64_t>(kSpectrumFormatVersion)) {
     throw InputError({.file = file, .field = "format_version"},
-                     "expected " + std::to_string(kFormatVersion));
+                     "expected " + std::to_string(kSpectrumFormatVersion) +
+                         " (a folder written by another trackride version: run its stage again)");
   }
   SpectrumArtefact a;
+  a.write_id = JsonMember<std::string>(j, "write_id", file);
   a.survey = SurveyInfoFromJson(JsonMember<Json>(j, "survey", file), file);
 
   const Json ch = JsonMember<Json>(j, "channel", file);
@@ -202,7 +205,7 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
   if (ch.contains("segments")) {
     for (const Json& seg : ch.at("segments")) {
       c.segments.push_back({JsonMember<double>(seg, "start_m", file, "channel.segments."), {}});
-      a.segment_samples.push_back(JsonMember<std::size_t>(seg, "samples", file, "channel.segments."));
+      a.segment_samples.push_back(JsonCount(seg, "samples", file, "channel.segments."));
     }
   }
 
@@ -230,7 +233,7 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
   }
   s.bin_width = JsonMember<double>(sp, "bin_width", file, "spectrum.");
   if (!(s.bin_width > 0)) throw InputError({.file = file, .field = "spectrum.bin_width"}, "expected > 0");
-  const auto bins = JsonMember<std::size_t>(sp, "bins", file, "spectrum.");
+  const std::uint64_t bins = JsonCount(sp, "bins", file, "spectrum.");
   if (sp.contains("confidence_level")) s.confidence_level = JsonMember<double>(sp, "confidence_level", file, "spectrum.");
   a.estimation = j.value("estimation", Json::object());
   a.provenance = j.value("provenance", Json::object());
@@ -252,8 +255,10 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
     }
   }
 
-  const std::filesystem::path csv_path = json_path.parent_path() / JsonMember<std::string>(j, "csv", file);
+  const std::filesystem::path csv_path =
+      FileInFolder(json_path.parent_path(), JsonMember<std::string>(j, "csv", file), file, "csv");
   const std::string csv_file = csv_path.string();
+  const std::string csv_sha256 = JsonMember<std::string>(j, "csv_sha256", file);
   const CsvColumns cols = ReadCsvColumns(csv_path, csv_file, names);
   if (cols.rows() != bins) {
     throw InputError({.file = csv_file}, "expected " + std::to_string(bins) + " rows as " + file +
@@ -306,6 +311,15 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
   for (std::size_t col = next + 1; col < names.size(); ++col) {
     a.extra_columns.push_back({names[col], units[col], cols.values[col]});
   }
+  // Last, so that a malformed CSV is reported by what is wrong in it.
+  CheckCsvHash(cols.sha256, csv_sha256, file, csv_path.filename().string());
+  return a;
+}
+
+SpectrumArtefact ReadSpectrumItem(const std::filesystem::path& dir, const StageIndex& index, const std::string& item) {
+  const std::filesystem::path path = FileInFolder(dir, item, (dir / "index.json").string(), "items");
+  SpectrumArtefact a = ReadSpectrumArtefact(path);
+  CheckSameWrite(index, a.write_id, path.string());
   return a;
 }
 

@@ -9,6 +9,7 @@
 
 #include "core/artefact.h"
 #include "core/channel.h"
+#include "core/channel_io.h"
 #include "core/spectrum.h"
 
 namespace trackride {
@@ -32,7 +33,11 @@ struct SpectrumArtefact {
   // Samples in each of channel.segments. On writing, used where a segment carries no values
   // (an artefact read back); on reading, filled from the file.
   std::vector<std::size_t> segment_samples;
+  std::string write_id;  // the write of the folder it is in (OutputFolder::write_id)
 };
+
+// The format_version of the spectrum artefact (2: the write id, and the SHA-256 of its CSV).
+inline constexpr int kSpectrumFormatVersion = 2;
 
 // Unit text of a density, e.g. "rad2/cpm" for value_unit "rad" per cycles/m, "m2/s4/Hz" for
 // "m/s2" per Hz ("cpm" = cycles per metre).
@@ -42,10 +47,16 @@ std::string FrequencyUnitName(FrequencyUnit f);
 // The CSV header of the frequency column: "frequency_cpm" or "frequency_hz".
 std::string FrequencyColumnName(FrequencyUnit f);
 
-// Writes the artefact atomically into `dir`; returns the JSON file's name (relative to dir).
+// Writes the artefact into `dir` (an OutputFolder's staging folder); returns the JSON file's
+// name (relative to dir).
 std::string WriteSpectrumArtefact(const std::filesystem::path& dir, const SpectrumArtefact& a);
 // Reads it back from its JSON file; the numbers are bit-identical to those written.
-// Throws InputError on a malformed or inconsistent artefact.
+// Throws InputError on a malformed or inconsistent artefact (a format_version other than 2, a
+// bin count that disagrees with the CSV), ForeignFileError for a CSV name leading out of the
+// folder or a CSV whose SHA-256 is not the one written with the JSON.
 SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path);
+// Reads item `item` of the stage folder `dir` whose index is `index` (ReadStageIndex): a file
+// in the folder, of the index's write (CheckSameWrite).
+SpectrumArtefact ReadSpectrumItem(const std::filesystem::path& dir, const StageIndex& index, const std::string& item);
 
 }  // namespace trackride

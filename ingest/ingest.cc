@@ -336,7 +336,7 @@ IngestResult IngestSurvey(const fs::path& path, const IngestOptions& options) {
 }
 
 std::vector<std::string> WriteIngestOutput(const IngestResult& result, const IngestOptions& options,
-                                           const fs::path& out_dir) {
+                                           const fs::path& out_dir, const std::string& write_id) {
   std::error_code ec;
   if (fs::weakly_canonical(out_dir, ec) == fs::weakly_canonical(result.survey.dir, ec)) {
     throw OptionError("--out", "expected a folder other than the survey folder " +
@@ -363,11 +363,11 @@ std::vector<std::string> WriteIngestOutput(const IngestResult& result, const Ing
     Json opts = options.ToJson();
     opts["manifest_channel"] = spec->as_written;
     ChannelArtefact a{result.survey.info, ch.channel, ch.report.ToJson(),
-                      ToJson(Provenance{"ingest", opts, {manifest, ch.input}})};
+                      ToJson(Provenance{"ingest", opts, {manifest, ch.input}}), write_id};
     items.push_back(WriteChannelArtefact(out_dir, a) + ".json");
     index_provenance.inputs.push_back(ch.input);
   }
-  WriteStageIndex(out_dir, {"ingest", result.survey.info, items, ToJson(index_provenance)});
+  WriteStageIndex(out_dir, {"ingest", result.survey.info, items, ToJson(index_provenance), write_id});
   return items;
 }
 

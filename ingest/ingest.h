@@ -73,9 +73,9 @@ IngestResult IngestSurvey(const std::filesystem::path& path, const IngestOptions
 IngestedChannel IngestChannel(const Survey& survey, const ChannelSpec& spec,
                               const IngestOptions& options);
 
-// Writes the channel artefacts and index.json (stage "ingest") into `out_dir`, each file
-// atomically. Returns the artefact JSON names written.
+// Writes the channel artefacts and index.json (stage "ingest") into `out_dir` (an
+// OutputFolder's staging folder), each carrying `write_id`. Returns the artefact JSON names.
 std::vector<std::string> WriteIngestOutput(const IngestResult& result, const IngestOptions& options,
-                                           const std::filesystem::path& out_dir);
+                                           const std::filesystem::path& out_dir, const std::string& write_id = "");
 
 }  // namespace trackride::ingest

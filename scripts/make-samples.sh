@@ -9,9 +9,14 @@ if [ ! -x "$trackride" ]; then
   echo "make-samples.sh: no trackride executable at $trackride (build it, or pass its path)" >&2
   exit 1
 fi
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
 for spec in "$root"/samples/*/synth.toml; do
   dir=$(dirname "$spec")
-  # Remove what an earlier spec may have written under other names, keeping the spec.
+  # trackride writes a folder whole and never into one holding its input (the spec): write
+  # beside, then replace what an earlier spec wrote, keeping the spec (the folder's hidden
+  # .trackride-folder.json is not copied: the samples are data, not an output to replace).
+  "$trackride" synth "$spec" --out "$tmp/run"
   find "$dir" -mindepth 1 -maxdepth 1 ! -name synth.toml -exec rm -f {} +
-  "$trackride" synth "$spec" --out "$dir"
+  cp "$tmp"/run/* "$dir"/
 done

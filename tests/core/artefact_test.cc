@@ -9,25 +9,14 @@
 #include "core/artefact.h"
 #include "core/channel_io.h"
 #include "core/error.h"
+#include "files.h"
 
 namespace trackride {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("trackride_core_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::FreshDir;
+using testing::Slurp;
 
 TEST(Sha256, MatchesTheFips180Vectors) {
   // FIPS 180-2 appendix B.1 and B.2.

@@ -27,7 +27,7 @@ TEST(Samples, EverySampleSurveyIngests) {
   for (const fs::path& s : surveys) {
     const fs::path out = ingest::testing::FreshDir("sample_" + s.filename().string());
     const std::string cmd = std::string(TRACKRIDE_BINARY) + " ingest " + s.string() + " --out " + out.string() +
-                            " > " + out.string() + "/stdout.txt";
+                            " > " + out.string() + ".stdout.txt";  // beside: the folder is replaced whole
     const int status = std::system(cmd.c_str());
     ASSERT_TRUE(WIFEXITED(status));
     ASSERT_EQ(WEXITSTATUS(status), 0) << s;

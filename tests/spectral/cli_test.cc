@@ -181,7 +181,9 @@ TEST(PsdCommand, APartialBatchWritesTheGoodItemsAndExitsThree) {
   // invert: one spectrum readable, one whose JSON is damaged.
   fs::copy_file(fs::path(psd) / "good.psd.json", fs::path(psd) / "copy.psd.json");
   { std::ofstream(fs::path(psd) / "copy.psd.json") << "{ not json"; }
-  WriteStageIndex(psd, {.stage = "psd", .survey = survey, .items = {"good.psd.json", "copy.psd.json"}, .provenance = {}});
+  const std::string write_id = ReadStageIndex(psd, "psd").write_id;  // the index stays of the folder's write
+  WriteStageIndex(psd, {.stage = "psd", .survey = survey, .items = {"good.psd.json", "copy.psd.json"}, .provenance = {},
+                        .write_id = write_id});
   const std::string inv = (dir / "inv").string();
   const CommandRun r2 = Trackride("invert " + psd + " --out " + inv, dir);
   EXPECT_EQ(r2.code, 3) << r2.err;
@@ -190,7 +192,8 @@ TEST(PsdCommand, APartialBatchWritesTheGoodItemsAndExitsThree) {
   EXPECT_EQ(ReadStageIndex(inv, "invert").items.size(), 1u);
 
   // Every item bad: exit 2, nothing listed as written.
-  WriteStageIndex(psd, {.stage = "psd", .survey = survey, .items = {"copy.psd.json"}, .provenance = {}});
+  WriteStageIndex(psd, {.stage = "psd", .survey = survey, .items = {"copy.psd.json"}, .provenance = {},
+                        .write_id = write_id});
   const std::string inv3 = (dir / "inv3").string();
   const CommandRun r3 = Trackride("invert " + psd + " --out " + inv3, dir);
   EXPECT_EQ(r3.code, 2) << r3.err;

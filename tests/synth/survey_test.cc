@@ -399,6 +399,7 @@ TEST(Samples, RegenerateByteIdenticalFromTheirSpecs) {
     for (const auto& f : fs::directory_iterator(out / "run")) generated.insert(f.path().filename().string());
     for (const auto& f : fs::directory_iterator(folder)) committed.insert(f.path().filename().string());
     committed.erase("synth.toml");
+    generated.erase(".trackride-folder.json");  // what the folder holds; not committed with the samples
     EXPECT_EQ(generated, committed) << name;
     for (const std::string& f : generated) {
       EXPECT_TRUE(ReadAll(out / "run" / f) == ReadAll(folder / f)) << name << "/" << f << " differs";

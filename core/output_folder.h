@@ -1,0 +1,77 @@
+// An output folder written whole or not at all: every command that writes a folder builds it
+// in a staging folder beside the target and swaps it in with one rename when it is complete.
+// Behaviour for users, and what a kill, a full disk or a second writer leaves: docs/output-folders.md.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/artefact.h"
+
+namespace trackride {
+
+// The file in every folder OutputFolder commits: its write id and the files it holds, so that a
+// later write knows the folder is trackride's to replace (docs/output-folders.md).
+inline constexpr char kFolderMarker[] = ".trackride-folder.json";
+
+// The write id of a folder written from `basis` (command, options, and the inputs with their
+// hashes, as in provenance): the first 16 hex digits of the SHA-256 of ToJson(basis). The same
+// inputs give the same id, so the same bytes; another input, option or version another id.
+std::string WriteIdOf(const Provenance& basis);
+
+// An output folder written whole or not at all.
+//
+//   OutputFolder out(out_dir, {input_dir});   // lock, refuse an overlap, staging folder
+//   out.SetWriteBasis(provenance);            // write id, before writing
+//   WriteSomething(out.staging(), out.write_id());
+//   out.Commit();                             // flush, swap in; without it the target is untouched
+class OutputFolder {
+ public:
+  // Takes an advisory lock (flock) for `target` (a second writer waits up to
+  // TRACKRIDE_LOCK_WAIT_S seconds, default 10, then throws InputError naming the holder's pid,
+  // exit 2); removes stale temporaries beside `target` left by killed writers (and puts back a
+  // previous folder a killed two-rename swap had moved aside); refuses (InputError, field
+  // `option`) a target that is, contains or lies inside any of `inputs` (survey folder, data
+  // files, previous artefact folders; compared as canonical paths and as files, symlinks
+  // resolved), a target that is a file, and a folder holding anything trackride did not write
+  // there (a user's file is never deleted); creates an empty staging folder beside `target`.
+  // A target that is a symbolic link to a folder: the folder it leads to is replaced, the
+  // link kept.
+  OutputFolder(const std::filesystem::path& target, const std::vector<std::filesystem::path>& inputs,
+               const std::string& option = "--out");
+  ~OutputFolder();  // not committed: removes the staging folder, releases the lock
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+
+  const std::filesystem::path& target() const { return target_; }  // absolute, links resolved
+  const std::filesystem::path& staging() const { return staging_; }  // write every file here
+  // Sets write_id() to WriteIdOf(basis). Call once, before writing any file.
+  void SetWriteBasis(const Provenance& basis);
+  // Unique per write (per distinct inputs and options); goes into every file's metadata.
+  // std::logic_error before SetWriteBasis.
+  const std::string& write_id() const;
+  // Writes the folder marker, fsyncs every file and folder in staging(), then replaces
+  // `target` so that any kill leaves the old or the new folder: on Linux by exchanging the two
+  // names in one renameat2(RENAME_EXCHANGE), elsewhere (or on a file system without it) by
+  // old -> "<.name>.trackride-old", new -> target, the old one restored by the next writer if a
+  // kill fell between the two. Then removes the old folder and releases the lock. Throws
+  // InputError (target untouched) if a file cannot be flushed or the target has gained a file
+  // trackride did not write; std::logic_error if called twice or before SetWriteBasis.
+  void Commit();
+
+ private:
+  class Lock;
+  void CheckReplaceable() const;
+  void Swap();
+
+  std::string display_;   // the target as the user gave it, for messages
+  std::string option_;    // "--out"
+  std::filesystem::path target_, parent_, staging_, backup_;
+  std::string write_id_;
+  std::unique_ptr<Lock> lock_;
+  bool committed_ = false;
+};
+
+}  // namespace trackride
