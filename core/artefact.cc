@@ -93,7 +93,10 @@ std::uint64_t JsonCount(const Json& j, const char* key, const std::string& file,
     if (v.get<std::uint64_t>() > max) throw bad;
     return v.get<std::uint64_t>();
   }
-  if (v.is_number_integer()) throw bad;  // negative: a signed integer that is not unsigned
+  if (v.is_number_integer()) {  // signed: a parsed file stores only negative numbers so
+    if (v.get<std::int64_t>() < 0 || static_cast<std::uint64_t>(v.get<std::int64_t>()) > max) throw bad;
+    return static_cast<std::uint64_t>(v.get<std::int64_t>());
+  }
   if (v.is_number_float()) {
     // 1e3 is a whole number written as a float; compare as doubles, convert only in range.
     const double d = v.get<double>();

@@ -105,13 +105,11 @@ void CheckApart(const fs::path& target, const fs::path& input, const std::string
       (at_path ? is : contains) = true;
     }
   }
-  const std::string what = is ? "it is the input " + input.string() + " (writing it would replace that input)"
-                           : inside ? "it lies inside the input " + input.string() + " (writing it would change that input)"
-                           : contains ? "it contains the input " + input.string() + " (replacing it would delete that input)"
-                                      : "";
-  if (!what.empty()) {
-    throw InputError({.file = display, .field = option}, "expected a folder apart from the inputs; " + what);
-  }
+  if (!is && !inside && !contains) return;
+  const std::string what = is       ? "it is the input " + input.string() + " (writing it would replace that input)"
+                           : inside ? "it lies inside the input " + input.string() + " (writing it would change it)"
+                                    : "it contains the input " + input.string() + " (replacing it would delete it)";
+  throw InputError({.file = display, .field = option}, "expected a folder apart from the inputs; " + what);
 }
 
 // Parses a regular file as JSON; null if it is not one or not JSON.

@@ -52,6 +52,16 @@ TEST(WriteFileAtomically, LeavesOnlyTheFinishedFile) {
   EXPECT_THROW(WriteFileAtomically(dir / "missing" / "b.txt", "x"), InputError);
 }
 
+TEST(WriteFileAtomically, RemovesTheTemporaryOfAKilledWriterOnly) {
+  const fs::path dir = FreshDir("atomic_stale");
+  std::ofstream(dir / "a.txt.tmp-999999999") << "left by a process that is gone";  // above any pid_max
+  std::ofstream(dir / "a.txt.tmp-1") << "init is alive: its file is not ours to remove";
+  WriteFileAtomically(dir / "a.txt", "new");
+  EXPECT_FALSE(fs::exists(dir / "a.txt.tmp-999999999"));
+  EXPECT_TRUE(fs::exists(dir / "a.txt.tmp-1"));
+  EXPECT_EQ(Slurp(dir / "a.txt"), "new");
+}
+
 TEST(SafeFileStem, KeepsPortableCharactersOnly) {
   EXPECT_EQ(SafeFileStem("cross-level"), "cross-level");
   EXPECT_EQ(SafeFileStem("left rail/2"), "left_rail_2");

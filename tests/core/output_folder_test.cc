@@ -225,6 +225,8 @@ TEST(JsonCount, RefusesWhatIsNotACountBeforeItSizesAnything) {
   EXPECT_EQ(JsonCount(j, "b", "f"), 3u);
   for (const char* key : {"c", "d", "e", "f", "g", "missing"}) EXPECT_THROW(JsonCount(j, key, "f"), InputError) << key;
   EXPECT_THROW(JsonCount(j, "a", "f", "", 2), InputError);
+  EXPECT_EQ(JsonCount(Json{{"n", 5}}, "n", "f"), 5u);  // a signed integer made in memory
+  EXPECT_THROW(JsonCount(Json{{"n", -5}}, "n", "f"), InputError);
 }
 
 TEST(ReadJsonFile, DoesNotEchoTheContentsOfAFileThatIsNotJson) {

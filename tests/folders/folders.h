@@ -145,7 +145,8 @@ inline std::string SynthSpec(int channels, int samples, int seed, const std::str
 // Writes SynthSpec(...) into `dir`/name.toml and synthesises the survey run into `dir`/name.
 inline fs::path MakeSurvey(const fs::path& dir, const std::string& name, int channels, int samples, int seed) {
   WriteText(dir / (name + ".toml"), SynthSpec(channels, samples, seed));
-  const Result r = Trackride({.args = {"synth", (dir / (name + ".toml")).string(), "--out", (dir / name).string()}}, dir);
+  const fs::path spec = dir / (name + ".toml");
+  const Result r = Trackride({.args = {"synth", spec.string(), "--out", (dir / name).string()}}, dir);
   EXPECT_EQ(r.code, 0) << r.err;
   return dir / name;
 }
