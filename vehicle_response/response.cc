@@ -163,6 +163,24 @@ BandRmsResult BandRms(const LinearSystem& s, const BandGrid& grid, const Eigen::
   r.speed_mps = v;
   r.bands = grid.bands;
   const int p = grid.points_per_band;
+  // Per node, shared by every output: (2 pi f)^4 S_u(f) times its composite-Simpson weight
+  // (eq 2.63), so that an output costs one |H|^2 per node.
+  std::vector<double> weighted(grid.freq_hz.size(), 0.0);
+  std::vector<bool> band_covered(grid.bands.size(), true);
+  for (std::size_t b = 0; b < grid.bands.size(); ++b) {
+    for (int i = 0; i <= p; ++i) {
+      const std::size_t j = b * static_cast<std::size_t>(p + 1) + static_cast<std::size_t>(i);
+      const double f = grid.freq_hz[j];
+      const auto su = input.Temporal(f, v);
+      if (!su) {
+        band_covered[b] = false;
+        break;
+      }
+      const double w2 = (kTwoPi * f) * (kTwoPi * f);
+      const double weight = (i == 0 || i == p) ? 1 : (i % 2 ? 4 : 2);  // Simpson
+      weighted[j] = weight * w2 * w2 * *su;
+    }
+  }
   for (int o = 0; o < h.rows(); ++o) {
     OutputBands ob;
     ob.name = s.outputs[o].name;
@@ -173,24 +191,16 @@ BandRmsResult BandRms(const LinearSystem& s, const BandGrid& grid, const Eigen::
       const Band& band = grid.bands[b];
       const double step = (band.upper_hz - band.lower_hz) / p;
       double sum = 0;
-      bool covered = true;
-      for (int i = 0; i <= p; ++i) {
-        const long j = static_cast<long>(b) * (p + 1) + i;
-        const double f = grid.freq_hz[j];
-        const auto su = input.Temporal(f, v);
-        if (!su) {
-          covered = false;
-          break;
+      if (band_covered[b]) {
+        for (int i = 0; i <= p; ++i) {
+          const long j = static_cast<long>(b) * (p + 1) + i;
+          sum += std::norm(h(o, j)) * weighted[static_cast<std::size_t>(j)];
         }
-        const double w = kTwoPi * f;
-        const double sqdd = std::pow(w, 4) * std::norm(h(o, j)) * *su;  // eq 2.63
-        const double weight = (i == 0 || i == p) ? 1 : (i % 2 ? 4 : 2);  // Simpson
-        sum += weight * sqdd;
       }
       const double integral = sum * step / 3;
-      ob.covered.push_back(covered);
-      ob.rms.push_back(covered ? std::sqrt(integral) : std::nan(""));
-      if (covered) total += integral; else all = false;
+      ob.covered.push_back(band_covered[b]);
+      ob.rms.push_back(band_covered[b] ? std::sqrt(integral) : std::nan(""));
+      if (band_covered[b]) total += integral; else all = false;
     }
     ob.total_rms = all ? std::sqrt(total) : std::nan("");
     if (s.outputs[o].force_mass_kg > 0 && all) {
@@ -229,29 +239,39 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<doubl
   FlangeResponse r;
   r.dofs.resize(s.n(), static_cast<long>(freqs.size()));
   r.outputs.resize(static_cast<long>(s.outputs.size()), static_cast<long>(freqs.size()));
-  const Eigen::MatrixXd ggt = fc.g * fc.g.transpose();
   for (std::size_t k = 0; k < freqs.size(); ++k) {
     const double f = freqs[k], w = kTwoPi * f;
     const Eigen::VectorXcd t = Delays(s, w, v);
     FlangePoint pt;
     pt.freq_hz = f;
     pt.input_amplitude_m = std::sqrt(2 * alignment.TailVariance(f / v));  // eq 5.22-5.24
-    Eigen::VectorXcd hq;
+    // The flange adds dn = N(B) - K_gt on one wheelset: dn g g^T to A and dn g to the input's
+    // column of B, a rank-one change. With A0 the tread-only matrix, x0 = A0^-1 B0 t and
+    // y = A0^-1 g, Sherman-Morrison gives exactly
+    //   q(dn) = x0 + dn y (t_in - g.x0) / (1 + dn g.y),   t_in - g.q(dn) = (t_in - g.x0) / (1 + dn g.y),
+    // so each trial B costs a few complex operations instead of a factorisation.
+    Eigen::MatrixXcd a0(s.n(), s.n());
+    a0.real() = s.K - s.M * (w * w);
+    a0.imag() = l * w;
+    Eigen::MatrixXcd b0(s.n(), s.p());
+    b0.real() = s.D - s.E * (w * w);
+    b0.imag() = s.C * w;
+    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(a0);
+    if (!(lu.rcond() > kSingularRcond)) Singular(s, f);
+    const Eigen::VectorXcd x0 = lu.solve(b0 * t);
+    const Eigen::VectorXcd y = lu.solve(fc.g.cast<Complex>());
+    const Complex t_in = t(fc.input);
+    const Complex rel0 = t_in - fc.g.cast<Complex>().dot(x0);  // dot: g is real
+    const Complex gy = fc.g.cast<Complex>().dot(y);
+    const double rel0_abs = std::abs(rel0);
+    auto dn_of = [&](double b) { return DescribingFunction(b, fc.kg_tread, fc.kg_flange, fc.clearance_m) - fc.kg_tread; };
     auto solve = [&](double b) {
-      const double dn = DescribingFunction(b, fc.kg_tread, fc.kg_flange, fc.clearance_m) - fc.kg_tread;
-      Eigen::MatrixXcd a(s.n(), s.n());
-      a.real() = s.K + dn * ggt - s.M * (w * w);
-      a.imag() = l * w;
-      Eigen::MatrixXd d = s.D;
-      d.col(fc.input) += dn * fc.g;
-      Eigen::MatrixXcd bm(s.n(), s.p());
-      bm.real() = d - s.E * (w * w);
-      bm.imag() = s.C * w;
-      const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(a);
-      if (!(lu.rcond() > kSingularRcond)) Singular(s, f);
-      hq = lu.solve(bm * t);
-      // Relative motion rail - wheelset per unit input (eq 5.27): T_i - g.H.
-      return std::abs(t(fc.input) - fc.g.cast<Complex>().dot(hq));
+      // |1 + dn g.y| in real arithmetic: this runs at every trial B.
+      const double dn = dn_of(b), re = 1 + dn * gy.real(), im = dn * gy.imag();
+      const double denom = std::sqrt(re * re + im * im);
+      // A(B) singular where 1 + dn g.y vanishes: the response is unbounded there.
+      if (!(denom > 1e-12)) Singular(s, f);
+      return rel0_abs / denom;  // eq 5.27: |T_i - g.H|
     };
     const double ba = pt.input_amplitude_m;
     auto residual = [&](double b) { return b - ba * solve(b); };
@@ -276,7 +296,7 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<doubl
     } else {
       boost::uintmax_t iters = static_cast<boost::uintmax_t>(o.max_iterations);
       const double flo = residual(lo);
-      auto tol = [&](double x, double y) { return std::abs(x - y) <= o.tolerance * std::max(std::abs(x), std::abs(y)); };
+      auto tol = [&](double p, double q) { return std::abs(p - q) <= o.tolerance * std::max(std::abs(p), std::abs(q)); };
       const auto root = boost::math::tools::toms748_solve(residual, lo, hi, flo, fhi, tol, iters);
       if (static_cast<int>(iters) >= o.max_iterations) {
         throw InputError(InputLocation{.field = "--input"},
@@ -287,7 +307,9 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<doubl
       pt.iterations = static_cast<int>(iters) + grow;
     }
     pt.amplitude_m = b;
-    pt.residual_m = std::abs(residual(b));  // also leaves hq at the solution
+    pt.residual_m = std::abs(residual(b));
+    const double dn = dn_of(b);
+    const Eigen::VectorXcd hq = x0 + (dn * rel0 / (1.0 + dn * gy)) * y;
     pt.stiffness_n_per_m = DescribingFunction(b, fc.kg_tread, fc.kg_flange, fc.clearance_m);
     pt.contact = b > fc.clearance_m;
     if (!(pt.residual_m <= 1e-6 * std::max(ba, 1e-12))) {
