@@ -40,7 +40,9 @@ KillCounts KillAndRerun(const std::array<std::vector<std::string>, 2>& commands,
     refs[i] = *SnapshotOf(ref);
   }
   EXPECT_NE(refs[0], refs[1]);
+  // How long a slowed write takes when it replaces a folder, as every write below does.
   const std::string delay = "TRACKRIDE_TEST_WRITE_DELAY_MS=8";
+  EXPECT_EQ(Trackride({.args = With(commands[0], scratch / "probe"), .env = {delay}}, scratch).code, 0);
   const auto start = std::chrono::steady_clock::now();
   EXPECT_EQ(Trackride({.args = With(commands[1], scratch / "probe"), .env = {delay}}, scratch).code, 0);
   const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -48,7 +50,7 @@ KillCounts KillAndRerun(const std::array<std::vector<std::string>, 2>& commands,
   const fs::path out = scratch / "out";
   EXPECT_EQ(Trackride({.args = With(commands[0], out)}, scratch).code, 0);
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> moment(0, 1.15 * run_s);
+  std::uniform_real_distribution<double> moment(0, 1.05 * run_s);
   KillCounts n;
   int current = 0;
   for (int k = 0; k < kills; ++k) {
