@@ -92,8 +92,9 @@ int RunSpeeds(const std::vector<std::string>& args) {
       if (index.items.size() != 1) {
         throw InputError({.file = (fit_dir / "index.json").string(), .field = "items"}, "expected one fits.json");
       }
-      const fs::path fits = fit_dir / index.items.front();
+      const fs::path fits = FileInFolder(fit_dir, index.items.front(), (fit_dir / "index.json").string(), "items");
       in.fits = ReadFitsArtefact(fits);
+      CheckSameWrite(index, in.fits->write_id, fits.string());
       in.fits_file = fits.string();
       prov.inputs.push_back({"fit/" + index.items.front(), Sha256File(fits)});
       if (v.count("ingest")) {
@@ -106,8 +107,8 @@ int RunSpeeds(const std::vector<std::string>& args) {
                                ", not that of the fits (" + s.colliery + ", " + s.road + " on " + s.date + ")");
         }
         for (const std::string& item : ii.items) {
-          in.channels.push_back(ReadChannelArtefact(ingest_dir / item));
-          for (InputFile& f : ArtefactFiles(ingest_dir, item)) {
+          in.channels.push_back(ReadChannelItem(ingest_dir, ii, item));
+          for (InputFile& f : ArtefactFiles(ingest_dir, ii, item)) {
             f.path = "ingest/" + f.path;
             prov.inputs.push_back(std::move(f));
           }

@@ -9,25 +9,14 @@
 #include "core/artefact.h"
 #include "core/channel_io.h"
 #include "core/error.h"
+#include "files.h"
 
 namespace trackride {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("trackride_core_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::FreshDir;
+using testing::Slurp;
 
 TEST(Sha256, MatchesTheFips180Vectors) {
   // FIPS 180-2 appendix B.1 and B.2.
@@ -61,6 +50,16 @@ TEST(WriteFileAtomically, LeavesOnlyTheFinishedFile) {
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++files;
   EXPECT_EQ(files, 1);  // no temporary left behind
   EXPECT_THROW(WriteFileAtomically(dir / "missing" / "b.txt", "x"), InputError);
+}
+
+TEST(WriteFileAtomically, RemovesTheTemporaryOfAKilledWriterOnly) {
+  const fs::path dir = FreshDir("atomic_stale");
+  std::ofstream(dir / "a.txt.tmp-999999999") << "left by a process that is gone";  // above any pid_max
+  std::ofstream(dir / "a.txt.tmp-1") << "init is alive: its file is not ours to remove";
+  WriteFileAtomically(dir / "a.txt", "new");
+  EXPECT_FALSE(fs::exists(dir / "a.txt.tmp-999999999"));
+  EXPECT_TRUE(fs::exists(dir / "a.txt.tmp-1"));
+  EXPECT_EQ(Slurp(dir / "a.txt"), "new");
 }
 
 TEST(SafeFileStem, KeepsPortableCharactersOnly) {
