@@ -222,7 +222,9 @@ RoughnessFit RoughnessFitFromJson(const Json& j, const std::string& file);
 // Writes "<dir>/fits.json" and its "residuals.csv" (one row per fitted bin of each fit that has
 // residuals) atomically (reproducible bytes); returns the JSON's file name.
 std::string WriteFitsArtefact(const std::filesystem::path& dir, const FitsArtefact& a);
-// Reads a fits.json; numbers read back bit-identical. Throws InputError naming the field.
+// Reads a fits.json and its residuals.csv (when it names one; ForeignFileError if the CSV's
+// SHA-256 is not the one it carries); numbers read back bit-identical. Throws InputError
+// naming the field.
 FitsArtefact ReadFitsArtefact(const std::filesystem::path& json_path);
 
 }  // namespace trackride

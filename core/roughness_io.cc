@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -38,6 +39,45 @@ std::string CsvField(const std::string& text) {
   std::string out = "\"";
   for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
   return out + "\"";
+}
+
+// residuals.csv, as WriteFitsArtefact writes it: its SHA-256 must be the one fits.json carries;
+// each row's fit index must name a fit. Rows are "fit,quantity,channel,<8 numbers>", the channel
+// possibly quoted, so the numbers are taken from the right.
+void ReadResiduals(const std::filesystem::path& dir, const Json& j, const std::string& file, FitsArtefact& a) {
+  if (!j.contains("residuals_csv")) return;  // a fits.json made by hand holds none
+  const std::string name = JsonMember<std::string>(j, "residuals_csv", file, "");
+  const std::filesystem::path path = FileInFolder(dir, name, file, "residuals_csv");
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  if (!in) throw InputError({.file = path.string()}, "expected the fit's residuals CSV");
+  const std::string text = bytes.str();
+  if (Sha256Hex(text) != JsonMember<std::string>(j, "residuals_csv_sha256", file, "")) {
+    throw ForeignFileError({.file = path.string(), .field = "residuals_csv_sha256"},
+                           "expected the residuals.csv written with " + file + " (its SHA-256 differs)");
+  }
+  std::istringstream lines(text);
+  std::string line;
+  std::getline(lines, line);  // header
+  for (std::int64_t row = 2; std::getline(lines, line); ++row) {
+    const InputLocation at{.file = path.string(), .line = row};
+    std::vector<double> v(8);
+    std::size_t end = line.size();
+    for (int i = 7; i >= 0; --i) {
+      const std::size_t comma = line.rfind(',', end - 1);
+      if (comma == std::string::npos) throw InputError(at, "expected 11 fields");
+      const std::string field = line.substr(comma + 1, end - comma - 1);
+      const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), v[i]);
+      if (ec != std::errc() || ptr != field.data() + field.size()) throw InputError(at, "expected a number, got \"" + field + "\"");
+      end = comma;
+    }
+    std::size_t index = 0;
+    const auto [ptr, ec] = std::from_chars(line.data(), line.data() + line.size(), index);
+    if (ec != std::errc() || *ptr != ',' || index >= a.fits.size()) throw InputError(at, "expected the index of a fit");
+    a.fits[index].residuals.push_back({.omega_cpm = v[0], .density = v[1], .dof = v[2], .model = v[3], .law = v[4],
+                                       .floor = v[5], .ratio = v[6], .normal_score = v[7]});
+  }
 }
 
 }  // namespace
@@ -439,6 +479,7 @@ std::string WriteFitsArtefact(const std::filesystem::path& dir, const FitsArtefa
          {"survey", ToJson(a.survey)},
          {"fits", fits},
          {"residuals_csv", kResidualsFileName},
+         {"residuals_csv_sha256", Sha256Hex(csv)},
          {"warnings", a.warnings},
          {"provenance", a.provenance}};
   WriteFileAtomically(dir / kFitsFileName, j.dump(2) + "\n");
@@ -461,6 +502,7 @@ FitsArtefact ReadFitsArtefact(const std::filesystem::path& json_path) {
   for (const Json& f : JsonMember<Json>(j, "fits", file, "")) a.fits.push_back(RoughnessFitFromJson(f, file));
   a.warnings = JsonMember<std::vector<std::string>>(j, "warnings", file, "");
   a.provenance = j.value("provenance", Json::object());
+  ReadResiduals(json_path.parent_path(), j, file, a);
   return a;
 }
 

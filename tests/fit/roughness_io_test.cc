@@ -122,6 +122,8 @@ TEST(FitsJson, RoundTripsBitIdenticallyAndRewritesTheSameBytes) {
   EXPECT_EQ(csv, "fit,quantity,channel,frequency_cpm,density,dof,model,law,floor,ratio,normal_score\n"
                  "0,cross_level,xl,0.0108,2e-04,2,0.00025,0.00024,1e-05,0.8,-0.2\n"
                  "1,lateral_alignment,xl,0.0108,2e-04,2,0.00025,0.00024,1e-05,0.8,-0.2\n");
+  ASSERT_EQ(b.fits[0].residuals.size(), 1u);  // read back from residuals.csv
+  EXPECT_EQ(b.fits[0].residuals[0].normal_score, -0.2);
   WriteFitsArtefact(dir, b);
   EXPECT_EQ(Slurp(dir / "fits.json"), first);
   // The required members are spelled out.
@@ -131,6 +133,14 @@ TEST(FitsJson, RoundTripsBitIdenticallyAndRewritesTheSameBytes) {
   }
   EXPECT_NE(first.find("\"A_unit\": \"m^2 (cycles/m)^" + FormatDouble(a.fits[0].n - 1) + "\""),
             std::string::npos);
+  // A residuals.csv other than the one fits.json was written with is refused.
+  std::ofstream(dir / kResidualsFileName, std::ios::app) << "0,cross_level,xl,1,1,2,1,1,0,1,0\n";
+  try {
+    ReadFitsArtefact(dir / "fits.json");
+    ADD_FAILURE() << "expected ForeignFileError";
+  } catch (const ForeignFileError& e) {
+    EXPECT_EQ(e.where().field, "residuals_csv_sha256");
+  }
   std::filesystem::remove_all(dir);
 }
 
