@@ -1,11 +1,13 @@
 // trackride speeds: the permissible speed of each vehicle class on a road (or in a design
 // study), what limits it, and how sure we are.
 #include <iostream>
+#include <optional>
 
 #include "app/batch.h"
 #include "app/cli.h"
 #include "core/channel_io.h"
 #include "core/data_dir.h"
+#include "core/output_folder.h"
 #include "core/units.h"
 #include "pipeline/speeds_stage.h"
 #include "vehicle_response/spectra.h"
@@ -81,12 +83,26 @@ int RunSpeeds(const std::vector<std::string>& args) {
     if (v.count("data-dir")) SetDataDir(v["data-dir"].as<std::string>());
     o.Validate();
 
+    if (v.count("input-dir") && v.count("input")) throw UsageError("give FIT_DIR or --input, not both");
+    if (v.count("input-dir") && !v.count("out")) throw UsageError("--out DIR is required with FIT_DIR");
+    // The output folder first: it locks, and refuses an --out that overlaps an input, before
+    // anything is computed.
+    std::vector<fs::path> inputs;
+    for (const char* key : {"input-dir", "ingest", "data-dir"}) {
+      if (v.count(key)) inputs.emplace_back(v[key].as<std::string>());
+    }
+    if (v.count("class")) {
+      for (const std::string& c : v["class"].as<std::vector<std::string>>()) {
+        if (std::error_code ec; fs::exists(c, ec)) inputs.emplace_back(c);
+      }
+    }
+    std::optional<OutputFolder> out;
+    if (v.count("out")) out.emplace(v["out"].as<std::string>(), inputs);
+
     pipeline::SpeedsStageInput in;
     Provenance prov;
     prov.command = "speeds";
     if (v.count("input-dir")) {
-      if (v.count("input")) throw UsageError("give FIT_DIR or --input, not both");
-      if (!v.count("out")) throw UsageError("--out DIR is required with FIT_DIR");
       const fs::path fit_dir = v["input-dir"].as<std::string>();
       const StageIndex index = ReadStageIndex(fit_dir, "fit");
       if (index.items.size() != 1) {
@@ -131,20 +147,25 @@ int RunSpeeds(const std::vector<std::string>& args) {
     pipeline::SpeedsStageResult r = pipeline::SpeedsStage(in, o);
     for (const InputFile& f : r.data_files) prov.inputs.push_back(f);
     r.artefact.provenance = ToJson(prov);
+    if (out) {
+      out->SetWriteBasis(prov);
+      r.artefact.write_id = out->write_id();
+    }
     const speeds::SpeedsArtefact& a = r.artefact;
     const std::string json = speeds::SpeedsJson(a);
 
-    if (v.count("out")) {
-      const fs::path out = v["out"].as<std::string>();
-      EnsureOutputDir(out);
-      WriteFileAtomically(out / speeds::kSpeedsJsonName, json);
-      WriteFileAtomically(out / speeds::kSpeedsCsvName, speeds::SpeedsCsv(a));
-      WriteFileAtomically(out / speeds::kSpeedsMarkdownName, speeds::SpeedsMarkdown(a));
-      WriteFileAtomically(out / speeds::kAmaxCsvName, speeds::AmaxCsv(a));
-      WriteStageIndex(out, {.stage = "speeds",
+    if (out) {
+      const fs::path& dir = out->staging();
+      WriteFile(dir / speeds::kSpeedsJsonName, json);
+      WriteFile(dir / speeds::kSpeedsCsvName, speeds::SpeedsCsv(a));
+      WriteFile(dir / speeds::kSpeedsMarkdownName, speeds::SpeedsMarkdown(a));
+      WriteFile(dir / speeds::kAmaxCsvName, speeds::AmaxCsv(a));
+      WriteStageIndex(dir, {.stage = "speeds",
                             .survey = a.survey.value_or(SurveyInfo{}),
                             .items = {speeds::kSpeedsJsonName},
-                            .provenance = a.provenance});
+                            .provenance = a.provenance,
+                            .write_id = a.write_id});
+      out->Commit();
     }
     if (v["json"].as<bool>()) {
       std::cout << json;

@@ -200,6 +200,7 @@ std::string SpeedsJson(const SpeedsArtefact& a) {
   }
   Json j{{"artefact", kSpeedsArtefact},
          {"format_version", kSpeedsFormatVersion},
+         {"write_id", a.write_id},
          {"conventions",
           {{"speed", "mph and km/h (1 mph = 0.44704 m/s)"},
            {"roughness", "S(Omega) = A / Omega^n, Omega in cycles/m, one-sided; A in m^2 (cycles/m)^(n-1)"},

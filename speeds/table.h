@@ -23,6 +23,7 @@ struct SpeedsArtefact {
   std::string bands;  // "one-third-octave bands 1 to 20 Hz (nominal centres)"
   std::vector<std::string> warnings;
   Json provenance;
+  std::string write_id;  // of the folder it is written into (OutputFolder::write_id)
 };
 
 inline constexpr char kSpeedsJsonName[] = "speeds.json";
