@@ -109,6 +109,16 @@ TEST_F(SpeedsCommand, WithoutTheRecordTheKinematicLimitsAreSaidToBeUnchecked) {
   EXPECT_THAT(r.out, HasSubstr("kinematic limits (twist, change of gradient) not checked"));
 }
 
+TEST_F(SpeedsCommand, AnOutputFolderOverAnInputIsRefusedAndTheInputKept) {
+  const std::string before = Slurp(root_ / "fit" / "fits.json") + Slurp(root_ / "fit" / "index.json");
+  for (const std::string& out : {Dir("fit"), Dir("fit") + "/speeds", Dir("ingest") + "/speeds"}) {
+    const CommandRun r = Trackride("speeds " + Dir("fit") + " --ingest " + Dir("ingest") + " --out " + out);
+    EXPECT_EQ(r.code, 2) << out << "\n" << r.out;
+    EXPECT_THAT(r.out, HasSubstr("--out: expected a folder apart from the inputs")) << out;
+  }
+  EXPECT_EQ(Slurp(root_ / "fit" / "fits.json") + Slurp(root_ / "fit" / "index.json"), before);
+}
+
 TEST(SpeedsDesign, AStudyWithoutASurveyPrintsItsTable) {
   const CommandRun r = Trackride("speeds --class two_axle_locomotive --input vertical_profile:5e-8:4");
   ASSERT_EQ(r.code, 0) << r.out;
