@@ -3,9 +3,10 @@
 #include <iostream>
 
 #include "app/cli.h"
+#include "app/stage_options.h"
 #include "core/output_folder.h"
 #include "core/units.h"
-#include "ingest/ingest.h"
+#include "pipeline/stages.h"
 
 namespace trackride::app {
 namespace {
@@ -17,46 +18,21 @@ int RunIngest(const std::vector<std::string>& args) {
                    "writes each channel on a uniform distance grid in SI units: DIR/<channel>.csv\n"
                    "(distance_m, value, segment), DIR/<channel>.json (metadata, what was merged,\n"
                    "interpolated or split, provenance) and DIR/index.json. Formats: docs/formats.md.");
-    ingest::IngestOptions defaults;
     cl.options.add_options()
         ("survey", po::value<std::string>()->required(), "survey folder or its survey.toml")
         ("out", po::value<std::string>()->required(), "output folder: created, or replaced as a whole if trackride wrote it "
-         "(docs/output-folders.md)")
-        ("resample", po::value<std::string>()->default_value("linear"),
-         "how charts are resampled onto the grid: linear | pchip (monotone cubic)")
-        ("max-gap-samples", po::value<int>()->default_value(defaults.max_gap_samples),
-         "longest run of missing samples (grid steps) filled by linear interpolation; a longer "
-         "one splits the record into segments [samples]")
-        ("min-points", po::value<int>()->default_value(defaults.min_points),
-         "fewest samples a segment needs for a spectrum; shorter segments are kept and flagged, "
-         "a channel with none this long is an error [samples]")
-        ("no-magnitude-check", "accept values beyond the plausibility limits of docs/formats.md");
+         "(docs/output-folders.md)");
+    AddIngestOptions(cl.options);
     cl.positional.add("survey", 1);
     if (!cl.Parse(args)) return 0;
-
-    ingest::IngestOptions options;
-    const std::string resample = cl.values["resample"].as<std::string>();
-    if (resample == "linear") {
-      options.resample = ingest::ResampleMethod::kLinear;
-    } else if (resample == "pchip") {
-      options.resample = ingest::ResampleMethod::kPchip;
-    } else {
-      throw OptionError("--resample", "expected linear | pchip, got \"" + resample + "\"");
-    }
-    options.max_gap_samples = cl.values["max-gap-samples"].as<int>();
-    options.min_points = cl.values["min-points"].as<int>();
-    options.check_magnitudes = cl.values.count("no-magnitude-check") == 0;
+    const ingest::IngestOptions options = IngestOptionsFrom(cl.values);
 
     // The survey folder holds the manifest and every data file (they must resolve inside it).
     const std::filesystem::path survey = cl.values["survey"].as<std::string>();
     const std::filesystem::path out = cl.values["out"].as<std::string>();
     OutputFolder folder(out, {std::filesystem::is_regular_file(survey) ? std::filesystem::absolute(survey).parent_path()
                                                                         : survey});
-    const auto result = ingest::IngestSurvey(survey, options);
-    Provenance basis{"ingest", options.ToJson(), {{"survey.toml", result.manifest_sha256}}};
-    for (const auto& ch : result.channels) basis.inputs.push_back(ch.input);
-    folder.SetWriteBasis(basis);
-    ingest::WriteIngestOutput(result, options, folder.staging(), folder.write_id());
+    const auto result = pipeline::IngestStage(survey, options, folder);
     folder.Commit();
 
     const SurveyInfo& s = result.survey.info;

@@ -215,6 +215,34 @@ std::vector<std::string> FilesBelow(const fs::path& dir) {
 
 std::string WriteIdOf(const Provenance& basis) { return Sha256Hex(ToJson(basis).dump()).substr(0, 16); }
 
+void WriteFolderMarker(const fs::path& dir, const std::string& write_id) {
+  const Json marker{{"artefact", "trackride.output_folder"},
+                    {"format_version", 1},
+                    {"write_id", write_id},
+                    {"files", FilesBelow(dir)}};
+  WriteFile(dir / kFolderMarker, marker.dump(2) + "\n");
+}
+
+SubFolder::SubFolder(fs::path dir) : dir_(std::move(dir)) {
+  std::error_code ec;
+  if (!fs::create_directory(dir_, ec) || ec) {
+    throw InputError({.file = dir_.string(), .field = "--out"}, "could not create this folder: " +
+                                                                   (ec ? ec.message() : std::string("it exists")));
+  }
+}
+
+void SubFolder::SetWriteBasis(const Provenance& basis) {
+  if (!write_id_.empty()) throw std::logic_error("SubFolder::SetWriteBasis: called twice");
+  write_id_ = WriteIdOf(basis);
+}
+
+const std::string& SubFolder::write_id() const {
+  if (write_id_.empty()) throw std::logic_error("SubFolder::write_id: SetWriteBasis was not called");
+  return write_id_;
+}
+
+void SubFolder::Finish() { WriteFolderMarker(dir_, write_id()); }
+
 // The advisory lock: flock on "<parent>/.<name>.trackride-lock", which holds the holder's pid.
 // The holder removes the file before it lets go; a waiter that then gets the lock on the
 // removed file sees it is no longer the file at that name and locks again.
@@ -381,12 +409,7 @@ void OutputFolder::CheckReplaceable() const {
 
 void OutputFolder::Commit() {
   if (committed_) throw std::logic_error("OutputFolder::Commit: called twice");
-  Json files = FilesBelow(staging_);
-  const Json marker{{"artefact", "trackride.output_folder"},
-                    {"format_version", 1},
-                    {"write_id", write_id()},
-                    {"files", files}};
-  WriteFile(staging_ / kFolderMarker, marker.dump(2) + "\n");
+  WriteFolderMarker(staging_, write_id());
   std::vector<fs::path> files_and_folders;
   for (const fs::directory_entry& e : fs::recursive_directory_iterator(staging_)) {
     if (e.is_regular_file() || e.is_directory()) files_and_folders.push_back(e.path());

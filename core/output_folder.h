@@ -21,13 +21,44 @@ inline constexpr char kFolderMarker[] = ".trackride-folder.json";
 // inputs give the same id, so the same bytes; another input, option or version another id.
 std::string WriteIdOf(const Provenance& basis);
 
+// Where a stage writes its folder's files: a folder of its own (OutputFolder), or a folder inside
+// another one's staging (SubFolder: trackride process writes every stage's folder inside its own).
+class FolderWriter {
+ public:
+  virtual ~FolderWriter() = default;
+  virtual const std::filesystem::path& staging() const = 0;  // write every file here
+  // Sets write_id() to WriteIdOf(basis). Call once, before writing any file.
+  virtual void SetWriteBasis(const Provenance& basis) = 0;
+  virtual const std::string& write_id() const = 0;
+};
+
+// Writes the marker of the folder `dir` (kFolderMarker: its write id and every file below it),
+// as OutputFolder::Commit does before the swap.
+void WriteFolderMarker(const std::filesystem::path& dir, const std::string& write_id);
+
+// A stage's folder inside another folder's staging, byte for byte what the stage's own command
+// would write: created empty; Finish() writes its marker. Flushing and the swap are the
+// enclosing OutputFolder's.
+class SubFolder : public FolderWriter {
+ public:
+  explicit SubFolder(std::filesystem::path dir);  // creates it; InputError if it exists
+  const std::filesystem::path& staging() const override { return dir_; }
+  void SetWriteBasis(const Provenance& basis) override;
+  const std::string& write_id() const override;
+  void Finish();  // writes the marker; std::logic_error before SetWriteBasis
+
+ private:
+  std::filesystem::path dir_;
+  std::string write_id_;
+};
+
 // An output folder written whole or not at all.
 //
 //   OutputFolder out(out_dir, {input_dir});   // lock, refuse an overlap, staging folder
 //   out.SetWriteBasis(provenance);            // write id, before writing
 //   WriteSomething(out.staging(), out.write_id());
 //   out.Commit();                             // flush, swap in; without it the target is untouched
-class OutputFolder {
+class OutputFolder : public FolderWriter {
  public:
   // Takes an advisory lock (flock) for `target` (a second writer waits up to
   // TRACKRIDE_LOCK_WAIT_S seconds, default 10, then throws InputError naming the holder's pid,
@@ -46,12 +77,12 @@ class OutputFolder {
   OutputFolder& operator=(const OutputFolder&) = delete;
 
   const std::filesystem::path& target() const { return target_; }  // absolute, links resolved
-  const std::filesystem::path& staging() const { return staging_; }  // write every file here
+  const std::filesystem::path& staging() const override { return staging_; }  // write every file here
   // Sets write_id() to WriteIdOf(basis). Call once, before writing any file.
-  void SetWriteBasis(const Provenance& basis);
+  void SetWriteBasis(const Provenance& basis) override;
   // Unique per write (per distinct inputs and options); goes into every file's metadata.
   // std::logic_error before SetWriteBasis.
-  const std::string& write_id() const;
+  const std::string& write_id() const override;
   // Writes the folder marker, fsyncs every file and folder in staging(), then replaces
   // `target` so that any kill leaves the old or the new folder: on Linux by exchanging the two
   // names in one renameat2(RENAME_EXCHANGE), elsewhere (or on a file system without it) by

@@ -1,0 +1,48 @@
+// Each stage's command-line options, declared once from its options struct's defaults and read
+// back into it: `trackride psd` declares them as `--overlap`, `trackride process` as
+// `--psd.overlap` (prefix "psd."), and an error names the option as the user typed it.
+#pragma once
+
+#include <string>
+
+#include "app/cli.h"
+#include "fit/stage.h"
+#include "ingest/ingest.h"
+#include "inversion/invert.h"
+#include "pipeline/speeds_stage.h"
+#include "spectral/psd.h"
+
+namespace trackride::app {
+
+void AddIngestOptions(po::options_description& d, const std::string& prefix = "");
+ingest::IngestOptions IngestOptionsFrom(const po::variables_map& v, const std::string& prefix = "");
+
+void AddPsdOptions(po::options_description& d, const std::string& prefix = "");
+spectral::PsdOptions PsdOptionsFrom(const po::variables_map& v, const std::string& prefix = "");
+
+void AddInvertOptions(po::options_description& d, const std::string& prefix = "");
+inversion::InversionOptions InvertOptionsFrom(const po::variables_map& v, const std::string& prefix = "");
+
+// fit's options, and the folder of reference spectra (--references; default the shipped data's).
+void AddFitOptions(po::options_description& d, const std::string& prefix = "");
+fit::StageOptions FitOptionsFrom(const po::variables_map& v, const std::string& prefix = "");
+std::filesystem::path ReferencesFrom(const po::variables_map& v, const std::string& prefix = "");
+
+// speeds' options (the scan, the bands, --class); --data-dir is the command's own.
+void AddSpeedsOptions(po::options_description& d, const std::string& prefix = "");
+pipeline::SpeedsStageOptions SpeedsOptionsFrom(const po::variables_map& v, const std::string& prefix = "");
+
+// Runs `f`; an InputError about an option "--name" is rethrown as about "--<prefix>name".
+template <typename F>
+auto WithOptionPrefix(const std::string& prefix, F f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    if (prefix.empty() || !e.where().file.empty() || e.where().field.rfind("--", 0) != 0) throw;
+    InputLocation where = e.where();
+    where.field = "--" + prefix + where.field.substr(2);
+    throw InputError(where, e.problem());
+  }
+}
+
+}  // namespace trackride::app
