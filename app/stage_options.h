@@ -32,17 +32,4 @@ std::filesystem::path ReferencesFrom(const po::variables_map& v, const std::stri
 void AddSpeedsOptions(po::options_description& d, const std::string& prefix = "");
 pipeline::SpeedsStageOptions SpeedsOptionsFrom(const po::variables_map& v, const std::string& prefix = "");
 
-// Runs `f`; an InputError about an option "--name" is rethrown as about "--<prefix>name".
-template <typename F>
-auto WithOptionPrefix(const std::string& prefix, F f) -> decltype(f()) {
-  try {
-    return f();
-  } catch (const InputError& e) {
-    if (prefix.empty() || !e.where().file.empty() || e.where().field.rfind("--", 0) != 0) throw;
-    InputLocation where = e.where();
-    where.field = "--" + prefix + where.field.substr(2);
-    throw InputError(where, e.problem());
-  }
-}
-
 }  // namespace trackride::app

@@ -46,4 +46,18 @@ InputError OptionError(const std::string& option, const std::string& problem);
 // Formats a location as "file:line:column: field: " (parts that are unknown are omitted).
 std::string FormatLocation(const InputLocation& where);
 
+// Runs `f`; an InputError about an option "--name" (no file) is rethrown as about
+// "--<prefix>name": a stage's option as `trackride process` spells it ("--psd.overlap").
+template <typename F>
+auto WithOptionPrefix(const std::string& prefix, F f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    if (prefix.empty() || !e.where().file.empty() || e.where().field.rfind("--", 0) != 0) throw;
+    InputLocation where = e.where();
+    where.field = "--" + prefix + where.field.substr(2);
+    throw InputError(where, e.problem());
+  }
+}
+
 }  // namespace trackride

@@ -1,0 +1,99 @@
+#include "pipeline/process.h"
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace trackride::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+double Since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// A folder-to-folder stage's items must all succeed in a run: the others' errors first, then
+// the first one thrown.
+void RequireAll(const BatchOutcome& r, std::vector<InputError>* errors_before) {
+  if (r.errors.empty()) return;
+  if (errors_before != nullptr) errors_before->insert(errors_before->end(), r.errors.begin() + 1, r.errors.end());
+  throw r.errors.front();
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+}  // namespace
+
+Json ProcessOptions::ToJson() const {
+  return Json{{"ingest", ingest.ToJson()}, {"psd", psd.ToJson()}, {"invert", invert.ToJson()},
+              {"fit", fit.ToJson()},       {"speeds", speeds.ToJson()}};
+}
+
+ProcessResult ProcessSurvey(const fs::path& survey, const ProcessOptions& o, FolderWriter& out,
+                            const StageProgress& progress, std::vector<InputError>* errors_before) {
+  ProcessResult r;
+  const fs::path& dir = out.staging();
+  const auto stage = [&](int k, const char* name, const std::function<void(SubFolder&)>& run) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (progress) progress(name, -1);
+    SubFolder sub(dir / kProcessStageFolders[k]);
+    WithOptionPrefix(std::string(name) + ".", [&] { run(sub); });
+    sub.Finish();
+    if (progress) progress(name, Since(t0));
+    return sub.write_id();
+  };
+  std::vector<std::pair<std::string, std::string>> ids;  // stage folder, write id
+
+  ids.emplace_back(kProcessStageFolders[0], stage(0, "ingest", [&](SubFolder& f) { r.ingest = IngestStage(survey, o.ingest, f); }));
+  // The run's own write: its options and the survey's files, as ingest read them.
+  Provenance basis{.command = "process", .options = o.ToJson(), .inputs = {{"survey.toml", r.ingest.manifest_sha256}}};
+  for (const auto& ch : r.ingest.channels) basis.inputs.push_back(ch.input);
+  out.SetWriteBasis(basis);
+  for (const auto& ch : r.ingest.channels) {
+    if (ch.channel.resampling && !ch.channel.resampling->note.empty()) {
+      r.warnings.push_back("ingest: " + ch.channel.name + ": " + ch.channel.resampling->note);
+    }
+  }
+  const auto folder = [&](int k) { return dir / kProcessStageFolders[k]; };
+  ids.emplace_back(kProcessStageFolders[1], stage(1, "psd", [&](SubFolder& f) {
+                     RequireAll(PsdStage(folder(0), o.psd, f, nullptr), errors_before);
+                   }));
+  ids.emplace_back(kProcessStageFolders[2], stage(2, "invert", [&](SubFolder& f) {
+                     std::ostringstream warnings;
+                     RequireAll(InvertStage(folder(1), o.invert, f, nullptr, &warnings), errors_before);
+                     std::istringstream lines(warnings.str());
+                     for (std::string line; std::getline(lines, line);) r.warnings.push_back("invert: " + line);
+                   }));
+  ids.emplace_back(kProcessStageFolders[3], stage(3, "fit", [&](SubFolder& f) {
+                     r.fits = FitFolderStage(folder(2), o.fit, o.references, f);
+                   }));
+  for (const std::string& w : r.fits.warnings) r.warnings.push_back("fit: " + w);
+  ids.emplace_back(kProcessStageFolders[4], stage(4, "speeds", [&](SubFolder& f) {
+                     r.speeds = SpeedsFolderStage(folder(3), folder(0), o.speeds, f);
+                   }));
+  for (const std::string& w : r.speeds.warnings) r.warnings.push_back("speeds: " + w);
+
+  // The speed table at the top, the same bytes as the speeds stage's.
+  for (const char* name : {speeds::kSpeedsCsvName, speeds::kSpeedsJsonName, speeds::kSpeedsMarkdownName}) {
+    WriteFile(dir / name, Slurp(folder(4) / name));
+  }
+  Json stages = Json::array();
+  for (const auto& [name, id] : ids) stages.push_back({{"folder", name}, {"write_id", id}});
+  const Json j{{"artefact", "trackride.process"},
+               {"format_version", 1},
+               {"write_id", out.write_id()},
+               {"survey", ToJson(r.ingest.survey.info)},
+               {"stages", stages},
+               {"warnings", r.warnings},
+               {"provenance", ToJson(basis)}};
+  WriteFile(dir / kProcessFileName, j.dump(2) + "\n");
+  return r;
+}
+
+}  // namespace trackride::pipeline

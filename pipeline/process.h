@@ -1,0 +1,48 @@
+// One survey run end to end in one process: ingest -> psd -> invert -> fit -> speeds (with the
+// kinematic scan of the ingested record), each stage's folder inside the run's own
+// (DIR/1-ingest ... DIR/5-speeds, the same bytes as the single commands write), the speed
+// table at the top (speeds.csv, speeds.json, speeds.md) and process.json naming the stages.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/output_folder.h"
+#include "pipeline/stages.h"
+
+namespace trackride::pipeline {
+
+struct ProcessOptions {
+  ingest::IngestOptions ingest;
+  spectral::PsdOptions psd;
+  inversion::InversionOptions invert;
+  fit::StageOptions fit;
+  std::filesystem::path references;  // folder of the reference spectra
+  SpeedsStageOptions speeds;
+  Json ToJson() const;  // every stage's options, by stage
+};
+
+// The stage folders, in order.
+inline constexpr const char* kProcessStageFolders[] = {"1-ingest", "2-psd", "3-invert", "4-fit", "5-speeds"};
+inline constexpr char kProcessFileName[] = "process.json";
+
+struct ProcessResult {
+  ingest::IngestResult ingest;
+  FitsArtefact fits;
+  speeds::SpeedsArtefact speeds;
+  std::vector<std::string> warnings;  // every stage's, in order, each prefixed by its stage
+};
+
+// Called when a stage starts and when it ends (seconds it took), for progress lines.
+using StageProgress = std::function<void(const std::string& stage, double seconds)>;
+
+// Runs every stage of `survey` (a survey folder or its survey.toml) into `out` (the run's
+// folder; sub-folders as kProcessStageFolders). Any item that fails in any stage fails the whole
+// run (InputError naming the file and field; the others are in `errors_before`): a road's table
+// is never made from part of its survey. The caller commits `out`.
+ProcessResult ProcessSurvey(const std::filesystem::path& survey, const ProcessOptions& o, FolderWriter& out,
+                            const StageProgress& progress, std::vector<InputError>* errors_before = nullptr);
+
+}  // namespace trackride::pipeline
