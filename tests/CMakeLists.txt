@@ -3,6 +3,7 @@
 function(trackride_add_test_binary name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})  # tests/common/
   target_compile_definitions(${name} PRIVATE
     TRACKRIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TRACKRIDE_BINARY="$<TARGET_FILE:trackride>")

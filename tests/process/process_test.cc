@@ -1,16 +1,15 @@
 // trackride process on the bundled samples: exit 0, fits that cover each sample's truth, a speed
 // for every class where the survey gives its inputs; the stage folders are byte for byte those of
 // the single commands; a failure half way leaves the output folder as it was.
+#include "tests/common/trackride_run.h"
+
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
 #include <nlohmann/json.hpp>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <sys/wait.h>
 #include <unistd.h>
 
 namespace {
@@ -19,26 +18,9 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using Json = nlohmann::json;
 
-struct CommandRun {
-  int code = -1;
-  std::string out;
-};
-
-CommandRun Trackride(const std::string& args) {
-  const std::string cmd = std::string(TRACKRIDE_BINARY) + " " + args + " 2>&1";
-  CommandRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p) != nullptr) r.out += buf.data();
-  r.code = WEXITSTATUS(pclose(p));
-  return r;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using trackride::testing::CommandRun;
+using trackride::testing::Slurp;
+using trackride::testing::Trackride;
 
 // Every file below `dir`, by relative path, with its bytes.
 std::map<std::string, std::string> Tree(const fs::path& dir) {

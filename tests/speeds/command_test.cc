@@ -1,5 +1,7 @@
 // trackride speeds as a user runs it: a sample survey end to end, a design study, reproducible
 // bytes, and exit 2 with one line for every kind of bad input.
+#include "tests/common/trackride_run.h"
+
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
 #include <nlohmann/json.hpp>
@@ -16,26 +18,9 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct CommandRun {
-  int code = -1;
-  std::string out;
-};
-
-CommandRun Trackride(const std::string& args) {
-  const std::string cmd = std::string(TRACKRIDE_BINARY) + " " + args + " 2>&1";
-  CommandRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p) != nullptr) r.out += buf.data();
-  r.code = WEXITSTATUS(pclose(p));
-  return r;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using trackride::testing::CommandRun;
+using trackride::testing::Slurp;
+using trackride::testing::Trackride;
 
 int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
