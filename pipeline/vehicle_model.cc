@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "core/error.h"
-#include "core/units.h"
 
 namespace trackride::pipeline {
 
@@ -19,15 +18,25 @@ vr::InputSpectrum ToInputSpectrum(const speeds::TrackInput& t) {
   return vr::InputSpectrum::PowerLaw(q, t.a, t.n);
 }
 
-VehicleResponseModel::VehicleResponseModel(vr::Vehicle v, const vr::BandOptions& bands)
-    : vehicle_(std::move(v)), system_(vr::Assemble(vehicle_)), grid_(vr::MakeBandGrid(bands)) {
+VehicleResponseModel::VehicleResponseModel(vr::Vehicle v, const vr::BandOptions& bands, double min_speed_mps)
+    : vehicle_(std::move(v)), system_(vr::Assemble(vehicle_)), band_options_(bands) {
   const auto q = ParseQuantity(vehicle_.input_quantity);
   if (!q) throw InputError({.file = vehicle_.file, .field = "input_quantity"}, "unknown quantity");
   quantity_ = *q;
-  for (const vr::Band& b : grid_.bands) bands_.push_back({.nominal_hz = b.nominal_hz, .centre_hz = b.centre_hz});
+  for (const vr::Band& b : vr::MakeBandGrid(bands).bands) {
+    bands_.push_back({.nominal_hz = b.nominal_hz, .centre_hz = b.centre_hz});
+  }
   for (const vr::OutputRow& o : system_.outputs) names_.push_back(o.name);
-  if (!system_.SpeedDependent() && system_.flanges.empty()) {
-    cache_.emplace(system_, grid_.freq_hz);
+  if (system_.SpeedDependent()) return;  // grids per speed
+  const vr::ModesResult modes = vr::ComputeModes(system_);
+  if (const auto f = vr::GrowingModeHz(modes)) {
+    throw InputError({.file = vehicle_.file, .field = "vehicle"},
+                     "the model is unstable at every speed (a mode at " + FormatDouble(*f) + " Hz grows)");
+  }
+  // The slowest speed searched has the densest ripple of the wheel delays.
+  fixed_ = SpeedGrid{vr::MakeResolvingBandGrid(system_, bands, min_speed_mps, modes), std::nullopt};
+  if (system_.flanges.empty()) {
+    cache_.emplace(system_, fixed_->grid.freq_hz);
     if (!(cache_->min_rcond() > kMinRcond)) {
       throw InputError({.file = vehicle_.file, .field = "vehicle"},
                        "the model's dynamic matrix is singular to working precision at a band frequency (rcond " +
@@ -36,15 +45,28 @@ VehicleResponseModel::VehicleResponseModel(vr::Vehicle v, const vr::BandOptions&
   }
 }
 
-Eigen::MatrixXcd VehicleResponseModel::Transfer(double v, const vr::InputSpectrum& input) const {
-  if (!system_.flanges.empty()) return vr::SolveFlangeContact(system_, grid_.freq_hz, v, input).outputs;
-  std::lock_guard<std::mutex> lock(last_mutex_);
+const VehicleResponseModel::SpeedGrid& VehicleResponseModel::GridAt(double v) const {
+  if (fixed_) return *fixed_;
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = grids_.find(v);
+  if (it == grids_.end()) {
+    const vr::ModesResult modes = vr::ComputeModes(system_, v);
+    SpeedGrid g{vr::MakeResolvingBandGrid(system_, band_options_, v, modes), vr::GrowingModeHz(modes)};
+    it = grids_.emplace(v, std::move(g)).first;
+  }
+  return it->second;
+}
+
+Eigen::MatrixXcd VehicleResponseModel::Transfer(double v, const vr::InputSpectrum& input,
+                                                const vr::BandGrid& grid) const {
+  if (!system_.flanges.empty()) return vr::SolveFlangeContact(system_, grid.freq_hz, v, input).outputs;
+  std::lock_guard<std::mutex> lock(mutex_);
   if (last_ && last_->first == v) return last_->second;
   Eigen::MatrixXcd h;
   if (cache_) {
     h = cache_->Outputs(v);
   } else {
-    const vr::ResponseCache at_speed(system_, grid_.freq_hz, v);
+    const vr::ResponseCache at_speed(system_, grid.freq_hz, v);
     if (!(at_speed.min_rcond() > kMinRcond)) {
       throw InputError({.file = vehicle_.file, .field = "vehicle"},
                        "the model's dynamic matrix is singular to working precision at " + FormatDouble(v) +
@@ -56,19 +78,19 @@ Eigen::MatrixXcd VehicleResponseModel::Transfer(double v, const vr::InputSpectru
   return h;
 }
 
-std::vector<speeds::OutputRms> VehicleResponseModel::Evaluate(double v, const speeds::TrackInput& t) const {
-  if (t.quantity != quantity_) {
-    throw std::logic_error("vehicle " + vehicle_.name + " driven by the wrong quantity");
-  }
+speeds::ModelResponse VehicleResponseModel::Evaluate(double v, const speeds::TrackInput& t) const {
+  if (t.quantity != quantity_) throw std::logic_error("vehicle " + vehicle_.name + " driven by the wrong quantity");
+  const SpeedGrid& g = GridAt(v);
+  if (g.unstable_hz) return {.outputs = {}, .unstable_hz = g.unstable_hz};
   const vr::InputSpectrum input = ToInputSpectrum(t);
-  return Rms(v, input, Transfer(v, input));
+  return Rms(v, input, g.grid, Transfer(v, input, g.grid));
 }
 
-std::vector<speeds::OutputRms> VehicleResponseModel::Rms(double v, const vr::InputSpectrum& input,
-                                                         const Eigen::MatrixXcd& h) const {
-  const vr::BandRmsResult r = vr::BandRms(system_, grid_, h, input, v);
-  std::vector<speeds::OutputRms> out;
-  out.reserve(r.outputs.size());
+speeds::ModelResponse VehicleResponseModel::Rms(double v, const vr::InputSpectrum& input, const vr::BandGrid& grid,
+                                                const Eigen::MatrixXcd& h) const {
+  const vr::BandRmsResult r = vr::BandRms(system_, grid, h, input, v);
+  speeds::ModelResponse out;
+  out.outputs.reserve(r.outputs.size());
   for (const vr::OutputBands& o : r.outputs) {
     speeds::OutputRms x{.band_rms = o.rms, .total_rms = o.total_rms};
     for (double b : x.band_rms) {
@@ -78,16 +100,18 @@ std::vector<speeds::OutputRms> VehicleResponseModel::Rms(double v, const vr::Inp
                              " m/s is not a finite number");
       }
     }
-    out.push_back(std::move(x));
+    out.outputs.push_back(std::move(x));
   }
   return out;
 }
 
-std::vector<speeds::OutputRms> DirectResponseModel::Evaluate(double v, const speeds::TrackInput& t) const {
+speeds::ModelResponse DirectResponseModel::Evaluate(double v, const speeds::TrackInput& t) const {
   if (!linear()) return VehicleResponseModel::Evaluate(v, t);
+  const SpeedGrid& g = GridAt(v);
+  if (g.unstable_hz) return {.outputs = {}, .unstable_hz = g.unstable_hz};
   const vr::InputSpectrum input = ToInputSpectrum(t);
   const vr::LinearSystem& s = system();
-  const std::vector<double>& f = grid().freq_hz;
+  const std::vector<double>& f = g.grid.freq_hz;
   Eigen::MatrixXcd h(static_cast<long>(s.outputs.size()), static_cast<long>(f.size()));
   for (std::size_t k = 0; k < f.size(); ++k) {
     const Eigen::VectorXcd q = vr::SolveDirect(s, f[k], v);
@@ -102,7 +126,7 @@ std::vector<speeds::OutputRms> DirectResponseModel::Evaluate(double v, const spe
       h(static_cast<long>(o), static_cast<long>(k)) = x;
     }
   }
-  return Rms(v, input, h);
+  return Rms(v, input, g.grid, h);
 }
 
 }  // namespace trackride::pipeline

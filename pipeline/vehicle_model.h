@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/units.h"
 #include "speeds/search.h"
 #include "vehicle_response/response.h"
 #include "vehicle_response/vehicle.h"
@@ -16,12 +17,19 @@
 namespace trackride::pipeline {
 
 // A catalogue vehicle (or a user's vehicle file) evaluated over base-10 one-third-octave bands.
-// The frequency response is factored once per frequency and reused at every speed (vertical
-// models; ResponseCache), or once per speed for a model with creep; a model with flange
-// contact is solved with its describing function at each speed and input (eq 5.24-5.27).
+// The band nodes resolve |H|^2 (vehicle_response::MakeResolvingBandGrid): the wheel delays'
+// ripple at the slowest speed searched and every mode's peak.
+//  - A model without creep: its modes and grid are fixed; A(omega) is factored once per node and
+//    reused at every speed (vehicle_response::ResponseCache).
+//  - A model with creep (L0 + L1 / V): its modes are found at each speed; where one grows (above
+//    the critical speed, §5.4) Evaluate says so instead of giving a response; otherwise its grid
+//    follows that speed's modes, factored once per speed and shared by every input.
+//  - A model with flange contact is solved with its describing function at each speed and input
+//    (eq 5.24-5.27).
 class VehicleResponseModel : public speeds::ResponseModel {
  public:
-  VehicleResponseModel(vehicle_response::Vehicle v, const vehicle_response::BandOptions& bands);
+  VehicleResponseModel(vehicle_response::Vehicle v, const vehicle_response::BandOptions& bands,
+                       double min_speed_mps = MphToMps(2));
 
   const std::string& vehicle() const override { return vehicle_.name; }
   Quantity input_quantity() const override { return quantity_; }
@@ -29,40 +37,47 @@ class VehicleResponseModel : public speeds::ResponseModel {
   bool output_is_translation(std::size_t i) const override { return system_.outputs.at(i).unit == "m"; }
   const std::vector<speeds::BandInfo>& bands() const override { return bands_; }
   bool linear() const override { return system_.flanges.empty(); }
-  std::vector<speeds::OutputRms> Evaluate(double speed_mps, const speeds::TrackInput& input) const override;
+  speeds::ModelResponse Evaluate(double speed_mps, const speeds::TrackInput& input) const override;
 
   const vehicle_response::Vehicle& vehicle_data() const { return vehicle_; }
   const vehicle_response::LinearSystem& system() const { return system_; }
 
  protected:
-  // Band rms of every output from its transfer functions at the band grid's nodes.
-  std::vector<speeds::OutputRms> Rms(double speed_mps, const vehicle_response::InputSpectrum& input,
-                                     const Eigen::MatrixXcd& h) const;
-  const vehicle_response::BandGrid& grid() const { return grid_; }
+  // The band grid at a speed, and the growing mode's frequency where the model is unstable.
+  struct SpeedGrid {
+    vehicle_response::BandGrid grid;
+    std::optional<double> unstable_hz;
+  };
+  const SpeedGrid& GridAt(double speed_mps) const;
+  // Band rms of every output from its transfer functions at `grid`'s nodes.
+  speeds::ModelResponse Rms(double speed_mps, const vehicle_response::InputSpectrum& input,
+                            const vehicle_response::BandGrid& grid, const Eigen::MatrixXcd& h) const;
 
  private:
-  Eigen::MatrixXcd Transfer(double speed_mps, const vehicle_response::InputSpectrum& input) const;
+  Eigen::MatrixXcd Transfer(double speed_mps, const vehicle_response::InputSpectrum& input,
+                            const vehicle_response::BandGrid& grid) const;
 
   vehicle_response::Vehicle vehicle_;
   vehicle_response::LinearSystem system_;
+  vehicle_response::BandOptions band_options_;
   Quantity quantity_ = Quantity::kVerticalProfile;
-  vehicle_response::BandGrid grid_;
   std::vector<speeds::BandInfo> bands_;
   std::vector<std::string> names_;
-  std::optional<vehicle_response::ResponseCache> cache_;  // speed-independent A(omega)
-  // The last speed's transfer functions of a linear model (the search asks several inputs at
-  // one speed).
-  mutable std::mutex last_mutex_;
+  std::optional<SpeedGrid> fixed_;                        // a model without creep
+  std::optional<vehicle_response::ResponseCache> cache_;  // and its factorisations
+  mutable std::mutex mutex_;                              // guards the memos below
+  mutable std::map<double, SpeedGrid> grids_;             // a model with creep, per speed
+  // The last speed's transfer functions of a linear model (several inputs are asked at one speed).
   mutable std::optional<std::pair<double, Eigen::MatrixXcd>> last_;
 };
 
-// The reference path for the benchmark and the tests: the same model, every transfer function
-// built and solved afresh at every frequency and speed (vehicle_response::SolveDirect, eq 2.38),
-// nothing reused. A model with flange contact is solved as VehicleResponseModel solves it.
+// The reference path for the benchmark and the tests: the same model on the same nodes, every
+// transfer function built and solved afresh at every node and speed (vehicle_response::SolveDirect,
+// eq 2.38), nothing reused. A model with flange contact is solved as VehicleResponseModel solves it.
 class DirectResponseModel : public VehicleResponseModel {
  public:
   using VehicleResponseModel::VehicleResponseModel;
-  std::vector<speeds::OutputRms> Evaluate(double speed_mps, const speeds::TrackInput& input) const override;
+  speeds::ModelResponse Evaluate(double speed_mps, const speeds::TrackInput& input) const override;
 };
 
 // The speeds stage's view of a roughness input as vehicle_response's spectrum.

@@ -45,13 +45,13 @@ class Evaluator {
       scale_ = std::sqrt(input.a / base->input_.a);
     }
   }
-  const std::vector<OutputRms>& At(long ticks, const SpeedGrid& g) {
+  const ModelResponse& At(long ticks, const SpeedGrid& g) {
     auto it = memo_.find(ticks);
     if (it != memo_.end()) return it->second;
-    std::vector<OutputRms> r;
+    ModelResponse r;
     if (base_ != nullptr) {
       r = base_->At(ticks, g);
-      for (OutputRms& o : r) {
+      for (OutputRms& o : r.outputs) {
         for (double& b : o.band_rms) b *= scale_;
         o.total_rms *= scale_;
       }
@@ -66,7 +66,7 @@ class Evaluator {
   TrackInput input_;
   Evaluator* base_ = nullptr;
   double scale_ = 1;
-  std::map<long, std::vector<OutputRms>> memo_;
+  std::map<long, ModelResponse> memo_;
 };
 
 SpeedLimit Search(Evaluator& ev, const ResponseModel& model, const Check& check, const CriteriaSet& criteria,
@@ -75,7 +75,9 @@ SpeedLimit Search(Evaluator& ev, const ResponseModel& model, const Check& check,
   const auto margin_at = [&](long t) { return CheckMargin(check, ev.At(t, g), model.bands(), criteria); };
   SpeedLimit r;
   const auto keep_rms = [&](long t) {
-    const OutputRms& out = ev.At(t, g).at(check.output_index);
+    const ModelResponse& m = ev.At(t, g);
+    if (m.unstable_hz) return;  // no response to keep
+    const OutputRms& out = m.outputs.at(check.output_index);
     r.band_rms_at_limit = out.band_rms;
     r.total_rms_at_limit = out.total_rms;
   };
@@ -190,8 +192,8 @@ CheckResult SearchCheck(const ResponseModel& model, const Check& k, RoughnessEva
   for (long t = g.min_ticks; t <= g.max_ticks; t += step) {
     const double v = MphToMps(g.Mph(t));
     Margin mg = CheckMargin(k, ev.fitted.At(t, g), model.bands(), criteria);
-    double a_max = rough.fitted.a * mg.margin * mg.margin;
-    if (!model.linear()) {
+    double a_max = rough.fitted.a * mg.margin * mg.margin;  // 0 where the model is unstable
+    if (!model.linear() && !mg.unstable) {
       double lo = std::log(a_max) - 5, hi = std::log(a_max) + 5;  // e^5: far beyond the sublinearity
       for (int it = 0; it < 60 && hi - lo > 1e-6; ++it) {
         TrackInput ti = rough.fitted;
@@ -343,10 +345,16 @@ std::vector<Check> BuildChecks(const VehicleClass& c, const ClassModels& m, cons
   return checks;
 }
 
-Margin CheckMargin(const Check& check, const std::vector<OutputRms>& rms, const std::vector<BandInfo>& bands,
+Margin CheckMargin(const Check& check, const ModelResponse& response, const std::vector<BandInfo>& bands,
                    const CriteriaSet& criteria) {
-  const OutputRms& r = rms.at(check.output_index);
   Margin m;
+  if (response.unstable_hz) {
+    // No steady response exists: every criterion on the model fails at this speed.
+    m.unstable = true;
+    m.freq_hz = *response.unstable_hz;
+    return m;
+  }
+  const OutputRms& r = response.outputs.at(check.output_index);
   if (check.kind == CriterionKind::kRide) {
     m.margin = std::numeric_limits<double>::infinity();
     for (std::size_t b = 0; b < bands.size(); ++b) {

@@ -46,6 +46,13 @@ struct OutputRms {
   double total_rms = 0;
 };
 
+// A model's response at one speed: every output's rms, or, where a mode grows at that speed
+// (hunting above a critical speed, §5.4), no response at all.
+struct ModelResponse {
+  std::vector<OutputRms> outputs;
+  std::optional<double> unstable_hz;  // the growing mode's frequency; outputs empty then
+};
+
 // What the search needs of a vehicle model.
 class ResponseModel {
  public:
@@ -59,8 +66,9 @@ class ResponseModel {
   // closed form. false for a model with flange contact (describing function).
   virtual bool linear() const = 0;
   // The rms accelerations of every output at speed_mps [m/s] for the input (eq 2.62-2.63,
-  // 3.37-3.38, 4.1). Throws InputError if it cannot be computed or trusted.
-  virtual std::vector<OutputRms> Evaluate(double speed_mps, const TrackInput& input) const = 0;
+  // 3.37-3.38, 4.1), or the growing mode where the model is unstable at that speed. Throws
+  // InputError if it cannot be computed or trusted.
+  virtual ModelResponse Evaluate(double speed_mps, const TrackInput& input) const = 0;
 };
 
 // The models of one class.
@@ -118,6 +126,7 @@ struct Check {
 // The margin of a check at one speed: min over its limits of limit / value (>= 1 passes).
 struct Margin {
   double margin = 0;
+  bool unstable = false;          // the model is unstable at this speed (margin 0, freq_hz the mode's)
   std::optional<double> band_hz;  // ride: the nominal centre of the band with the least margin
   double freq_hz = 0;             // wheels: centre of the band of largest rms (eq 4.26)
   double value = 0;               // ride: rms [m/s^2]; wheels: Q/P or Delta P/P
@@ -176,8 +185,9 @@ struct ClassResult {
 // class file and line.
 std::vector<Check> BuildChecks(const VehicleClass& c, const ClassModels& m, const CriteriaSet& criteria);
 
-// The margin of a check from the rms of its model's outputs (eq 4.1, 4.20-4.29).
-Margin CheckMargin(const Check& check, const std::vector<OutputRms>& rms, const std::vector<BandInfo>& bands,
+// The margin of a check from the rms of its model's outputs (eq 4.1, 4.20-4.29); 0 where the
+// model is unstable.
+Margin CheckMargin(const Check& check, const ModelResponse& response, const std::vector<BandInfo>& bands,
                    const CriteriaSet& criteria);
 
 // The search for one class. `inputs` holds the roughness of each quantity the road has (where

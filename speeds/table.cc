@@ -25,6 +25,11 @@ Json SpeedJson(double mph) { return Json{{"mph", mph}, {"km_per_h", Kmh(mph)}}; 
 
 Json MarginJson(const Margin& m, CriterionKind k) {
   Json j{{"margin", std::isfinite(m.margin) ? Json(m.margin) : Json(nullptr)}};
+  if (m.unstable) {
+    j["unstable"] = {{"growing_mode_hz", m.freq_hz}, {"meaning", "a mode of the model grows at this speed (hunting, "
+                                                                  "thesis §5.4): no steady response exists"}};
+    return j;
+  }
   if (k == CriterionKind::kRide) {
     j["band_hz"] = m.band_hz ? Json(*m.band_hz) : Json(nullptr);
     j["rms_mps2"] = m.value;
@@ -69,6 +74,7 @@ std::string CriterionLabel(const Check& c) {
 std::string Where(const CheckResult& r) {
   const SpeedLimit& s = r.conservative;
   const Margin& m = s.at_failure ? *s.at_failure : s.at_limit;
+  if (m.unstable) return "unstable: a mode at " + HumanNumber(m.freq_hz) + " Hz grows (hunting)";
   if (r.check.kind == CriterionKind::kRide) return m.band_hz ? "band " + HumanNumber(*m.band_hz) + " Hz" : "";
   return "all bands (dominant " + HumanNumber(m.freq_hz) + " Hz)";
 }

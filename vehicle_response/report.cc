@@ -49,7 +49,12 @@ RespondResult Respond(const Vehicle& v, const LinearSystem& s, const InputSpectr
   RespondResult r;
   r.vehicle = v.name;
   r.input = input.Describe();
-  const BandGrid grid = MakeBandGrid(o.bands);
+  const ModesResult modes = ComputeModes(s, s.SpeedDependent() ? std::optional<double>(o.speed_mps) : std::nullopt);
+  if (const auto f = GrowingModeHz(modes)) {
+    throw OptionError("--speed-mph", "vehicle \"" + v.name + "\" is unstable at this speed (a mode at " + Fixed(*f, 2) +
+                                         " Hz grows: hunting, thesis §5.4): it has no steady response");
+  }
+  const BandGrid grid = MakeResolvingBandGrid(s, o.bands, o.speed_mps, modes);
   Eigen::MatrixXcd h;
   if (!s.flanges.empty() && !o.linear_only) {
     const FlangeResponse fr = SolveFlangeContact(s, grid.freq_hz, o.speed_mps, input, o.flange);

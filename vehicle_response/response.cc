@@ -144,17 +144,51 @@ void BandOptions::Validate() const {
   }
 }
 
-BandGrid MakeBandGrid(const BandOptions& o) {
-  o.Validate();
+namespace {
+BandGrid GridWith(std::vector<Band> bands, const std::vector<int>& intervals) {
   BandGrid g;
-  g.bands = ThirdOctaveBands(o.lo_hz, o.hi_hz);
-  if (g.bands.empty()) throw OptionError("--bands", "no third-octave band has its nominal centre in the range");
-  g.points_per_band = o.points_per_band;
-  for (const Band& b : g.bands) {
-    const double h = (b.upper_hz - b.lower_hz) / o.points_per_band;
-    for (int i = 0; i <= o.points_per_band; ++i) g.freq_hz.push_back(b.lower_hz + i * h);
+  g.bands = std::move(bands);
+  g.intervals = intervals;
+  for (std::size_t b = 0; b < g.bands.size(); ++b) {
+    const Band& band = g.bands[b];
+    const double h = (band.upper_hz - band.lower_hz) / intervals[b];
+    g.first.push_back(g.freq_hz.size());
+    for (int i = 0; i <= intervals[b]; ++i) g.freq_hz.push_back(band.lower_hz + i * h);
   }
   return g;
+}
+}  // namespace
+
+BandGrid MakeBandGrid(const BandOptions& o) {
+  o.Validate();
+  std::vector<Band> bands = ThirdOctaveBands(o.lo_hz, o.hi_hz);
+  if (bands.empty()) throw OptionError("--bands", "no third-octave band has its nominal centre in the range");
+  const std::vector<int> intervals(bands.size(), o.points_per_band);
+  return GridWith(std::move(bands), intervals);
+}
+
+BandGrid MakeResolvingBandGrid(const LinearSystem& s, const BandOptions& o, double v, const ModesResult& modes) {
+  BandGrid uniform = MakeBandGrid(o);
+  constexpr int kMaxIntervals = 16384;
+  const auto [lo, hi] = std::minmax_element(s.input_distance_m.begin(), s.input_distance_m.end());
+  const double spread = s.input_distance_m.empty() ? 0.0 : *hi - *lo;
+  std::vector<int> intervals;
+  for (const Band& b : uniform.bands) {
+    const double width = b.upper_hz - b.lower_hz;
+    double step = width / o.points_per_band;
+    if (spread > 0) step = std::min(step, v / spread / 12);  // 12 nodes a period of the delays' ripple
+    for (const Mode& m : modes.modes) {
+      if (!m.oscillatory || !(m.damping_ratio > 0)) continue;
+      const double half = m.damping_ratio * m.undamped_hz;  // the peak's half-width at half height
+      if (b.upper_hz < m.undamped_hz - 20 * half || b.lower_hz > m.undamped_hz + 20 * half) continue;
+      step = std::min(step, half / 4);
+    }
+    const double n = std::ceil(width / step);
+    int k = n >= kMaxIntervals ? kMaxIntervals : static_cast<int>(n);
+    k += k % 2;  // Simpson needs an even number
+    intervals.push_back(std::max(k, o.points_per_band));
+  }
+  return GridWith(std::move(uniform.bands), intervals);
 }
 
 BandRmsResult BandRms(const LinearSystem& s, const BandGrid& grid, const Eigen::MatrixXcd& h,
@@ -162,14 +196,14 @@ BandRmsResult BandRms(const LinearSystem& s, const BandGrid& grid, const Eigen::
   BandRmsResult r;
   r.speed_mps = v;
   r.bands = grid.bands;
-  const int p = grid.points_per_band;
   // Per node, shared by every output: (2 pi f)^4 S_u(f) times its composite-Simpson weight
   // (eq 2.63), so that an output costs one |H|^2 per node.
   std::vector<double> weighted(grid.freq_hz.size(), 0.0);
   std::vector<bool> band_covered(grid.bands.size(), true);
   for (std::size_t b = 0; b < grid.bands.size(); ++b) {
+    const int p = grid.intervals[b];
     for (int i = 0; i <= p; ++i) {
-      const std::size_t j = b * static_cast<std::size_t>(p + 1) + static_cast<std::size_t>(i);
+      const std::size_t j = grid.first[b] + static_cast<std::size_t>(i);
       const double f = grid.freq_hz[j];
       const auto su = input.Temporal(f, v);
       if (!su) {
@@ -189,12 +223,13 @@ BandRmsResult BandRms(const LinearSystem& s, const BandGrid& grid, const Eigen::
     bool all = true;
     for (std::size_t b = 0; b < grid.bands.size(); ++b) {
       const Band& band = grid.bands[b];
+      const int p = grid.intervals[b];
       const double step = (band.upper_hz - band.lower_hz) / p;
       double sum = 0;
       if (band_covered[b]) {
         for (int i = 0; i <= p; ++i) {
-          const long j = static_cast<long>(b) * (p + 1) + i;
-          sum += std::norm(h(o, j)) * weighted[static_cast<std::size_t>(j)];
+          const std::size_t j = grid.first[b] + static_cast<std::size_t>(i);
+          sum += std::norm(h(o, static_cast<long>(j))) * weighted[j];
         }
       }
       const double integral = sum * step / 3;
@@ -338,6 +373,18 @@ Eigen::MatrixXd StateMatrix(const LinearSystem& s, const Eigen::MatrixXd& l) {
   return a;
 }
 }  // namespace
+
+std::optional<double> GrowingModeHz(const ModesResult& m) {
+  const Mode* lowest = nullptr;
+  for (const Mode& x : m.modes) {
+    // A growth rate above round-off of the eigenvalue's size.
+    if (x.eigenvalue.real() > 1e-9 * std::abs(x.eigenvalue) && (lowest == nullptr || x.undamped_hz < lowest->undamped_hz)) {
+      lowest = &x;
+    }
+  }
+  if (lowest == nullptr) return std::nullopt;
+  return lowest->oscillatory ? lowest->damped_hz : 0.0;
+}
 
 ModesResult ComputeModes(const LinearSystem& s, std::optional<double> v) {
   const int n = s.n();

@@ -60,6 +60,8 @@ class ResponseCache {
 // one frequency and speed (eq 2.38) without any reuse. Returns the DOF transfer functions (n).
 Eigen::VectorXcd SolveDirect(const LinearSystem& s, double freq_hz, double speed_mps);
 
+struct ModesResult;
+
 // Band-integration nodes: each band [lower, upper] split into `points_per_band` equal
 // intervals (composite Simpson), nodes stored band after band.
 struct BandOptions {
@@ -70,10 +72,18 @@ struct BandOptions {
 };
 struct BandGrid {
   std::vector<Band> bands;
-  int points_per_band = 0;
-  std::vector<double> freq_hz;  // bands.size() * (points_per_band + 1)
+  std::vector<int> intervals;       // per band: an even number of Simpson intervals
+  std::vector<std::size_t> first;   // per band: the index of its first node in freq_hz
+  std::vector<double> freq_hz;      // band after band, intervals[b] + 1 nodes each
 };
+// points_per_band intervals in every band.
 BandGrid MakeBandGrid(const BandOptions& o);
+// A grid that resolves what |H|^2 does inside each band at speed V, with at least
+// o.points_per_band intervals per band: the ripple of the wheel delays, whose period in f is
+// V / (spread of the inputs' positions), gets 12 nodes a period; a mode of damping ratio z at
+// f_n, whose |H|^2 peak is about z f_n wide either side, gets nodes z f_n / 4 apart over
+// f_n +- 20 z f_n. At most 16384 intervals a band. `modes`: the system's modes at V.
+BandGrid MakeResolvingBandGrid(const LinearSystem& s, const BandOptions& o, double speed_mps, const ModesResult& modes);
 
 struct OutputBands {
   std::string name;
@@ -147,6 +157,10 @@ struct ModesResult {
 };
 // Eigenvalues of [[0, I], [-M^-1 K, -M^-1 L]]. Models with creep need speed_mps.
 ModesResult ComputeModes(const LinearSystem& s, std::optional<double> speed_mps = std::nullopt);
+
+// The frequency [Hz] of a mode that grows (Re lambda > 0: the model is unstable, e.g. a wheelset
+// hunting above its critical speed, §5.4), the lowest if several; nullopt if none grows.
+std::optional<double> GrowingModeHz(const ModesResult& m);
 
 struct CriticalSpeedOptions {
   double v_min_mps = 0.5;

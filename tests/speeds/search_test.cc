@@ -36,9 +36,9 @@ class FakeModel : public ResponseModel {
   bool output_is_translation(std::size_t) const override { return true; }
   const std::vector<BandInfo>& bands() const override { return bands_; }
   bool linear() const override { return true; }
-  std::vector<OutputRms> Evaluate(double v, const TrackInput& t) const override {
+  ModelResponse Evaluate(double v, const TrackInput& t) const override {
     const double rms = std::sqrt(t.a / 1e-7) * kLimit * h_(MpsToMph(v));
-    return {OutputRms{.band_rms = {rms}, .total_rms = rms}};
+    return {.outputs = {OutputRms{.band_rms = {rms}, .total_rms = rms}}, .unstable_hz = std::nullopt};
   }
   static constexpr double kLimit = 1.18;  // z, 1 h, 4-8 Hz
 
@@ -196,8 +196,9 @@ TEST(ReferencePath, ReusedFactorisationsGiveTheBruteForceLimits) {
     const pipeline::DirectResponseModel direct(vehicle_response::LoadVehicle(name), vehicle_response::BandOptions{});
     TrackInput t = Input(5e-8);
     if (fast->input_quantity() == Quantity::kLateralAlignment) t = {.quantity = Quantity::kLateralAlignment, .a = 2e-6, .n = 2};
-    for (double mph : {3.0, 11.5, 27.25}) {
-      const auto x = fast->Evaluate(MphToMps(mph), t), y = direct.Evaluate(MphToMps(mph), t);
+    for (double mph : {3.0, 11.5, 22.25}) {  // below the lateral cab's critical speed (25.75 mph)
+      const auto x = fast->Evaluate(MphToMps(mph), t).outputs, y = direct.Evaluate(MphToMps(mph), t).outputs;
+      ASSERT_FALSE(x.empty());
       for (std::size_t o = 0; o < x.size(); ++o) {
         for (std::size_t b = 0; b < x[o].band_rms.size(); ++b) {
           EXPECT_NEAR(x[o].band_rms[b], y[o].band_rms[b], 1e-9 * y[o].band_rms[b]);
@@ -209,6 +210,50 @@ TEST(ReferencePath, ReusedFactorisationsGiveTheBruteForceLimits) {
 
 Roughness Lateral(double a) {
   return RoughnessFromDesign({.quantity = Quantity::kLateralAlignment, .a = a, .n = 2});
+}
+
+TEST(BandNodes, ResolveEveryCatalogueModelsResponse) {
+  // The default nodes against ones at least eight times as dense (each resolving the delays'
+  // ripple and the modes' peaks): 1e-3 of an rms moves a limit by far less than the 0.01 mph the
+  // search resolves (rms grows at least as fast as V^0.5 near a limit).
+  for (const std::string& name : vehicle_response::CatalogueNames()) {
+    SCOPED_TRACE(name);
+    const vehicle_response::Vehicle v = vehicle_response::LoadVehicle(name);
+    const pipeline::VehicleResponseModel coarse(v, {}), fine(v, {.lo_hz = 1, .hi_hz = 20, .points_per_band = 512});
+    const bool vertical = coarse.input_quantity() == Quantity::kVerticalProfile;
+    const TrackInput t{.quantity = coarse.input_quantity(), .a = vertical ? 5e-8 : 2e-6, .n = vertical ? 4.0 : 2.0};
+    for (double mph : {2.0, 7.5, 15.0, 24.5}) {
+      const auto x = coarse.Evaluate(MphToMps(mph), t), y = fine.Evaluate(MphToMps(mph), t);
+      ASSERT_EQ(x.unstable_hz.has_value(), y.unstable_hz.has_value());
+      for (std::size_t o = 0; o < x.outputs.size(); ++o) {
+        for (std::size_t b = 0; b < x.outputs[o].band_rms.size(); ++b) {
+          EXPECT_NEAR(x.outputs[o].band_rms[b], y.outputs[o].band_rms[b], 1e-3 * y.outputs[o].band_rms[b] + 1e-300)
+              << mph << " mph, output " << o << ", band " << b;
+        }
+      }
+    }
+  }
+}
+
+TEST(Stability, ALimitNeverPassesTheCriticalSpeed) {
+  // The unit train's lateral cab model hunts above 25.75 mph (its cab sway mode's damping turns
+  // negative, `trackride modes unit_train_cab_lateral --critical-speed`): there is no response
+  // there, every check on it fails, and a check that would otherwise pass says why.
+  const auto model = Model("unit_train_cab_lateral");
+  EXPECT_FALSE(model->Evaluate(MphToMps(25), {.quantity = Quantity::kLateralAlignment, .a = 1e-9, .n = 2}).unstable_hz);
+  const auto above = model->Evaluate(MphToMps(26.5), {.quantity = Quantity::kLateralAlignment, .a = 1e-9, .n = 2});
+  ASSERT_TRUE(above.unstable_hz);
+  Check k = SeatCheck();
+  k.output = "cab_driver";
+  k.output_index = 0;
+  k.axis = RideAxis::kXY;
+  k.band_limit_mps2.assign(model->bands().size(), 100.0);  // a limit no stable response reaches
+  const SpeedLimit s = SearchLimit(*model, k, {.quantity = Quantity::kLateralAlignment, .a = 1e-9, .n = 2}, Criteria(), {});
+  EXPECT_GE(s.speed_mph, 25.5);
+  EXPECT_LT(s.speed_mph, 25.76);
+  ASSERT_TRUE(s.at_failure);
+  EXPECT_TRUE(s.at_failure->unstable);
+  EXPECT_NEAR(s.at_failure->freq_hz, 1.87, 0.05);
 }
 
 // The shipped classes with their models, for design inputs.
