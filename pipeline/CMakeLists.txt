@@ -2,5 +2,6 @@
 # It is the only library that includes more than one stage.
 add_library(trackride_pipeline vehicle_model.cc speeds_stage.cc stages.cc process.cc validation.cc)
 target_link_libraries(trackride_pipeline PUBLIC trackride_core trackride_ingest trackride_spectral trackride_inversion
-                                                trackride_fit trackride_speeds trackride_vehicle_response)
+                                                trackride_fit trackride_speeds trackride_vehicle_response
+                                         PRIVATE Threads::Threads)
 trackride_target_defaults(trackride_pipeline)

@@ -1,6 +1,9 @@
 #include "pipeline/speeds_stage.h"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
 #include <map>
 #include <memory>
 #include <set>
@@ -111,12 +114,18 @@ SpeedsStageResult SpeedsStage(const SpeedsStageInput& in, const SpeedsStageOptio
     return it->second.get();
   };
 
+  // The models first (reading files, in order), then the classes' searches, one thread each up
+  // to the machine's cores: they share nothing but the read-only criteria and the models, whose
+  // memos are guarded. Results keep the classes' order, so the output does not depend on timing.
+  std::vector<speeds::ClassModels> class_models;
   for (const speeds::VehicleClass& c : classes) {
     result.data_files.push_back({c.file, Sha256File(c.path)});
-    const speeds::ClassModels m{.vertical = model(c.vertical_model, c, "vertical"),
-                                .lateral = model(c.lateral_model, c, "lateral")};
-    speeds::ClassResult r = speeds::SearchClass(c, m, a.inputs, criteria, o.search);
-
+    class_models.push_back({.vertical = model(c.vertical_model, c, "vertical"),
+                            .lateral = model(c.lateral_model, c, "lateral")});
+  }
+  const auto search = [&](std::size_t i) {
+    const speeds::VehicleClass& c = classes[i];
+    speeds::ClassResult r = speeds::SearchClass(c, class_models[i], a.inputs, criteria, o.search);
     std::vector<speeds::KinematicResult> kinematic;
     if (in.channels_given && a.survey) {
       const speeds::ClassGeometry& g = c.geometry;
@@ -136,7 +145,28 @@ SpeedsStageResult SpeedsStage(const SpeedsStageInput& in, const SpeedsStageOptio
       }
     }
     speeds::ApplyKinematic(r, std::move(kinematic));
-    a.classes.push_back(std::move(r));
+    return r;
+  };
+  std::vector<std::optional<speeds::ClassResult>> results(classes.size());
+  std::vector<std::exception_ptr> failures(classes.size());
+  std::atomic<std::size_t> next{0};
+  const auto worker = [&] {
+    for (std::size_t i = next++; i < classes.size(); i = next++) {
+      try {
+        results[i] = search(i);
+      } catch (...) {
+        failures[i] = std::current_exception();
+      }
+    }
+  };
+  const std::size_t threads = std::min<std::size_t>(classes.size(), std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  for (std::size_t i = 0; i < classes.size(); ++i) {
+    if (failures[i]) std::rethrow_exception(failures[i]);  // the first class's error, as a serial run gives it
+    a.classes.push_back(std::move(*results[i]));
   }
   if (a.survey && !in.channels_given) {
     a.warnings.push_back("kinematic limits (twist, change of gradient) not checked: no survey record was given "
