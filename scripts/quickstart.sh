@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on the bundled samples: installs what is missing, builds, and runs the
-# pipeline (ingest -> psd -> invert -> fit -> speeds) on every sample survey run in samples/,
-# printing each road's fitted roughness, its permissible speeds and where the outputs are.
+# pipeline (trackride process: ingest -> psd -> invert -> fit -> speeds) on every sample survey
+# run in samples/, printing each road's fitted roughness, its permissible speeds and where the
+# outputs are.
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 "$top/scripts/install-deps.sh"
@@ -16,14 +17,9 @@ for survey in "$top"/samples/*/survey.toml; do
   dir=$(dirname "$survey")
   name=$(basename "$dir")
   o=$out/$name
-  mkdir -p "$o"
   echo
   echo "== $name"
-  "$trackride" ingest "$dir" --out "$o/1-ingest" > "$o/ingest.log" 2>&1 || { cat "$o/ingest.log"; exit 2; }
-  "$trackride" psd "$o/1-ingest" --out "$o/2-psd" > /dev/null
-  "$trackride" invert "$o/2-psd" --out "$o/3-invert" > /dev/null
-  "$trackride" fit "$o/3-invert" --out "$o/4-fit"
-  "$trackride" speeds "$o/4-fit" --ingest "$o/1-ingest" --out "$o/5-speeds"
+  "$trackride" process "$dir" --out "$o" 2> "$o.log" || { cat "$o.log"; exit 2; }
 done
 echo
 echo "outputs: $out/<sample>/{1-ingest,2-psd,3-invert,4-fit,5-speeds}/ (formats: docs/formats.md);"
