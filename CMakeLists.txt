@@ -15,6 +15,7 @@ option(TRACKRIDE_BUILD_BENCH "Build the benchmarks in bench/" OFF)
 option(TRACKRIDE_SANITIZE "Instrument with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(TRACKRIDE_WERROR "Treat compiler warnings as errors" OFF)
 
+include(GNUInstallDirs)
 include(cmake/TrackrideDefaults.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -37,6 +38,33 @@ add_subdirectory(vehicle_response)
 add_subdirectory(speeds)
 add_subdirectory(pipeline)
 add_subdirectory(app)
+
+# The data trackride ships: in an installed tree at <prefix>/share/trackride/<kind>, found from the
+# executable's place at run time (core/data_dir.h); the build tree gets the same layout as links
+# into the source tree, so a build runs without installing and without a compiled-in path.
+set(TRACKRIDE_DATA_KINDS criteria classes references vehicles)
+set(TRACKRIDE_DATA_SOURCES ${PROJECT_SOURCE_DIR}/data/criteria ${PROJECT_SOURCE_DIR}/data/classes
+                           ${PROJECT_SOURCE_DIR}/data/references ${PROJECT_SOURCE_DIR}/vehicle_response/catalogue)
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/trackride)
+foreach(kind source IN ZIP_LISTS TRACKRIDE_DATA_KINDS TRACKRIDE_DATA_SOURCES)
+  file(CREATE_LINK ${source} ${PROJECT_BINARY_DIR}/share/trackride/${kind} SYMBOLIC)
+  install(DIRECTORY ${source}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/trackride/${kind} FILES_MATCHING PATTERN "*.toml")
+endforeach()
+install(TARGETS trackride RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md")
+
+# A Debian package (cpack -G DEB in the build folder): the runtime libraries' packages found by
+# dpkg-shlibdeps from the executable itself.
+set(CPACK_PACKAGE_NAME trackride)
+set(CPACK_PACKAGE_VENDOR "trackride")
+set(CPACK_PACKAGE_CONTACT "trackride maintainers <trackride@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_GENERATOR DEB)
+include(CPack)
 
 if(TRACKRIDE_BUILD_TESTS)
   enable_testing()

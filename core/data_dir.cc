@@ -7,10 +7,6 @@
 
 #include "core/error.h"
 
-#ifndef TRACKRIDE_SOURCE_TREE
-#define TRACKRIDE_SOURCE_TREE ""
-#endif
-
 namespace trackride {
 namespace {
 
@@ -23,19 +19,6 @@ std::mutex& OverrideMutex() {
 fs::path& Override() {
   static fs::path p;
   return p;
-}
-
-// The source tree's folder of each kind (a build that was not installed).
-fs::path SourceTreePath(DataKind k) {
-  const fs::path top = TRACKRIDE_SOURCE_TREE;
-  if (top.empty()) return {};
-  switch (k) {
-    case DataKind::kVehicles: return top / "vehicle_response" / "catalogue";
-    case DataKind::kCriteria: return top / "data" / "criteria";
-    case DataKind::kClasses: return top / "data" / "classes";
-    case DataKind::kReferences: return top / "data" / "references";
-  }
-  return {};
 }
 
 fs::path ExecutableDir() {
@@ -85,11 +68,15 @@ fs::path DataPath(DataKind kind) {
     throw InputError(InputLocation{.field = "--data-dir"},
                      origin + " names \"" + chosen.string() + "\", which has no " + sub + "/ folder");
   }
-  if (const fs::path exe = ExecutableDir(); !exe.empty()) {
-    const fs::path installed = exe.parent_path() / "share" / "trackride" / sub;
-    if (IsDir(installed)) return installed;
+  // An installed tree has bin/trackride and share/trackride/; a build tree has the same
+  // share/trackride/ at its top (links into the source tree, made by CMake), a level or two
+  // above its executables (app/, tests/<stage>/, bench/<name>/).
+  if (fs::path dir = ExecutableDir(); !dir.empty()) {
+    for (int up = 0; up < 3 && dir.has_parent_path() && dir != dir.parent_path(); ++up) {
+      dir = dir.parent_path();
+      if (IsDir(dir / "share" / "trackride" / sub)) return dir / "share" / "trackride" / sub;
+    }
   }
-  if (const fs::path src = SourceTreePath(kind); IsDir(src)) return src;
   throw InputError(InputLocation{.field = "--data-dir"},
                    "cannot find trackride's " + sub + " data; give --data-dir or set TRACKRIDE_DATA to the "
                    "folder that holds " + sub + "/ (an installed tree has it in share/trackride/)");

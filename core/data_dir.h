@@ -1,6 +1,5 @@
 // Where trackride finds the data it ships with: the vehicle catalogue, the acceptability
-// criteria, the vehicle classes and the reference spectra. Installed, they live in
-// <prefix>/share/trackride/<kind>/; in a build tree, in the source tree.
+// criteria, the vehicle classes and the reference spectra, in <prefix>/share/trackride/<kind>/.
 #pragma once
 
 #include <filesystem>
@@ -15,9 +14,10 @@ std::string_view DataKindName(DataKind k);  // "vehicles" | "criteria" | "classe
 void SetDataDir(const std::filesystem::path& dir);
 
 // The folder of one kind of shipped data, the first that exists of:
-//   <SetDataDir>/<kind>, $TRACKRIDE_DATA/<kind>,
-//   <folder of the running executable>/../share/trackride/<kind> (an installed tree, wherever
-//   it was moved), and the source tree this build came from.
+//   <SetDataDir>/<kind>, $TRACKRIDE_DATA/<kind>, and <an ancestor of the running executable's
+//   folder, up to three levels>/share/trackride/<kind>: <prefix>/bin/../share/trackride of an
+//   installed tree (wherever it was moved), or the build tree's share/trackride (CMake links it
+//   to the source tree's data). No path is compiled in.
 // With an override or $TRACKRIDE_DATA set, only that folder is tried. Throws InputError
 // (field "--data-dir") if no folder exists.
 std::filesystem::path DataPath(DataKind kind);

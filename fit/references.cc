@@ -5,6 +5,7 @@
 #include <set>
 #include <toml++/toml.h>
 
+#include "core/data_dir.h"
 #include "core/error.h"
 #include "core/units.h"
 
@@ -45,7 +46,7 @@ double ReferenceSpectrum::DensityAt(double omega_cpm) const {
   return 2 * kPi * 1e-4 * s_rad_cm2;
 }
 
-std::filesystem::path DefaultReferenceDir() { return TRACKRIDE_REFERENCE_DIR; }
+std::filesystem::path DefaultReferenceDir() { return DataPath(DataKind::kReferences); }
 
 ReferenceSet LoadReferences(const std::filesystem::path& dir) {
   std::error_code ec;

@@ -47,7 +47,7 @@ struct ReferenceSet {
 // does not match n, or a repeated id.
 ReferenceSet LoadReferences(const std::filesystem::path& dir);
 
-// data/references of the source tree this build was configured from.
+// The data's references/ (core/data_dir.h).
 std::filesystem::path DefaultReferenceDir();
 
 // Compares `fit` with every reference of the same quantity: the reference reduced to the

@@ -22,3 +22,8 @@ add_subdirectory(vehicle_response)
 add_subdirectory(speeds)
 add_subdirectory(folders)
 add_subdirectory(process)
+
+# The installed tree, moved, runs the main job; the .deb declares its dependencies.
+add_test(NAME Install.MovedTreeRunsTheMainJobAndThePackageDeclaresItsDependencies
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Install.MovedTreeRunsTheMainJobAndThePackageDeclaresItsDependencies PROPERTIES TIMEOUT 300)

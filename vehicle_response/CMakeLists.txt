@@ -10,6 +10,4 @@ add_library(trackride_vehicle_response
   report.cc)
 target_link_libraries(trackride_vehicle_response PUBLIC trackride_core Eigen3::Eigen
                                                  PRIVATE tomlplusplus::tomlplusplus)
-target_compile_definitions(trackride_vehicle_response PRIVATE
-  TRACKRIDE_VEHICLE_CATALOGUE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/catalogue")
 trackride_target_defaults(trackride_vehicle_response)

@@ -1,5 +1,7 @@
 #include "vehicle_response/catalogue.h"
 
+#include "core/data_dir.h"
+
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -11,10 +13,7 @@ namespace trackride::vehicle_response {
 
 namespace fs = std::filesystem;
 
-std::string CatalogueDir() {
-  if (const char* env = std::getenv("TRACKRIDE_VEHICLE_CATALOGUE"); env != nullptr && *env != 0) return env;
-  return TRACKRIDE_VEHICLE_CATALOGUE_DIR;
-}
+std::string CatalogueDir() { return DataPath(DataKind::kVehicles).string(); }
 
 std::vector<std::string> CatalogueNames() {
   std::vector<std::string> names;

@@ -10,7 +10,7 @@
 
 namespace trackride::vehicle_response {
 
-// Folder of the catalogue: $TRACKRIDE_VEHICLE_CATALOGUE if set, else the source tree's.
+// Folder of the catalogue: the data's vehicles/ (core/data_dir.h).
 std::string CatalogueDir();
 // Names of the catalogue's vehicles (file stems), sorted.
 std::vector<std::string> CatalogueNames();
