@@ -35,6 +35,7 @@ add_subdirectory(inversion)
 add_subdirectory(fit)
 add_subdirectory(vehicle_response)
 add_subdirectory(speeds)
+add_subdirectory(reports)
 add_subdirectory(pipeline)
 add_subdirectory(app)
 

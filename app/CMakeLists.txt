@@ -5,5 +5,6 @@ add_executable(trackride main.cc cli.cc batch.cc ${TRACKRIDE_COMMAND_SOURCES})
 target_link_libraries(trackride PRIVATE trackride_core trackride_ingest trackride_synth
                                         trackride_spectral trackride_inversion trackride_fit
                                         trackride_vehicle_response trackride_speeds trackride_pipeline
+                                        trackride_reports
                                         Boost::program_options)
 trackride_target_defaults(trackride)

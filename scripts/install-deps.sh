@@ -11,6 +11,9 @@ packages=(
   libtomlplusplus-dev nlohmann-json3-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
+# The report: Chart.js, inlined into report.html by the build; headless Chromium and poppler's
+# PDF tools, with which its tests load, screenshot and print the page.
+packages+=(libjs-chart.js chromium poppler-utils)
 if [ "${1:-}" = "--bench" ]; then
   packages+=(python3 python3-numpy python3-scipy python3-pandas)
 fi

@@ -1,0 +1,37 @@
+// Processed surveys for the report's tests, made by the trackride command line as a user makes
+// them (ingest, psd, invert, fit, speeds into DIR/1-ingest ... DIR/5-speeds):
+//   html-road  the Ellington main arterial sample, its road named with markup in it (kRoad),
+//              two vehicle classes;
+//   twisted    direct cross-level and profile records of 300 m with a 40 mm twist ramp at
+//              220 m, over the two-axle car's twist limit.
+// CTest makes them once, fresh, before the tests (the fixture reports_processed_surveys runs
+// make_processed_surveys); a test binary run by hand makes them if they are not there.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace trackride::test {
+
+inline constexpr char kRoad[] = "Main <script>window.injected = 1</script><b class=\"injected\">arterial</b> & 'road'";
+
+// Makes both surveys under `root` (replacing what is there). Throws std::runtime_error naming
+// the command that failed, with its output.
+void MakeProcessedSurveys(const std::filesystem::path& root);
+
+// The folder of the processed surveys: TRACKRIDE_REPORTS_FIXTURE, made if it is incomplete.
+std::filesystem::path ProcessedSurveys();
+
+// Runs `trackride ARGS` (2>&1): exit code and output.
+struct CommandRun {
+  int code = -1;
+  std::string out;
+};
+CommandRun Trackride(const std::string& args);
+// Runs a shell command line (2>&1): exit code and output.
+CommandRun Shell(const std::string& command);
+
+std::string Slurp(const std::filesystem::path& p);
+void Spit(const std::filesystem::path& p, const std::string& text);
+
+}  // namespace trackride::test
