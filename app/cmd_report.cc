@@ -13,25 +13,29 @@ namespace fs = std::filesystem;
 
 int RunReport(const std::vector<std::string>& args) {
   return RunGuarded("report", [&] {
-    CommandLine cl("report", "DIR [--out FILE]",
-                   "Writes one self-contained HTML page of a processed survey, DIR/1-ingest ... DIR/5-speeds\n"
-                   "(the folders trackride ingest, psd, invert, fit and speeds write): the survey and its\n"
-                   "provenance, the permissible speed of each vehicle class with its flags and what governs\n"
-                   "it, the spectra with the fitted law and reference tracks, ride at the permissible speed,\n"
-                   "A_max(V), twist and change of gradient along the chainage, every warning, and a sign-off\n"
-                   "block. It loads nothing from the network or beside it, prints on A4, and the same folders\n"
-                   "give the same bytes. Contents: docs/report.md.");
-    cl.options.add_options()
-        ("dir", po::value<std::string>()->required(), "folder holding 1-ingest, 2-psd, 3-invert, 4-fit and 5-speeds")
-        ("out", po::value<std::string>(), "the page to write (default DIR/report.html)")
-        ("data-dir", po::value<std::string>(),
-         "folder holding references/, the reference spectra drawn (default: the installed data, or $TRACKRIDE_DATA)");
+    CommandLine cl(
+        "report", "DIR [--out FILE]",
+        "Writes one self-contained HTML page of a processed survey, DIR/1-ingest ... DIR/5-speeds\n"
+        "(the folders trackride ingest, psd, invert, fit and speeds write): the survey and its\n"
+        "provenance, the permissible speed of each vehicle class with its flags and what governs\n"
+        "it, the spectra with the fitted law and reference tracks, ride at the permissible speed,\n"
+        "A_max(V), twist and change of gradient along the chainage, every warning, and a sign-off\n"
+        "block. It loads nothing from the network or beside it, prints on A4, and the same "
+        "folders\n"
+        "give the same bytes. Contents: docs/report.md.");
+    cl.options.add_options()("dir", po::value<std::string>()->required(),
+                             "folder holding 1-ingest, 2-psd, 3-invert, 4-fit and 5-speeds")(
+        "out", po::value<std::string>(), "the page to write (default DIR/report.html)")(
+        "data-dir", po::value<std::string>(),
+        "folder holding references/, the reference spectra drawn (default: the installed data, or "
+        "$TRACKRIDE_DATA)");
     cl.positional.add("dir", 1);
     if (!cl.Parse(args)) return 0;
     const auto& v = cl.values;
     if (v.count("data-dir")) SetDataDir(v["data-dir"].as<std::string>());
     const fs::path dir = v["dir"].as<std::string>();
-    const fs::path out = v.count("out") ? fs::path(v["out"].as<std::string>()) : dir / "report.html";
+    const fs::path out =
+        v.count("out") ? fs::path(v["out"].as<std::string>()) : dir / "report.html";
     const std::string page = reports::HtmlReport(reports::ProcessLayout(dir));
     if (out.has_parent_path()) EnsureOutputDir(out.parent_path());
     WriteFileAtomically(out, page);
@@ -41,7 +45,8 @@ int RunReport(const std::vector<std::string>& args) {
 }
 
 const bool kRegistered = RegisterCommand(
-    {"report", "one self-contained HTML page of a processed survey, to read, print on A4 and sign", 80, RunReport});
+    {"report", "one self-contained HTML page of a processed survey, to read, print on A4 and sign",
+     80, RunReport});
 
 }  // namespace
 }  // namespace trackride::app

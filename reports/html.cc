@@ -12,12 +12,23 @@ std::string Esc(std::string_view text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -30,10 +41,14 @@ std::string JsonForScript(const Json& j) {
   std::string out;
   out.reserve(text.size());
   for (char c : text) {
-    if (c == '<') out += "\\u003c";
-    else if (c == '>') out += "\\u003e";
-    else if (c == '&') out += "\\u0026";
-    else out += c;
+    if (c == '<')
+      out += "\\u003c";
+    else if (c == '>')
+      out += "\\u003e";
+    else if (c == '&')
+      out += "\\u0026";
+    else
+      out += c;
   }
   return out;
 }
@@ -41,7 +56,8 @@ std::string JsonForScript(const Json& j) {
 std::string CssString(std::string_view text) {
   std::string out;
   for (unsigned char c : text) {
-    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == ' ';
+    const bool plain =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == ' ';
     if (plain || c >= 0x80) {
       out += static_cast<char>(c);
     } else {
@@ -77,10 +93,14 @@ std::string Superscript(std::string_view digits) {
                                             "\u2075", "\u2076", "\u2077", "\u2078", "\u2079"};
   std::string out;
   for (char c : digits) {
-    if (c >= '0' && c <= '9') out += kDigits[c - '0'];
-    else if (c == '-') out += "\u207b";
-    else if (c == '.') out += "\u22c5";
-    else out += c;
+    if (c >= '0' && c <= '9')
+      out += kDigits[c - '0'];
+    else if (c == '-')
+      out += "\u207b";
+    else if (c == '.')
+      out += "\u22c5";
+    else
+      out += c;
   }
   return out;
 }
@@ -92,10 +112,13 @@ std::string ReplacePowers(std::string_view unit, Emit emit) {
   for (std::size_t i = 0; i < unit.size(); ++i) {
     if (unit[i] == '^') {
       std::size_t j = i + 1;
-      while (j < unit.size() && (std::isdigit(static_cast<unsigned char>(unit[j])) || unit[j] == '-' || unit[j] == '.')) ++j;
+      while (j < unit.size() && (std::isdigit(static_cast<unsigned char>(unit[j])) ||
+                                 unit[j] == '-' || unit[j] == '.'))
+        ++j;
       out += emit(unit.substr(i + 1, j - i - 1));
       i = j - 1;
-    } else if ((unit[i] == '2' || unit[i] == '4') && i > 0 && std::isalpha(static_cast<unsigned char>(unit[i - 1]))) {
+    } else if ((unit[i] == '2' || unit[i] == '4') && i > 0 &&
+               std::isalpha(static_cast<unsigned char>(unit[i - 1]))) {
       // "m2", "rad2", "s4": a power written without the caret.
       out += emit(unit.substr(i, 1));
     } else {
@@ -112,7 +135,8 @@ std::string SciHtml(double v, int significant) {
   if (v == 0 || (std::fabs(v) >= 0.01 && std::fabs(v) < 1e4)) return Num(v, significant);
   int e10 = static_cast<int>(std::floor(std::log10(std::fabs(v))));
   std::string mant = Num(v / std::pow(10.0, e10), significant);
-  if (mant == "10" || mant == "-10") mant = Num(v / std::pow(10.0, ++e10), significant);  // 9.9996 rounds up
+  if (mant == "10" || mant == "-10")
+    mant = Num(v / std::pow(10.0, ++e10), significant);  // 9.9996 rounds up
   return mant + "&#8239;\u00d7&#8239;10<sup>" + Exponent(e10) + "</sup>";
 }
 
@@ -126,7 +150,8 @@ std::string SciText(double v, int significant) {
 }
 
 std::string UnitHtml(std::string_view unit) {
-  return ReplacePowers(Esc(unit), [](std::string_view p) { return "<sup>" + std::string(p) + "</sup>"; });
+  return ReplacePowers(Esc(unit),
+                       [](std::string_view p) { return "<sup>" + std::string(p) + "</sup>"; });
 }
 
 std::string UnitText(std::string_view unit) {

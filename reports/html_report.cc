@@ -21,11 +21,13 @@ ReportInput ProcessLayout(const fs::path& dir) {
 // ---------------------------------------------------------------------------------------------
 // Shared helpers (report_page.h)
 
-void Page::Figure(const std::string& caption_html, const std::string& label, Json spec, const std::string& size) {
+void Page::Figure(const std::string& caption_html, const std::string& label, Json spec,
+                  const std::string& size) {
   const std::string id = "plot-" + std::to_string(next_id_++);
   charts[id] = std::move(spec);
-  html += "<figure><figcaption>" + caption_html + "</figcaption><div class=\"chart" + (size.empty() ? "" : " " + size) +
-          "\"><canvas data-chart=\"" + id + "\" role=\"img\" aria-label=\"" + Esc(label) + "\"></canvas></div></figure>\n";
+  html += "<figure><figcaption>" + caption_html + "</figcaption><div class=\"chart" +
+          (size.empty() ? "" : " " + size) + "\"><canvas data-chart=\"" + id +
+          "\" role=\"img\" aria-label=\"" + Esc(label) + "\"></canvas></div></figure>\n";
 }
 
 namespace {
@@ -37,12 +39,19 @@ struct FlagInfo {
 };
 // docs/speeds.md, "How sure: the conservative limit and the flags".
 constexpr FlagInfo kFlags[] = {
-    {"POOR FIT", "stop", "the fit's own statistics reject the law: the speed rests on a roughness that does not describe the track"},
-    {"DOUBTFUL FIT", "caution", "the fit's statistics are unlikely under the law: look at the fit's residuals (section 4)"},
-    {"IMPLAUSIBLE", "stop", "the fitted A is far outside every reference track (a unit slip is likely)"},
-    {"ESTIMATED", "caution", "lateral alignment was not measured: 100 × the cross-level A (thesis §3.4)"},
-    {"KINEMATIC", "stop", "the class exceeds twist or change of gradient somewhere on the road: no dynamic speed"},
-    {"MISSING INPUT", "stop", "the road has no roughness for one of the class's models: no speed for the class"},
+    {"POOR FIT", "stop",
+     "the fit's own statistics reject the law: the speed rests on a roughness that does not "
+     "describe the track"},
+    {"DOUBTFUL FIT", "caution",
+     "the fit's statistics are unlikely under the law: look at the fit's residuals (section 4)"},
+    {"IMPLAUSIBLE", "stop",
+     "the fitted A is far outside every reference track (a unit slip is likely)"},
+    {"ESTIMATED", "caution",
+     "lateral alignment was not measured: 100 × the cross-level A (thesis §3.4)"},
+    {"KINEMATIC", "stop",
+     "the class exceeds twist or change of gradient somewhere on the road: no dynamic speed"},
+    {"MISSING INPUT", "stop",
+     "the road has no roughness for one of the class's models: no speed for the class"},
     {"AT SCAN MAX", "caution", "passes to the scan's end: the limit is at least that speed"},
     {"NOT PERMITTED", "stop", "fails at walking pace"},
     {"FASTER WINDOW", "caution", "a faster window passes again (reported, not offered)"},
@@ -66,7 +75,7 @@ std::string FlagBadges(const Json& flags) {
   std::string out;
   if (!flags.is_array()) return out;
   for (const Json& f : flags) {
-    if (f.is_string()) out += FlagBadge(f.get<std::string>());
+    if (f.is_string()) out += FlagBadge(Text(f));
   }
   return out;
 }
@@ -89,6 +98,10 @@ std::string QuantityText(const std::string& quantity) {
   }
   return s == "cross level" ? "cross-level" : s;
 }
+
+std::string Text(const Json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
+
+double AsNumber(const Json& v) { return v.is_number() ? v.get<double>() : NAN; }
 
 double Number(const Json& j, const char* key) {
   if (!j.is_object()) return NAN;
@@ -144,9 +157,12 @@ using Level = Finding::Level;
 
 std::string LevelBadge(Level l) {
   switch (l) {
-    case Level::kStop: return "<span class=\"flag stop\">STOP</span>";
-    case Level::kCaution: return "<span class=\"flag caution\">CAUTION</span>";
-    case Level::kNote: break;
+    case Level::kStop:
+      return "<span class=\"flag stop\">STOP</span>";
+    case Level::kCaution:
+      return "<span class=\"flag caution\">CAUTION</span>";
+    case Level::kNote:
+      break;
   }
   return "<span class=\"flag note\">NOTE</span>";
 }
@@ -162,11 +178,21 @@ std::string GaugeText(double gauge_m) {
 std::string InstrumentText(const Channel& c) {
   std::string s;
   switch (c.instrument) {
-    case Instrument::kTilt: s = "tilt transducer"; break;
-    case Instrument::kGradient: s = "gradient (tilt transducer turned)"; break;
-    case Instrument::kMidChord: s = "mid-chord versine"; break;
-    case Instrument::kAxleAccelerometer: s = "axle accelerometer"; break;
-    case Instrument::kDirect: s = "direct measurement"; break;
+    case Instrument::kTilt:
+      s = "tilt transducer";
+      break;
+    case Instrument::kGradient:
+      s = "gradient (tilt transducer turned)";
+      break;
+    case Instrument::kMidChord:
+      s = "mid-chord versine";
+      break;
+    case Instrument::kAxleAccelerometer:
+      s = "axle accelerometer";
+      break;
+    case Instrument::kDirect:
+      s = "direct measurement";
+      break;
   }
   if (c.half_base_m) s += ", half base b = " + Num(*c.half_base_m) + " m";
   return s;
@@ -177,18 +203,21 @@ std::string RecordText(const ChannelArtefact& a) {
   std::string s;
   if (c.format == "chart") {
     s = "chart, digitised";
-    if (a.report.contains("rows_read")) s += " (" + std::to_string(a.report.value("rows_read", 0)) + " points)";
+    if (a.report.contains("rows_read"))
+      s += " (" + std::to_string(a.report.value("rows_read", 0)) + " points)";
     if (c.resampling) s += "; " + c.resampling->method + " resampling";
   } else {
     s = "logged";
   }
   if (c.source_axis == "time") {
     s += " by time";
-    if (c.speed_mps) s += " at " + Num(MpsToMph(*c.speed_mps)) + " mph (" + Num(*c.speed_mps) + " m/s)";
+    if (c.speed_mps)
+      s += " at " + Num(MpsToMph(*c.speed_mps)) + " mph (" + Num(*c.speed_mps) + " m/s)";
   } else if (c.format != "chart") {
     s += " by distance";
   }
-  if (c.speed_mps && c.source_axis != "time") s += ", run at " + Num(MpsToMph(*c.speed_mps)) + " mph";
+  if (c.speed_mps && c.source_axis != "time")
+    s += ", run at " + Num(MpsToMph(*c.speed_mps)) + " mph";
   return s;
 }
 
@@ -199,10 +228,14 @@ std::string OptionsText(const Json& options) {
     if (it.key() == "manifest_channel") continue;  // per channel, in appendix A
     const Json& v = it.value();
     std::string text;
-    if (v.is_string()) text = v.get<std::string>();
-    else if (v.is_null()) text = "default";
-    else if (v.is_object()) text = OptionsText(v);
-    else text = v.dump();
+    if (v.is_string())
+      text = v.get<std::string>();
+    else if (v.is_null())
+      text = "default";
+    else if (v.is_object())
+      text = OptionsText(v);
+    else
+      text = v.dump();
     out += (out.empty() ? "" : "; ") + it.key() + " " + (v.is_object() ? "{" + text + "}" : text);
   }
   return out;
@@ -212,19 +245,24 @@ std::string OptionsText(const Json& options) {
 
 void Header(const ProcessedSurvey& p, Page& page) {
   const SurveyInfo& s = p.survey;
-  page.html += "<header><h1>Permissible speeds: " + Esc(s.colliery) + ", " + Esc(s.road) + "</h1>\n";
+  page.html +=
+      "<header><h1>Permissible speeds: " + Esc(s.colliery) + ", " + Esc(s.road) + "</h1>\n";
   page.html += "<p class=\"subtitle\">Survey of " + Esc(s.date) + " \u00b7 report by trackride " +
-               Esc(std::string(TrackrideVersion())) + " \u00b7 method of P. van Manen (NCB)</p></header>\n";
+               Esc(std::string(TrackrideVersion())) +
+               " \u00b7 method of P. van Manen (NCB)</p></header>\n";
   page.html += "<div id=\"plot-status\" class=\"banner\" role=\"alert\" hidden></div>\n";
-  page.html += "<noscript><div class=\"banner\">The plots of this report need JavaScript; the tables are complete "
-               "without it.</div></noscript>\n";
+  page.html +=
+      "<noscript><div class=\"banner\">The plots of this report need JavaScript; the tables are "
+      "complete "
+      "without it.</div></noscript>\n";
   std::vector<const Finding*> stops;
   for (const Finding& f : p.findings) {
     if (f.level == Level::kStop) stops.push_back(&f);
   }
   if (!stops.empty()) {
-    page.html += "<div class=\"banner\">These stage folders do not belong together, so this report may mix "
-                 "results of different inputs. Run the stages again before using it:<ul class=\"findings\">";
+    page.html +=
+        "<div class=\"banner\">These stage folders do not belong together, so this report may mix "
+        "results of different inputs. Run the stages again before using it:<ul class=\"findings\">";
     for (const Finding* f : stops) page.html += "<li>" + Esc(f->text) + "</li>";
     page.html += "</ul></div>\n";
   }
@@ -232,34 +270,45 @@ void Header(const ProcessedSurvey& p, Page& page) {
 
 void SurveySection(const ProcessedSurvey& p, Page& page) {
   const SurveyInfo& s = p.survey;
-  page.html += "<section id=\"survey\"><h2>1 Survey</h2>\n<table class=\"compact\"><tr><th>Colliery</th><th>Road</th>"
-               "<th>Date of the run</th><th>Track bed</th><th>Gauge 2a</th></tr><tr><td>" + Esc(s.colliery) + "</td><td>" +
-               Esc(s.road) + "</td><td>" + Esc(s.date) + "</td><td>" + (s.bed.empty() ? std::string("not stated") : Esc(s.bed)) +
-               "</td><td>" + GaugeText(s.gauge_m) + "</td></tr></table>\n";
+  page.html +=
+      "<section id=\"survey\"><h2>1 Survey</h2>\n<table "
+      "class=\"compact\"><tr><th>Colliery</th><th>Road</th>"
+      "<th>Date of the run</th><th>Track bed</th><th>Gauge 2a</th></tr><tr><td>" +
+      Esc(s.colliery) + "</td><td>" + Esc(s.road) + "</td><td>" + Esc(s.date) + "</td><td>" +
+      (s.bed.empty() ? std::string("not stated") : Esc(s.bed)) + "</td><td>" +
+      GaugeText(s.gauge_m) + "</td></tr></table>\n";
   std::string classes;
   for (const Json& c : p.speeds["classes"]) {
     classes += (classes.empty() ? "" : ", ") + Esc(c["class"].value("name", ""));
   }
   page.html += "<p class=\"small\">Vehicle classes assessed: " + classes +
-               (s.vehicles.empty() ? " (the survey names none, so every manriding class)." : " (named by the survey).") + "</p>\n";
-  page.html += "<table class=\"compact\"><tr><th>Channel</th><th>Quantity</th><th>Instrument</th><th>Record</th>"
-               "<th class=\"num\">Grid step</th><th class=\"num\">Length</th><th>Gaps</th></tr>\n";
+               (s.vehicles.empty() ? " (the survey names none, so every manriding class)."
+                                   : " (named by the survey).") +
+               "</p>\n";
+  page.html +=
+      "<table "
+      "class=\"compact\"><tr><th>Channel</th><th>Quantity</th><th>Instrument</th><th>Record</th>"
+      "<th class=\"num\">Grid step</th><th class=\"num\">Length</th><th>Gaps</th></tr>\n";
   for (const ChannelArtefact& a : p.channels) {
     const Channel& c = a.channel;
     double length = 0;  // as ingest states it: samples x grid step, over the segments
-    for (const Segment& seg : c.segments) length += static_cast<double>(seg.values.size()) * c.spacing_m;
+    for (const Segment& seg : c.segments)
+      length += static_cast<double>(seg.values.size()) * c.spacing_m;
     int filled = 0, split = 0;
     for (const Gap& g : c.gaps) (g.interpolated ? filled : split) += 1;
     std::string gaps = c.gaps.empty() ? "none" : "";
     if (filled) gaps += std::to_string(filled) + " filled";
-    if (split) gaps += std::string(filled ? ", " : "") + std::to_string(split) + " split the record";
-    page.html += "<tr><td>" + Esc(c.name) + "</td><td>" + Esc(QuantityText(std::string(QuantityName(c.quantity)))) +
-                 "</td><td>" + Esc(InstrumentText(c)) + "</td><td>" + Esc(RecordText(a)) + "</td><td class=\"num\">" +
-                 Num(c.spacing_m) + " m</td><td class=\"num\">" + Num(length, 5) + " m" +
-                 (c.segments.size() > 1 ? "<br><span class=\"small\">" + std::to_string(c.segments.size()) +
-                                              " segments</span>"
-                                        : "") +
-                 "</td><td>" + gaps + "</td></tr>\n";
+    if (split)
+      gaps += std::string(filled ? ", " : "") + std::to_string(split) + " split the record";
+    page.html +=
+        "<tr><td>" + Esc(c.name) + "</td><td>" +
+        Esc(QuantityText(std::string(QuantityName(c.quantity)))) + "</td><td>" +
+        Esc(InstrumentText(c)) + "</td><td>" + Esc(RecordText(a)) + "</td><td class=\"num\">" +
+        Num(c.spacing_m) + " m</td><td class=\"num\">" + Num(length, 5) + " m" +
+        (c.segments.size() > 1
+             ? "<br><span class=\"small\">" + std::to_string(c.segments.size()) + " segments</span>"
+             : "") +
+        "</td><td>" + gaps + "</td></tr>\n";
   }
   page.html += "</table></section>\n";
 }
@@ -267,80 +316,102 @@ void SurveySection(const ProcessedSurvey& p, Page& page) {
 void ProvenanceSection(const ProcessedSurvey& p, Page& page) {
   page.html += "<section id=\"provenance\"><h2>2 Provenance</h2>\n";
   page.html += "<p class=\"small\">Stages made by trackride " +
-               Esc(p.stage.ingest.index.provenance.value("trackride_version", "?")) + ", this page by trackride " +
-               Esc(std::string(TrackrideVersion())) + " (Chart.js " + Esc(std::string(assets::ChartJsVersion())) +
+               Esc(p.stage.ingest.index.provenance.value("trackride_version", "?")) +
+               ", this page by trackride " + Esc(std::string(TrackrideVersion())) + " (Chart.js " +
+               Esc(std::string(assets::ChartJsVersion())) +
                " inlined). The survey files ingest read, and each stage's options:</p>\n";
   page.html += "<table class=\"compact\"><tr><th>File</th><th>SHA-256</th></tr>";
   for (const Json& i : p.stage.ingest.index.provenance.value("inputs", Json::array())) {
-    page.html += "<tr><td>" + Esc(i.value("path", "")) + "</td><td class=\"hash\">" + Esc(i.value("sha256", "")) +
-                 "</td></tr>";
+    page.html += "<tr><td>" + Esc(i.value("path", "")) + "</td><td class=\"hash\">" +
+                 Esc(i.value("sha256", "")) + "</td></tr>";
   }
   page.html += "</table>\n<p class=\"options\">";
   const std::pair<const char*, const Json*> stages[] = {
-      {"ingest", &p.stage.ingest.index.provenance}, {"psd", &p.stage.psd.index.provenance},
-      {"invert", &p.stage.invert.index.provenance}, {"fit", &p.fits.provenance}, {"speeds", &p.speeds["provenance"]}};
+      {"ingest", &p.stage.ingest.index.provenance},
+      {"psd", &p.stage.psd.index.provenance},
+      {"invert", &p.stage.invert.index.provenance},
+      {"fit", &p.fits.provenance},
+      {"speeds", &p.speeds["provenance"]}};
   for (const auto& [name, prov] : stages) {
-    page.html += "<b>" + std::string(name) + "</b>: " + Esc(OptionsText(prov->value("options", Json::object()))) + ". ";
+    page.html += "<b>" + std::string(name) +
+                 "</b>: " + Esc(OptionsText(prov->value("options", Json::object()))) + ". ";
   }
-  page.html += "Every file of every stage with its SHA-256, and the options in full: appendix A.</p></section>\n";
+  page.html +=
+      "Every file of every stage with its SHA-256, and the options in full: appendix "
+      "A.</p></section>\n";
 }
 
 void SpeedSection(const ProcessedSurvey& p, Page& page) {
   const Json& search = p.speeds["search"];
   page.html += "<section id=\"speeds\"><h2>3 Permissible speeds</h2>\n";
-  const std::string rule = "<p class=\"small\">The permissible speed of a class is the highest at which every criterion of every occupant and "
-               "wheel holds at every speed from " + Num(Number(search, "min_speed_mph")) +
-               " mph up, at the conservative (rough) end of the fitted roughness's 95 % interval; the speed at the "
-               "fitted roughness is shown beside it. Speeds scanned to " + Num(Number(search, "max_speed_mph")) +
-               " mph in steps of " + Num(Number(search, "step_mph")) + " mph, the first failure refined to " +
-               Num(Number(search, "refine_mph")) + " mph.</p>\n";
+  const std::string rule =
+      "<p class=\"small\">The permissible speed of a class is the highest at which every criterion "
+      "of every occupant and "
+      "wheel holds at every speed from " +
+      Num(Number(search, "min_speed_mph")) +
+      " mph up, at the conservative (rough) end of the fitted roughness's 95 % interval; the speed "
+      "at the "
+      "fitted roughness is shown beside it. Speeds scanned to " +
+      Num(Number(search, "max_speed_mph")) + " mph in steps of " + Num(Number(search, "step_mph")) +
+      " mph, the first failure refined to " + Num(Number(search, "refine_mph")) + " mph.</p>\n";
 
-  page.html += "<table class=\"speeds\"><tr><th>Vehicle class</th><th>Permissible speed</th><th>At the fitted A</th>"
-               "<th>Governed by</th><th>Flags</th></tr>\n";
+  page.html +=
+      "<table class=\"speeds\"><tr><th>Vehicle class</th><th>Permissible speed</th><th>At the "
+      "fitted A</th>"
+      "<th>Governed by</th><th>Flags</th></tr>\n";
   std::set<std::string> seen_flags;
   for (const Json& c : p.speeds["classes"]) {
     const Json& info = c["class"];
     const bool none = !c["permissible"].is_object();
-    std::string speed = none ? "NO SPEED" : SpeedHtml(c["permissible"], c.value("at_max_speed", false));
+    std::string speed =
+        none ? "NO SPEED" : SpeedHtml(c["permissible"], c.value("at_max_speed", false));
     if (!none) {
       const std::size_t cut = speed.find(" (");
-      speed = speed.substr(0, cut) + "<br><span class=\"small\">" + speed.substr(cut + 2, speed.size() - cut - 3) +
-              "</span>";
+      speed = speed.substr(0, cut) + "<br><span class=\"small\">" +
+              speed.substr(cut + 2, speed.size() - cut - 3) + "</span>";
     }
-    const std::string governed = none ? "<span class=\"verdict-rejected\">" + Esc(c.value("gap", std::string("no speed"))) + "</span>"
+    const std::string governed = none ? "<span class=\"verdict-rejected\">" +
+                                            Esc(c.value("gap", std::string("no speed"))) + "</span>"
                                       : Esc(c.value("governing", std::string("")));
     std::string fitted = "\u2013";
     if (c["at_fitted_A"].is_object()) {
       fitted = Fixed(Number(c["at_fitted_A"], "mph"), 2) + " mph<br><span class=\"small\">" +
                Fixed(Number(c["at_fitted_A"], "km_per_h"), 2) + " km/h</span>";
     }
-    page.html += std::string("<tr") + (none ? " class=\"no-speed\"" : "") + "><td><b>" + Esc(info.value("name", "")) +
-                 "</b></td><td class=\"speed\">" + speed + "</td><td class=\"num\">" + fitted +
-                 "</td><td class=\"governed\">" + governed + "</td><td>" + FlagBadges(c["flags"]) + "</td></tr>\n";
-    for (const Json& f : c["flags"]) seen_flags.insert(f.get<std::string>());
+    page.html += std::string("<tr") + (none ? " class=\"no-speed\"" : "") + "><td><b>" +
+                 Esc(info.value("name", "")) + "</b></td><td class=\"speed\">" + speed +
+                 "</td><td class=\"num\">" + fitted + "</td><td class=\"governed\">" + governed +
+                 "</td><td>" + FlagBadges(c["flags"]) + "</td></tr>\n";
+    for (const Json& f : c["flags"]) seen_flags.insert(Text(f));
     for (const Json& k : c["checks"]) {
-      for (const Json& f : k["flags"]) seen_flags.insert(f.get<std::string>());
+      for (const Json& f : k["flags"]) seen_flags.insert(Text(f));
     }
   }
   page.html += "</table>\n" + rule;
   if (!seen_flags.empty()) {
     page.html += "<table class=\"compact\"><tr><th>Flag</th><th>Meaning</th></tr>";
     for (const FlagInfo& f : kFlags) {
-      if (seen_flags.count(f.flag)) page.html += "<tr><td>" + FlagBadge(f.flag) + "</td><td>" + Esc(f.meaning) + "</td></tr>";
+      if (seen_flags.count(f.flag))
+        page.html += "<tr><td>" + FlagBadge(f.flag) + "</td><td>" + Esc(f.meaning) + "</td></tr>";
     }
     for (const std::string& f : seen_flags) {
-      if (!FindFlag(f)) page.html += "<tr><td>" + FlagBadge(f) + "</td><td>(not described by this report)</td></tr>";
+      if (!FindFlag(f))
+        page.html +=
+            "<tr><td>" + FlagBadge(f) + "</td><td>(not described by this report)</td></tr>";
     }
     page.html += "</table>\n";
   }
 
   // The roughness each check was run with.
-  page.html += "<h3>3.1 Roughness used</h3><table class=\"compact\"><tr><th>Quantity</th><th>Channel</th><th>Law</th>"
-               "<th class=\"num\">A fitted</th><th class=\"num\">A used (95 % upper)</th><th>Fit</th></tr>";
+  page.html +=
+      "<h3>3.1 Roughness used</h3><table "
+      "class=\"compact\"><tr><th>Quantity</th><th>Channel</th><th>Law</th>"
+      "<th class=\"num\">A fitted</th><th class=\"num\">A used (95 % upper)</th><th>Fit</th></tr>";
   for (const Json& in : p.speeds["inputs"]) {
     const std::string q = in.value("quantity", "");
     const RoughnessFit* f = FitOf(p, q, Number(in, "A"));
-    std::string fit = "<span class=\"verdict-" + Esc(in.value("fit_quality", "")) + "\">" + Esc(in.value("fit_quality", "")) + "</span>";
+    std::string fit = "<span class=\"verdict-" + Esc(in.value("fit_quality", "")) + "\">" +
+                      Esc(in.value("fit_quality", "")) + "</span>";
     if (in.value("estimated", false)) fit += " " + FlagBadge("ESTIMATED");
     if (!in.value("plausible", true)) fit += " " + FlagBadge("IMPLAUSIBLE");
     std::string upper;
@@ -348,23 +419,31 @@ void SpeedSection(const ProcessedSurvey& p, Page& page) {
       upper += (upper.empty() ? "" : "<br>") + SciHtml(Number(u, "A")) +
                (Number(u, "n") != Number(in, "n") ? ", n = " + Num(Number(u, "n")) : "");
     }
-    page.html += "<tr><td>" + Esc(QuantityText(q)) + "</td><td>" + (f ? Esc(f->channel) : "?") + "</td><td>" +
-                 (in.value("law", "") == "broken" ? "broken, Ω<sub>c</sub> = " + Num(Number(in, "break_cpm")) + " cycles/m"
-                                                  : "A/Ω<sup>n</sup>, n = " + Num(Number(in, "n"))) +
-                 "</td><td class=\"num\">" + SciHtml(Number(in, "A")) + " " + UnitHtml(in.value("A_unit", "")) +
-                 "</td><td class=\"num\">" + upper + "</td><td>" + fit + "</td></tr>";
+    page.html += "<tr><td>" + Esc(QuantityText(q)) + "</td><td>" + (f ? Esc(f->channel) : "?") +
+                 "</td><td>" +
+                 (in.value("law", "") == "broken"
+                      ? "broken, Ω<sub>c</sub> = " + Num(Number(in, "break_cpm")) + " cycles/m"
+                      : "A/Ω<sup>n</sup>, n = " + Num(Number(in, "n"))) +
+                 "</td><td class=\"num\">" + SciHtml(Number(in, "A")) + " " +
+                 UnitHtml(in.value("A_unit", "")) + "</td><td class=\"num\">" + upper +
+                 "</td><td>" + fit + "</td></tr>";
   }
   page.html += "</table>\n";
 
-  page.html += "<h3>3.2 Checks of each class</h3>\n<p class=\"small\">Each row is an occupant (ride, ISO 2631) or a "
-               "wheel (derailment). The margin is limit / value at the permissible speed (\u2265 1 passes). The row "
-               "that sets the class's speed is shaded.</p>\n";
+  page.html +=
+      "<h3>3.2 Checks of each class</h3>\n<p class=\"small\">Each row is an occupant (ride, ISO "
+      "2631) or a "
+      "wheel (derailment). The margin is limit / value at the permissible speed (\u2265 1 passes). "
+      "The row "
+      "that sets the class's speed is shaded.</p>\n";
   for (const Json& c : p.speeds["classes"]) {
     const Json& info = c["class"];
-    page.html += "<h4>" + Esc(info.value("name", "")) + " <span class=\"small\">" + Esc(info.value("description", "")) +
-                 " (" + Esc(info.value("file", "")) + ")</span></h4>\n";
+    page.html += "<h4>" + Esc(info.value("name", "")) + " <span class=\"small\">" +
+                 Esc(info.value("description", "")) + " (" + Esc(info.value("file", "")) +
+                 ")</span></h4>\n";
     if (c["gap"].is_string()) {
-      page.html += "<p class=\"verdict-rejected\">No speed: " + Esc(c["gap"].get<std::string>()) + "</p>\n";
+      page.html +=
+          "<p class=\"verdict-rejected\">No speed: " + Esc(c["gap"].get<std::string>()) + "</p>\n";
     }
     const Json& checks = c["checks"];
     // The governing check: the lowest conservative limit, the first of equals (speeds/search.h).
@@ -376,35 +455,45 @@ void SpeedSection(const ProcessedSurvey& p, Page& page) {
       if (v < lowest) lowest = v, governing = i;
     }
     if (!checks.empty()) {
-      page.html += "<table class=\"compact\"><tr><th>Check</th><th>Criterion</th><th>Output</th>"
-                   "<th class=\"num\">Permissible</th><th class=\"num\">At fitted A</th><th>Governing</th>"
-                   "<th class=\"num\">Margin</th><th>Flags</th></tr>";
+      page.html +=
+          "<table class=\"compact\"><tr><th>Check</th><th>Criterion</th><th>Output</th>"
+          "<th class=\"num\">Permissible</th><th class=\"num\">At fitted A</th><th>Governing</th>"
+          "<th class=\"num\">Margin</th><th>Flags</th></tr>";
       for (std::size_t i = 0; i < checks.size(); ++i) {
         const Json& k = checks[i];
         const Json& lim = k["permissible"];
         const std::string crit = k.value("criterion", "");
-        std::string criterion = crit == "ride" ? "ride " + k.value("axis", "") + ", " + k.value("exposure", "")
-                                : crit == "wheel_climb" ? "wheel climb Q/P" : "wheel lift \u0394P/P";
-        const Json& at = lim["at_first_failure"].is_object() ? lim["at_first_failure"] : lim["at_limit"];
-        std::string where = crit == "ride" ? (at["band_hz"].is_number() ? "band " + Num(at["band_hz"].get<double>()) + " Hz" : "")
-                                           : "dominant " + Num(Number(at, "dominant_hz")) + " Hz";
+        std::string criterion = crit == "ride"
+                                    ? "ride " + k.value("axis", "") + ", " + k.value("exposure", "")
+                                : crit == "wheel_climb" ? "wheel climb Q/P"
+                                                        : "wheel lift \u0394P/P";
+        const Json& at =
+            lim["at_first_failure"].is_object() ? lim["at_first_failure"] : lim["at_limit"];
+        std::string where =
+            crit == "ride"
+                ? (std::isfinite(Number(at, "band_hz")) ? "band " + Num(Number(at, "band_hz")) + " Hz"
+                                             : "")
+                : "dominant " + Num(Number(at, "dominant_hz")) + " Hz";
         const auto cell = [](const Json& l) {
           if (l.value("below_min_speed", false)) return std::string("none");
-          return (l.value("at_max_speed", false) ? "\u2265 " : "") + Fixed(Number(l["speed"], "mph"), 2) + " mph";
+          return (l.value("at_max_speed", false) ? "\u2265 " : "") +
+                 Fixed(Number(l["speed"], "mph"), 2) + " mph";
         };
         const bool gap = c["gap"].is_string();
-        page.html += std::string("<tr") + (i == governing && !gap ? " class=\"governs\"" : "") + "><td>" + Esc(k.value("name", "")) +
-                     "</td><td>" + Esc(criterion) + "</td><td>" + Esc(k.value("output", "")) + "</td><td class=\"num\">" +
-                     cell(lim) + "</td><td class=\"num\">" + cell(k["at_fitted_A"]) + "</td><td>" + Esc(where) +
-                     "</td><td class=\"num\">" +
-                     MarginText(Number(lim["at_limit"], "margin")) +
-                     "</td><td>" + FlagBadges(k["flags"]) + "</td></tr>";
+        page.html += std::string("<tr") + (i == governing && !gap ? " class=\"governs\"" : "") +
+                     "><td>" + Esc(k.value("name", "")) + "</td><td>" + Esc(criterion) +
+                     "</td><td>" + Esc(k.value("output", "")) + "</td><td class=\"num\">" +
+                     cell(lim) + "</td><td class=\"num\">" + cell(k["at_fitted_A"]) + "</td><td>" +
+                     Esc(where) + "</td><td class=\"num\">" +
+                     MarginText(Number(lim["at_limit"], "margin")) + "</td><td>" +
+                     FlagBadges(k["flags"]) + "</td></tr>";
       }
       page.html += "</table>\n";
       for (const Json& k : checks) {
         for (const Json& w : k["permissible"].value("faster_passing_windows_mph", Json::array())) {
-          page.html += "<p class=\"small\">" + Esc(k.value("name", "")) + ": passes again from " + Fixed(w[0].get<double>(), 2) +
-                       " to " + Fixed(w[1].get<double>(), 2) + " mph, above a failing speed; not offered as a limit.</p>\n";
+          page.html += "<p class=\"small\">" + Esc(k.value("name", "")) + ": passes again from " +
+                       Fixed(AsNumber(w[0]), 2) + " to " + Fixed(AsNumber(w[1]), 2) +
+                       " mph, above a failing speed; not offered as a limit.</p>\n";
         }
       }
     }
@@ -422,17 +511,20 @@ std::vector<Notice> Notices(const ProcessedSurvey& p) {
     const Channel& c = a.channel;
     for (const Gap& g : c.gaps) {
       out.push_back({g.interpolated ? Level::kNote : Level::kCaution, "ingest", "",
-                     c.name + ": " + std::to_string(g.samples) + " missing samples from " + Num(g.start_m, 6) + " to " +
-                         Num(g.end_m, 6) + " m " + (g.interpolated ? "filled by linear interpolation" : "split the record")});
+                     c.name + ": " + std::to_string(g.samples) + " missing samples from " +
+                         Num(g.start_m, 6) + " to " + Num(g.end_m, 6) + " m " +
+                         (g.interpolated ? "filled by linear interpolation" : "split the record")});
     }
     const Json below = a.report.value("segments_below_min_points", Json::array());
     if (!below.empty()) {
-      out.push_back({Level::kCaution, "ingest", "", c.name + ": " + std::to_string(below.size()) +
-                                                    " segment(s) shorter than the minimum number of points"});
+      out.push_back({Level::kCaution, "ingest", "",
+                     c.name + ": " + std::to_string(below.size()) +
+                         " segment(s) shorter than the minimum number of points"});
     }
     if (a.report.value("trimmed_samples", 0) > 0) {
-      out.push_back({Level::kNote, "ingest", "", c.name + ": " + std::to_string(a.report.value("trimmed_samples", 0)) +
-                                                 " missing samples trimmed at the ends"});
+      out.push_back({Level::kNote, "ingest", "",
+                     c.name + ": " + std::to_string(a.report.value("trimmed_samples", 0)) +
+                         " missing samples trimmed at the ends"});
     }
     if (c.resampling && !c.resampling->note.empty()) {
       out.push_back({Level::kCaution, "ingest", "", c.name + ": " + c.resampling->note});
@@ -441,58 +533,75 @@ std::vector<Notice> Notices(const ProcessedSurvey& p) {
   for (const SpectrumArtefact& m : p.measured) {
     const Json& e = m.estimation;
     if (e.contains("note") && e["note"].is_string() && !e["note"].get<std::string>().empty()) {
-      out.push_back({Level::kNote, "psd", "", m.channel.name + ": " + e["note"].get<std::string>()});
+      out.push_back(
+          {Level::kNote, "psd", "", m.channel.name + ": " + e["note"].get<std::string>()});
     }
     for (const Json& s : e.value("stretches_skipped", Json::array())) {
-      out.push_back({Level::kCaution, "psd", "", m.channel.name + ": a stretch of " + std::to_string(s.value("samples", 0)) +
-                                                 " samples from " + Num(Number(s, "start_m"), 6) +
-                                                 " m was too short to use"});
+      out.push_back({Level::kCaution, "psd", "",
+                     m.channel.name + ": a stretch of " + std::to_string(s.value("samples", 0)) +
+                         " samples from " + Num(Number(s, "start_m"), 6) +
+                         " m was too short to use"});
     }
   }
   for (const SpectrumArtefact& t : p.track) {
-    const Json r = t.estimation.value("inversion", Json::object()).value("resampling", Json::object());
+    const Json r =
+        t.estimation.value("inversion", Json::object()).value("resampling", Json::object());
     if (r.contains("note") && r["note"].is_string() && !r["note"].get<std::string>().empty()) {
-      out.push_back({Level::kCaution, "invert", "", t.channel.name + ": " + r["note"].get<std::string>()});
+      out.push_back(
+          {Level::kCaution, "invert", "", t.channel.name + ": " + r["note"].get<std::string>()});
     }
   }
   for (const std::string& w : p.fits.warnings) out.push_back({Level::kCaution, "fit", "", w});
   for (const RoughnessFit& f : p.fits.fits) {
-    const std::string who = QuantityText(std::string(QuantityName(f.quantity))) + " [" + f.channel + "]";
+    const std::string who =
+        QuantityText(std::string(QuantityName(f.quantity))) + " [" + f.channel + "]";
     if (f.quality != FitQuality::kGood) {
       std::string reasons;
       for (const std::string& r : f.quality_reasons) reasons += (reasons.empty() ? ": " : "; ") + r;
-      out.push_back({f.quality == FitQuality::kRejected ? Level::kStop : Level::kCaution, "fit", "",
-                     who + ": the fit's verdict is " + std::string(FitQualityName(f.quality)) +
-                         (reasons.empty() ? ", and it states no reason (see its goodness of fit, section 4)" : reasons)});
+      out.push_back(
+          {f.quality == FitQuality::kRejected ? Level::kStop : Level::kCaution, "fit", "",
+           who + ": the fit's verdict is " + std::string(FitQualityName(f.quality)) +
+               (reasons.empty() ? ", and it states no reason (see its goodness of fit, section 4)"
+                                : reasons)});
     }
-    if (!f.plausible) out.push_back({Level::kStop, "fit", "", who + ": IMPLAUSIBLE: " + f.plausibility_note});
+    if (!f.plausible)
+      out.push_back({Level::kStop, "fit", "", who + ": IMPLAUSIBLE: " + f.plausibility_note});
     for (const std::string& n : f.notes) out.push_back({Level::kNote, "fit", "", who + ": " + n});
   }
   for (const ReferenceCurve& r : p.references.curves) {
     if (!r.confirmed) {
-      out.push_back({Level::kNote, "fit", r.label, "drawn in section 4 with an UNCONFIRMED value (recalled, not read from its source)"});
+      out.push_back(
+          {Level::kNote, "fit", r.label,
+           "drawn in section 4 with an UNCONFIRMED value (recalled, not read from its source)"});
     }
-    if (r.estimate) out.push_back({Level::kNote, "fit", r.label, "drawn in section 4: the reference is itself an estimate"});
+    if (r.estimate)
+      out.push_back({Level::kNote, "fit", r.label,
+                     "drawn in section 4: the reference is itself an estimate"});
   }
-  for (const Json& w : p.speeds["warnings"]) out.push_back({Level::kCaution, "speeds", "", w.get<std::string>()});
+  for (const Json& w : p.speeds["warnings"])
+    out.push_back({Level::kCaution, "speeds", "", Text(w)});
   for (const Json& c : p.speeds["classes"]) {
     const std::string name = c["class"].value("name", "");
-    if (c["gap"].is_string()) out.push_back({Level::kStop, "speeds", name, "no speed: " + c["gap"].get<std::string>()});
+    if (c["gap"].is_string())
+      out.push_back({Level::kStop, "speeds", name, c["gap"].get<std::string>()});
     if (c["kinematic"].empty()) {
-      out.push_back({Level::kCaution, "speeds", name, "kinematic limits (twist, change of gradient) not checked"});
+      out.push_back({Level::kCaution, "speeds", name,
+                     "kinematic limits (twist, change of gradient) not checked"});
     }
     for (const Json& k : c["kinematic"]) {
       const std::string what = k.value("criterion", "") == "twist" ? "twist" : "change of gradient";
       if (!k.value("checked", false)) {
-        out.push_back({Level::kCaution, "speeds", name, what + " not checked on " + k.value("channel", "") + ": " +
-                                                      k.value("note", "")});
+        out.push_back(
+            {Level::kCaution, "speeds", name,
+             what + " not checked on " + k.value("channel", "") + ": " + k.value("note", "")});
       } else if (!k.value("note", "").empty()) {
-        out.push_back({Level::kNote, "speeds", name, what + " on " + k.value("channel", "") + ": " + k.value("note", "")});
+        out.push_back({Level::kNote, "speeds", name,
+                       what + " on " + k.value("channel", "") + ": " + k.value("note", "")});
       }
     }
     for (const Json& k : c["checks"]) {
       for (const Json& f : k["flags"]) {
-        const std::string flag = f.get<std::string>();
+        const std::string flag = Text(f);
         if (flag == "AT SCAN MAX" || flag == "FASTER WINDOW" || flag == "NOT PERMITTED") {
           out.push_back({flag == "NOT PERMITTED" ? Level::kStop : Level::kNote, "speeds",
                          name + ", " + k.value("name", ""), flag + ": " + FlagMeaning(flag)});
@@ -500,21 +609,25 @@ std::vector<Notice> Notices(const ProcessedSurvey& p) {
       }
     }
     for (const Json& n : c["class"].value("notes", Json::array())) {
-      out.push_back({Level::kNote, "speeds", name, n.get<std::string>()});
+      out.push_back({Level::kNote, "speeds", name, Text(n)});
     }
   }
   const Json& ride = p.speeds["criteria"]["ride"];
   if (ride.contains("caveat")) {
-    out.push_back({Level::kCaution, "criteria", "", ride.value("name", "") + ": " + ride.value("caveat", "")});
+    out.push_back({Level::kCaution, "criteria", "",
+                   ride.value("name", "") + ": " + ride.value("caveat", "")});
   }
   return out;
 }
 
 void WarningsSection(const ProcessedSurvey& p, Page& page) {
-  page.html += "<section id=\"warnings\" class=\"major\"><h2>8 Warnings, estimates and caveats</h2>\n"
-               "<p class=\"small\">Everything the stages and this report said about their results, most serious "
-               "first. STOP: the result must not be used as it is; CAUTION: read before signing; NOTE: a caveat "
-               "that travels with the numbers.</p>\n";
+  page.html +=
+      "<section id=\"warnings\" class=\"major\"><h2>8 Warnings, estimates and caveats</h2>\n"
+      "<p class=\"small\">Everything the stages and this report said about their results, most "
+      "serious "
+      "first. STOP: the result must not be used as it is; CAUTION: read before signing; NOTE: a "
+      "caveat "
+      "that travels with the numbers.</p>\n";
   const std::vector<Notice> all = Notices(p);
   // The same words about several classes are one row naming them all.
   std::vector<std::pair<Notice, std::vector<std::string>>> rows;
@@ -544,51 +657,69 @@ void SignOff(const ProcessedSurvey& p, Page& page) {
   bool stop = false;
   for (const Finding& f : p.findings) stop = stop || f.level == Level::kStop;
   if (stop) {
-    page.html += "<p class=\"verdict-rejected\">Not to be signed: the stage folders do not belong together (section "
-                 "8).</p>\n";
+    page.html +=
+        "<p class=\"verdict-rejected\">Not to be signed: the stage folders do not belong together "
+        "(section "
+        "8).</p>\n";
   }
-  page.html += "<p>I have examined this report, its warnings (section 8) included, and accept the permissible speeds "
-               "of section 3 for " + Esc(p.survey.colliery) + ", " + Esc(p.survey.road) + " (survey of " +
-               Esc(p.survey.date) + ").</p>\n<table>"
-               "<tr><td>Name</td><td class=\"line\"></td><td>Position</td><td class=\"line\"></td></tr>"
-               "<tr><td>Signature</td><td class=\"line\"></td><td>Date</td><td class=\"line\"></td></tr>"
-               "</table></section>\n";
+  page.html +=
+      "<p>I have examined this report, its warnings (section 8) included, and accept the "
+      "permissible speeds "
+      "of section 3 for " +
+      Esc(p.survey.colliery) + ", " + Esc(p.survey.road) + " (survey of " + Esc(p.survey.date) +
+      ").</p>\n<table>"
+      "<tr><td>Name</td><td class=\"line\"></td><td>Position</td><td class=\"line\"></td></tr>"
+      "<tr><td>Signature</td><td class=\"line\"></td><td>Date</td><td class=\"line\"></td></tr>"
+      "</table></section>\n";
 }
 
 void AppendixProvenance(const ProcessedSurvey& p, Page& page) {
-  page.html += "<section id=\"appendix-provenance\" class=\"major\"><h2>A Provenance in full</h2>\n";
+  page.html +=
+      "<section id=\"appendix-provenance\" class=\"major\"><h2>A Provenance in full</h2>\n";
   const std::pair<const StageFolder*, const Json*> stages[] = {
-      {&p.stage.ingest, &p.stage.ingest.index.provenance}, {&p.stage.psd, &p.stage.psd.index.provenance},
-      {&p.stage.invert, &p.stage.invert.index.provenance}, {&p.stage.fit, &p.fits.provenance},
+      {&p.stage.ingest, &p.stage.ingest.index.provenance},
+      {&p.stage.psd, &p.stage.psd.index.provenance},
+      {&p.stage.invert, &p.stage.invert.index.provenance},
+      {&p.stage.fit, &p.fits.provenance},
       {&p.stage.speeds, &p.speeds["provenance"]}};
   for (const auto& [stage, prov] : stages) {
-    page.html += "<h3>" + Esc(stage->stage) + " (folder " + Esc(stage->dir.filename().string()) + ")</h3>\n";
-    page.html += "<p class=\"small\">trackride " + Esc(prov->value("trackride_version", "?")) + ", command " +
-                 Esc(prov->value("command", "?")) + ". Options:</p><pre>" +
+    page.html +=
+        "<h3>" + Esc(stage->stage) + " (folder " + Esc(stage->dir.filename().string()) + ")</h3>\n";
+    page.html += "<p class=\"small\">trackride " + Esc(prov->value("trackride_version", "?")) +
+                 ", command " + Esc(prov->value("command", "?")) + ". Options:</p><pre>" +
                  Esc(prov->value("options", Json::object()).dump(1)) + "</pre>\n";
     page.html += "<table class=\"compact\"><tr><th>Input the stage read</th><th>SHA-256</th></tr>";
     for (const Json& i : prov->value("inputs", Json::array())) {
-      page.html += "<tr><td>" + Esc(i.value("path", "")) + "</td><td class=\"hash\">" + Esc(i.value("sha256", "")) + "</td></tr>";
+      page.html += "<tr><td>" + Esc(i.value("path", "")) + "</td><td class=\"hash\">" +
+                   Esc(i.value("sha256", "")) + "</td></tr>";
     }
-    page.html += "</table><table class=\"compact\"><tr><th>File of this folder the report read</th><th>SHA-256</th></tr>";
+    page.html +=
+        "</table><table class=\"compact\"><tr><th>File of this folder the report "
+        "read</th><th>SHA-256</th></tr>";
     for (const InputFile& f : stage->files) {
-      page.html += "<tr><td>" + Esc(f.path) + "</td><td class=\"hash\">" + Esc(f.sha256) + "</td></tr>";
+      page.html +=
+          "<tr><td>" + Esc(f.path) + "</td><td class=\"hash\">" + Esc(f.sha256) + "</td></tr>";
     }
     page.html += "</table>\n";
   }
   for (const ChannelArtefact& a : p.channels) {
     const Json& o = a.provenance.value("options", Json::object());
     if (o.contains("manifest_channel")) {
-      page.html += "<p class=\"small\">Channel " + Esc(a.channel.name) + " as written in survey.toml:</p><pre>" +
-                   Esc(o["manifest_channel"].dump(1)) + "</pre>\n";
+      page.html += "<p class=\"small\">Channel " + Esc(a.channel.name) +
+                   " as written in survey.toml:</p><pre>" + Esc(o["manifest_channel"].dump(1)) +
+                   "</pre>\n";
     }
   }
-  page.html += "<h3>Reference spectra drawn</h3><table class=\"compact\"><tr><th>File (data folder now)</th><th>SHA-256</th></tr>";
+  page.html +=
+      "<h3>Reference spectra drawn</h3><table class=\"compact\"><tr><th>File (data folder "
+      "now)</th><th>SHA-256</th></tr>";
   for (const InputFile& f : p.references.files) {
-    page.html += "<tr><td>" + Esc(f.path) + "</td><td class=\"hash\">" + Esc(f.sha256) + "</td></tr>";
+    page.html +=
+        "<tr><td>" + Esc(f.path) + "</td><td class=\"hash\">" + Esc(f.sha256) + "</td></tr>";
   }
   page.html += "</table><p class=\"small\">Chart.js " + Esc(std::string(assets::ChartJsVersion())) +
-               " (MIT licence), SHA-256 <span class=\"hash\">" + Esc(std::string(assets::ChartJsSha256())) +
+               " (MIT licence), SHA-256 <span class=\"hash\">" +
+               Esc(std::string(assets::ChartJsSha256())) +
                "</span>, inlined in this page.</p></section>\n";
 }
 
@@ -596,47 +727,57 @@ void AppendixCriteria(const ProcessedSurvey& p, Page& page) {
   const Json& cr = p.speeds["criteria"];
   page.html += "<section id=\"appendix-criteria\"><h2>B Criteria used</h2>\n";
   const Json& ride = cr["ride"];
-  page.html += "<p><b>Ride</b>: " + Esc(ride.value("name", "")) + " (" + Esc(ride.value("file", "")) + "; " +
-               Esc(ride.value("source", "")) + "). " + Esc(ride.value("method", "")) + ".</p>\n";
+  page.html += "<p><b>Ride</b>: " + Esc(ride.value("name", "")) + " (" +
+               Esc(ride.value("file", "")) + "; " + Esc(ride.value("source", "")) + "). " +
+               Esc(ride.value("method", "")) + ".</p>\n";
   page.html += "<table class=\"compact\"><tr><th>Exposure</th>";
   const Json exposures = ride.value("exposures", Json::array());
-  for (const Json& e : exposures) page.html += "<th class=\"num\">" + Esc(e.get<std::string>()) + "</th>";
+  for (const Json& e : exposures)
+    page.html += "<th class=\"num\">" + Esc(Text(e)) + "</th>";
   page.html += "</tr>";
   for (const char* axis : {"z", "xy"}) {
     page.html += "<tr><td>a<sub>ref</sub>, " + std::string(axis) + " [m/s²]</td>";
     for (const Json& v : ride[axis].value("reference_mps2", Json::array())) {
-      page.html += "<td class=\"num\">" + Num(v.get<double>(), 3) + "</td>";
+      page.html += "<td class=\"num\">" + Num(AsNumber(v), 3) + "</td>";
     }
     page.html += "</tr>";
   }
-  page.html += "</table>\n<p class=\"small\">Shape of the boundary (limit = a<sub>ref</sub> (f / f<sub>ref</sub>)"
-               "<sup>k</sup> on each piece): ";
+  page.html +=
+      "</table>\n<p class=\"small\">Shape of the boundary (limit = a<sub>ref</sub> (f / "
+      "f<sub>ref</sub>)"
+      "<sup>k</sup> on each piece): ";
   for (const char* axis : {"z", "xy"}) {
     page.html += std::string(axis) + ": ";
     for (const Json& s : ride[axis].value("shape", Json::array())) {
-      page.html += Num(Number(s, "from_hz")) + "\u2013" + Num(Number(s, "to_hz")) + " Hz, f<sub>ref</sub> " +
-                   Num(Number(s, "reference_hz")) + " Hz, k " + Num(Number(s, "exponent")) + "; ";
+      page.html += Num(Number(s, "from_hz")) + "\u2013" + Num(Number(s, "to_hz")) +
+                   " Hz, f<sub>ref</sub> " + Num(Number(s, "reference_hz")) + " Hz, k " +
+                   Num(Number(s, "exponent")) + "; ";
     }
   }
   page.html += "</p>\n";
   const Json& wc = cr["wheel_climb"];
   page.html += "<p><b>Wheel climb</b>: Q/P \u2264 " + Num(Number(wc, "steady_limit")) + " (Nadal " +
-               Num(Number(wc, "nadal_ratio")) + " for flange angle " + Num(Number(wc, "flange_angle_deg")) +
-               "\u00b0, friction " + Num(Number(wc, "friction")) + ", margin " + Num(Number(wc, "margin")) +
-               "), or " + Num(Number(wc, "impulse_limit_s")) + " s / t<sub>1</sub> for an impulse of t<sub>1</sub> = "
-               "1/(2f). " + Esc(wc.value("method", "")) + ".</p>\n";
+               Num(Number(wc, "nadal_ratio")) + " for flange angle " +
+               Num(Number(wc, "flange_angle_deg")) + "\u00b0, friction " +
+               Num(Number(wc, "friction")) + ", margin " + Num(Number(wc, "margin")) + "), or " +
+               Num(Number(wc, "impulse_limit_s")) +
+               " s / t<sub>1</sub> for an impulse of t<sub>1</sub> = "
+               "1/(2f). " +
+               Esc(wc.value("method", "")) + ".</p>\n";
   const Json& wl = cr["wheel_lift"];
-  page.html += "<p><b>Wheel lift</b>: \u0394P/P \u2264 " + Num(Number(wl, "limit")) + ". " + Esc(wl.value("method", "")) +
-               ".</p>\n";
+  page.html += "<p><b>Wheel lift</b>: \u0394P/P \u2264 " + Num(Number(wl, "limit")) + ". " +
+               Esc(wl.value("method", "")) + ".</p>\n";
   const Json& kin = cr["kinematic"];
-  page.html += "<p><b>Kinematic</b>: twist margin " + Num(Number(kin, "twist_margin")) + ", change-of-gradient margin " +
-               Num(Number(kin, "gradient_change_margin")) + ". " + Esc(kin.value("method", "")) + ".</p></section>\n";
+  page.html += "<p><b>Kinematic</b>: twist margin " + Num(Number(kin, "twist_margin")) +
+               ", change-of-gradient margin " + Num(Number(kin, "gradient_change_margin")) + ". " +
+               Esc(kin.value("method", "")) + ".</p></section>\n";
 }
 
 }  // namespace
 
-std::string HtmlReport(const ReportInput& in) {
-  const ProcessedSurvey p = ReadProcessedSurvey(in);
+namespace {
+
+std::string Html(const ProcessedSurvey& p) {
   Page page;
   Header(p, page);
   SurveySection(p, page);
@@ -652,24 +793,42 @@ std::string HtmlReport(const ReportInput& in) {
   AppendixCriteria(p, page);
 
   const SurveyInfo& s = p.survey;
-  const std::string footer = s.colliery + ", " + s.road + ", survey of " + s.date + " \u2013 trackride report";
+  const std::string footer =
+      s.colliery + ", " + s.road + ", survey of " + s.date + " \u2013 trackride report";
   std::string out;
   out += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   // Nothing may be fetched: scripts and styles are inline, and there is nothing else.
-  out += "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; script-src 'unsafe-inline'; "
-         "style-src 'unsafe-inline'; img-src data:\">\n";
+  out +=
+      "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; script-src "
+      "'unsafe-inline'; "
+      "style-src 'unsafe-inline'; img-src data:\">\n";
   out += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  out += "<meta name=\"generator\" content=\"trackride " + Esc(std::string(TrackrideVersion())) + "\">\n";
-  out += "<title>Permissible speeds: " + Esc(s.colliery) + ", " + Esc(s.road) + " (" + Esc(s.date) + ")</title>\n";
+  out += "<meta name=\"generator\" content=\"trackride " + Esc(std::string(TrackrideVersion())) +
+         "\">\n";
+  out += "<title>Permissible speeds: " + Esc(s.colliery) + ", " + Esc(s.road) + " (" + Esc(s.date) +
+         ")</title>\n";
   out += "<style>\n" + std::string(assets::ReportStyle()) + "</style>\n";
   out += "<style>@page { @bottom-left { content: \"" + CssString(footer) + "\"; } }</style>\n";
   out += "</head>\n<body>\n" + page.html;
-  out += "<script type=\"application/json\" id=\"report-data\">" + JsonForScript(Json{{"charts", page.charts}}) +
-         "</script>\n";
+  out += "<script type=\"application/json\" id=\"report-data\">" +
+         JsonForScript(Json{{"charts", page.charts}}) + "</script>\n";
   out += "<script>\n" + std::string(assets::ChartJs()) + "\n</script>\n";
   out += "<script>\n" + std::string(assets::ReportScript()) + "</script>\n";
   out += "</body>\n</html>\n";
   return out;
+}
+
+}  // namespace
+
+std::string HtmlReport(const ReportInput& in) {
+  try {
+    return Html(ReadProcessedSurvey(in));
+  } catch (const Json::exception& e) {
+    // The layout of speeds.json is checked member by member; this is what is left: a member
+    // of an unexpected type deeper in an artefact.
+    throw InputError({.file = in.speeds.parent_path().string()},
+                     std::string("an artefact holds a member of an unexpected type (") + e.what() + ")");
+  }
 }
 
 }  // namespace trackride::reports

@@ -35,15 +35,17 @@ ReferenceCurves LoadReferenceCurves(const std::filesystem::path& dir,
     const toml::table* found = nullptr;
     for (std::size_t i = 0; list != nullptr && i < list->size(); ++i) {
       const toml::table* t = list->get(i)->as_table();
-      if (t != nullptr && t->get("id") != nullptr && t->get("id")->value_or(std::string()) == id) found = t;
+      if (t != nullptr && t->get("id") != nullptr && t->get("id")->value_or(std::string()) == id)
+        found = t;
     }
     if (found == nullptr) {
       missing.push_back(file + ": " + id);
       continue;
     }
-    const TomlTable t(*found, path.string(), "reference[" + id + "].",
-                      {"id", "label", "quantity", "form", "n", "a", "a_unit", "k", "a_source", "a_source_unit",
-                       "omega_c_source", "omega_c_source_unit", "citation", "confirmed", "estimate"});
+    const TomlTable t(
+        *found, path.string(), "reference[" + id + "].",
+        {"id", "label", "quantity", "form", "n", "a", "a_unit", "k", "a_source", "a_source_unit",
+         "omega_c_source", "omega_c_source_unit", "citation", "confirmed", "estimate"});
     ReferenceCurve c;
     c.id = id;
     c.file = file;

@@ -15,8 +15,8 @@ struct ReferenceCurve {
   std::string id, label, quantity, citation;
   std::string file;  // the data file, e.g. "thesis_mine.toml"
   bool confirmed = true, estimate = false;
-  bool fra = false;  // false: S = a / Omega^n; true: the FRA form, below
-  double n = 0, a = 0;                          // power law, a in m^2 (cycles/m)^(n-1)
+  bool fra = false;     // false: S = a / Omega^n; true: the FRA form, below
+  double n = 0, a = 0;  // power law, a in m^2 (cycles/m)^(n-1)
   double fra_k = 0, fra_a = 0, fra_wc_rad_per_m = 0;  // FRA, in the source's units
 
   // One-sided density [m^2/(cycles/m)] at omega_cpm [cycles/m] > 0: a / Omega^n, or for the FRA

@@ -40,9 +40,11 @@
     if (e >= -3 && e <= 4) return String(Number(value.toPrecision(3)));
     return (m === 1 ? '' : m + '\u00d7') + powerOfTen(e);
   }
-  // Grid lines of a log axis: darker at the labelled ticks.
+  // Grid lines of a log axis: darker at the labelled ticks; on a long axis only those.
   function logGrid(context) {
-    return context.tick && context.tick.label ? '#c4c4c4' : '#ececec';
+    if (context.tick && context.tick.label) return '#c4c4c4';
+    const s = context.scale;
+    return s && Math.log10(s.max / s.min) > 4 ? 'rgba(0,0,0,0)' : '#ececec';
   }
   function linearTick(value) {
     return Number(value.toPrecision(6)).toString();
@@ -62,7 +64,7 @@
         const b = Math.min(x.getPixelForValue(s.to), area.right);
         if (!(b >= a) || !isFinite(a) || !isFinite(b)) continue;
         ctx.fillStyle = s.color;
-        ctx.fillRect(a, area.top, Math.max(b - a, 1.5), area.bottom - area.top);
+        ctx.fillRect(a, area.top, Math.max(b - a, 3), area.bottom - area.top);  // a short stretch stays visible
       }
       ctx.restore();
     },

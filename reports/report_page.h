@@ -16,7 +16,8 @@ class Page {
  public:
   // A figure: caption (HTML, already escaped) above a canvas drawn from `spec` (report.js:
   // x, y, series, stripes, lines). `label` names the plot in messages (plain text).
-  void Figure(const std::string& caption_html, const std::string& label, Json spec, const std::string& size = "");
+  void Figure(const std::string& caption_html, const std::string& label, Json spec,
+              const std::string& size = "");
   std::string html;
   Json charts = Json::object();
 
@@ -41,6 +42,10 @@ std::string FlagMeaning(const std::string& flag);
 std::string SpeedHtml(const Json& speed, bool at_max = false);
 // "cross_level" -> "cross-level"
 std::string QuantityText(const std::string& quantity);
+// A JSON value as text: a string as it is, anything else as JSON.
+std::string Text(const Json& v);
+// A JSON number as a double; NaN for anything else.
+double AsNumber(const Json& v);
 // j[key] as a double; NaN if it is absent or not a number (json's value() with a NAN default
 // would read a float).
 double Number(const Json& j, const char* key);

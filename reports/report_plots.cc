@@ -21,7 +21,8 @@ constexpr char kLawColour[] = "#000000";
 constexpr char kLawFill[] = "rgba(0,0,0,0.13)";
 constexpr char kExceedFill[] = "rgba(200,0,32,0.28)";
 constexpr char kGapFill[] = "rgba(120,120,120,0.22)";
-constexpr const char* kPalette[] = {"#1f4e9c", "#c2185b", "#2e7d32", "#ef6c00", "#6a1b9a", "#00838f", "#5d4037", "#9e9d24"};
+constexpr const char* kPalette[] = {"#1f4e9c", "#c2185b", "#2e7d32", "#ef6c00",
+                                    "#6a1b9a", "#00838f", "#5d4037", "#9e9d24"};
 
 std::string Colour(std::size_t i) { return kPalette[i % std::size(kPalette)]; }
 
@@ -41,19 +42,27 @@ Json Axis(const std::string& label, bool log, double min = NAN, double max = NAN
 
 Json Line(const std::string& label, const std::string& colour, Json data, double width = 1.5,
           std::vector<int> dash = {}) {
-  Json s{{"kind", "line"}, {"label", label}, {"color", colour}, {"width", width}, {"data", std::move(data)}};
+  Json s{{"kind", "line"},
+         {"label", label},
+         {"color", colour},
+         {"width", width},
+         {"data", std::move(data)}};
   if (!dash.empty()) s["dash"] = dash;
   return s;
 }
 
-Json Points(const std::string& label, const std::string& colour, Json data, const std::string& marker = "circle",
-            bool hollow = false, double radius = 2.5) {
-  return Json{{"kind", "points"}, {"label", label}, {"color", colour}, {"data", std::move(data)},
+Json Points(const std::string& label, const std::string& colour, Json data,
+            const std::string& marker = "circle", bool hollow = false, double radius = 2.5) {
+  return Json{{"kind", "points"}, {"label", label},   {"color", colour}, {"data", std::move(data)},
               {"marker", marker}, {"hollow", hollow}, {"radius", radius}};
 }
 
 Json Band(const std::string& label, const std::string& fill, Json lower, Json upper) {
-  return Json{{"kind", "band"}, {"label", label}, {"color", fill}, {"fill", fill}, {"lower", std::move(lower)},
+  return Json{{"kind", "band"},
+              {"label", label},
+              {"color", fill},
+              {"fill", fill},
+              {"lower", std::move(lower)},
               {"upper", std::move(upper)}};
 }
 
@@ -68,7 +77,9 @@ const SpectrumColumn* Column(const SpectrumArtefact& a, const std::string& name)
   return nullptr;
 }
 
-std::string InstrumentName(const SpectrumArtefact& a) { return std::string(trackride::InstrumentName(a.channel.instrument)); }
+std::string InstrumentName(const SpectrumArtefact& a) {
+  return std::string(trackride::InstrumentName(a.channel.instrument));
+}
 
 // ---------------------------------------------------------------------------------------------
 // 4 Track spectra
@@ -81,7 +92,9 @@ Json MeasuredSpec(const SpectrumArtefact& m) {
     const double f = s.frequency[k];
     if (!(f > 0)) continue;
     if (s.masked[k]) {
-      stripes.push_back({{"from", PlotValue(f - s.bin_width / 2)}, {"to", PlotValue(f + s.bin_width / 2)}, {"color", kMaskedFill}});
+      stripes.push_back({{"from", PlotValue(f - s.bin_width / 2)},
+                         {"to", PlotValue(f + s.bin_width / 2)},
+                         {"color", kMaskedFill}});
       continue;
     }
     if (!(s.density[k] > 0)) continue;
@@ -92,13 +105,16 @@ Json MeasuredSpec(const SpectrumArtefact& m) {
     }
   }
   Json series = Json::array();
-  if (!lo.empty()) series.push_back(Band(Num(s.confidence_level * 100, 3) + " % \u03c7\u00b2 limits", kDataFill, lo, hi));
+  if (!lo.empty())
+    series.push_back(
+        Band(Num(s.confidence_level * 100, 3) + " % \u03c7\u00b2 limits", kDataFill, lo, hi));
   series.push_back(Line("measured PSD", kDataColour, line, 1.2));
   if (!stripes.empty()) series.push_back(LegendEntry("masked bin", kMaskedFill));
-  return Json{{"x", Axis(hz ? "frequency f [Hz]" : "spatial frequency \u03a9 [cycles/m]", true)},
-              {"y", Axis("S [" + UnitText(DensityUnitName(s.value_unit, s.frequency_unit)) + "]", true)},
-              {"series", series},
-              {"stripes", stripes}};
+  return Json{
+      {"x", Axis(hz ? "frequency f [Hz]" : "spatial frequency \u03a9 [cycles/m]", true)},
+      {"y", Axis("S [" + UnitText(DensityUnitName(s.value_unit, s.frequency_unit)) + "]", true)},
+      {"series", series},
+      {"stripes", stripes}};
 }
 
 std::string FamilyOf(const std::string& id) {
@@ -110,7 +126,8 @@ std::string FamilyOf(const std::string& id) {
 std::string ReferenceColour(const std::string& family, int index) {
   static constexpr const char* kThesis[] = {"#1b5e20", "#43a047", "#7cb342", "#00897b", "#2e7d32"};
   static constexpr const char* kTable[] = {"#6a1b9a", "#ab47bc", "#4527a0"};
-  static constexpr const char* kFra[] = {"#bf360c", "#d84315", "#e65100", "#f57c00", "#fb8c00", "#ffa726"};
+  static constexpr const char* kFra[] = {"#bf360c", "#d84315", "#e65100",
+                                         "#f57c00", "#fb8c00", "#ffa726"};
   if (family == "thesis") return kThesis[index % std::size(kThesis)];
   if (family == "table") return kTable[index % std::size(kTable)];
   return kFra[index % std::size(kFra)];
@@ -123,7 +140,8 @@ const ReferenceCurve* Curve(const ProcessedSurvey& p, const std::string& id) {
   return nullptr;
 }
 
-Json TrackSpec(const ProcessedSurvey& p, const RoughnessFit& f, const SpectrumArtefact* t, std::string& mask_text) {
+Json TrackSpec(const ProcessedSurvey& p, const RoughnessFit& f, const SpectrumArtefact* t,
+               std::string& mask_text) {
   Json series = Json::array(), stripes = Json::array();
   double lo = f.bins_cpm[0], hi = f.bins_cpm[1];
   if (t != nullptr) {
@@ -145,7 +163,9 @@ Json TrackSpec(const ProcessedSurvey& p, const RoughnessFit& f, const SpectrumAr
             if (bits & b) ++reasons[b];
           }
         }
-        stripes.push_back({{"from", PlotValue(w - s.bin_width / 2)}, {"to", PlotValue(w + s.bin_width / 2)}, {"color", kMaskedFill}});
+        stripes.push_back({{"from", PlotValue(w - s.bin_width / 2)},
+                           {"to", PlotValue(w + s.bin_width / 2)},
+                           {"color", kMaskedFill}});
         continue;
       }
       if (!(s.density[k] > 0)) continue;
@@ -155,30 +175,40 @@ Json TrackSpec(const ProcessedSurvey& p, const RoughnessFit& f, const SpectrumAr
         chi.push_back(PlotPoint(w, s.upper[k]));
       }
     }
-    if (!clo.empty()) series.push_back(Band("95 % \u03c7\u00b2 limits of each bin", kDataFill, clo, chi));
-    series.push_back(Points("track spectrum, bins the fit used", kDataColour, in, "circle", false, 2));
-    if (!out.empty()) series.push_back(Points("track spectrum, bins outside the fit's band", kDataColour, out, "circle", true, 2));
+    if (!clo.empty())
+      series.push_back(Band("95 % \u03c7\u00b2 limits of each bin", kDataFill, clo, chi));
+    series.push_back(
+        Points("track spectrum, bins the fit used", kDataColour, in, "circle", false, 2));
+    if (!out.empty())
+      series.push_back(Points("track spectrum, bins outside the fit's band", kDataColour, out,
+                              "circle", true, 2));
     if (masked > 0) {
       series.push_back(LegendEntry("masked bin (not divided)", kMaskedFill));
       static const std::map<int, const char*> kWhy = {
-          {1, "masked in the measured spectrum"}, {2, "near a zero of the instrument's response"},
-          {4, "outside the water level"}, {8, "where the chart's resampling gain is below the water level"}};
+          {1, "masked in the measured spectrum"},
+          {2, "near a zero of the instrument's response"},
+          {4, "outside the water level"},
+          {8, "where the chart's resampling gain is below the water level"}};
       mask_text = std::to_string(masked) + " bin" + (masked == 1 ? "" : "s") + " masked";
       std::string why;
       for (const auto& [bit, n] : reasons) {
-        why += (why.empty() ? "" : ", ") + std::string(kWhy.at(bit)) + " (" + std::to_string(n) + ")";
+        why +=
+            (why.empty() ? "" : ", ") + std::string(kWhy.at(bit)) + " (" + std::to_string(n) + ")";
       }
       if (!why.empty()) mask_text += ", for being " + why + "; a bin may have several reasons";
-      const Json zeros = t->estimation.value("inversion", Json::object()).value("zeros_cpm", Json::array());
+      const Json zeros =
+          t->estimation.value("inversion", Json::object()).value("zeros_cpm", Json::array());
       if (!zeros.empty()) {
         std::string z;
-        for (const Json& v : zeros) z += (z.empty() ? "" : ", ") + Num(v.get<double>());
+        for (const Json& v : zeros) z += (z.empty() ? "" : ", ") + Num(AsNumber(v));
         mask_text += " (zeros of H at " + z + " cycles/m)";
       }
     }
   }
   // The law over the bins it was fitted to, with the 95 % interval of A.
-  const auto shape = [&](double w) { return RoughnessShape(f.law, f.n, f.break_cpm.value_or(0), w); };
+  const auto shape = [&](double w) {
+    return RoughnessShape(f.law, f.n, f.break_cpm.value_or(0), w);
+  };
   Json law = Json::array(), blo = Json::array(), bhi = Json::array();
   for (double w : LogGrid(f.bins_cpm[0], f.bins_cpm[1], 80)) {
     law.push_back(PlotPoint(w, f.a * shape(w)));
@@ -186,7 +216,9 @@ Json TrackSpec(const ProcessedSurvey& p, const RoughnessFit& f, const SpectrumAr
     bhi.push_back(PlotPoint(w, f.a_ci95[1] * shape(w)));
   }
   series.push_back(Band("95 % interval of A", kLawFill, blo, bhi));
-  series.push_back(Line(std::string(f.estimated ? "estimated law" : "fitted law") + ", A = " + SciText(f.a), kLawColour, law, 2));
+  series.push_back(
+      Line(std::string(f.estimated ? "estimated law" : "fitted law") + ", A = " + SciText(f.a),
+           kLawColour, law, 2));
   if (f.noise_floor && t != nullptr) {
     const SpectrumColumn* h2 = Column(*t, "response_sq");
     const SpectrumColumn* g = Column(*t, "resampling_gain");
@@ -209,8 +241,8 @@ Json TrackSpec(const ProcessedSurvey& p, const RoughnessFit& f, const SpectrumAr
     std::string label = r->label;
     if (c.comparable) label += ": fit / ref " + Num(c.ratio, 3);
     const bool doubtful = !r->confirmed || r->estimate;
-    series.push_back(Line(label, ReferenceColour(family, family_count[family]++), data, 1, doubtful ? std::vector<int>{2, 3}
-                                                                                                   : std::vector<int>{6, 3}));
+    series.push_back(Line(label, ReferenceColour(family, family_count[family]++), data, 1,
+                          doubtful ? std::vector<int>{2, 3} : std::vector<int>{6, 3}));
   }
   return Json{{"x", Axis("spatial frequency \u03a9 [cycles/m]", true)},
               {"y", Axis("S [m\u00b2/(cycles/m)]", true)},
@@ -220,38 +252,53 @@ Json TrackSpec(const ProcessedSurvey& p, const RoughnessFit& f, const SpectrumAr
 
 std::string FitTable(const RoughnessFit& f) {
   std::string h = "<table class=\"facts compact\">";
-  const auto row = [&](const std::string& k, const std::string& v) { h += "<tr><th>" + k + "</th><td>" + v + "</td></tr>"; };
-  std::string law = f.law == RoughnessLaw::kBroken
-                        ? "S(\u03a9) = A/\u03a9<sup>2</sup> to \u03a9<sub>c</sub> = " + Num(f.break_cpm.value_or(NAN)) +
-                              " cycles/m, A\u03a9<sub>c</sub><sup>2</sup>/\u03a9<sup>4</sup> above (eq 3.33)"
-                        : "S(\u03a9) = A/\u03a9<sup>n</sup>, n = " + Num(f.n) + " (" +
-                              std::string(ExponentModeName(f.exponent_mode)) + ") (eq 3.32)";
+  const auto row = [&](const std::string& k, const std::string& v) {
+    h += "<tr><th>" + k + "</th><td>" + v + "</td></tr>";
+  };
+  std::string law =
+      f.law == RoughnessLaw::kBroken
+          ? "S(\u03a9) = A/\u03a9<sup>2</sup> to \u03a9<sub>c</sub> = " +
+                Num(f.break_cpm.value_or(NAN)) +
+                " cycles/m, A\u03a9<sub>c</sub><sup>2</sup>/\u03a9<sup>4</sup> above (eq 3.33)"
+          : "S(\u03a9) = A/\u03a9<sup>n</sup>, n = " + Num(f.n) + " (" +
+                std::string(ExponentModeName(f.exponent_mode)) + ") (eq 3.32)";
   row("Law", law + "<br><span class=\"small\">" + Esc(f.method) + "</span>");
-  row("A", SciHtml(f.a) + " " + UnitHtml(f.AUnit()) + "; 95 % interval " + SciHtml(f.a_ci95[0]) + " to " +
-               SciHtml(f.a_ci95[1]) + " <span class=\"small\">(" + Esc(f.a_ci_method) + ")</span>");
+  row("A", SciHtml(f.a) + " " + UnitHtml(f.AUnit()) + "; 95 % interval " + SciHtml(f.a_ci95[0]) +
+               " to " + SciHtml(f.a_ci95[1]) + " <span class=\"small\">(" + Esc(f.a_ci_method) +
+               ")</span>");
   if (f.n_ci95) row("n, 95 % interval", Num((*f.n_ci95)[0]) + " to " + Num((*f.n_ci95)[1]));
-  if (f.break_ci95) row("\u03a9<sub>c</sub>, 95 % interval", Num((*f.break_ci95)[0]) + " to " + Num((*f.break_ci95)[1]) + " cycles/m");
+  if (f.break_ci95)
+    row("\u03a9<sub>c</sub>, 95 % interval",
+        Num((*f.break_ci95)[0]) + " to " + Num((*f.break_ci95)[1]) + " cycles/m");
   if (f.estimated) {
     row("Estimate", FlagBadge("ESTIMATED") + " " + Num(f.estimate_factor) + " \u00d7 the A of " +
-                        Esc(QuantityText(f.estimated_from)) + " (thesis §3.4): not a measurement of this road");
+                        Esc(QuantityText(f.estimated_from)) +
+                        " (thesis §3.4): not a measurement of this road");
   } else {
-    row("Bins used", Num(f.bins_cpm[0]) + " to " + Num(f.bins_cpm[1]) + " cycles/m: " + std::to_string(f.bins) + " bins, " +
-                         Num(f.dof) + " degrees of freedom (divided by " + Num(f.bin_variance_inflation) +
+    row("Bins used", Num(f.bins_cpm[0]) + " to " + Num(f.bins_cpm[1]) +
+                         " cycles/m: " + std::to_string(f.bins) + " bins, " + Num(f.dof, 6) +
+                         " degrees of freedom (divided by " + Num(f.bin_variance_inflation) +
                          " for the window's correlation of neighbouring bins)");
     const GoodnessOfFit& g = f.goodness;
-    row("Goodness of fit", "dispersion " + Num(g.dispersion_index, 3) + " (1 under the law); Kolmogorov\u2013Smirnov p " +
-                               Num(g.ks_p_value, 3) + "; lag-1 residual correlation " + Num(g.residual_lag1_correlation, 3) +
-                               "; " + Num(100 * g.fraction_outside_90, 3) + " % of bins outside the central 90 % (10 % expected)");
+    row("Goodness of fit", "dispersion " + Num(g.dispersion_index, 3) +
+                               " (1 under the law); Kolmogorov\u2013Smirnov p " +
+                               Num(g.ks_p_value, 3) + "; lag-1 residual correlation " +
+                               Num(g.residual_lag1_correlation, 3) + "; " +
+                               Num(100 * g.fraction_outside_90, 3) +
+                               " % of bins outside the central 90 % (10 % expected)");
   }
   if (f.noise_floor) {
-    row("Reading-noise floor", SciHtml(*f.noise_floor) + " " + UnitHtml(f.noise_floor_unit) + ", " +
-                                   Num(100 * f.noise_share_top, 3) + " % of the model at the top bin; likelihood ratio " +
-                                   Num(f.noise_floor_lr, 3) + (f.noise_floor_lr >= 2.706 ? " (significant at 5 %)" : " (not significant at 5 %)"));
+    row("Reading-noise floor",
+        SciHtml(*f.noise_floor) + " " + UnitHtml(f.noise_floor_unit) + ", " +
+            Num(100 * f.noise_share_top, 3) + " % of the model at the top bin; likelihood ratio " +
+            Num(f.noise_floor_lr, 3) +
+            (f.noise_floor_lr >= 2.706 ? " (significant at 5 %)" : " (not significant at 5 %)"));
   }
   std::string verdict = "<span class=\"verdict-" + std::string(FitQualityName(f.quality)) + "\">" +
                         std::string(FitQualityName(f.quality)) + "</span>";
   for (const std::string& r : f.quality_reasons) verdict += "; " + Esc(r);
-  if (f.quality != FitQuality::kGood && f.quality_reasons.empty()) verdict += " (the fit states no reason)";
+  if (f.quality != FitQuality::kGood && f.quality_reasons.empty())
+    verdict += " (the fit states no reason)";
   row("Verdict", verdict);
   row("Plausibility", f.plausible ? std::string("within the reference tracks")
                                   : FlagBadge("IMPLAUSIBLE") + " " + Esc(f.plausibility_note));
@@ -265,18 +312,22 @@ std::string FitTable(const RoughnessFit& f) {
 
 std::string ComparisonTable(const RoughnessFit& f) {
   if (f.comparisons.empty()) return "";
-  std::string h = "<table class=\"compact\"><tr><th>Reference track</th><th class=\"num\">A<sub>ref</sub> on this law</th>"
-                  "<th class=\"num\">A / A<sub>ref</sub></th><th>Comparison</th></tr>";
+  std::string h =
+      "<table class=\"compact\"><tr><th>Reference track</th><th class=\"num\">A<sub>ref</sub> on "
+      "this law</th>"
+      "<th class=\"num\">A / A<sub>ref</sub></th><th>Comparison</th></tr>";
   for (const ReferenceComparison& c : f.comparisons) {
     std::string label = Esc(c.label);
     if (!c.confirmed) label += " <span class=\"flag caution\">UNCONFIRMED</span>";
     if (c.estimate) label += " <span class=\"flag caution\">ESTIMATE</span>";
-    h += "<tr><td>" + label + "<br><span class=\"small\">" + Esc(c.citation) + "</span></td><td class=\"num\">" +
-         (c.comparable ? SciHtml(c.a_reference) : "\u2013") + "</td><td class=\"num\">" +
-         (c.comparable ? Num(c.ratio, 3) : "\u2013") + "</td><td class=\"small\">" +
-         (c.comparable ? "the reference is this law within \u221a" + Num(c.shape_spread, 3) + " over the fit's bins"
-                       : "not comparable: its shape departs from the fitted law by \u00d7" + Num(c.shape_spread, 3) +
-                             " over the fit's bins") +
+    h += "<tr><td>" + label + "<br><span class=\"small\">" + Esc(c.citation) +
+         "</span></td><td class=\"num\">" + (c.comparable ? SciHtml(c.a_reference) : "\u2013") +
+         "</td><td class=\"num\">" + (c.comparable ? Num(c.ratio, 3) : "\u2013") +
+         "</td><td class=\"small\">" +
+         (c.comparable ? "the reference is this law within \u221a" + SciHtml(c.shape_spread) +
+                             " over the fit's bins"
+                       : "not comparable: its shape departs from the fitted law by \u00d7" +
+                             SciHtml(c.shape_spread) + " over the fit's bins") +
          "</td></tr>";
   }
   return h + "</table>\n";
@@ -285,14 +336,17 @@ std::string ComparisonTable(const RoughnessFit& f) {
 // ---------------------------------------------------------------------------------------------
 // 5 Ride and wheels
 
-double BoundaryLimit(const Json& ride, const std::string& axis, const std::string& exposure, double f_hz) {
+double BoundaryLimit(const Json& ride, const std::string& axis, const std::string& exposure,
+                     double f_hz) {
   const Json& exposures = ride["exposures"];
   std::size_t e = exposures.size();
   for (std::size_t i = 0; i < exposures.size(); ++i) {
     if (exposures[i] == exposure) e = i;
   }
   if (e == exposures.size() || !ride.contains(axis)) return NAN;
-  const double ref = ride[axis]["reference_mps2"].at(e).get<double>();
+  const Json& level = ride[axis]["reference_mps2"].at(e);
+  if (!level.is_number()) return NAN;
+  const double ref = level.get<double>();
   for (const Json& piece : ride[axis]["shape"]) {
     if (f_hz >= Number(piece, "from_hz") && f_hz <= Number(piece, "to_hz")) {
       return ref * std::pow(f_hz / Number(piece, "reference_hz"), Number(piece, "exponent"));
@@ -302,14 +356,17 @@ double BoundaryLimit(const Json& ride, const std::string& axis, const std::strin
 }
 
 std::array<double, 2> Bands(const ProcessedSurvey& p) {
-  const Json o = p.speeds["provenance"].value("options", Json::object()).value("bands_hz", Json::array());
-  if (o.size() == 2 && o[0].is_number() && o[1].is_number()) return {o[0].get<double>(), o[1].get<double>()};
+  const Json o =
+      p.speeds["provenance"].value("options", Json::object()).value("bands_hz", Json::array());
+  if (o.size() == 2 && o[0].is_number() && o[1].is_number())
+    return {o[0].get<double>(), o[1].get<double>()};
   return {1, 20};  // the thesis's plotting range (§2.6.2), the speeds stage's default
 }
 
 std::string SpeedOf(const Json& limit) {
   if (limit.value("below_min_speed", false)) return "none";
-  return (limit.value("at_max_speed", false) ? "\u2265 " : "") + Fixed(Number(limit["speed"], "mph"), 2) + " mph";
+  return (limit.value("at_max_speed", false) ? "\u2265 " : "") +
+         Fixed(Number(limit["speed"], "mph"), 2) + " mph";
 }
 
 std::string ClassSpeedLine(const Json& c) {
@@ -329,11 +386,16 @@ RecordDisplay DisplayOf(const Channel& c) {
   const double kDeg = 180 / kPi;
   const std::string q = QuantityText(std::string(QuantityName(c.quantity)));
   switch (c.instrument) {
-    case Instrument::kTilt: return {kDeg, "roll angle \u03c6 [\u00b0]"};
-    case Instrument::kGradient: return {kDeg, "gradient \u03b8 [\u00b0]"};
-    case Instrument::kMidChord: return {1e3, "mid-chord versine [mm]"};
-    case Instrument::kAxleAccelerometer: return {1, "axle acceleration [m/s\u00b2]"};
-    case Instrument::kDirect: break;
+    case Instrument::kTilt:
+      return {kDeg, "roll angle \u03c6 [\u00b0]"};
+    case Instrument::kGradient:
+      return {kDeg, "gradient \u03b8 [\u00b0]"};
+    case Instrument::kMidChord:
+      return {1e3, "mid-chord versine [mm]"};
+    case Instrument::kAxleAccelerometer:
+      return {1, "axle acceleration [m/s\u00b2]"};
+    case Instrument::kDirect:
+      break;
   }
   return {1e3, q + " [mm]"};
 }
@@ -350,7 +412,8 @@ Json RecordSeries(const Channel& c, double factor) {
     for (std::size_t i = 0; i < s.values.size(); i += run) {
       const std::size_t end = std::min(s.values.size(), i + run);
       if (run == 1) {
-        data.push_back(PlotPoint(s.start_m + static_cast<double>(i) * c.spacing_m, s.values[i] * factor));
+        data.push_back(
+            PlotPoint(s.start_m + static_cast<double>(i) * c.spacing_m, s.values[i] * factor));
         continue;
       }
       std::size_t lo = i, hi = i;
@@ -359,7 +422,8 @@ Json RecordSeries(const Channel& c, double factor) {
         if (s.values[j] > s.values[hi]) hi = j;
       }
       for (std::size_t j : {std::min(lo, hi), std::max(lo, hi)}) {
-        data.push_back(PlotPoint(s.start_m + static_cast<double>(j) * c.spacing_m, s.values[j] * factor));
+        data.push_back(
+            PlotPoint(s.start_m + static_cast<double>(j) * c.spacing_m, s.values[j] * factor));
       }
     }
   }
@@ -379,13 +443,19 @@ std::string MetresPerDegreeText(double rad_per_m) {
 }  // namespace
 
 void TrackSpectraSection(const ProcessedSurvey& p, Page& page) {
-  page.html += "<section id=\"spectra\" class=\"major\"><h2>4 Track spectra and the fitted roughness</h2>\n"
-               "<p class=\"small\">For each channel: what the instrument recorded (its one-sided PSD with 95 % "
-               "\u03c7\u00b2 limits), then the track's own spectrum after the instrument's response was divided out, "
-               "with the bins that could not be divided (masked) shown as red stripes, the fitted law with the 95 % "
-               "interval of A, and the reference tracks the fit was compared with (thesis mine values green, Table "
-               "3.1 BR and NCB values purple, US FRA classes orange; dotted: an estimate or an UNCONFIRMED value). "
-               "Log-log axes, as the thesis plots spectra.</p>\n";
+  page.html +=
+      "<section id=\"spectra\" class=\"major\"><h2>4 Track spectra and the fitted roughness</h2>\n"
+      "<p class=\"small\">For each channel: what the instrument recorded (its one-sided PSD with "
+      "95 % "
+      "\u03c7\u00b2 limits), then the track's own spectrum after the instrument's response was "
+      "divided out, "
+      "with the bins that could not be divided (masked) shown as red stripes, the fitted law with "
+      "the 95 % "
+      "interval of A, and the reference tracks the fit was compared with (thesis mine values "
+      "green, Table "
+      "3.1 BR and NCB values purple, US FRA classes orange; dotted: an estimate or an UNCONFIRMED "
+      "value). "
+      "Log-log axes, as the thesis plots spectra.</p>\n";
   int n = 0;
   std::set<std::string> drawn;
   for (const RoughnessFit& f : p.fits.fits) {
@@ -401,31 +471,41 @@ void TrackSpectraSection(const ProcessedSurvey& p, Page& page) {
     const std::string q = QuantityText(std::string(QuantityName(f.quantity)));
     std::string head = "4." + std::to_string(n) + " " + Esc(q);
     if (f.estimated) {
-      head += " " + FlagBadge("ESTIMATED") + " from " + Esc(QuantityText(f.estimated_from)) + " [" + Esc(f.channel) + "]";
+      head += " " + FlagBadge("ESTIMATED") + " from " + Esc(QuantityText(f.estimated_from)) + " [" +
+              Esc(f.channel) + "]";
     } else {
-      head += ", channel " + Esc(f.channel) + (track ? " (" + Esc(InstrumentName(*track)) + ")" : "");
+      head +=
+          ", channel " + Esc(f.channel) + (track ? " (" + Esc(InstrumentName(*track)) + ")" : "");
     }
     page.html += "<h3>" + head + "</h3>\n";
     if (measured != nullptr) {
       drawn.insert(measured->channel.name);
       page.Figure("<b>Measured spectrum, channel " + Esc(measured->channel.name) + "</b> (" +
-                      Esc(measured->estimation.value("method", "")) + ", " + Esc(measured->estimation.value("window", "")) +
-                      " window, " + Num(Number(measured->estimation, "dof")) + " degrees of freedom per bin)",
-                  "measured spectrum of " + measured->channel.name, MeasuredSpec(*measured), "short");
+                      Esc(measured->estimation.value("method", "")) + ", " +
+                      Esc(measured->estimation.value("window", "")) + " window, " +
+                      Num(Number(measured->estimation, "dof")) + " degrees of freedom per bin)",
+                  "measured spectrum of " + measured->channel.name, MeasuredSpec(*measured),
+                  "short");
     }
     std::string mask_text;
     Json spec = TrackSpec(p, f, track, mask_text);
-    page.Figure("<b>" + std::string(f.estimated ? "Estimated " : "Track spectrum, fitted law and references: ") + Esc(q) +
-                    "</b>" + (mask_text.empty() ? "" : "<br><span class=\"small\">" + Esc(mask_text) + "</span>"),
-                q + " track spectrum and fitted law" + (f.estimated ? " (estimated)" : ""), std::move(spec), "tall");
+    page.Figure(
+        "<b>" +
+            std::string(f.estimated ? "Estimated "
+                                    : "Track spectrum, fitted law and references: ") +
+            Esc(q) + "</b>" +
+            (mask_text.empty() ? "" : "<br><span class=\"small\">" + Esc(mask_text) + "</span>"),
+        q + " track spectrum and fitted law" + (f.estimated ? " (estimated)" : ""), std::move(spec),
+        "tall");
     page.html += FitTable(f) + ComparisonTable(f);
   }
   for (const SpectrumArtefact& m : p.measured) {
     if (drawn.count(m.channel.name)) continue;
-    page.html += "<h3>" + Esc(m.channel.name) + ": not fitted</h3><p class=\"verdict-rejected\">No roughness was fitted "
+    page.html += "<h3>" + Esc(m.channel.name) +
+                 ": not fitted</h3><p class=\"verdict-rejected\">No roughness was fitted "
                  "to this channel's spectrum: it does not enter the speeds.</p>\n";
-    page.Figure("<b>Measured spectrum, channel " + Esc(m.channel.name) + "</b>", "measured spectrum of " + m.channel.name,
-                MeasuredSpec(m), "short");
+    page.Figure("<b>Measured spectrum, channel " + Esc(m.channel.name) + "</b>",
+                "measured spectrum of " + m.channel.name, MeasuredSpec(m), "short");
   }
   page.html += "</section>\n";
 }
@@ -434,31 +514,49 @@ void RideSection(const ProcessedSurvey& p, Page& page) {
   const Json& ride = p.speeds["criteria"]["ride"];
   const auto bands = Bands(p);
   const double refine = Number(p.speeds["search"], "refine_mph");
-  page.html += "<section id=\"ride\" class=\"major\"><h2>5 Ride and wheels at the permissible speed</h2>\n"
-               "<p class=\"small\">Each occupant's ride is judged band by band: the rms acceleration in every "
-               "one-third-octave band from " + Num(bands[0]) + " to " + Num(bands[1]) +
-               " Hz must lie under the ISO 2631 fatigue-decreased proficiency boundary of its axis and daily "
-               "exposure. Filled marks: the governing band's rms at the permissible speed (at the conservative "
-               "roughness); hollow marks: the same band at the first failing speed, " + Num(refine) +
-               " mph faster. speeds.json records the governing band only, so the other bands are not drawn.</p>\n";
+  page.html +=
+      "<section id=\"ride\" class=\"major\"><h2>5 Ride and wheels at the permissible speed</h2>\n"
+      "<p class=\"small\">Each occupant's ride is judged band by band: the rms acceleration in "
+      "every "
+      "one-third-octave band from " +
+      Num(bands[0]) + " to " + Num(bands[1]) +
+      " Hz must lie under the ISO 2631 fatigue-decreased proficiency boundary of its axis and "
+      "daily "
+      "exposure. Filled marks: the governing band's rms at the permissible speed (at the "
+      "conservative "
+      "roughness); hollow marks: the same band at the first failing speed, " +
+      Num(refine) +
+      " mph faster. speeds.json records the governing band only, so the other bands are not "
+      "drawn.</p>\n";
   for (const Json& c : p.speeds["classes"]) {
     const std::string name = c["class"].value("name", "");
-    page.html += "<h3>" + Esc(name) + " <span class=\"small\">(" + ClassSpeedLine(c) + ")</span></h3>\n";
+    page.html +=
+        "<h3>" + Esc(name) + " <span class=\"small\">(" + ClassSpeedLine(c) + ")</span></h3>\n";
     std::vector<const Json*> rides, wheels;
-    for (const Json& k : c["checks"]) (k.value("criterion", "") == "ride" ? rides : wheels).push_back(&k);
+    for (const Json& k : c["checks"])
+      (k.value("criterion", "") == "ride" ? rides : wheels).push_back(&k);
+    if (c["gap"].is_string() && !(rides.empty() && wheels.empty())) {
+      page.html += "<p class=\"verdict-rejected\">The class has no speed (" +
+                   Esc(c["gap"].get<std::string>()) +
+                   "); below are the limits its checks alone would give.</p>\n";
+    }
     if (rides.empty() && wheels.empty()) {
-      page.html += "<p>No check was evaluated" + (c["gap"].is_string() ? ": " + Esc(c["gap"].get<std::string>()) : std::string()) +
-                   ".</p>\n";
+      page.html +=
+          "<p>No check was evaluated" +
+          (c["gap"].is_string() ? ": " + Esc(c["gap"].get<std::string>()) : std::string()) +
+          ".</p>\n";
       continue;
     }
     if (!rides.empty()) {
       Json series = Json::array();
       std::set<std::pair<std::string, std::string>> boundaries;
-      for (const Json* k : rides) boundaries.insert({k->value("axis", ""), k->value("exposure", "")});
+      for (const Json* k : rides)
+        boundaries.insert({k->value("axis", ""), k->value("exposure", "")});
       int dash = 0;
       for (const auto& [axis, exposure] : boundaries) {
         Json line = Json::array();
-        for (double fr : LogGrid(bands[0], bands[1], 60)) line.push_back(PlotPoint(fr, BoundaryLimit(ride, axis, exposure, fr)));
+        for (double fr : LogGrid(bands[0], bands[1], 60))
+          line.push_back(PlotPoint(fr, BoundaryLimit(ride, axis, exposure, fr)));
         series.push_back(Line("limit " + axis + ", " + exposure, "#000000", line, 1.8,
                               dash++ == 0 ? std::vector<int>{} : std::vector<int>{6, 3}));
       }
@@ -467,57 +565,74 @@ void RideSection(const ProcessedSurvey& p, Page& page) {
         const Json& lim = (*k)["permissible"];
         const std::string colour = Colour(i++);
         const Json& at = lim["at_limit"];
-        if (at["band_hz"].is_number() && !lim.value("below_min_speed", false)) {
-          series.push_back(Points(k->value("name", "") + " at " + SpeedOf(lim), colour,
-                                  Json::array({PlotPoint(at["band_hz"].get<double>(), Number(at, "rms_mps2"))}),
-                                  "circle", false, 4.5));
+        if (std::isfinite(Number(at, "band_hz")) && !lim.value("below_min_speed", false)) {
+          series.push_back(
+              Points(k->value("name", "") + " at " + SpeedOf(lim), colour,
+                     Json::array({PlotPoint(Number(at, "band_hz"), Number(at, "rms_mps2"))}),
+                     "circle", false, 4.5));
         }
         const Json& ff = lim["at_first_failure"];
-        if (ff.is_object() && ff["band_hz"].is_number()) {
-          series.push_back(Points(k->value("name", "") + ", first failure", colour,
-                                  Json::array({PlotPoint(ff["band_hz"].get<double>(), Number(ff, "rms_mps2"))}),
-                                  "rectRot", true, 5));
+        if (std::isfinite(Number(ff, "band_hz"))) {
+          series.push_back(
+              Points(k->value("name", "") + ", first failure", colour,
+                     Json::array({PlotPoint(Number(ff, "band_hz"), Number(ff, "rms_mps2"))}),
+                     "rectRot", true, 5));
         }
       }
       page.Figure("<b>Ride of the occupants of " + Esc(name) + " against the ISO 2631 boundary</b>",
-                  "ride of " + name, Json{{"x", Axis("one-third-octave band centre f [Hz]", true, bands[0] * 0.9, bands[1] * 1.1)},
-                                          {"y", Axis("rms acceleration a [m/s\u00b2]", true)},
-                                          {"series", series}});
-      page.html += "<table class=\"compact\"><tr><th>Occupant</th><th>Axis, exposure</th><th class=\"num\">Permissible</th>"
-                   "<th class=\"num\">Band</th><th class=\"num\">rms</th><th class=\"num\">Limit</th><th class=\"num\">Margin</th>"
-                   "<th class=\"num\">First failure: rms / limit</th></tr>";
+                  "ride of " + name,
+                  Json{{"x", Axis("one-third-octave band centre f [Hz]", true, bands[0] * 0.9,
+                                  bands[1] * 1.1)},
+                       {"y", Axis("rms acceleration a [m/s\u00b2]", true)},
+                       {"series", series}});
+      page.html +=
+          "<table class=\"compact\"><tr><th>Occupant</th><th>Axis, exposure</th><th "
+          "class=\"num\">Permissible</th>"
+          "<th class=\"num\">Band</th><th class=\"num\">rms</th><th class=\"num\">Limit</th><th "
+          "class=\"num\">Margin</th>"
+          "<th class=\"num\">First failure: rms / limit</th></tr>";
       for (const Json* k : rides) {
         const Json& lim = (*k)["permissible"];
         const Json& at = lim["at_limit"];
         const Json& ff = lim["at_first_failure"];
         const auto num = [](const Json& j, const char* key, int digits) {
-          return j.is_object() && j[key].is_number() ? Num(j[key].get<double>(), digits) : std::string("\u2013");
+          const double v = Number(j, key);
+          return std::isfinite(v) ? Num(v, digits) : std::string("\u2013");
         };
-        page.html += "<tr><td>" + Esc(k->value("name", "")) + "</td><td>" + Esc(k->value("axis", "") + ", " + k->value("exposure", "")) +
-                     "</td><td class=\"num\">" + SpeedOf(lim) + "</td><td class=\"num\">" + num(at, "band_hz", 3) +
-                     " Hz</td><td class=\"num\">" + num(at, "rms_mps2", 4) + " m/s\u00b2</td><td class=\"num\">" +
-                     num(at, "limit_mps2", 4) + " m/s\u00b2</td><td class=\"num\">" + MarginText(Number(at, "margin")) +
-                     "</td><td class=\"num\">" +
-                     (ff.is_object() ? num(ff, "rms_mps2", 4) + " / " + num(ff, "limit_mps2", 4) + " m/s\u00b2 (margin " +
-                                           MarginText(Number(ff, "margin")) + ")"
-                                     : std::string("none up to the scan's end")) +
-                     "</td></tr>";
+        page.html +=
+            "<tr><td>" + Esc(k->value("name", "")) + "</td><td>" +
+            Esc(k->value("axis", "") + ", " + k->value("exposure", "")) +
+            "</td><td class=\"num\">" + SpeedOf(lim) + "</td><td class=\"num\">" +
+            num(at, "band_hz", 3) + " Hz</td><td class=\"num\">" + num(at, "rms_mps2", 4) +
+            " m/s\u00b2</td><td class=\"num\">" + num(at, "limit_mps2", 4) +
+            " m/s\u00b2</td><td class=\"num\">" + MarginText(Number(at, "margin")) +
+            "</td><td class=\"num\">" +
+            (ff.is_object() ? num(ff, "rms_mps2", 5) + " / " + num(ff, "limit_mps2", 5) +
+                                  " m/s\u00b2 (margin " + MarginText(Number(ff, "margin")) + ")"
+                            : std::string("none up to the scan's end")) +
+            "</td></tr>";
       }
       page.html += "</table>\n";
     }
     if (!wheels.empty()) {
-      page.html += "<table class=\"compact\"><tr><th>Wheel</th><th>Criterion</th><th class=\"num\">Permissible</th>"
-                   "<th class=\"num\">Dominant frequency</th><th class=\"num\">Value</th><th class=\"num\">Limit</th>"
-                   "<th class=\"num\">Margin</th></tr>";
+      page.html +=
+          "<table class=\"compact\"><tr><th>Wheel</th><th>Criterion</th><th "
+          "class=\"num\">Permissible</th>"
+          "<th class=\"num\">Dominant frequency</th><th class=\"num\">Value</th><th "
+          "class=\"num\">Limit</th>"
+          "<th class=\"num\">Margin</th></tr>";
       for (const Json* k : wheels) {
         const Json& lim = (*k)["permissible"];
         const Json& at = lim["at_limit"];
         const bool climb = k->value("criterion", "") == "wheel_climb";
         const char* key = climb ? "q_over_p" : "delta_p_over_p";
-        page.html += "<tr><td>" + Esc(k->value("name", "")) + "</td><td>" + (climb ? "wheel climb Q/P" : "wheel lift \u0394P/P") +
-                     "</td><td class=\"num\">" + SpeedOf(lim) + "</td><td class=\"num\">" + Num(Number(at, "dominant_hz"), 3) +
-                     " Hz</td><td class=\"num\">" + Num(Number(at, key), 4) + "</td><td class=\"num\">" +
-                     Num(Number(at, "limit"), 4) + "</td><td class=\"num\">" + MarginText(Number(at, "margin")) + "</td></tr>";
+        page.html += "<tr><td>" + Esc(k->value("name", "")) + "</td><td>" +
+                     (climb ? "wheel climb Q/P" : "wheel lift \u0394P/P") +
+                     "</td><td class=\"num\">" + SpeedOf(lim) + "</td><td class=\"num\">" +
+                     Num(Number(at, "dominant_hz"), 3) + " Hz</td><td class=\"num\">" +
+                     Num(Number(at, key), 4) + "</td><td class=\"num\">" +
+                     Num(Number(at, "limit"), 4) + "</td><td class=\"num\">" +
+                     MarginText(Number(at, "margin")) + "</td></tr>";
       }
       page.html += "</table>\n";
     }
@@ -528,12 +643,17 @@ void RideSection(const ProcessedSurvey& p, Page& page) {
 void AmaxSection(const ProcessedSurvey& p, Page& page) {
   const Json& search = p.speeds["search"];
   const double vmin = Number(search, "min_speed_mph"), vmax = Number(search, "max_speed_mph");
-  page.html += "<section id=\"amax\"><h2>6 The largest permissible roughness A<sub>max</sub>(V)</h2>\n"
-               "<p class=\"small\">For each occupant, the largest A at which the ride is acceptable at each speed, at the "
-               "fitted n (thesis §6.4.3, Fig 6.14): A<sub>max</sub> = A \u00b7 margin\u00b2. The grey band is the "
-               "road's A with its 95 % interval (its top is the A the permissible speed is computed at); the vertical "
-               "line is the class's permissible speed. Where a curve runs below the band the ride is not acceptable at "
-               "that speed.</p>\n";
+  page.html +=
+      "<section id=\"amax\"><h2>6 The largest permissible roughness A<sub>max</sub>(V)</h2>\n"
+      "<p class=\"small\">For each occupant, the largest A at which the ride is acceptable at each "
+      "speed, at the "
+      "fitted n (thesis §6.4.3, Fig 6.14): A<sub>max</sub> = A \u00b7 margin\u00b2. The grey band "
+      "is the "
+      "road's A with its 95 % interval (its top is the A the permissible speed is computed at); "
+      "the vertical "
+      "line is the class's permissible speed. Where a curve runs below the band the ride is not "
+      "acceptable at "
+      "that speed.</p>\n";
   for (const Json& c : p.speeds["classes"]) {
     const std::string name = c["class"].value("name", "");
     std::map<std::string, std::vector<const Json*>> by_quantity;
@@ -543,8 +663,10 @@ void AmaxSection(const ProcessedSurvey& p, Page& page) {
       by_quantity[in ? in->value("quantity", "") : std::string("?")].push_back(&k);
     }
     if (by_quantity.empty()) {
-      page.html += "<h3>" + Esc(name) + "</h3><p>No A<sub>max</sub> table: no ride check was evaluated" +
-                   (c["gap"].is_string() ? ": " + Esc(c["gap"].get<std::string>()) : std::string()) + ".</p>\n";
+      page.html +=
+          "<h3>" + Esc(name) + "</h3><p>No A<sub>max</sub> table: no ride check was evaluated" +
+          (c["gap"].is_string() ? ": " + Esc(c["gap"].get<std::string>()) : std::string()) +
+          ".</p>\n";
       continue;
     }
     for (const auto& [quantity, checks] : by_quantity) {
@@ -556,42 +678,56 @@ void AmaxSection(const ProcessedSurvey& p, Page& page) {
         const RoughnessFit* f = FitOf(p, quantity, a);
         const double lo = f ? f->a_ci95[0] : a;
         double hi = a;
-        for (const Json& u : in->value("conservative_inputs", Json::array())) hi = std::max(hi, u.value("A", a));
-        series.push_back(Band("road's A, 95 % interval", kLawFill, Json::array({PlotPoint(vmin, lo), PlotPoint(vmax, lo)}),
+        for (const Json& u : in->value("conservative_inputs", Json::array()))
+          hi = std::max(hi, u.value("A", a));
+        series.push_back(Band("road's A, 95 % interval", kLawFill,
+                              Json::array({PlotPoint(vmin, lo), PlotPoint(vmax, lo)}),
                               Json::array({PlotPoint(vmin, hi), PlotPoint(vmax, hi)})));
-        series.push_back(Line("road's fitted A = " + SciText(a), kLawColour, Json::array({PlotPoint(vmin, a), PlotPoint(vmax, a)}), 1.5,
-                              {4, 3}));
+        series.push_back(Line("road's fitted A = " + SciText(a), kLawColour,
+                              Json::array({PlotPoint(vmin, a), PlotPoint(vmax, a)}), 1.5, {4, 3}));
       }
       std::size_t i = 0;
       for (const Json* k : checks) {
         Json data = Json::array();
-        for (const Json& r : k->at("A_max")["rows"]) data.push_back(PlotPoint(Number(r, "speed_mph"), Number(r, "A_max")));
-        series.push_back(Line(k->value("name", "") + " (" + k->value("axis", "") + ", " + k->value("exposure", "") + ")", Colour(i++),
-                              data, 1.8));
+        for (const Json& r : k->at("A_max")["rows"])
+          data.push_back(PlotPoint(Number(r, "speed_mph"), Number(r, "A_max")));
+        series.push_back(Line(k->value("name", "") + " (" + k->value("axis", "") + ", " +
+                                  k->value("exposure", "") + ")",
+                              Colour(i++), data, 1.8));
       }
       Json lines = Json::array();
       if (c["permissible"].is_object()) {
-        lines.push_back({{"at", PlotValue(Number(c["permissible"], "mph"))},
-                         {"color", "#b00020"},
-                         {"dash", {5, 3}},
-                         {"label", "permissible " + Fixed(Number(c["permissible"], "mph"), 2) + " mph"}});
+        lines.push_back(
+            {{"at", PlotValue(Number(c["permissible"], "mph"))},
+             {"color", "#b00020"},
+             {"dash", {5, 3}},
+             {"label", "permissible " + Fixed(Number(c["permissible"], "mph"), 2) + " mph"}});
       }
       Json x = Axis("speed V [mph]", false, vmin, vmax);
       x["top"] = {{"label", "speed V [km/h]"}, {"factor", 1.609344}};
-      page.Figure("<b>A<sub>max</sub>(V), " + Esc(name) + ", " + Esc(QuantityText(quantity)) + "</b>",
-                  "A_max of " + name + " (" + quantity + ")",
-                  Json{{"x", x}, {"y", Axis("A_max [" + UnitText(unit) + "]", true)}, {"series", series}, {"lines", lines}});
+      page.Figure(
+          "<b>A<sub>max</sub>(V), " + Esc(name) + ", " + Esc(QuantityText(quantity)) + "</b>",
+          "A_max of " + name + " (" + quantity + ")",
+          Json{{"x", x},
+               {"y", Axis("A_max [" + UnitText(unit) + "]", true)},
+               {"series", series},
+               {"lines", lines}});
     }
   }
   page.html += "</section>\n";
 }
 
 void KinematicSection(const ProcessedSurvey& p, Page& page) {
-  page.html += "<section id=\"kinematic\" class=\"major\"><h2>7 Twist and change of gradient along the chainage</h2>\n"
-               "<p class=\"small\">A vehicle too stiff to follow the track lifts a wheel by its flange depth (thesis "
-               "§4.3.8). The survey record is scanned with a window of each class's wheelbase (twist) or overhang "
-               "(change of gradient); red stripes: stretches over a class's limit, grey stripes: gaps in the record. "
-               "Any stretch over the limit removes the class's speed.</p>\n";
+  page.html +=
+      "<section id=\"kinematic\" class=\"major\"><h2>7 Twist and change of gradient along the "
+      "chainage</h2>\n"
+      "<p class=\"small\">A vehicle too stiff to follow the track lifts a wheel by its flange "
+      "depth (thesis "
+      "§4.3.8). The survey record is scanned with a window of each class's wheelbase (twist) or "
+      "overhang "
+      "(change of gradient); red stripes: stretches over a class's limit, grey stripes: gaps in "
+      "the record. "
+      "Any stretch over the limit removes the class's speed.</p>\n";
   std::map<std::string, std::vector<std::pair<std::string, const Json*>>> by_channel;
   std::vector<std::string> order, unchecked;
   for (const Json& c : p.speeds["classes"]) {
@@ -615,31 +751,43 @@ void KinematicSection(const ProcessedSurvey& p, Page& page) {
     if (record != nullptr && any_checked) {
       const RecordDisplay d = DisplayOf(record->channel);
       Json stripes = Json::array(), lines = Json::array(), series = Json::array();
-      series.push_back(Line("survey record", kDataColour, RecordSeries(record->channel, d.factor), 1));
+      series.push_back(
+          Line("survey record", kDataColour, RecordSeries(record->channel, d.factor), 1));
       for (const Gap& g : record->channel.gaps) {
-        stripes.push_back({{"from", PlotValue(g.start_m)}, {"to", PlotValue(g.end_m)}, {"color", kGapFill}});
+        stripes.push_back(
+            {{"from", PlotValue(g.start_m)}, {"to", PlotValue(g.end_m)}, {"color", kGapFill}});
       }
-      if (!record->channel.gaps.empty()) series.push_back(LegendEntry("gap in the record", kGapFill));
+      if (!record->channel.gaps.empty())
+        series.push_back(LegendEntry("gap in the record", kGapFill));
       bool over = false;
       for (const auto& [cls, k] : scans) {
         for (const Json& e : k->value("exceedances", Json::array())) {
           over = true;
-          stripes.push_back({{"from", PlotValue(Number(e, "from_m"))}, {"to", PlotValue(Number(e, "to_m"))}, {"color", kExceedFill}});
-          lines.push_back({{"at", PlotValue(Number(e, "peak_at_m"))}, {"color", "#b00020"}, {"dash", {2, 2}},
+          stripes.push_back({{"from", PlotValue(Number(e, "from_m"))},
+                             {"to", PlotValue(Number(e, "to_m"))},
+                             {"color", kExceedFill}});
+          lines.push_back({{"at", PlotValue(Number(e, "peak_at_m"))},
+                           {"color", "#b00020"},
+                           {"dash", {2, 2}},
                            {"label", "worst window, " + cls}});
         }
       }
       if (over) series.push_back(LegendEntry("over a class's limit", kExceedFill));
-      page.Figure("<b>Survey record " + Esc(ch) + " along the chainage</b>", "record " + ch + " along the chainage",
-                  Json{{"x", Axis("chainage [m]", false, Chainage(record->channel, false), Chainage(record->channel, true))},
+      page.Figure("<b>Survey record " + Esc(ch) + " along the chainage</b>",
+                  "record " + ch + " along the chainage",
+                  Json{{"x", Axis("chainage [m]", false, Chainage(record->channel, false),
+                                  Chainage(record->channel, true))},
                        {"y", Axis(d.label, false)},
                        {"series", series},
-                       {"stripes", stripes}, {"lines", lines}},
+                       {"stripes", stripes},
+                       {"lines", lines}},
                   "short");
     }
-    page.html += "<table class=\"compact\"><tr><th>Class</th><th>Check</th><th class=\"num\">Window</th>"
-                 "<th class=\"num\">Limit</th><th class=\"num\">Worst</th><th class=\"num\">Worst / limit</th>"
-                 "<th>Over the limit</th></tr>";
+    page.html +=
+        "<table class=\"compact\"><tr><th>Class</th><th>Check</th><th class=\"num\">Window</th>"
+        "<th class=\"num\">Limit</th><th class=\"num\">Worst</th><th class=\"num\">Worst / "
+        "limit</th>"
+        "<th>Over the limit</th></tr>";
     for (const auto& [cls, k] : scans) {
       const bool twist = k->value("criterion", "") == "twist";
       const bool checked = k->value("checked", false);
@@ -647,27 +795,36 @@ void KinematicSection(const ProcessedSurvey& p, Page& page) {
       const double worst = Number(*k, "max_rad_per_m");
       std::string over;
       for (const Json& e : k->value("exceedances", Json::array())) {
-        over += (over.empty() ? "" : "<br>") + Num(Number(e, "from_m"), 6) + "\u2013" + Num(Number(e, "to_m"), 6) +
-                " m, peak " + MetresPerDegreeText(Number(e, "peak_rad_per_m")) + " (\u00d7" +
+        over += (over.empty() ? "" : "<br>") + Num(Number(e, "from_m"), 6) + "\u2013" +
+                Num(Number(e, "to_m"), 6) + " m, peak " +
+                MetresPerDegreeText(Number(e, "peak_rad_per_m")) + " (\u00d7" +
                 Num(Number(e, "ratio_to_limit"), 3) + ")";
       }
       if (checked && over.empty()) over = "none";
-      if (!over.empty() && over != "none") over = "<span class=\"verdict-rejected\">" + over + "</span>";
-      page.html += "<tr><td>" + Esc(cls) + "</td><td>" + (twist ? "twist" : "change of gradient") + "</td><td class=\"num\">" +
-                   Num(Number(*k, "base_m")) + " m</td><td class=\"num\">" + MetresPerDegreeText(limit) + "</td><td class=\"num\">" +
-                   (checked ? MetresPerDegreeText(worst) + " at " + Num(Number(*k, "max_at_m"), 6) + " m" : "not checked") +
-                   "</td><td class=\"num\">" + (checked ? Num(worst / limit, 3) : "\u2013") + "</td><td>" +
-                   (checked ? over : "<span class=\"verdict-doubtful\">" + Esc(k->value("note", "")) + "</span>") + "</td></tr>";
+      if (!over.empty() && over != "none")
+        over = "<span class=\"verdict-rejected\">" + over + "</span>";
+      page.html +=
+          "<tr><td>" + Esc(cls) + "</td><td>" + (twist ? "twist" : "change of gradient") +
+          "</td><td class=\"num\">" + Num(Number(*k, "base_m")) + " m</td><td class=\"num\">" +
+          MetresPerDegreeText(limit) + "</td><td class=\"num\">" +
+          (checked ? MetresPerDegreeText(worst) + " at " + Num(Number(*k, "max_at_m"), 6) + " m"
+                   : "not checked") +
+          "</td><td class=\"num\">" + (checked ? Num(worst / limit, 3) : "\u2013") + "</td><td>" +
+          (checked ? over
+                   : "<span class=\"verdict-doubtful\">" + Esc(k->value("note", "")) + "</span>") +
+          "</td></tr>";
     }
     page.html += "</table>\n";
     std::set<std::string> notes;
     for (const auto& s : scans) {
-      if (s.second->value("checked", false) && !s.second->value("note", "").empty()) notes.insert(s.second->value("note", ""));
+      if (s.second->value("checked", false) && !s.second->value("note", "").empty())
+        notes.insert(s.second->value("note", ""));
     }
     for (const std::string& n : notes) page.html += "<p class=\"small\">" + Esc(n) + "</p>\n";
   }
   for (const std::string& cls : unchecked) {
-    page.html += "<p class=\"verdict-doubtful\">" + Esc(cls) + ": twist and change of gradient not checked (no record "
+    page.html += "<p class=\"verdict-doubtful\">" + Esc(cls) +
+                 ": twist and change of gradient not checked (no record "
                  "of the road, or the class gives no geometry).</p>\n";
   }
   page.html += "</section>\n";

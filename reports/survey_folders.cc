@@ -1,5 +1,6 @@
 #include "reports/survey_folders.h"
 
+#include <initializer_list>
 #include <map>
 #include <set>
 
@@ -46,8 +47,8 @@ StageFolder OpenStage(const fs::path& dir, const std::string& stage, const Surve
 
 // Checks that the files a stage recorded as its inputs are the files now in `from`:
 // `prefix` is how the stage names that folder in its provenance ("" or "fit/").
-void CheckInputs(const Json& provenance, const std::string& stage, const std::string& prefix, StageFolder& from,
-                 std::vector<Finding>& findings) {
+void CheckInputs(const Json& provenance, const std::string& stage, const std::string& prefix,
+                 StageFolder& from, std::vector<Finding>& findings) {
   if (!provenance.contains("inputs") || !provenance["inputs"].is_array()) return;
   for (const Json& in : provenance["inputs"]) {
     if (!in.contains("path") || !in.contains("sha256")) continue;
@@ -62,12 +63,13 @@ void CheckInputs(const Json& provenance, const std::string& stage, const std::st
     }
     if (now == in["sha256"].get<std::string>()) continue;
     findings.push_back({Finding::Level::kStop, stage,
-                        now.empty() ? "the " + stage + " stage read " + from.stage + "/" + name +
-                                          ", which is not in the " + from.stage + " folder now"
-                                    : "the " + stage + " stage was made from another " + from.stage + "/" + name +
-                                          " than the one in the " + from.stage +
-                                          " folder now (SHA-256 differs): run the stages after " + from.stage +
-                                          " again"});
+                        now.empty()
+                            ? "the " + stage + " stage read " + from.stage + "/" + name +
+                                  ", which is not in the " + from.stage + " folder now"
+                            : "the " + stage + " stage was made from another " + from.stage + "/" +
+                                  name + " than the one in the " + from.stage +
+                                  " folder now (SHA-256 differs): run the stages after " +
+                                  from.stage + " again"});
   }
 }
 
@@ -75,6 +77,72 @@ std::string Version(const Json& provenance) {
   return provenance.contains("trackride_version") && provenance["trackride_version"].is_string()
              ? provenance["trackride_version"].get<std::string>()
              : "";
+}
+
+enum class Kind { kObject, kArray, kString, kNumber, kBool, kAny };
+
+// The members the report reads of an object of speeds.json, each of the kind given (or null
+// where `nullable`); InputError naming the field's path otherwise.
+void Need(const Json& j, const std::string& path, std::initializer_list<std::pair<const char*, Kind>> members,
+          bool nullable = false) {
+  for (const auto& [key, kind] : members) {
+    const Json& m = Member(j, key, path);
+    const bool ok = kind == Kind::kAny || (nullable && m.is_null()) ||
+                    (kind == Kind::kObject && m.is_object()) || (kind == Kind::kArray && m.is_array()) ||
+                    (kind == Kind::kString && m.is_string()) || (kind == Kind::kNumber && m.is_number()) ||
+                    (kind == Kind::kBool && m.is_boolean());
+    if (!ok) throw InputError({.file = kSpeedsFile, .field = path + key}, "has the wrong type");
+  }
+}
+
+void NeedLimit(const Json& l, const std::string& path) {
+  Need(l, path, {{"below_min_speed", Kind::kBool}, {"at_max_speed", Kind::kBool},
+                 {"faster_passing_windows_mph", Kind::kArray}, {"at_limit", Kind::kObject}});
+  Need(l, path, {{"speed", Kind::kObject}, {"at_first_failure", Kind::kObject}}, true);
+}
+
+// The layout of speeds.json (docs/formats.md) as far as the report reads it, so that a
+// truncated or hand-edited file is bad input with its field named, never a crash.
+void CheckSpeedsLayout(const Json& s) {
+  Need(s, "", {{"inputs", Kind::kArray}, {"search", Kind::kObject}, {"criteria", Kind::kObject},
+               {"classes", Kind::kArray}, {"warnings", Kind::kArray}, {"provenance", Kind::kObject}});
+  const Json& ride = Member(s["criteria"], "ride", "criteria.");
+  Need(ride, "criteria.ride.", {{"exposures", Kind::kArray}, {"z", Kind::kObject}, {"xy", Kind::kObject}});
+  for (const char* axis : {"z", "xy"}) {
+    const std::string at = std::string("criteria.ride.") + axis + ".";
+    Need(ride[axis], at, {{"reference_mps2", Kind::kArray}, {"shape", Kind::kArray}});
+    if (ride[axis]["reference_mps2"].size() != ride["exposures"].size()) {
+      throw InputError({.file = kSpeedsFile, .field = at + "reference_mps2"}, "expected one level per exposure");
+    }
+  }
+  Need(s["criteria"], "criteria.", {{"wheel_climb", Kind::kObject}, {"wheel_lift", Kind::kObject},
+                                    {"kinematic", Kind::kObject}});
+  for (std::size_t i = 0; i < s["inputs"].size(); ++i) {
+    Need(s["inputs"][i], "inputs[" + std::to_string(i) + "].",
+         {{"quantity", Kind::kString}, {"A", Kind::kNumber}, {"n", Kind::kNumber}, {"conservative_inputs", Kind::kArray}});
+  }
+  for (std::size_t i = 0; i < s["classes"].size(); ++i) {
+    const Json& c = s["classes"][i];
+    const std::string at = "classes[" + std::to_string(i) + "].";
+    Need(c, at, {{"class", Kind::kObject}, {"flags", Kind::kArray}, {"kinematic", Kind::kArray},
+                 {"checks", Kind::kArray}, {"at_max_speed", Kind::kBool}});
+    Need(c, at, {{"permissible", Kind::kObject}, {"at_fitted_A", Kind::kObject}, {"gap", Kind::kString},
+                 {"governing", Kind::kString}}, true);
+    Need(c["class"], at + "class.", {{"name", Kind::kString}});
+    for (std::size_t k = 0; k < c["checks"].size(); ++k) {
+      const Json& check = c["checks"][k];
+      const std::string ck = at + "checks[" + std::to_string(k) + "].";
+      Need(check, ck, {{"name", Kind::kString}, {"criterion", Kind::kString}, {"input", Kind::kString},
+                       {"permissible", Kind::kObject}, {"at_fitted_A", Kind::kObject}, {"flags", Kind::kArray}});
+      NeedLimit(check["permissible"], ck + "permissible.");
+      NeedLimit(check["at_fitted_A"], ck + "at_fitted_A.");
+      if (check.contains("A_max")) Need(check["A_max"], ck + "A_max.", {{"rows", Kind::kArray}});
+    }
+    for (std::size_t k = 0; k < c["kinematic"].size(); ++k) {
+      Need(c["kinematic"][k], at + "kinematic[" + std::to_string(k) + "].",
+           {{"criterion", Kind::kString}, {"channel", Kind::kString}, {"checked", Kind::kBool}});
+    }
+  }
 }
 
 }  // namespace
@@ -101,7 +169,8 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
     Hash(p.stage.ingest, item);
     Hash(p.stage.ingest, fs::path(item).replace_extension(".csv").string());
   }
-  const auto spectra = [](StageFolder& f, std::vector<SpectrumArtefact>& out, std::vector<std::string>& items) {
+  const auto spectra = [](StageFolder& f, std::vector<SpectrumArtefact>& out,
+                          std::vector<std::string>& items) {
     for (const std::string& item : f.index.items) {
       out.push_back(ReadSpectrumArtefact(f.dir / item));
       items.push_back(item);
@@ -114,7 +183,8 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
   spectra(p.stage.invert, p.track, p.track_items);
 
   if (p.stage.fit.index.items.size() != 1) {
-    throw InputError({.file = (in.fit / "index.json").string(), .field = "items"}, "expected one fits.json");
+    throw InputError({.file = (in.fit / "index.json").string(), .field = "items"},
+                     "expected one fits.json");
   }
   p.fits = ReadFitsArtefact(in.fit / p.stage.fit.index.items.front());
   Hash(p.stage.fit, p.stage.fit.index.items.front());
@@ -126,7 +196,8 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
   Hash(p.stage.speeds, "amax.csv");
   Hash(p.stage.speeds, "speeds.md");
   if (!p.speeds.is_object() || p.speeds.value("artefact", "") != "trackride.speeds") {
-    throw InputError({.file = speeds_json.string(), .field = "artefact"}, "expected \"trackride.speeds\"");
+    throw InputError({.file = speeds_json.string(), .field = "artefact"},
+                     "expected \"trackride.speeds\"");
   }
   if (p.speeds.value("format_version", 0) != 1) {
     throw InputError({.file = speeds_json.string(), .field = "format_version"}, "expected 1");
@@ -138,11 +209,10 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
   const SurveyInfo s = SurveyInfoFromJson(p.speeds["survey"], speeds_json.string());
   if (s.colliery != p.survey.colliery || s.road != p.survey.road || s.date != p.survey.date) {
     throw InputError({.file = speeds_json.string(), .field = "survey"},
-                     "is the survey of " + SurveyText(s) + ", not that of the ingest folder (" + SurveyText(p.survey) + ")");
+                     "is the survey of " + SurveyText(s) + ", not that of the ingest folder (" +
+                         SurveyText(p.survey) + ")");
   }
-  if (!Member(p.speeds, "classes", "").is_array()) {
-    throw InputError({.file = speeds_json.string(), .field = "classes"}, "expected an array");
-  }
+  CheckSpeedsLayout(p.speeds);
 
   // Each stage against the files now beside it.
   CheckInputs(p.stage.psd.index.provenance, "psd", "", p.stage.ingest, p.findings);
@@ -156,16 +226,18 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
     if (i.value("path", "").rfind("ingest/", 0) == 0) speeds_read_ingest = true;
   }
   if (!speeds_read_ingest) {
-    p.findings.push_back({Finding::Level::kCaution, "speeds",
-                          "the speeds stage was run without the survey record (--ingest): twist and change of "
-                          "gradient were not checked"});
+    p.findings.push_back(
+        {Finding::Level::kCaution, "speeds",
+         "the speeds stage was run without the survey record (--ingest): twist and change of "
+         "gradient were not checked"});
   }
   for (const ChannelArtefact& c : p.channels) {
     bool has = false;
     for (const SpectrumArtefact& t : p.track) has = has || t.channel.name == c.channel.name;
     if (!has) {
-      p.findings.push_back({Finding::Level::kCaution, "psd",
-                            "channel " + c.channel.name + " has no track spectrum (psd or invert did not take it)"});
+      p.findings.push_back(
+          {Finding::Level::kCaution, "psd",
+           "channel " + c.channel.name + " has no track spectrum (psd or invert did not take it)"});
     }
   }
 
@@ -178,10 +250,12 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
     }
   }
   std::vector<std::string> missing;
-  if (!wanted.empty()) p.references = LoadReferenceCurves(DataPath(DataKind::kReferences), wanted, missing);
+  if (!wanted.empty())
+    p.references = LoadReferenceCurves(DataPath(DataKind::kReferences), wanted, missing);
   for (const std::string& m : missing) {
-    p.findings.push_back({Finding::Level::kCaution, "report",
-                          "reference spectrum " + m + " named by the fit is not in the data folder: not drawn"});
+    p.findings.push_back(
+        {Finding::Level::kCaution, "report",
+         "reference spectrum " + m + " named by the fit is not in the data folder: not drawn"});
   }
   std::map<std::string, std::string> used;  // as the fit read them
   for (const Json& i : p.fits.provenance.value("inputs", Json::array())) {
@@ -190,23 +264,25 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
   }
   for (const InputFile& f : p.references.files) {
     if (used.count(f.path) && used[f.path] != f.sha256) {
-      p.findings.push_back({Finding::Level::kCaution, "report",
-                            f.path + " has changed since the fit compared with it: the curves drawn are the file's "
-                                     "values now, the ratios in the tables are the fit's"});
+      p.findings.push_back(
+          {Finding::Level::kCaution, "report",
+           f.path + " has changed since the fit compared with it: the curves drawn are the file's "
+                    "values now, the ratios in the tables are the fit's"});
     }
   }
 
   // One trackride made every stage, and the report is of the same version.
-  std::set<std::string> versions{Version(p.stage.ingest.index.provenance), Version(p.stage.psd.index.provenance),
-                                 Version(p.stage.invert.index.provenance), Version(p.fits.provenance),
-                                 Version(speeds_prov)};
+  std::set<std::string> versions{
+      Version(p.stage.ingest.index.provenance), Version(p.stage.psd.index.provenance),
+      Version(p.stage.invert.index.provenance), Version(p.fits.provenance), Version(speeds_prov)};
   versions.insert(std::string(TrackrideVersion()));
   versions.erase("");
   if (versions.size() > 1) {
     std::string list;
     for (const std::string& v : versions) list += (list.empty() ? "" : ", ") + v;
-    p.findings.push_back({Finding::Level::kCaution, "report",
-                          "the stages and this report were made by different trackride versions (" + list + ")"});
+    p.findings.push_back(
+        {Finding::Level::kCaution, "report",
+         "the stages and this report were made by different trackride versions (" + list + ")"});
   }
   return p;
 }

@@ -37,11 +37,11 @@ struct ProcessedSurvey {
   struct {
     StageFolder ingest, psd, invert, fit, speeds;
   } stage;
-  std::vector<ChannelArtefact> channels;    // ingest items, in index order
+  std::vector<ChannelArtefact> channels;  // ingest items, in index order
   std::vector<std::string> channel_items;
-  std::vector<SpectrumArtefact> measured;   // psd items
+  std::vector<SpectrumArtefact> measured;  // psd items
   std::vector<std::string> measured_items;
-  std::vector<SpectrumArtefact> track;      // invert items
+  std::vector<SpectrumArtefact> track;  // invert items
   std::vector<std::string> track_items;
   FitsArtefact fits;
   Json speeds;  // speeds.json as written (docs/formats.md), its artefact and version checked

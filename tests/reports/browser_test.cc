@@ -4,11 +4,11 @@
 // A4 with the speed table on the first page. The screenshot, the PDF and its first page are
 // kept in TRACKRIDE_REPORTS_ARTEFACTS. Without chromium the tests are skipped and say so;
 // scripts/install-deps.sh installs it, so CI runs them.
-#include <gtest/gtest.h>
 #include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
-#include <unistd.h>
 
 #include "core/artefact.h"
 #include "reports/html.h"
@@ -19,14 +19,15 @@ namespace trackride::reports {
 namespace {
 
 namespace fs = std::filesystem;
-using ::testing::HasSubstr;
 using test::Shell;
 using test::Slurp;
 using test::Spit;
+using ::testing::HasSubstr;
 
 // TRACKRIDE_CHROMIUM, else chromium (or chromium-browser) on the PATH; "" if there is none.
 std::string FindChromium() {
-  if (const char* env = std::getenv("TRACKRIDE_CHROMIUM"); env != nullptr && *env != '\0') return env;
+  if (const char* env = std::getenv("TRACKRIDE_CHROMIUM"); env != nullptr && *env != '\0')
+    return env;
   for (const char* name : {"chromium", "chromium-browser"}) {
     const test::CommandRun r = Shell(std::string("command -v ") + name);
     if (r.code == 0 && !r.out.empty()) return r.out.substr(0, r.out.find('\n'));
@@ -45,7 +46,8 @@ class ReportInBrowser : public ::testing::Test {
  protected:
   void SetUp() override {
     chromium_ = FindChromium();
-    if (chromium_.empty()) GTEST_SKIP() << "chromium is not installed (scripts/install-deps.sh installs it)";
+    if (chromium_.empty())
+      GTEST_SKIP() << "chromium is not installed (scripts/install-deps.sh installs it)";
     dir_ = fs::temp_directory_path() / ("trackride_report_browser_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
@@ -63,12 +65,14 @@ class ReportInBrowser : public ::testing::Test {
     const fs::path profile = dir_ / ("profile-" + std::to_string(run++));
     const std::string cmd =
         "timeout 120 " + Quote(chromium_) +
-        " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking"
-        " --disable-component-update --disable-sync --user-data-dir=" + Quote(profile.string()) +
+        " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+        "--disable-background-networking"
+        " --disable-component-update --disable-sync --user-data-dir=" +
+        Quote(profile.string()) +
         " '--host-resolver-rules=MAP * ~NOTFOUND' --enable-logging=stderr --v=0 " + what + " " +
         Quote("file://" + (dir_ / page).string());
-    return Shell(cmd + " 2>" + Quote((dir_ / "stderr.txt").string()) + " >" + Quote((dir_ / "stdout.txt").string()) +
-                 "; echo $?");
+    return Shell(cmd + " 2>" + Quote((dir_ / "stderr.txt").string()) + " >" +
+                 Quote((dir_ / "stdout.txt").string()) + "; echo $?");
   }
   std::string Stdout() const { return Slurp(dir_ / "stdout.txt"); }
   std::string Stderr() const { return Slurp(dir_ / "stderr.txt"); }
@@ -151,18 +155,22 @@ TEST_F(ReportInBrowser, LoadsWithoutNetworkOrConsoleMessagesAndDrawsEveryPlot) {
   ASSERT_TRUE(r.contains("plots"));
   EXPECT_TRUE(r["log"].empty()) << r["log"].dump(1);
   EXPECT_TRUE(ConsoleLines().empty()) << ::testing::PrintToString(ConsoleLines());
-  EXPECT_TRUE(r["resources"].empty()) << r["resources"].dump(1);  // nothing fetched, not even a file beside it
-  EXPECT_TRUE(r["banner"].get<bool>());                            // the page's own "not every plot" banner is hidden
+  EXPECT_TRUE(r["resources"].empty())
+      << r["resources"].dump(1);         // nothing fetched, not even a file beside it
+  EXPECT_TRUE(r["banner"].get<bool>());  // the page's own "not every plot" banner is hidden
   // The plots the page's markup holds (before its data and scripts).
   const std::string markup = page_.substr(0, page_.find("id=\"report-data\""));
   std::size_t canvases = 0;
-  for (std::size_t at = markup.find("<canvas "); at != std::string::npos; at = markup.find("<canvas ", at + 1)) ++canvases;
+  for (std::size_t at = markup.find("<canvas "); at != std::string::npos;
+       at = markup.find("<canvas ", at + 1))
+    ++canvases;
   ASSERT_EQ(r["plots"].size(), canvases);
   EXPECT_GE(canvases, 11u);
   for (const Json& p : r["plots"]) {
     EXPECT_TRUE(p["chart"].get<bool>()) << p.dump();
     EXPECT_GT(p["points"].get<int>(), 0) << p.dump();
-    EXPECT_GT(p["painted"].get<int>(), p["width"].get<int>() * p["height"].get<int>() / 100) << p.dump();
+    EXPECT_GT(p["painted"].get<int>(), p["width"].get<int>() * p["height"].get<int>() / 100)
+        << p.dump();
   }
 }
 
@@ -177,8 +185,9 @@ TEST_F(ReportInBrowser, ARoadNameWithMarkupInItIsShownAsText) {
 TEST_F(ReportInBrowser, AScreenshotIsKept) {
   const fs::path png = fs::path(TRACKRIDE_REPORTS_ARTEFACTS) / "report.png";
   fs::remove(png);
-  const test::CommandRun r = Chromium("--window-size=900,2600 --hide-scrollbars --virtual-time-budget=5000 --screenshot=" +
-                                      Quote(png.string()));
+  const test::CommandRun r =
+      Chromium("--window-size=900,2600 --hide-scrollbars --virtual-time-budget=5000 --screenshot=" +
+               Quote(png.string()));
   ASSERT_TRUE(fs::exists(png)) << r.out << Stderr();
   const std::string bytes = Slurp(png);
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
@@ -190,7 +199,8 @@ TEST_F(ReportInBrowser, PrintsOnA4WithTheSpeedTableOnTheFirstPageAndASignOff) {
   const fs::path out = TRACKRIDE_REPORTS_ARTEFACTS;
   const fs::path pdf = out / "report.pdf";
   fs::remove(pdf);
-  const test::CommandRun r = Chromium("--no-pdf-header-footer --virtual-time-budget=5000 --print-to-pdf=" + Quote(pdf.string()));
+  const test::CommandRun r = Chromium(
+      "--no-pdf-header-footer --virtual-time-budget=5000 --print-to-pdf=" + Quote(pdf.string()));
   ASSERT_TRUE(fs::exists(pdf)) << r.out << Stderr();
   const test::CommandRun info = Shell("pdfinfo " + Quote(pdf.string()));
   ASSERT_EQ(info.code, 0) << "pdfinfo (poppler-utils) is needed: " << info.out;
@@ -198,15 +208,17 @@ TEST_F(ReportInBrowser, PrintsOnA4WithTheSpeedTableOnTheFirstPageAndASignOff) {
   const test::CommandRun first = Shell("pdftotext -layout -f 1 -l 1 " + Quote(pdf.string()) + " -");
   ASSERT_EQ(first.code, 0) << first.out;
   EXPECT_THAT(first.out, HasSubstr("3 Permissible speeds"));
-  for (const Json& c : ReadJsonFile(test::ProcessedSurveys() / "html-road" / "5-speeds" / "speeds.json")["classes"]) {
+  for (const Json& c : ReadJsonFile(test::ProcessedSurveys() / "html-road" / "5-speeds" /
+                                    "speeds.json")["classes"]) {
     EXPECT_THAT(first.out, HasSubstr(c["class"]["name"].get<std::string>()));
     EXPECT_THAT(first.out, HasSubstr(Fixed(c["permissible"]["mph"].get<double>(), 2) + " mph"));
   }
   const test::CommandRun all = Shell("pdftotext " + Quote(pdf.string()) + " -");
   EXPECT_THAT(all.out, HasSubstr("Sign-off"));
   EXPECT_THAT(all.out, HasSubstr("Signature"));
-  const test::CommandRun png = Shell("pdftoppm -f 1 -l 1 -r 80 -png -singlefile " + Quote(pdf.string()) + " " +
-                                     Quote((out / "report-page-1").string()));
+  const test::CommandRun png =
+      Shell("pdftoppm -f 1 -l 1 -r 80 -png -singlefile " + Quote(pdf.string()) + " " +
+            Quote((out / "report-page-1").string()));
   EXPECT_EQ(png.code, 0) << png.out;
   EXPECT_TRUE(fs::exists(out / "report-page-1.png"));
 }

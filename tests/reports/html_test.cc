@@ -1,12 +1,13 @@
 // The report's text helpers: each context text from input files can land in, numbers for
 // people, and the reference spectra drawn beside the road's.
-#include <gtest/gtest.h>
+#include "reports/html.h"
+
 #include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "core/artefact.h"
-#include "reports/html.h"
 #include "reports/reference_curves.h"
 #include "reports/report_page.h"
 
@@ -50,7 +51,8 @@ TEST(Numbers, AFailingMarginNeverReadsAsOne) {
 
 TEST(Numbers, CoefficientsInScientificFormWithTrueSuperscripts) {
   EXPECT_EQ(SciHtml(5.965823981623315e-08), "5.97&#8239;\u00d7&#8239;10<sup>\u22128</sup>");
-  EXPECT_EQ(SciHtml(9.9996e-08), "1&#8239;\u00d7&#8239;10<sup>\u22127</sup>");  // rounds into the next decade
+  EXPECT_EQ(SciHtml(9.9996e-08),
+            "1&#8239;\u00d7&#8239;10<sup>\u22127</sup>");  // rounds into the next decade
   EXPECT_EQ(SciHtml(0.25), "0.25");
   EXPECT_EQ(SciText(2.76e-06), "2.76\u00d710\u207b\u2076");
   EXPECT_EQ(UnitHtml("m^2 (cycles/m)^3"), "m<sup>2</sup> (cycles/m)<sup>3</sup>");
@@ -62,11 +64,12 @@ TEST(Numbers, CoefficientsInScientificFormWithTrueSuperscripts) {
 // class 1 vertical, a2 = 1e-4 k A / (2 pi) = 4.817e-06 below the break, a4 = 8.295e-08 above.
 TEST(ReferenceCurves, TheFraFormFollowsItsAsymptotesOnEitherSideOfTheBreak) {
   std::vector<std::string> missing;
-  const ReferenceCurves r = LoadReferenceCurves(std::filesystem::path(TRACKRIDE_SOURCE_DIR) / "data" / "references",
-                                                {{"fra_classes.toml", "fra-class-1-vertical"},
-                                                 {"thesis_mine.toml", "thesis-vertical-concrete"},
-                                                 {"thesis_mine.toml", "no-such-reference"}},
-                                                missing);
+  const ReferenceCurves r =
+      LoadReferenceCurves(std::filesystem::path(TRACKRIDE_SOURCE_DIR) / "data" / "references",
+                          {{"fra_classes.toml", "fra-class-1-vertical"},
+                           {"thesis_mine.toml", "thesis-vertical-concrete"},
+                           {"thesis_mine.toml", "no-such-reference"}},
+                          missing);
   ASSERT_EQ(r.curves.size(), 2u);
   EXPECT_THAT(missing, ::testing::ElementsAre("thesis_mine.toml: no-such-reference"));
   const ReferenceCurve& fra = r.curves[0];

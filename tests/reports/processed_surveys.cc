@@ -1,5 +1,7 @@
 #include "tests/reports/processed_surveys.h"
 
+#include <sys/wait.h>
+
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -7,7 +9,6 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
-#include <sys/wait.h>
 
 namespace trackride::test {
 namespace fs = std::filesystem;
@@ -19,11 +20,15 @@ constexpr char kComplete[] = "complete";
 void Process(const fs::path& survey, const fs::path& dir) {
   const std::string d = dir.string();
   for (const std::string& step :
-       {"ingest " + survey.string() + " --out " + d + "/1-ingest", "psd " + d + "/1-ingest --out " + d + "/2-psd",
-        "invert " + d + "/2-psd --out " + d + "/3-invert", "fit " + d + "/3-invert --out " + d + "/4-fit",
+       {"ingest " + survey.string() + " --out " + d + "/1-ingest",
+        "psd " + d + "/1-ingest --out " + d + "/2-psd",
+        "invert " + d + "/2-psd --out " + d + "/3-invert",
+        "fit " + d + "/3-invert --out " + d + "/4-fit",
         "speeds " + d + "/4-fit --ingest " + d + "/1-ingest --out " + d + "/5-speeds"}) {
     const CommandRun r = Trackride(step);
-    if (r.code != 0) throw std::runtime_error("trackride " + step + " exited " + std::to_string(r.code) + ":\n" + r.out);
+    if (r.code != 0)
+      throw std::runtime_error("trackride " + step + " exited " + std::to_string(r.code) + ":\n" +
+                               r.out);
   }
 }
 
@@ -42,9 +47,11 @@ void HtmlRoad(const fs::path& root) {
   std::string toml = Slurp(src / "survey.toml");
   const std::string road = "road = \"Main arterial road\"";
   const std::size_t at = toml.find(road);
-  if (at == std::string::npos) throw std::runtime_error("samples/ellington-main-arterial/survey.toml: no " + road);
-  toml.replace(at, road.size(),
-               "road = " + TomlString(kRoad) + "\nvehicles = [\"two_axle_car\", \"two_axle_locomotive\"]");
+  if (at == std::string::npos)
+    throw std::runtime_error("samples/ellington-main-arterial/survey.toml: no " + road);
+  toml.replace(
+      at, road.size(),
+      "road = " + TomlString(kRoad) + "\nvehicles = [\"two_axle_car\", \"two_axle_locomotive\"]");
   Spit(survey / "survey.toml", toml);
   Process(survey, root / "html-road");
 }
@@ -61,7 +68,8 @@ void Twisted(const fs::path& root) {
   double cross = 0, profile = 0;
   for (int i = 0; i <= 3000; ++i) {
     const double x = 0.1 * i;
-    const double step = static_cast<double>(random() >> 11) * 0x1p-53 - 0.5;  // uniform in [-0.5, 0.5)
+    const double step =
+        static_cast<double>(random() >> 11) * 0x1p-53 - 0.5;  // uniform in [-0.5, 0.5)
     cross = 0.98 * cross + 0.5 * step;
     profile = 0.995 * profile + 0.3 * step;
     const double ramp = std::clamp(80 * (x - 220), 0.0, 40.0);
@@ -71,12 +79,17 @@ void Twisted(const fs::path& root) {
   Spit(survey / "xl.csv", xl.str());
   Spit(survey / "vp.csv", vp.str());
   Spit(survey / "survey.toml",
-       "[survey]\ncolliery = \"Test colliery\"\nroad = \"Twisted road\"\ndate = 2020-01-01\ngauge_m = 0.762\n"
+       "[survey]\ncolliery = \"Test colliery\"\nroad = \"Twisted road\"\ndate = "
+       "2020-01-01\ngauge_m = 0.762\n"
        "vehicles = [\"two_axle_car\"]\n"
-       "[[channel]]\nname = \"cross-level\"\nfile = \"xl.csv\"\nquantity = \"cross_level\"\ninstrument = \"direct\"\n"
-       "format = \"logged\"\nx = { column = \"x\", units = \"m\" }\ny = { column = \"c\", units = \"mm\" }\n"
-       "[[channel]]\nname = \"profile\"\nfile = \"vp.csv\"\nquantity = \"vertical_profile\"\ninstrument = \"direct\"\n"
-       "format = \"logged\"\nx = { column = \"x\", units = \"m\" }\ny = { column = \"z\", units = \"mm\" }\n");
+       "[[channel]]\nname = \"cross-level\"\nfile = \"xl.csv\"\nquantity = "
+       "\"cross_level\"\ninstrument = \"direct\"\n"
+       "format = \"logged\"\nx = { column = \"x\", units = \"m\" }\ny = { column = \"c\", units = "
+       "\"mm\" }\n"
+       "[[channel]]\nname = \"profile\"\nfile = \"vp.csv\"\nquantity = "
+       "\"vertical_profile\"\ninstrument = \"direct\"\n"
+       "format = \"logged\"\nx = { column = \"x\", units = \"m\" }\ny = { column = \"z\", units = "
+       "\"mm\" }\n");
   Process(survey, root / "twisted");
 }
 
@@ -93,7 +106,9 @@ CommandRun Shell(const std::string& command) {
   return r;
 }
 
-CommandRun Trackride(const std::string& args) { return Shell(std::string(TRACKRIDE_BINARY) + " " + args); }
+CommandRun Trackride(const std::string& args) {
+  return Shell(std::string(TRACKRIDE_BINARY) + " " + args);
+}
 
 std::string Slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

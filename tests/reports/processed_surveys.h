@@ -13,7 +13,8 @@
 
 namespace trackride::test {
 
-inline constexpr char kRoad[] = "Main <script>window.injected = 1</script><b class=\"injected\">arterial</b> & 'road'";
+inline constexpr char kRoad[] =
+    "Main <script>window.injected = 1</script><b class=\"injected\">arterial</b> & 'road'";
 
 // Makes both surveys under `root` (replacing what is there). Throws std::runtime_error naming
 // the command that failed, with its output.

@@ -1,11 +1,11 @@
 // report.html from processed surveys, as `trackride report` writes it: what the page holds and
 // in which order, that text from the survey is escaped, that the same folders give the same
 // bytes, and what it does with folders that do not belong together.
-#include <gtest/gtest.h>
 #include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <regex>
-#include <unistd.h>
 
 #include "core/artefact.h"
 #include "core/error.h"
@@ -17,16 +17,17 @@ namespace trackride::reports {
 namespace {
 
 namespace fs = std::filesystem;
-using ::testing::HasSubstr;
-using ::testing::Not;
 using test::ProcessedSurveys;
 using test::Slurp;
+using ::testing::HasSubstr;
+using ::testing::Not;
 
 // A copy of a processed survey to spoil, removed at the end of the test.
 class SpoiltCopy {
  public:
   explicit SpoiltCopy(const std::string& which)
-      : dir_(fs::temp_directory_path() / ("trackride_report_" + which + "_" + std::to_string(::getpid()))) {
+      : dir_(fs::temp_directory_path() /
+             ("trackride_report_" + which + "_" + std::to_string(::getpid()))) {
     fs::remove_all(dir_);
     fs::copy(ProcessedSurveys() / which, dir_, fs::copy_options::recursive);
   }
@@ -37,9 +38,13 @@ class SpoiltCopy {
   fs::path dir_;
 };
 
-std::string Page(const std::string& which) { return HtmlReport(ProcessLayout(ProcessedSurveys() / which)); }
+std::string Page(const std::string& which) {
+  return HtmlReport(ProcessLayout(ProcessedSurveys() / which));
+}
 
-Json Speeds(const std::string& which) { return ReadJsonFile(ProcessedSurveys() / which / "5-speeds" / "speeds.json"); }
+Json Speeds(const std::string& which) {
+  return ReadJsonFile(ProcessedSurveys() / which / "5-speeds" / "speeds.json");
+}
 
 // The JSON of the page's plots.
 Json PlotData(const std::string& page) {
@@ -50,13 +55,15 @@ Json PlotData(const std::string& page) {
 
 TEST(ReportPage, LoadsNothingAndForbidsLoadingAnything) {
   const std::string page = Page("html-road");
-  EXPECT_THAT(page, HasSubstr("<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'"));
+  EXPECT_THAT(
+      page, HasSubstr("<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'"));
   EXPECT_THAT(page, Not(HasSubstr("<link")));
   EXPECT_THAT(page, Not(HasSubstr("<img")));
   EXPECT_THAT(page, Not(HasSubstr("<iframe")));
   // Every script is inline: no element names a source.
   EXPECT_FALSE(std::regex_search(page, std::regex("<script[^>]*\\bsrc\\s*=", std::regex::icase)));
-  EXPECT_FALSE(std::regex_search(page, std::regex("\\b(href|src)\\s*=\\s*[\"']?(https?:|//)", std::regex::icase)));
+  EXPECT_FALSE(std::regex_search(
+      page, std::regex("\\b(href|src)\\s*=\\s*[\"']?(https?:|//)", std::regex::icase)));
   EXPECT_THAT(page, HasSubstr("Chart.js v3"));  // the library, inlined
 }
 
@@ -72,8 +79,11 @@ TEST(ReportPage, TextFromTheSurveyIsEscapedWhereverItLands) {
   const std::string page = Page("html-road");
   EXPECT_THAT(page, Not(HasSubstr("<script>window.injected")));
   EXPECT_THAT(page, Not(HasSubstr("<b class=\"injected\">")));
-  EXPECT_THAT(page, HasSubstr("<h1>Permissible speeds: Ellington, Main &lt;script&gt;window.injected = 1&lt;/script&gt;"
-                              "&lt;b class=&quot;injected&quot;&gt;arterial&lt;/b&gt; &amp; &#39;road&#39;</h1>"));
+  EXPECT_THAT(
+      page,
+      HasSubstr(
+          "<h1>Permissible speeds: Ellington, Main &lt;script&gt;window.injected = 1&lt;/script&gt;"
+          "&lt;b class=&quot;injected&quot;&gt;arterial&lt;/b&gt; &amp; &#39;road&#39;</h1>"));
   EXPECT_THAT(page, HasSubstr("<title>Permissible speeds: Ellington, Main &lt;script&gt;"));
   // The printed footer's CSS string holds the road too, every markup character escaped.
   const std::size_t footer = page.find("@bottom-left { content: \"");
@@ -85,15 +95,17 @@ TEST(ReportPage, TextFromTheSurveyIsEscapedWhereverItLands) {
 TEST(ReportPage, SectionsComeInTheOrderAnEngineerReadsThem) {
   const std::string page = Page("html-road");
   std::size_t last = 0;
-  for (const char* id : {"id=\"survey\"", "id=\"provenance\"", "id=\"speeds\"", "id=\"spectra\"", "id=\"ride\"",
-                         "id=\"amax\"", "id=\"kinematic\"", "id=\"warnings\"", "id=\"sign-off\"",
-                         "id=\"appendix-provenance\"", "id=\"appendix-criteria\""}) {
+  for (const char* id :
+       {"id=\"survey\"", "id=\"provenance\"", "id=\"speeds\"", "id=\"spectra\"", "id=\"ride\"",
+        "id=\"amax\"", "id=\"kinematic\"", "id=\"warnings\"", "id=\"sign-off\"",
+        "id=\"appendix-provenance\"", "id=\"appendix-criteria\""}) {
     const std::size_t at = page.find(id);
     ASSERT_NE(at, std::string::npos) << id;
     EXPECT_GT(at, last) << id;
     last = at;
   }
-  for (const char* sign : {"Name</td>", "Signature</td>", "Date</td>"}) EXPECT_THAT(page, HasSubstr(sign));
+  for (const char* sign : {"Name</td>", "Signature</td>", "Date</td>"})
+    EXPECT_THAT(page, HasSubstr(sign));
 }
 
 TEST(ReportPage, EveryClassHasItsSpeedWhatGovernsItAndItsFlags) {
@@ -111,10 +123,12 @@ TEST(ReportPage, EveryClassHasItsSpeedWhatGovernsItAndItsFlags) {
     EXPECT_THAT(row, HasSubstr(Fixed(c["permissible"]["mph"].get<double>(), 2) + " mph"));
     EXPECT_THAT(row, HasSubstr(Fixed(c["permissible"]["km_per_h"].get<double>(), 2) + " km/h"));
     EXPECT_THAT(row, HasSubstr(Esc(c["governing"].get<std::string>())));
-    for (const Json& f : c["flags"]) EXPECT_THAT(row, HasSubstr(">" + f.get<std::string>() + "</span>")) << name;
+    for (const Json& f : c["flags"])
+      EXPECT_THAT(row, HasSubstr(">" + f.get<std::string>() + "</span>")) << name;
   }
   // The survey's provenance: the files ingest read, with their hashes.
-  for (const Json& i : ReadJsonFile(ProcessedSurveys() / "html-road" / "1-ingest" / "index.json")["provenance"]["inputs"]) {
+  for (const Json& i : ReadJsonFile(ProcessedSurveys() / "html-road" / "1-ingest" /
+                                    "index.json")["provenance"]["inputs"]) {
     EXPECT_THAT(page, HasSubstr(i["sha256"].get<std::string>()));
   }
 }
@@ -152,7 +166,8 @@ TEST(ReportPage, AClassOverItsTwistLimitHasNoSpeedAndTheReportSaysWhere) {
   EXPECT_THAT(page, HasSubstr("<td class=\"speed\">NO SPEED</td>"));
   EXPECT_THAT(page, HasSubstr(">KINEMATIC</span>"));
   const Json& e = car["kinematic"][0]["exceedances"][0];
-  EXPECT_THAT(page, HasSubstr(Num(e["from_m"].get<double>(), 6) + "\u2013" + Num(e["to_m"].get<double>(), 6) + " m"));
+  EXPECT_THAT(page, HasSubstr(Num(e["from_m"].get<double>(), 6) + "\u2013" +
+                              Num(e["to_m"].get<double>(), 6) + " m"));
   // Along the chainage: the stretch over the limit as a stripe around the ramp at 220 m.
   bool stripe = false;
   const Json charts = PlotData(page)["charts"];
@@ -178,7 +193,8 @@ TEST(ReportPage, AStageMadeFromOtherFilesThanThoseBesideItStopsTheSignOff) {
 TEST(ReportPage, FoldersOfAnotherSurveyAreBadInput) {
   SpoiltCopy copy("html-road");
   fs::remove_all(copy.dir() / "5-speeds");
-  fs::copy(ProcessedSurveys() / "twisted" / "5-speeds", copy.dir() / "5-speeds", fs::copy_options::recursive);
+  fs::copy(ProcessedSurveys() / "twisted" / "5-speeds", copy.dir() / "5-speeds",
+           fs::copy_options::recursive);
   try {
     HtmlReport(ProcessLayout(copy.dir()));
     FAIL() << "expected an InputError";
@@ -189,12 +205,37 @@ TEST(ReportPage, FoldersOfAnotherSurveyAreBadInput) {
   }
 }
 
+TEST(ReportPage, AHandEditedSpeedsArtefactIsBadInputNamingTheField) {
+  SpoiltCopy copy("html-road");
+  const fs::path file = copy.dir() / "5-speeds" / "speeds.json";
+  const Json good = ReadJsonFile(file);
+  const auto field_of = [&](const Json& speeds) {
+    test::Spit(file, speeds.dump(1));
+    try {
+      HtmlReport(ProcessLayout(copy.dir()));
+    } catch (const InputError& e) {
+      return e.where().field;
+    }
+    return std::string("(no error)");
+  };
+  Json j = good;
+  j.erase("warnings");
+  EXPECT_EQ(field_of(j), "warnings");
+  j = good;
+  j["classes"][1]["checks"][0]["permissible"].erase("at_limit");
+  EXPECT_EQ(field_of(j), "classes[1].checks[0].permissible.at_limit");
+  j = good;
+  j["classes"][0]["flags"] = "DOUBTFUL FIT";
+  EXPECT_EQ(field_of(j), "classes[0].flags");
+}
+
 TEST(ReportCommand, WritesDirReportHtmlAndExits2NamingAMissingFolder) {
   SpoiltCopy copy("twisted");
   const test::CommandRun ok = test::Trackride("report " + copy.dir().string());
   ASSERT_EQ(ok.code, 0) << ok.out;
   EXPECT_EQ(Slurp(copy.dir() / "report.html"), Page("twisted"));
-  const test::CommandRun out = test::Trackride("report " + copy.dir().string() + " --out " + (copy.dir() / "x" / "r.html").string());
+  const test::CommandRun out = test::Trackride("report " + copy.dir().string() + " --out " +
+                                               (copy.dir() / "x" / "r.html").string());
   ASSERT_EQ(out.code, 0) << out.out;
   EXPECT_TRUE(fs::exists(copy.dir() / "x" / "r.html"));
 
