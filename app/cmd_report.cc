@@ -1,4 +1,5 @@
 // trackride report: the self-contained HTML report of a processed survey.
+#include <algorithm>
 #include <iostream>
 
 #include "app/cli.h"
@@ -36,7 +37,19 @@ int RunReport(const std::vector<std::string>& args) {
     const fs::path dir = v["dir"].as<std::string>();
     const fs::path out =
         v.count("out") ? fs::path(v["out"].as<std::string>()) : dir / "report.html";
-    const std::string page = reports::HtmlReport(reports::ProcessLayout(dir));
+    const reports::ReportInput in = reports::ProcessLayout(dir);
+    // A file of ours inside a stage folder would be a stranger there: the stage's next run
+    // refuses to replace a folder holding files it did not write.
+    const fs::path where = fs::weakly_canonical(fs::absolute(out).parent_path());
+    for (const fs::path& stage : {in.ingest, in.psd, in.invert, in.fit, in.speeds}) {
+      const fs::path s = fs::weakly_canonical(fs::absolute(stage));
+      const auto [a, b] = std::mismatch(s.begin(), s.end(), where.begin(), where.end());
+      if (a == s.end()) {
+        throw OptionError("--out", "expected a file outside the stage folders; " + out.string() +
+                                       " is inside " + stage.filename().string());
+      }
+    }
+    const std::string page = reports::HtmlReport(in);
     if (out.has_parent_path()) EnsureOutputDir(out.parent_path());
     WriteFileAtomically(out, page);
     std::cout << "wrote " << out.string() << '\n';

@@ -469,11 +469,10 @@ void SpeedSection(const ProcessedSurvey& p, Page& page) {
                                                         : "wheel lift \u0394P/P";
         const Json& at =
             lim["at_first_failure"].is_object() ? lim["at_first_failure"] : lim["at_limit"];
-        std::string where =
-            crit == "ride"
-                ? (std::isfinite(Number(at, "band_hz")) ? "band " + Num(Number(at, "band_hz")) + " Hz"
-                                             : "")
-                : "dominant " + Num(Number(at, "dominant_hz")) + " Hz";
+        std::string where = crit == "ride" ? (std::isfinite(Number(at, "band_hz"))
+                                                  ? "band " + Num(Number(at, "band_hz")) + " Hz"
+                                                  : "")
+                                           : "dominant " + Num(Number(at, "dominant_hz")) + " Hz";
         const auto cell = [](const Json& l) {
           if (l.value("below_min_speed", false)) return std::string("none");
           return (l.value("at_max_speed", false) ? "\u2265 " : "") +
@@ -732,8 +731,7 @@ void AppendixCriteria(const ProcessedSurvey& p, Page& page) {
                Esc(ride.value("method", "")) + ".</p>\n";
   page.html += "<table class=\"compact\"><tr><th>Exposure</th>";
   const Json exposures = ride.value("exposures", Json::array());
-  for (const Json& e : exposures)
-    page.html += "<th class=\"num\">" + Esc(Text(e)) + "</th>";
+  for (const Json& e : exposures) page.html += "<th class=\"num\">" + Esc(Text(e)) + "</th>";
   page.html += "</tr>";
   for (const char* axis : {"z", "xy"}) {
     page.html += "<tr><td>a<sub>ref</sub>, " + std::string(axis) + " [m/s²]</td>";
@@ -826,8 +824,9 @@ std::string HtmlReport(const ReportInput& in) {
   } catch (const Json::exception& e) {
     // The layout of speeds.json is checked member by member; this is what is left: a member
     // of an unexpected type deeper in an artefact.
-    throw InputError({.file = in.speeds.parent_path().string()},
-                     std::string("an artefact holds a member of an unexpected type (") + e.what() + ")");
+    throw InputError(
+        {.file = in.speeds.parent_path().string()},
+        std::string("an artefact holds a member of an unexpected type (") + e.what() + ")");
   }
 }
 

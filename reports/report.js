@@ -118,6 +118,7 @@
     for (const s of spec.series) {
       const common = {
         label: s.label,
+        legendHidden: s.label === '',
         borderColor: s.color,
         backgroundColor: s.color,
         borderWidth: s.width === undefined ? 1.5 : s.width,
@@ -144,7 +145,8 @@
         // A legend entry for a kind of stripe or line drawn by the marks plugin.
         out.push(Object.assign({}, common, {data: [], backgroundColor: s.fill || s.color}));
       } else {
-        out.push(Object.assign({}, common, {data: points(s.data), fill: false}));
+        // A line, with its points marked where the spec asks (a value per band).
+        out.push(Object.assign({}, common, {data: points(s.data), fill: false, pointRadius: s.points || 0}));
       }
     }
     return out;

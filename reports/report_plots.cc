@@ -140,6 +140,14 @@ const ReferenceCurve* Curve(const ProcessedSurvey& p, const std::string& id) {
   return nullptr;
 }
 
+// Whether the bin at w was one the fit used: in its residuals where it has them (a bin-width
+// apart at most a rounding), else inside its range of bins.
+bool Fitted(const RoughnessFit& f, double w, double bin_width) {
+  if (f.residuals.empty()) return w >= f.bins_cpm[0] && w <= f.bins_cpm[1];
+  return std::any_of(f.residuals.begin(), f.residuals.end(),
+                     [&](const FitBin& b) { return std::fabs(b.omega_cpm - w) < bin_width / 4; });
+}
+
 Json TrackSpec(const ProcessedSurvey& p, const RoughnessFit& f, const SpectrumArtefact* t,
                std::string& mask_text) {
   Json series = Json::array(), stripes = Json::array();
@@ -169,7 +177,7 @@ Json TrackSpec(const ProcessedSurvey& p, const RoughnessFit& f, const SpectrumAr
         continue;
       }
       if (!(s.density[k] > 0)) continue;
-      (w >= f.bins_cpm[0] && w <= f.bins_cpm[1] ? in : out).push_back(PlotPoint(w, s.density[k]));
+      (Fitted(f, w, s.bin_width) ? in : out).push_back(PlotPoint(w, s.density[k]));
       if (!s.lower.empty() && s.lower[k] > 0) {
         clo.push_back(PlotPoint(w, s.lower[k]));
         chi.push_back(PlotPoint(w, s.upper[k]));
@@ -219,16 +227,10 @@ Json TrackSpec(const ProcessedSurvey& p, const RoughnessFit& f, const SpectrumAr
   series.push_back(
       Line(std::string(f.estimated ? "estimated law" : "fitted law") + ", A = " + SciText(f.a),
            kLawColour, law, 2));
-  if (f.noise_floor && t != nullptr) {
-    const SpectrumColumn* h2 = Column(*t, "response_sq");
-    const SpectrumColumn* g = Column(*t, "resampling_gain");
+  if (f.noise_floor && f.noise_floor->used && !f.residuals.empty()) {
+    // The model fitted to each bin, law and floor together (residuals.csv).
     Json model = Json::array();
-    for (std::size_t k = 0; h2 != nullptr && k < t->spectrum.frequency.size(); ++k) {
-      const double w = t->spectrum.frequency[k];
-      if (t->spectrum.masked[k] || w < f.bins_cpm[0] || w > f.bins_cpm[1]) continue;
-      const double gain = g != nullptr ? g->values[k] : 1.0;
-      model.push_back(PlotPoint(w, f.a * shape(w) + *f.noise_floor / (h2->values[k] * gain)));
-    }
+    for (const FitBin& b : f.residuals) model.push_back(PlotPoint(b.omega_cpm, b.model));
     series.push_back(Line("fitted law + reading-noise floor", "#555555", model, 1.2, {5, 3}));
   }
   std::map<std::string, int> family_count;
@@ -288,11 +290,36 @@ std::string FitTable(const RoughnessFit& f) {
                                " % of bins outside the central 90 % (10 % expected)");
   }
   if (f.noise_floor) {
+    const NoiseFloorTest& nf = *f.noise_floor;
+    const auto fit = [&](double n, double a, const std::array<double, 2>& ci) {
+      return "n = " + Num(n) + ", A = " + SciHtml(a) + " (" + SciHtml(ci[0]) + " to " +
+             SciHtml(ci[1]) + ")";
+    };
     row("Reading-noise floor",
-        SciHtml(*f.noise_floor) + " " + UnitHtml(f.noise_floor_unit) + ", " +
-            Num(100 * f.noise_share_top, 3) + " % of the model at the top bin; likelihood ratio " +
-            Num(f.noise_floor_lr, 3) +
-            (f.noise_floor_lr >= 2.706 ? " (significant at 5 %)" : " (not significant at 5 %)"));
+        std::string(nf.used ? "used" : "tried, not used") + " (" + Esc(nf.rule) +
+            "): likelihood ratio " + Num(nf.likelihood_ratio, 3) +
+            (nf.rule == "auto" ? " against " + Num(nf.threshold, 4) : std::string()) + "; N = " +
+            SciHtml(nf.density) + " " + UnitHtml(nf.unit) + ", " + Num(100 * nf.share_top, 3) +
+            " % of the model at the top bin.<br><span class=\"small\">With the floor " +
+            fit(nf.n_with, nf.a_with, nf.a_ci95_with) + "; without it " +
+            fit(nf.n_without, nf.a_without, nf.a_ci95_without) + ".</span>");
+  }
+  if (f.content_edge) {
+    const ContentEdge& e = *f.content_edge;
+    row("Top of the band",
+        std::string(e.applied ? "stopped at " : "a content edge found at ") + Num(e.top_cpm) +
+            " cycles/m: above it the spectrum falls below the law (A above / A below " +
+            Num(e.tail_ratio, 3) + ", p " + Num(e.p_value, 3) + ")");
+  }
+  if (!f.estimated) {
+    const GoodnessOfFit& g = f.goodness;
+    row("Verdict's tests", "normal-score dispersion " + Num(g.normal_score_dispersion, 3) +
+                               " (1 under the law, p above " + Num(g.dispersion_p_above, 3) +
+                               "); " + Esc(g.shape_test) + " score " + Num(g.shape_score, 3) +
+                               " (p " + Num(g.shape_p_value, 3) + "); largest departure at " +
+                               Num(g.largest_departure_cpm) + " cycles/m (\u00d7" +
+                               Num(g.largest_departure_ratio, 3) + "); verdict p " +
+                               Num(g.verdict_p_value, 3));
   }
   std::string verdict = "<span class=\"verdict-" + std::string(FitQualityName(f.quality)) + "\">" +
                         std::string(FitQualityName(f.quality)) + "</span>";
@@ -522,12 +549,10 @@ void RideSection(const ProcessedSurvey& p, Page& page) {
       Num(bands[0]) + " to " + Num(bands[1]) +
       " Hz must lie under the ISO 2631 fatigue-decreased proficiency boundary of its axis and "
       "daily "
-      "exposure. Filled marks: the governing band's rms at the permissible speed (at the "
-      "conservative "
-      "roughness); hollow marks: the same band at the first failing speed, " +
-      Num(refine) +
-      " mph faster. speeds.json records the governing band only, so the other bands are not "
-      "drawn.</p>\n";
+      "exposure. Lines with dots: each occupant's rms in every band at its permissible speed (at "
+      "the conservative roughness), against the limit of each band (black); the large dot is "
+      "the governing band, the hollow diamond the same band at the first failing speed, " +
+      Num(refine) + " mph faster.</p>\n";
   for (const Json& c : p.speeds["classes"]) {
     const std::string name = c["class"].value("name", "");
     page.html +=
@@ -554,9 +579,20 @@ void RideSection(const ProcessedSurvey& p, Page& page) {
         boundaries.insert({k->value("axis", ""), k->value("exposure", "")});
       int dash = 0;
       for (const auto& [axis, exposure] : boundaries) {
+        // The limit the criterion applied, at each band's nominal centre (speeds.json), or the
+        // boundary's shape where the artefact does not list the bands.
         Json line = Json::array();
-        for (double fr : LogGrid(bands[0], bands[1], 60))
-          line.push_back(PlotPoint(fr, BoundaryLimit(ride, axis, exposure, fr)));
+        for (const Json* k : rides) {
+          if (!line.empty() || k->value("axis", "") != axis || k->value("exposure", "") != exposure)
+            continue;
+          for (const Json& b : (*k)["permissible"].value("bands_at_limit", Json::array())) {
+            line.push_back(PlotPoint(Number(b, "nominal_hz"), Number(b, "limit_mps2")));
+          }
+        }
+        if (line.empty()) {
+          for (double fr : LogGrid(bands[0], bands[1], 60))
+            line.push_back(PlotPoint(fr, BoundaryLimit(ride, axis, exposure, fr)));
+        }
         series.push_back(Line("limit " + axis + ", " + exposure, "#000000", line, 1.8,
                               dash++ == 0 ? std::vector<int>{} : std::vector<int>{6, 3}));
       }
@@ -565,18 +601,26 @@ void RideSection(const ProcessedSurvey& p, Page& page) {
         const Json& lim = (*k)["permissible"];
         const std::string colour = Colour(i++);
         const Json& at = lim["at_limit"];
+        Json rms = Json::array();
+        for (const Json& b : lim.value("bands_at_limit", Json::array())) {
+          rms.push_back(PlotPoint(Number(b, "nominal_hz"), Number(b, "rms_mps2")));
+        }
+        if (!rms.empty()) {
+          Json line = Line(k->value("name", "") + " at " + SpeedOf(lim), colour, rms, 1.4);
+          line["points"] = 2.5;
+          series.push_back(std::move(line));
+        }
         if (std::isfinite(Number(at, "band_hz")) && !lim.value("below_min_speed", false)) {
           series.push_back(
-              Points(k->value("name", "") + " at " + SpeedOf(lim), colour,
+              Points(rms.empty() ? k->value("name", "") + " at " + SpeedOf(lim) : "", colour,
                      Json::array({PlotPoint(Number(at, "band_hz"), Number(at, "rms_mps2"))}),
                      "circle", false, 4.5));
         }
         const Json& ff = lim["at_first_failure"];
         if (std::isfinite(Number(ff, "band_hz"))) {
-          series.push_back(
-              Points(k->value("name", "") + ", first failure", colour,
-                     Json::array({PlotPoint(Number(ff, "band_hz"), Number(ff, "rms_mps2"))}),
-                     "rectRot", true, 5));
+          series.push_back(Points(
+              "", colour, Json::array({PlotPoint(Number(ff, "band_hz"), Number(ff, "rms_mps2"))}),
+              "rectRot", true, 5));
         }
       }
       page.Figure("<b>Ride of the occupants of " + Esc(name) + " against the ISO 2631 boundary</b>",

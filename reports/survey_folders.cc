@@ -83,57 +83,86 @@ enum class Kind { kObject, kArray, kString, kNumber, kBool, kAny };
 
 // The members the report reads of an object of speeds.json, each of the kind given (or null
 // where `nullable`); InputError naming the field's path otherwise.
-void Need(const Json& j, const std::string& path, std::initializer_list<std::pair<const char*, Kind>> members,
-          bool nullable = false) {
+void Need(const Json& j, const std::string& path,
+          std::initializer_list<std::pair<const char*, Kind>> members, bool nullable = false) {
   for (const auto& [key, kind] : members) {
     const Json& m = Member(j, key, path);
-    const bool ok = kind == Kind::kAny || (nullable && m.is_null()) ||
-                    (kind == Kind::kObject && m.is_object()) || (kind == Kind::kArray && m.is_array()) ||
-                    (kind == Kind::kString && m.is_string()) || (kind == Kind::kNumber && m.is_number()) ||
-                    (kind == Kind::kBool && m.is_boolean());
+    const bool ok =
+        kind == Kind::kAny || (nullable && m.is_null()) ||
+        (kind == Kind::kObject && m.is_object()) || (kind == Kind::kArray && m.is_array()) ||
+        (kind == Kind::kString && m.is_string()) || (kind == Kind::kNumber && m.is_number()) ||
+        (kind == Kind::kBool && m.is_boolean());
     if (!ok) throw InputError({.file = kSpeedsFile, .field = path + key}, "has the wrong type");
   }
 }
 
 void NeedLimit(const Json& l, const std::string& path) {
-  Need(l, path, {{"below_min_speed", Kind::kBool}, {"at_max_speed", Kind::kBool},
-                 {"faster_passing_windows_mph", Kind::kArray}, {"at_limit", Kind::kObject}});
+  Need(l, path,
+       {{"below_min_speed", Kind::kBool},
+        {"at_max_speed", Kind::kBool},
+        {"faster_passing_windows_mph", Kind::kArray},
+        {"at_limit", Kind::kObject}});
   Need(l, path, {{"speed", Kind::kObject}, {"at_first_failure", Kind::kObject}}, true);
 }
 
 // The layout of speeds.json (docs/formats.md) as far as the report reads it, so that a
 // truncated or hand-edited file is bad input with its field named, never a crash.
 void CheckSpeedsLayout(const Json& s) {
-  Need(s, "", {{"inputs", Kind::kArray}, {"search", Kind::kObject}, {"criteria", Kind::kObject},
-               {"classes", Kind::kArray}, {"warnings", Kind::kArray}, {"provenance", Kind::kObject}});
+  Need(s, "",
+       {{"inputs", Kind::kArray},
+        {"search", Kind::kObject},
+        {"criteria", Kind::kObject},
+        {"classes", Kind::kArray},
+        {"warnings", Kind::kArray},
+        {"provenance", Kind::kObject}});
   const Json& ride = Member(s["criteria"], "ride", "criteria.");
-  Need(ride, "criteria.ride.", {{"exposures", Kind::kArray}, {"z", Kind::kObject}, {"xy", Kind::kObject}});
+  Need(ride, "criteria.ride.",
+       {{"exposures", Kind::kArray}, {"z", Kind::kObject}, {"xy", Kind::kObject}});
   for (const char* axis : {"z", "xy"}) {
     const std::string at = std::string("criteria.ride.") + axis + ".";
     Need(ride[axis], at, {{"reference_mps2", Kind::kArray}, {"shape", Kind::kArray}});
     if (ride[axis]["reference_mps2"].size() != ride["exposures"].size()) {
-      throw InputError({.file = kSpeedsFile, .field = at + "reference_mps2"}, "expected one level per exposure");
+      throw InputError({.file = kSpeedsFile, .field = at + "reference_mps2"},
+                       "expected one level per exposure");
     }
   }
-  Need(s["criteria"], "criteria.", {{"wheel_climb", Kind::kObject}, {"wheel_lift", Kind::kObject},
-                                    {"kinematic", Kind::kObject}});
+  Need(s["criteria"], "criteria.",
+       {{"wheel_climb", Kind::kObject},
+        {"wheel_lift", Kind::kObject},
+        {"kinematic", Kind::kObject}});
   for (std::size_t i = 0; i < s["inputs"].size(); ++i) {
     Need(s["inputs"][i], "inputs[" + std::to_string(i) + "].",
-         {{"quantity", Kind::kString}, {"A", Kind::kNumber}, {"n", Kind::kNumber}, {"conservative_inputs", Kind::kArray}});
+         {{"quantity", Kind::kString},
+          {"A", Kind::kNumber},
+          {"n", Kind::kNumber},
+          {"conservative_inputs", Kind::kArray}});
   }
   for (std::size_t i = 0; i < s["classes"].size(); ++i) {
     const Json& c = s["classes"][i];
     const std::string at = "classes[" + std::to_string(i) + "].";
-    Need(c, at, {{"class", Kind::kObject}, {"flags", Kind::kArray}, {"kinematic", Kind::kArray},
-                 {"checks", Kind::kArray}, {"at_max_speed", Kind::kBool}});
-    Need(c, at, {{"permissible", Kind::kObject}, {"at_fitted_A", Kind::kObject}, {"gap", Kind::kString},
-                 {"governing", Kind::kString}}, true);
+    Need(c, at,
+         {{"class", Kind::kObject},
+          {"flags", Kind::kArray},
+          {"kinematic", Kind::kArray},
+          {"checks", Kind::kArray},
+          {"at_max_speed", Kind::kBool}});
+    Need(c, at,
+         {{"permissible", Kind::kObject},
+          {"at_fitted_A", Kind::kObject},
+          {"gap", Kind::kString},
+          {"governing", Kind::kString}},
+         true);
     Need(c["class"], at + "class.", {{"name", Kind::kString}});
     for (std::size_t k = 0; k < c["checks"].size(); ++k) {
       const Json& check = c["checks"][k];
       const std::string ck = at + "checks[" + std::to_string(k) + "].";
-      Need(check, ck, {{"name", Kind::kString}, {"criterion", Kind::kString}, {"input", Kind::kString},
-                       {"permissible", Kind::kObject}, {"at_fitted_A", Kind::kObject}, {"flags", Kind::kArray}});
+      Need(check, ck,
+           {{"name", Kind::kString},
+            {"criterion", Kind::kString},
+            {"input", Kind::kString},
+            {"permissible", Kind::kObject},
+            {"at_fitted_A", Kind::kObject},
+            {"flags", Kind::kArray}});
       NeedLimit(check["permissible"], ck + "permissible.");
       NeedLimit(check["at_fitted_A"], ck + "at_fitted_A.");
       if (check.contains("A_max")) Need(check["A_max"], ck + "A_max.", {{"rows", Kind::kArray}});
@@ -164,7 +193,7 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
   p.stage.speeds = OpenStage(in.speeds, "speeds", &p.survey);
 
   for (const std::string& item : p.stage.ingest.index.items) {
-    p.channels.push_back(ReadChannelArtefact(in.ingest / item));
+    p.channels.push_back(ReadChannelItem(in.ingest, p.stage.ingest.index, item));
     p.channel_items.push_back(item);
     Hash(p.stage.ingest, item);
     Hash(p.stage.ingest, fs::path(item).replace_extension(".csv").string());
@@ -172,7 +201,7 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
   const auto spectra = [](StageFolder& f, std::vector<SpectrumArtefact>& out,
                           std::vector<std::string>& items) {
     for (const std::string& item : f.index.items) {
-      out.push_back(ReadSpectrumArtefact(f.dir / item));
+      out.push_back(ReadSpectrumItem(f.dir, f.index, item));
       items.push_back(item);
       Hash(f, item);
       const std::string csv = item.substr(0, item.size() - std::string(".json").size()) + ".csv";
@@ -186,8 +215,12 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
     throw InputError({.file = (in.fit / "index.json").string(), .field = "items"},
                      "expected one fits.json");
   }
-  p.fits = ReadFitsArtefact(in.fit / p.stage.fit.index.items.front());
-  Hash(p.stage.fit, p.stage.fit.index.items.front());
+  const std::string fits_item = p.stage.fit.index.items.front();
+  const fs::path fits = FileInFolder(in.fit, fits_item, (in.fit / "index.json").string(), "items");
+  p.fits = ReadFitsArtefact(fits);
+  CheckSameWrite(p.stage.fit.index, p.fits.write_id, fits.string());
+  Hash(p.stage.fit, fits_item);
+  Hash(p.stage.fit, kResidualsFileName);
 
   const fs::path speeds_json = in.speeds / "speeds.json";
   p.speeds = ReadJsonFile(speeds_json);
@@ -202,6 +235,9 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
   if (p.speeds.value("format_version", 0) != 1) {
     throw InputError({.file = speeds_json.string(), .field = "format_version"}, "expected 1");
   }
+  const Json& write_id = Member(p.speeds, "write_id", "");
+  CheckSameWrite(p.stage.speeds.index, write_id.is_string() ? write_id.get<std::string>() : "",
+                 speeds_json.string());
   if (Member(p.speeds, "survey", "").is_null()) {
     throw InputError({.file = speeds_json.string(), .field = "survey"},
                      "is null (a design study): the report is of a surveyed road");

@@ -37,10 +37,20 @@ Json MarginJson(const Margin& m, CriterionKind k) {
   return j;
 }
 
-Json LimitJson(const SpeedLimit& s, CriterionKind k) {
+Json LimitJson(const SpeedLimit& s, const Check& c, const std::vector<BandInfo>& bands) {
+  const CriterionKind k = c.kind;
   Json j{{"below_min_speed", s.below_min}, {"at_max_speed", s.at_max}};
   j["speed"] = s.below_min ? Json(nullptr) : SpeedJson(s.speed_mph);
   j["at_limit"] = MarginJson(s.at_limit, k);
+  // The output's rms in every band at the permissible speed (at walking pace if it fails there).
+  Json b = Json::array();
+  for (std::size_t i = 0; i < s.band_rms_at_limit.size() && i < bands.size(); ++i) {
+    Json x{{"nominal_hz", bands[i].nominal_hz}, {"rms_mps2", s.band_rms_at_limit[i]}};
+    if (k == CriterionKind::kRide) x["limit_mps2"] = c.band_limit_mps2[i];
+    b.push_back(std::move(x));
+  }
+  j["bands_at_limit"] = b;
+  j["total_rms_at_limit_mps2"] = s.total_rms_at_limit;
   j["at_first_failure"] = s.at_failure ? MarginJson(*s.at_failure, k) : Json(nullptr);
   Json w = Json::array();
   for (const auto& p : s.passing_windows_mph) w.push_back({p[0], p[1]});
@@ -160,8 +170,8 @@ std::string SpeedsJson(const SpeedsArtefact& a) {
         jc["wheel_load_n"] = k.check.wheel_load_n;
       }
       jc["input"] = k.input;
-      jc["permissible"] = LimitJson(k.conservative, k.check.kind);
-      jc["at_fitted_A"] = LimitJson(k.at_fitted, k.check.kind);
+      jc["permissible"] = LimitJson(k.conservative, k.check, k.bands);
+      jc["at_fitted_A"] = LimitJson(k.at_fitted, k.check, k.bands);
       jc["flags"] = RowFlags(c, k);
       if (!k.amax.empty()) {
         Json rows = Json::array();
@@ -190,6 +200,7 @@ std::string SpeedsJson(const SpeedsArtefact& a) {
   }
   Json j{{"artefact", kSpeedsArtefact},
          {"format_version", kSpeedsFormatVersion},
+         {"write_id", a.write_id},
          {"conventions",
           {{"speed", "mph and km/h (1 mph = 0.44704 m/s)"},
            {"roughness", "S(Omega) = A / Omega^n, Omega in cycles/m, one-sided; A in m^2 (cycles/m)^(n-1)"},
@@ -312,16 +323,18 @@ std::string SpeedsMarkdown(const SpeedsArtefact& a) {
       for (const CheckResult& k : c.checks) {
         for (const auto& w : k.conservative.passing_windows_mph) {
           out << "\n" << k.check.name << ": passes again from " << Fixed(w[0], 2) << " to " << Fixed(w[1], 2)
-              << " mph, above a failing speed; not offered as a limit.";
+              << " mph, above a failing speed; not offered as a limit.\n";
         }
       }
-      out << "\n";
     }
-    for (const KinematicResult& k : c.kinematic) out << "\n- " << k.Summary();
-    if (!c.kinematic.empty() || !KinematicChecked(c)) out << "\n";
-    if (!KinematicChecked(c)) out << "\n- kinematic limits not checked: no track record was given.\n";
-    for (const std::string& n : c.vehicle_class.notes) out << "\n- " << n;
-    if (!c.vehicle_class.notes.empty()) out << "\n";
+    if (!c.gap.empty()) out << "\nNo speed: " << c.gap << ".\n";
+    out << "\nKinematic limits:\n\n";
+    for (const KinematicResult& k : c.kinematic) out << "- " << k.Summary() << "\n";
+    if (!KinematicChecked(c)) out << "- not checked: no survey record was given\n";
+    if (!c.vehicle_class.notes.empty()) {
+      out << "\nNotes:\n\n";
+      for (const std::string& n : c.vehicle_class.notes) out << "- " << n << "\n";
+    }
   }
   out << "\n## Criteria\n\n- ride: " << a.criteria["ride"]["name"].get<std::string>() << " ("
       << a.criteria["ride"]["file"].get<std::string>() << "; " << a.criteria["ride"]["caveat"].get<std::string>()

@@ -208,8 +208,9 @@ TEST_F(ReportInBrowser, PrintsOnA4WithTheSpeedTableOnTheFirstPageAndASignOff) {
   const test::CommandRun first = Shell("pdftotext -layout -f 1 -l 1 " + Quote(pdf.string()) + " -");
   ASSERT_EQ(first.code, 0) << first.out;
   EXPECT_THAT(first.out, HasSubstr("3 Permissible speeds"));
-  for (const Json& c : ReadJsonFile(test::ProcessedSurveys() / "html-road" / "5-speeds" /
-                                    "speeds.json")["classes"]) {
+  const Json speeds =
+      ReadJsonFile(test::ProcessedSurveys() / "html-road" / "5-speeds" / "speeds.json");
+  for (const Json& c : speeds["classes"]) {
     EXPECT_THAT(first.out, HasSubstr(c["class"]["name"].get<std::string>()));
     EXPECT_THAT(first.out, HasSubstr(Fixed(c["permissible"]["mph"].get<double>(), 2) + " mph"));
   }

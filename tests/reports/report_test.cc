@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "reports/html.h"
 #include "reports/html_report.h"
+#include "reports/report_page.h"
 #include "tests/reports/processed_surveys.h"
 
 namespace trackride::reports {
@@ -127,8 +128,8 @@ TEST(ReportPage, EveryClassHasItsSpeedWhatGovernsItAndItsFlags) {
       EXPECT_THAT(row, HasSubstr(">" + f.get<std::string>() + "</span>")) << name;
   }
   // The survey's provenance: the files ingest read, with their hashes.
-  for (const Json& i : ReadJsonFile(ProcessedSurveys() / "html-road" / "1-ingest" /
-                                    "index.json")["provenance"]["inputs"]) {
+  const Json index = ReadJsonFile(ProcessedSurveys() / "html-road" / "1-ingest" / "index.json");
+  for (const Json& i : index["provenance"]["inputs"]) {
     EXPECT_THAT(page, HasSubstr(i["sha256"].get<std::string>()));
   }
 }
@@ -159,6 +160,43 @@ TEST(ReportPage, DrawsEveryChannelsSpectraWithMaskedBinsTheLawItsBandAndTheRefer
   EXPECT_THAT(page, HasSubstr("US FRA class 1 track, vertical profile"));
 }
 
+TEST(ReportPage, RideIsEveryBandsRmsAtThePermissibleSpeedAgainstThatBandsLimit) {
+  const std::string page = Page("html-road");
+  const Json charts = PlotData(page)["charts"];
+  int drawn = 0;
+  const Json speeds = Speeds("html-road");
+  for (const Json& c : speeds["classes"]) {
+    for (const Json& k : c["checks"]) {
+      if (k["criterion"] != "ride") continue;
+      const Json& bands = k["permissible"]["bands_at_limit"];
+      ASSERT_GE(bands.size(), 10u);
+      const std::string label = k["name"].get<std::string>() + " at " +
+                                Fixed(k["permissible"]["speed"]["mph"].get<double>(), 2) + " mph";
+      for (const auto& [id, chart] : charts.items()) {
+        for (const Json& s : chart["series"]) {
+          if (s["label"] != label) continue;
+          ++drawn;
+          ASSERT_EQ(s["data"].size(), bands.size());
+          for (std::size_t i = 0; i < bands.size(); ++i) {
+            EXPECT_EQ(s["data"][i][0].get<double>(),
+                      PlotValue(bands[i]["nominal_hz"].get<double>()));
+            EXPECT_EQ(s["data"][i][1].get<double>(), PlotValue(bands[i]["rms_mps2"].get<double>()));
+          }
+        }
+        const std::string limit =
+            "limit " + k["axis"].get<std::string>() + ", " + k["exposure"].get<std::string>();
+        for (const Json& s : chart["series"]) {
+          if (s["label"] == limit && chart["series"].dump().find(label) != std::string::npos) {
+            EXPECT_EQ(s["data"][0][1].get<double>(),
+                      PlotValue(bands[0]["limit_mps2"].get<double>()));
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(drawn, 3);  // the car's two passengers, the locomotive's driver
+}
+
 TEST(ReportPage, AClassOverItsTwistLimitHasNoSpeedAndTheReportSaysWhere) {
   const std::string page = Page("twisted");
   const Json car = Speeds("twisted")["classes"][0];
@@ -181,11 +219,14 @@ TEST(ReportPage, AClassOverItsTwistLimitHasNoSpeedAndTheReportSaysWhere) {
 
 TEST(ReportPage, AStageMadeFromOtherFilesThanThoseBesideItStopsTheSignOff) {
   SpoiltCopy copy("html-road");
-  const fs::path csv = copy.dir() / "3-invert" / "gradient.psd.csv";
-  test::Spit(csv, Slurp(csv) + "\n");
+  // invert run again with another option, and the stages after it not.
+  const std::string d = copy.dir().string();
+  const test::CommandRun r =
+      test::Trackride("invert " + d + "/2-psd --out " + d + "/3-invert --water-level 0.2");
+  ASSERT_EQ(r.code, 0) << r.out;
   const std::string page = HtmlReport(ProcessLayout(copy.dir()));
   EXPECT_THAT(page, HasSubstr("do not belong together"));
-  EXPECT_THAT(page, HasSubstr("the fit stage was made from another invert/gradient.psd.csv"));
+  EXPECT_THAT(page, HasSubstr("the fit stage was made from another invert/gradient.psd.json"));
   EXPECT_THAT(page, HasSubstr("Not to be signed"));
   EXPECT_THAT(Page("html-road"), Not(HasSubstr("Not to be signed")));
 }
@@ -238,6 +279,12 @@ TEST(ReportCommand, WritesDirReportHtmlAndExits2NamingAMissingFolder) {
                                                (copy.dir() / "x" / "r.html").string());
   ASSERT_EQ(out.code, 0) << out.out;
   EXPECT_TRUE(fs::exists(copy.dir() / "x" / "r.html"));
+
+  const test::CommandRun inside = test::Trackride("report " + copy.dir().string() + " --out " +
+                                                  (copy.dir() / "5-speeds" / "r.html").string());
+  EXPECT_EQ(inside.code, 2) << inside.out;
+  EXPECT_THAT(inside.out, HasSubstr("--out"));
+  EXPECT_FALSE(fs::exists(copy.dir() / "5-speeds" / "r.html"));
 
   fs::remove_all(copy.dir() / "3-invert");
   const test::CommandRun bad = test::Trackride("report " + copy.dir().string());
