@@ -381,7 +381,10 @@ void SpeedSection(const ProcessedSurvey& p, Page& page) {
     page.html += std::string("<tr") + (none ? " class=\"no-speed\"" : "") + "><td><b>" +
                  Esc(info.value("name", "")) + "</b></td><td class=\"speed\">" + speed +
                  "</td><td class=\"num\">" + fitted + "</td><td class=\"governed\">" + governed +
-                 "</td><td>" + FlagBadges(c["flags"]) + "</td></tr>\n";
+                 "</td><td>" +
+                 (c["flags"].empty() ? std::string("<span class=\"small\">none</span>")
+                                     : FlagBadges(c["flags"])) +
+                 "</td></tr>\n";
     for (const Json& f : c["flags"]) seen_flags.insert(Text(f));
     for (const Json& k : c["checks"]) {
       for (const Json& f : k["flags"]) seen_flags.insert(Text(f));

@@ -327,8 +327,21 @@ std::string FitTable(const RoughnessFit& f) {
   if (f.quality != FitQuality::kGood && f.quality_reasons.empty())
     verdict += " (the fit states no reason)";
   row("Verdict", verdict);
-  row("Plausibility", f.plausible ? std::string("within the reference tracks")
-                                  : FlagBadge("IMPLAUSIBLE") + " " + Esc(f.plausibility_note));
+  std::string plausibility = f.plausible
+                                 ? std::string("plausible")
+                                 : FlagBadge("IMPLAUSIBLE") + " " + Esc(f.plausibility_note);
+  if (f.plausibility_factor > 0 && !f.reference_band_ratios.empty()) {
+    const auto [lo, hi] =
+        std::minmax_element(f.reference_band_ratios.begin(), f.reference_band_ratios.end(),
+                            [](const auto& a, const auto& b) { return a.second < b.second; });
+    plausibility += ": the fitted spectrum is " + SciHtml(lo->second) + " to " +
+                    SciHtml(hi->second) +
+                    " \u00d7 the reference tracks over its bins (implausible beyond \u00d7" +
+                    Num(f.plausibility_factor) + " of all of them)";
+  } else if (f.plausibility_factor == 0) {
+    plausibility += " (not assessed: no reference track of this quantity)";
+  }
+  row("Plausibility", plausibility);
   if (!f.notes.empty()) {
     std::string notes;
     for (const std::string& n : f.notes) notes += "<li>" + Esc(n) + "</li>";
