@@ -17,6 +17,14 @@ namespace {
 
 constexpr char kComplete[] = "complete";
 
+void Run(const std::string& args) {
+  const CommandRun r = Trackride(args);
+  if (r.code != 0)
+    throw std::runtime_error("trackride " + args + " exited " + std::to_string(r.code) + ":\n" +
+                             r.out);
+}
+
+// The survey through the single commands, one folder each.
 void Process(const fs::path& survey, const fs::path& dir) {
   const std::string d = dir.string();
   for (const std::string& step :
@@ -25,10 +33,7 @@ void Process(const fs::path& survey, const fs::path& dir) {
         "invert " + d + "/2-psd --out " + d + "/3-invert",
         "fit " + d + "/3-invert --out " + d + "/4-fit",
         "speeds " + d + "/4-fit --ingest " + d + "/1-ingest --out " + d + "/5-speeds"}) {
-    const CommandRun r = Trackride(step);
-    if (r.code != 0)
-      throw std::runtime_error("trackride " + step + " exited " + std::to_string(r.code) + ":\n" +
-                               r.out);
+    Run(step);
   }
 }
 
@@ -53,7 +58,7 @@ void HtmlRoad(const fs::path& root) {
       at, road.size(),
       "road = " + TomlString(kRoad) + "\nvehicles = [\"two_axle_car\", \"two_axle_locomotive\"]");
   Spit(survey / "survey.toml", toml);
-  Process(survey, root / "html-road");
+  Run("process " + survey.string() + " --out " + (root / "html-road").string() + " --quiet");
 }
 
 // A seeded random walk of cross-level and profile (mm), and a 40 mm ramp of cross-level over

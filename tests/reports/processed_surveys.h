@@ -1,9 +1,10 @@
-// Processed surveys for the report's tests, made by the trackride command line as a user makes
-// them (ingest, psd, invert, fit, speeds into DIR/1-ingest ... DIR/5-speeds):
-//   html-road  the Ellington main arterial sample, its road named with markup in it (kRoad),
-//              two vehicle classes;
-//   twisted    direct cross-level and profile records of 300 m with a 40 mm twist ramp at
-//              220 m, over the two-axle car's twist limit.
+// Processed surveys for the report's tests (DIR/1-ingest ... DIR/5-speeds), made by the
+// trackride command line as a user makes them:
+//   html-road  by trackride process: the Ellington main arterial sample, its road named with
+//              markup in it (kRoad), two vehicle classes;
+//   twisted    by the single commands (ingest, psd, invert, fit, speeds): direct cross-level and
+//              profile records of 300 m with a 40 mm twist ramp at 220 m, over the two-axle
+//              car's twist limit.
 // CTest makes them once, fresh, before the tests (the fixture reports_processed_surveys runs
 // make_processed_surveys); a test binary run by hand makes them if they are not there.
 #pragma once
