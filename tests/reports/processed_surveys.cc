@@ -1,10 +1,10 @@
 #include "tests/reports/processed_surveys.h"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
-#include <array>
-#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -101,23 +101,16 @@ void Twisted(const fs::path& root) {
 }  // namespace
 
 CommandRun Shell(const std::string& command) {
+  static int calls = 0;
+  const fs::path out =
+      fs::temp_directory_path() /
+      ("trackride_report_shell_" + std::to_string(::getpid()) + "_" + std::to_string(calls++));
+  const int status = std::system((command + " >'" + out.string() + "' 2>&1").c_str());
   CommandRun r;
-  FILE* p = popen((command + " 2>&1").c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p) != nullptr) r.out += buf.data();
-  const int status = pclose(p);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = Slurp(out);
+  fs::remove(out);
   return r;
-}
-
-CommandRun Trackride(const std::string& args) {
-  return Shell(std::string(TRACKRIDE_BINARY) + " " + args);
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 void Spit(const fs::path& p, const std::string& text) {

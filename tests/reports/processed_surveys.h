@@ -12,6 +12,8 @@
 #include <filesystem>
 #include <string>
 
+#include "tests/common/trackride_run.h"
+
 namespace trackride::test {
 
 inline constexpr char kRoad[] =
@@ -24,16 +26,12 @@ void MakeProcessedSurveys(const std::filesystem::path& root);
 // The folder of the processed surveys: TRACKRIDE_REPORTS_FIXTURE, made if it is incomplete.
 std::filesystem::path ProcessedSurveys();
 
-// Runs `trackride ARGS` (2>&1): exit code and output.
-struct CommandRun {
-  int code = -1;
-  std::string out;
-};
-CommandRun Trackride(const std::string& args);
+using testing::CommandRun;  // tests/common/trackride_run.h: Trackride(args), Slurp(path)
+using testing::Slurp;
+using testing::Trackride;
 // Runs a shell command line (2>&1): exit code and output.
 CommandRun Shell(const std::string& command);
 
-std::string Slurp(const std::filesystem::path& p);
 void Spit(const std::filesystem::path& p, const std::string& text);
 
 }  // namespace trackride::test
