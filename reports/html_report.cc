@@ -109,6 +109,13 @@ double Number(const Json& j, const char* key) {
   return it != j.end() && it->is_number() ? it->get<double>() : NAN;
 }
 
+std::string UnstableText(const Json& margin) {
+  if (!margin.is_object() || !margin.contains("unstable") || !margin["unstable"].is_object())
+    return "";
+  return "unstable: a mode at " + Num(Number(margin["unstable"], "growing_mode_hz")) +
+         " Hz grows (hunting, thesis §5.4), no steady response";
+}
+
 std::string MarginText(double margin) {
   if (!(margin > 0) || !std::isfinite(margin)) return "n/a";
   // Four significant digits, rounded down: a failing margin never reads as 1.
@@ -476,6 +483,7 @@ void SpeedSection(const ProcessedSurvey& p, Page& page) {
                                                   ? "band " + Num(Number(at, "band_hz")) + " Hz"
                                                   : "")
                                            : "dominant " + Num(Number(at, "dominant_hz")) + " Hz";
+        if (!UnstableText(at).empty()) where = UnstableText(at);
         const auto cell = [](const Json& l) {
           if (l.value("below_min_speed", false)) return std::string("none");
           return (l.value("at_max_speed", false) ? "\u2265 " : "") +

@@ -49,6 +49,9 @@ double AsNumber(const Json& v);
 // j[key] as a double; NaN if it is absent or not a number (json's value() with a NAN default
 // would read a float).
 double Number(const Json& j, const char* key);
+// For a margin of speeds.json where the model is unstable (a growing mode: hunting), what that
+// means, with the mode's frequency; "" for a stable one.
+std::string UnstableText(const Json& margin);
 // A margin (limit / value) with the decimals that show how near 1 it is: "1.001", "42.2".
 std::string MarginText(double margin);
 // A value rounded to 6 significant digits, for plot data (the page stays small; a plot

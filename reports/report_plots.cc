@@ -664,9 +664,10 @@ void RideSection(const ProcessedSurvey& p, Page& page) {
             " m/s\u00b2</td><td class=\"num\">" + num(at, "limit_mps2", 4) +
             " m/s\u00b2</td><td class=\"num\">" + MarginText(Number(at, "margin")) +
             "</td><td class=\"num\">" +
-            (ff.is_object() ? num(ff, "rms_mps2", 5) + " / " + num(ff, "limit_mps2", 5) +
-                                  " m/s\u00b2 (margin " + MarginText(Number(ff, "margin")) + ")"
-                            : std::string("none up to the scan's end")) +
+            (!UnstableText(ff).empty() ? Esc(UnstableText(ff))
+             : ff.is_object()          ? num(ff, "rms_mps2", 5) + " / " + num(ff, "limit_mps2", 5) +
+                                    " m/s\u00b2 (margin " + MarginText(Number(ff, "margin")) + ")"
+                              : std::string("none up to the scan's end")) +
             "</td></tr>";
       }
       page.html += "</table>\n";
@@ -677,19 +678,25 @@ void RideSection(const ProcessedSurvey& p, Page& page) {
           "class=\"num\">Permissible</th>"
           "<th class=\"num\">Dominant frequency</th><th class=\"num\">Value</th><th "
           "class=\"num\">Limit</th>"
-          "<th class=\"num\">Margin</th></tr>";
+          "<th class=\"num\">Margin</th><th>At the first failure</th></tr>";
       for (const Json* k : wheels) {
         const Json& lim = (*k)["permissible"];
         const Json& at = lim["at_limit"];
+        const Json& ff = lim["at_first_failure"];
         const bool climb = k->value("criterion", "") == "wheel_climb";
         const char* key = climb ? "q_over_p" : "delta_p_over_p";
+        const std::string failure =
+            !UnstableText(ff).empty() ? Esc(UnstableText(ff))
+            : ff.is_object() ? Num(Number(ff, key), 4) + " against " + Num(Number(ff, "limit"), 4) +
+                                   " (margin " + MarginText(Number(ff, "margin")) + ")"
+                             : std::string("none up to the scan's end");
         page.html += "<tr><td>" + Esc(k->value("name", "")) + "</td><td>" +
                      (climb ? "wheel climb Q/P" : "wheel lift \u0394P/P") +
                      "</td><td class=\"num\">" + SpeedOf(lim) + "</td><td class=\"num\">" +
                      Num(Number(at, "dominant_hz"), 3) + " Hz</td><td class=\"num\">" +
                      Num(Number(at, key), 4) + "</td><td class=\"num\">" +
                      Num(Number(at, "limit"), 4) + "</td><td class=\"num\">" +
-                     MarginText(Number(at, "margin")) + "</td></tr>";
+                     MarginText(Number(at, "margin")) + "</td><td>" + failure + "</td></tr>";
       }
       page.html += "</table>\n";
     }

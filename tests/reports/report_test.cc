@@ -270,6 +270,20 @@ TEST(ReportPage, AHandEditedSpeedsArtefactIsBadInputNamingTheField) {
   EXPECT_EQ(field_of(j), "classes[0].flags");
 }
 
+// speeds.json's form for a model with a growing mode at the first failing speed (hunting).
+TEST(ReportPage, AModelThatHuntsAtTheFirstFailureIsSaidToWhereItsNumbersWouldBe) {
+  SpoiltCopy copy("html-road");
+  const fs::path file = copy.dir() / "5-speeds" / "speeds.json";
+  Json j = ReadJsonFile(file);
+  Json& check = j["classes"][0]["checks"][0];
+  check["permissible"]["at_first_failure"] = {
+      {"margin", nullptr},
+      {"unstable", {{"growing_mode_hz", 2.25}, {"meaning", "a mode of the model grows"}}}};
+  test::Spit(file, j.dump(1));
+  const std::string page = HtmlReport(ProcessLayout(copy.dir()));
+  EXPECT_THAT(page, HasSubstr("unstable: a mode at 2.25 Hz grows (hunting"));
+}
+
 TEST(ReportCommand, WritesDirReportHtmlAndExits2NamingAMissingFolder) {
   SpoiltCopy copy("twisted");
   const test::CommandRun ok = test::Trackride("report " + copy.dir().string());
