@@ -22,6 +22,7 @@ add_subdirectory(vehicle_response)
 add_subdirectory(speeds)
 add_subdirectory(folders)
 add_subdirectory(process)
+add_subdirectory(reports)
 
 # The installed tree, moved, runs the main job; the .deb declares its dependencies.
 add_test(NAME Install.MovedTreeRunsTheMainJobAndThePackageDeclaresItsDependencies
