@@ -19,7 +19,8 @@ int RunProcess(const std::vector<std::string>& args) {
                    "Runs one survey run through every stage in one process: ingest, psd, invert, fit and\n"
                    "speeds (with the kinematic limits on the ingested record). Writes DIR/1-ingest ...\n"
                    "DIR/5-speeds (the same files as the single commands), the speed table at the top\n"
-                   "(DIR/speeds.csv, speeds.json, speeds.md) and DIR/process.json; all or nothing: a\n"
+                   "(DIR/speeds.csv, speeds.json, speeds.md), the report DIR/report.html and\n"
+                   "DIR/process.json; all or nothing: a\n"
                    "failure leaves DIR as it was. Every stage's options are available with the stage's\n"
                    "name before them: --psd.segment-m 50, --fit.n free, --speeds.class two_axle_car\n"
                    "(the single commands' --help describe them). Progress on stderr.");
@@ -79,8 +80,8 @@ int RunProcess(const std::vector<std::string>& args) {
     for (const RoughnessFit& f : r.fits.fits) std::cout << f.BriefReport() << '\n';
     std::cout << speeds::SpeedsText(r.speeds);
     for (const std::string& w : r.warnings) std::cout << "warning: " << w << '\n';
-    std::cout << "wrote " << (out_dir / "speeds.md").string() << " (the speed table) and the stages' folders in "
-              << out_dir.string() << "/\n";
+    std::cout << "wrote " << (out_dir / "speeds.md").string() << " (the speed table), " << (out_dir / "report.html").string()
+              << " (the report) and the stages' folders in " << out_dir.string() << "/\n";
     return 0;
   });
 }

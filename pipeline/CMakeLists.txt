@@ -3,5 +3,6 @@
 add_library(trackride_pipeline vehicle_model.cc speeds_stage.cc stages.cc process.cc validation.cc)
 target_link_libraries(trackride_pipeline PUBLIC trackride_core trackride_ingest trackride_spectral trackride_inversion
                                                 trackride_fit trackride_speeds trackride_vehicle_response
+                                                trackride_reports
                                          PRIVATE Threads::Threads)
 trackride_target_defaults(trackride_pipeline)

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "reports/html_report.h"
 
 namespace trackride::pipeline {
 namespace {
@@ -82,6 +83,13 @@ ProcessResult ProcessSurvey(const fs::path& survey, const ProcessOptions& o, Fol
   // The speed table at the top, the same bytes as the speeds stage's.
   for (const char* name : {speeds::kSpeedsCsvName, speeds::kSpeedsJsonName, speeds::kSpeedsMarkdownName}) {
     WriteFile(dir / name, Slurp(folder(4) / name));
+  }
+  {
+    // The page an engineer signs, from the stage folders just written (reports/).
+    const auto t0 = std::chrono::steady_clock::now();
+    if (progress) progress("report", -1);
+    WriteFile(dir / kReportFileName, reports::HtmlReport(reports::ProcessLayout(dir)));
+    if (progress) progress("report", Since(t0));
   }
   Json stages = Json::array();
   for (const auto& [name, id] : ids) stages.push_back({{"folder", name}, {"write_id", id}});

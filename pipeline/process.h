@@ -1,7 +1,8 @@
 // One survey run end to end in one process: ingest -> psd -> invert -> fit -> speeds (with the
 // kinematic scan of the ingested record), each stage's folder inside the run's own
 // (DIR/1-ingest ... DIR/5-speeds, the same bytes as the single commands write), the speed
-// table at the top (speeds.csv, speeds.json, speeds.md) and process.json naming the stages.
+// table at the top (speeds.csv, speeds.json, speeds.md), the report an engineer signs
+// (report.html, reports/) and process.json naming the stages.
 #pragma once
 
 #include <filesystem>
@@ -27,6 +28,7 @@ struct ProcessOptions {
 // The stage folders, in order.
 inline constexpr const char* kProcessStageFolders[] = {"1-ingest", "2-psd", "3-invert", "4-fit", "5-speeds"};
 inline constexpr char kProcessFileName[] = "process.json";
+inline constexpr char kReportFileName[] = "report.html";
 
 struct ProcessResult {
   ingest::IngestResult ingest;

@@ -22,6 +22,7 @@ for survey in "$top"/samples/*/survey.toml; do
   "$trackride" process "$dir" --out "$o" 2> "$o.log" || { cat "$o.log"; exit 2; }
 done
 echo
-echo "outputs: $out/<sample>/{1-ingest,2-psd,3-invert,4-fit,5-speeds}/ (formats: docs/formats.md);"
-echo "each road's speed table: $out/<sample>/5-speeds/speeds.md (method: docs/speeds.md);"
+echo "outputs: $out/<sample>/ (trackride process: 1-ingest ... 5-speeds/, formats: docs/formats.md);"
+echo "each road's speed table: $out/<sample>/speeds.md (method: docs/speeds.md), its report:"
+echo "$out/<sample>/report.html (open it in a browser; it prints on A4 with a sign-off block);"
 echo "each sample's true A and n are in samples/<sample>/truth.json"
