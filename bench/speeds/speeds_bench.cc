@@ -2,7 +2,7 @@
 // the faster windows, A_max(V)) at a fitted roughness and the upper end of its interval, with
 // the vehicle models' transfer functions factored once per frequency and reused across speeds
 // (pipeline::VehicleResponseModel) or, with --direct, built and solved afresh at every frequency
-// and speed (pipeline::DirectResponseModel). Timed from outside by farm-bench (README.md); it
+// and speed (pipeline::DirectResponseModel). Timed from outside as a whole process (README.md); it
 // prints the class's limits so that the two paths can be seen to agree. --vertical keeps the
 // class's vertical-plane checks only.
 #include <cstdio>
