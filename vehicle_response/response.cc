@@ -26,9 +26,14 @@ Eigen::MatrixXd DampingAt(const LinearSystem& s, std::optional<double> v) {
   return s.L0 + s.L1 / *v;
 }
 
+// The inputs' phasors exp(-j omega d_i / V) (eq 2.36), into t (sized s.p()).
+void DelaysInto(const LinearSystem& s, double omega, double v, Eigen::VectorXcd& t) {
+  for (int i = 0; i < s.p(); ++i) t(i) = std::polar(1.0, -omega * s.input_distance_m[i] / v);
+}
+
 Eigen::VectorXcd Delays(const LinearSystem& s, double omega, double v) {
   Eigen::VectorXcd t(s.p());
-  for (int i = 0; i < s.p(); ++i) t(i) = std::polar(1.0, -omega * s.input_distance_m[i] / v);
+  DelaysInto(s, omega, v, t);
   return t;
 }
 
@@ -274,9 +279,16 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<doubl
   FlangeResponse r;
   r.dofs.resize(s.n(), static_cast<long>(freqs.size()));
   r.outputs.resize(static_cast<long>(s.outputs.size()), static_cast<long>(freqs.size()));
+  r.points.reserve(freqs.size());
+  // Every node's work reuses these: a describing-function sweep runs at every speed of a search.
+  const Eigen::VectorXcd gc = fc.g.cast<Complex>();
+  const Eigen::MatrixXcd gq = g.cast<Complex>(), gt = gu.cast<Complex>();
+  Eigen::MatrixXcd a0(s.n(), s.n()), b0(s.n(), s.p());
+  Eigen::PartialPivLU<Eigen::MatrixXcd> lu(s.n());
+  Eigen::VectorXcd t(s.p()), bt(s.n()), x0(s.n()), y(s.n()), hq(s.n());
   for (std::size_t k = 0; k < freqs.size(); ++k) {
     const double f = freqs[k], w = kTwoPi * f;
-    const Eigen::VectorXcd t = Delays(s, w, v);
+    DelaysInto(s, w, v, t);
     FlangePoint pt;
     pt.freq_hz = f;
     pt.input_amplitude_m = std::sqrt(2 * alignment.TailVariance(f / v));  // eq 5.22-5.24
@@ -285,19 +297,18 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<doubl
     // y = A0^-1 g, Sherman-Morrison gives exactly
     //   q(dn) = x0 + dn y (t_in - g.x0) / (1 + dn g.y),   t_in - g.q(dn) = (t_in - g.x0) / (1 + dn g.y),
     // so each trial B costs a few complex operations instead of a factorisation.
-    Eigen::MatrixXcd a0(s.n(), s.n());
     a0.real() = s.K - s.M * (w * w);
     a0.imag() = l * w;
-    Eigen::MatrixXcd b0(s.n(), s.p());
     b0.real() = s.D - s.E * (w * w);
     b0.imag() = s.C * w;
-    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(a0);
+    lu.compute(a0);
     if (!(lu.rcond() > kSingularRcond)) Singular(s, f);
-    const Eigen::VectorXcd x0 = lu.solve(b0 * t);
-    const Eigen::VectorXcd y = lu.solve(fc.g.cast<Complex>());
+    bt.noalias() = b0 * t;
+    x0 = lu.solve(bt);
+    y = lu.solve(gc);
     const Complex t_in = t(fc.input);
-    const Complex rel0 = t_in - fc.g.cast<Complex>().dot(x0);  // dot: g is real
-    const Complex gy = fc.g.cast<Complex>().dot(y);
+    const Complex rel0 = t_in - gc.dot(x0);  // dot conjugates its first: g is real
+    const Complex gy = gc.dot(y);
     const double rel0_abs = std::abs(rel0);
     auto dn_of = [&](double b) { return DescribingFunction(b, fc.kg_tread, fc.kg_flange, fc.clearance_m) - fc.kg_tread; };
     auto solve = [&](double b) {
@@ -344,7 +355,7 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<doubl
     pt.amplitude_m = b;
     pt.residual_m = std::abs(residual(b));
     const double dn = dn_of(b);
-    const Eigen::VectorXcd hq = x0 + (dn * rel0 / (1.0 + dn * gy)) * y;
+    hq = x0 + (dn * rel0 / (1.0 + dn * gy)) * y;
     pt.stiffness_n_per_m = DescribingFunction(b, fc.kg_tread, fc.kg_flange, fc.clearance_m);
     pt.contact = b > fc.clearance_m;
     if (!(pt.residual_m <= 1e-6 * std::max(ba, 1e-12))) {
@@ -353,7 +364,8 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<doubl
                            " m is above the tolerance");
     }
     r.dofs.col(static_cast<long>(k)) = hq;
-    r.outputs.col(static_cast<long>(k)) = g.cast<Complex>() * hq + gu.cast<Complex>() * t;
+    r.outputs.col(static_cast<long>(k)).noalias() = gq * hq;
+    r.outputs.col(static_cast<long>(k)).noalias() += gt * t;
     r.max_residual_m = std::max(r.max_residual_m, pt.residual_m);
     r.max_iterations = std::max(r.max_iterations, pt.iterations);
     r.points.push_back(pt);
