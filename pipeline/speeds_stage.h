@@ -18,7 +18,10 @@ struct SpeedsStageOptions {
   speeds::SearchOptions search;
   double band_lo_hz = 1;   // nominal centre of the first one-third-octave band (the thesis's range, §2.6.2)
   double band_hi_hz = 20;  // of the last
-  int points_per_band = 64;
+  // Simpson intervals a band has at least; more where the wheel delays' ripple or a mode's peak
+  // needs them (vehicle_response::MakeResolvingBandGrid). 16 keeps every catalogue model's band rms
+  // within 1e-3 of 512 (tests/speeds BandNodes).
+  int points_per_band = 16;
   // Classes asked for on the command line; the survey's own list (`vehicles`) comes first.
   std::vector<std::string> classes;
   void Validate() const;  // names the options --bands-hz, --min-speed-mph, ...

@@ -11,6 +11,7 @@
 
 #include "core/data_dir.h"
 #include "core/units.h"
+#include "pipeline/speeds_stage.h"
 #include "pipeline/vehicle_model.h"
 #include "speeds/search.h"
 #include "vehicle_response/catalogue.h"
@@ -213,13 +214,16 @@ Roughness Lateral(double a) {
 }
 
 TEST(BandNodes, ResolveEveryCatalogueModelsResponse) {
-  // The default nodes against ones at least eight times as dense (each resolving the delays'
+  // The speeds stage's default nodes against ones 32 times as dense (each resolving the delays'
   // ripple and the modes' peaks): 1e-3 of an rms moves a limit by far less than the 0.01 mph the
   // search resolves (rms grows at least as fast as V^0.5 near a limit).
   for (const std::string& name : vehicle_response::CatalogueNames()) {
     SCOPED_TRACE(name);
     const vehicle_response::Vehicle v = vehicle_response::LoadVehicle(name);
-    const pipeline::VehicleResponseModel coarse(v, {}), fine(v, {.lo_hz = 1, .hi_hz = 20, .points_per_band = 512});
+    const pipeline::SpeedsStageOptions shipped;
+    const pipeline::VehicleResponseModel coarse(
+        v, {.lo_hz = shipped.band_lo_hz, .hi_hz = shipped.band_hi_hz, .points_per_band = shipped.points_per_band});
+    const pipeline::VehicleResponseModel fine(v, {.lo_hz = 1, .hi_hz = 20, .points_per_band = 512});
     const bool vertical = coarse.input_quantity() == Quantity::kVerticalProfile;
     const TrackInput t{.quantity = coarse.input_quantity(), .a = vertical ? 5e-8 : 2e-6, .n = vertical ? 4.0 : 2.0};
     for (double mph : {2.0, 7.5, 15.0, 24.5}) {
