@@ -6,6 +6,9 @@
 #include <iostream>
 #include <sstream>
 
+#include "core/artefact.h"
+#include "core/toml_reader.h"
+
 namespace trackride::app {
 namespace {
 
@@ -40,7 +43,13 @@ std::string CommandLine::Help() const {
   return out.str();
 }
 
+void CommandLine::AddPositional(const std::string& option, const std::string& display) {
+  positional.add(option.c_str(), 1);
+  positional_names_.emplace_back(option, display);
+}
+
 bool CommandLine::Parse(const std::vector<std::string>& args) {
+  const auto bare = [](std::string o) { return o.erase(0, o.find_first_not_of('-')); };
   try {
     po::store(po::command_line_parser(args).options(options).positional(positional).run(), values);
     if (values.count("help")) {
@@ -48,6 +57,19 @@ bool CommandLine::Parse(const std::vector<std::string>& args) {
       return false;
     }
     po::notify(values);
+  } catch (const po::required_option& e) {
+    for (const auto& [option, display] : positional_names_) {
+      if (option == bare(e.get_option_name())) {
+        throw UsageError(display + " is missing (usage: trackride " + name + " " + usage + ")");
+      }
+    }
+    throw UsageError(e.what());
+  } catch (const po::unknown_option& e) {
+    std::vector<std::string> known;
+    for (const auto& o : options.options()) known.push_back(o->long_name());
+    std::string problem = "unknown option " + e.get_option_name();
+    if (const auto close = ClosestWord(bare(e.get_option_name()), known)) problem += "; did you mean --" + *close + "?";
+    throw UsageError(problem);
   } catch (const po::error& e) {
     throw UsageError(e.what());
   }
@@ -73,6 +95,33 @@ int RunGuarded(std::string_view command, const std::function<int()>& body) {
     std::cerr << prefix << "internal error (please report): " << e.what() << '\n';
     return static_cast<int>(ExitCode::kInternal);
   }
+}
+
+void AddSpeedOption(po::options_description& d, const std::string& name, const std::string& what,
+                    std::optional<double> default_mph) {
+  const std::string dflt = default_mph ? " (default " + RoundForPeople(*default_mph) + " mph = " +
+                                             RoundForPeople(*default_mph * kKilometresPerMile) + " km/h)"
+                                       : "";
+  d.add_options()((name + "-mph").c_str(), po::value<double>(),
+                  (what + " [mph]; or --" + name + "-kmh" + dflt).c_str())(
+      (name + "-kmh").c_str(), po::value<double>(), (what + " [km/h]; or --" + name + "-mph").c_str());
+}
+
+std::optional<double> SpeedMphFrom(const po::variables_map& v, const std::string& name, double max_mph) {
+  const std::string mph = name + "-mph", kmh = name + "-kmh";
+  if (v.count(mph) && v.count(kmh)) {
+    throw OptionError("--" + kmh, "the speed is given twice, as --" + mph + " and --" + kmh + ": give one of them");
+  }
+  if (!v.count(mph) && !v.count(kmh)) return std::nullopt;
+  const bool in_kmh = v.count(kmh) > 0;
+  const double given = v[in_kmh ? kmh : mph].as<double>();
+  const double speed_mph = in_kmh ? given / kKilometresPerMile : given;
+  if (!(speed_mph > 0 && speed_mph <= max_mph)) {
+    const std::string top = std::isfinite(max_mph) ? RoundForPeople(in_kmh ? max_mph * kKilometresPerMile : max_mph) : "inf";
+    throw OptionError("--" + (in_kmh ? kmh : mph), "expected a speed in (0, " + top + "] " + (in_kmh ? "km/h" : "mph") +
+                                                      ", got " + FormatDouble(given));
+  }
+  return speed_mph;
 }
 
 std::array<double, 2> ParseNumberPair(const std::string& option, const std::string& text) {

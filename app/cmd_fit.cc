@@ -24,7 +24,7 @@ int RunFit(const std::vector<std::string>& args) {
         ("out", po::value<std::string>()->required(), "output folder: created, or replaced as a whole if trackride wrote it "
          "(docs/output-folders.md)");
     AddFitOptions(cl.options);
-    cl.positional.add("input", 1);
+    cl.AddPositional("input", "INVERT_DIR");
     if (!cl.Parse(args)) return 0;
     const fit::StageOptions o = FitOptionsFrom(cl.values);  // validated: a bad option is exit 2 at once
     const std::filesystem::path in_dir = cl.values["input"].as<std::string>();

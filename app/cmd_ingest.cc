@@ -1,5 +1,4 @@
 // trackride ingest: a survey run's channels onto uniform distance grids in SI units.
-#include <cmath>
 #include <iostream>
 
 #include "app/cli.h"
@@ -13,17 +12,17 @@ namespace {
 
 int RunIngest(const std::vector<std::string>& args) {
   return RunGuarded("ingest", [&] {
-    CommandLine cl("ingest", "SURVEY_DIR_OR_TOML --out DIR [options]",
-                   "Reads a survey run (a folder with survey.toml, or the survey.toml itself) and\n"
+    CommandLine cl("ingest", "SURVEY_DIR --out DIR [options]",
+                   "Reads a survey run (SURVEY_DIR: a folder with survey.toml, or the survey.toml itself) and\n"
                    "writes each channel on a uniform distance grid in SI units: DIR/<channel>.csv\n"
                    "(distance_m, value, segment), DIR/<channel>.json (metadata, what was merged,\n"
                    "interpolated or split, provenance) and DIR/index.json. Formats: docs/formats.md.");
     cl.options.add_options()
-        ("survey", po::value<std::string>()->required(), "survey folder or its survey.toml")
+        ("survey", po::value<std::string>()->required(), "SURVEY_DIR: the survey folder, or its survey.toml")
         ("out", po::value<std::string>()->required(), "output folder: created, or replaced as a whole if trackride wrote it "
          "(docs/output-folders.md)");
     AddIngestOptions(cl.options);
-    cl.positional.add("survey", 1);
+    cl.AddPositional("survey", "SURVEY_DIR");
     if (!cl.Parse(args)) return 0;
     const ingest::IngestOptions options = IngestOptionsFrom(cl.values);
 
@@ -36,12 +35,12 @@ int RunIngest(const std::vector<std::string>& args) {
     folder.Commit();
 
     const SurveyInfo& s = result.survey.info;
-    std::cout << s.colliery << " / " << s.road << " (" << s.date << "), gauge " << s.gauge_m << " m\n";
+    std::cout << s.colliery << " / " << s.road << " (" << s.date << "), gauge " << RoundForPeople(s.gauge_m) << " m\n";
     for (const auto& ch : result.channels) {
       const Channel& c = ch.channel;
       std::cout << "  " << c.name << ": " << QuantityName(c.quantity) << " by "
                 << InstrumentName(c.instrument) << ", " << c.total_samples() << " samples at "
-                << FormatDouble(c.spacing_m) << " m in " << c.segments.size() << " segment(s)";
+                << RoundForPeople(c.spacing_m) << " m in " << c.segments.size() << " segment(s)";
       if (ch.report.duplicates_merged > 0) std::cout << ", " << ch.report.duplicates_merged << " duplicates merged";
       if (ch.report.interpolated_samples > 0) std::cout << ", " << ch.report.interpolated_samples << " samples interpolated";
       if (!ch.report.short_segments.empty()) {
@@ -49,8 +48,8 @@ int RunIngest(const std::vector<std::string>& args) {
       }
       if (c.resampling && c.resampling->compensate) {
         std::cout << ", resampling mean-square gain "
-                  << FormatDouble(std::round(c.resampling->power_gain.back() * 1000) / 1000) << " at the Nyquist "
-                  << "frequency " << FormatDouble(std::round(c.resampling->frequency_cpm.back() * 1000) / 1000)
+                  << RoundForPeople(c.resampling->power_gain.back(), 3) << " at the Nyquist frequency "
+                  << RoundForPeople(c.resampling->frequency_cpm.back())
                   << " cycles/m (invert divides it out)";
       }
       std::cout << '\n';

@@ -22,7 +22,7 @@ int RunInvert(const std::vector<std::string>& args) {
         ("out", po::value<std::string>()->required(), "output folder: created, or replaced as a whole if trackride wrote it "
          "(docs/output-folders.md)");
     AddInvertOptions(cl.options);
-    cl.positional.add("input", 1);
+    cl.AddPositional("input", "PSD_DIR");
     if (!cl.Parse(args)) return 0;
     const inversion::InversionOptions options = InvertOptionsFrom(cl.values);
     const std::filesystem::path in = cl.values["input"].as<std::string>();

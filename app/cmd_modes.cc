@@ -12,20 +12,22 @@
 namespace trackride::app {
 namespace {
 
+constexpr double kScanTopMph = 300;  // above any speed a mine vehicle reaches
+
 int RunModes(const std::vector<std::string>& args) {
   return RunGuarded("modes", [&] {
-    CommandLine cl("modes", "VEHICLE [--speed-mph V] [--critical-speed] [--json] | --validation [--out FILE]",
-                   "Modes of a vehicle: undamped and damped frequency, damping ratio and dominant DOF of each "
+    CommandLine cl("modes", "VEHICLE [--speed-mph V | --speed-kmh V] [--critical-speed] [--json] | --validation [--out FILE]",
+                   "Modes of a vehicle: undamped and damped frequency [Hz], damping ratio and dominant DOF of each\n"
                    "(eigenvalues of the first-order system, eq 5.44-5.46). Models with creep need a speed.");
+    cl.options.add_options()("vehicle", po::value<std::string>(), "catalogue name or vehicle TOML file");
+    AddSpeedOption(cl.options, "speed", "speed for models with creep (lateral wheelsets)");
+    cl.options.add_options()("critical-speed", po::bool_switch(), "also find the critical (hunting) speed of a creep model");
+    AddSpeedOption(cl.options, "v-max", "upper end of the critical-speed scan", kScanTopMph);
     cl.options.add_options()
-        ("vehicle", po::value<std::string>(), "catalogue name or vehicle TOML file")
-        ("speed-mph", po::value<double>(), "speed [mph] for models with creep (lateral wheelsets)")
-        ("critical-speed", po::bool_switch(), "also find the critical (hunting) speed of a creep model")
-        ("v-max-mph", po::value<double>()->default_value(300.0), "upper end of the critical-speed scan [mph]")
-        ("json", po::bool_switch(), "print JSON")
+        ("json", po::bool_switch(), "print JSON (full precision)")
         ("validation", po::bool_switch(), "write docs/validation.md (the thesis's tables beside the models)")
         ("out", po::value<std::string>(), "with --validation: file to write (default stdout)");
-    cl.positional.add("vehicle", 1);
+    cl.AddPositional("vehicle", "VEHICLE");
     if (!cl.Parse(args)) return 0;
     if (cl.values["validation"].as<bool>()) {
       const std::string md = pipeline::ValidationMarkdown();
@@ -36,22 +38,19 @@ int RunModes(const std::vector<std::string>& args) {
       }
       return 0;
     }
-    if (!cl.values.count("vehicle")) throw UsageError("VEHICLE is required (or --validation)");
+    if (!cl.values.count("vehicle")) throw UsageError("VEHICLE is missing (or --validation)");
     const auto v = vehicle_response::LoadVehicle(cl.values["vehicle"].as<std::string>());
     const auto s = vehicle_response::Assemble(v);
-    std::optional<double> speed;
-    if (cl.values.count("speed-mph")) {
-      const double mph = cl.values["speed-mph"].as<double>();
-      if (!(mph > 0 && mph <= 224)) throw OptionError("--speed-mph", "must be in (0, 224] mph");
-      speed = MphToMps(mph);
-    }
+    const std::optional<double> mph = SpeedMphFrom(cl.values, "speed", 224);
+    const std::optional<double> speed = mph ? std::optional(MphToMps(*mph)) : std::nullopt;
+    const double v_max_mph = SpeedMphFrom(cl.values, "v-max").value_or(kScanTopMph);
     if (s.SpeedDependent() && !speed) throw OptionError("--speed-mph", "vehicle \"" + v.name + "\" has creep terms (1/V): give a speed");
     const auto modes = vehicle_response::ComputeModes(s, speed);
     std::optional<vehicle_response::CriticalSpeedResult> crit;
     if (cl.values["critical-speed"].as<bool>()) {
       if (!s.SpeedDependent()) throw OptionError("--critical-speed", "vehicle \"" + v.name + "\" has no creep terms: its modes do not depend on speed");
       vehicle_response::CriticalSpeedOptions co;
-      co.v_max_mps = MphToMps(cl.values["v-max-mph"].as<double>());
+      co.v_max_mps = MphToMps(v_max_mph);
       crit = vehicle_response::CriticalSpeed(s, co);
     }
     if (cl.values["json"].as<bool>()) {
@@ -59,9 +58,9 @@ int RunModes(const std::vector<std::string>& args) {
       Provenance p;
       p.command = "modes";
       p.options = {{"vehicle", cl.values["vehicle"].as<std::string>()}};
-      if (speed) p.options["speed_mph"] = cl.values["speed-mph"].as<double>();
+      if (mph) p.options["speed_mph"] = *mph;
       p.options["critical_speed"] = crit.has_value();
-      if (crit) p.options["v_max_mph"] = cl.values["v-max-mph"].as<double>();
+      if (crit) p.options["v_max_mph"] = v_max_mph;
       p.inputs.push_back(vehicle_response::VehicleInputFile(cl.values["vehicle"].as<std::string>()));
       j["provenance"] = ToJson(p);
       std::cout << j.dump(2) << '\n';

@@ -4,7 +4,6 @@
 
 #include "app/cli.h"
 #include "app/stage_options.h"
-#include "core/data_dir.h"
 #include "core/output_folder.h"
 #include "pipeline/process.h"
 
@@ -15,50 +14,32 @@ namespace fs = std::filesystem;
 
 int RunProcess(const std::vector<std::string>& args) {
   return RunGuarded("process", [&] {
-    CommandLine cl("process", "SURVEY_DIR_OR_TOML --out DIR [--STAGE.OPTION VALUE ...]",
+    CommandLine cl("process", "SURVEY_DIR --out DIR [--STAGE.OPTION VALUE ...]",
                    "Runs one survey run through every stage in one process: ingest, psd, invert, fit and\n"
                    "speeds (with the kinematic limits on the ingested record). Writes DIR/1-ingest ...\n"
                    "DIR/5-speeds (the same files as the single commands), the speed table at the top\n"
                    "(DIR/speeds.csv, speeds.json, speeds.md), the report DIR/report.html and\n"
-                   "DIR/process.json; all or nothing: a\n"
-                   "failure leaves DIR as it was. Every stage's options are available with the stage's\n"
+                   "DIR/process.json; all or nothing: a failure leaves DIR as it was. Every stage's\n"
+                   "options are available with the stage's\n"
                    "name before them: --psd.segment-m 50, --fit.n free, --speeds.class two_axle_car\n"
                    "(the single commands' --help describe them). Progress on stderr.");
     cl.options.add_options()
-        ("survey", po::value<std::string>()->required(), "survey folder or its survey.toml")
+        ("survey", po::value<std::string>()->required(), "SURVEY_DIR: the survey folder, or its survey.toml")
         ("out", po::value<std::string>()->required(),
          "output folder: created, or replaced as a whole if trackride wrote it (docs/output-folders.md)")
-        ("data-dir", po::value<std::string>(),
-         "folder holding criteria/, classes/, vehicles/, references/ (default: the installed data, or $TRACKRIDE_DATA)")
         ("quiet", po::bool_switch(), "no progress lines on stderr");
-    po::options_description ingest("ingest options", 100), psd("psd options", 100), invert("invert options", 100),
-        fit("fit options", 100), speeds("speeds options", 100);
-    AddIngestOptions(ingest, "ingest.");
-    AddPsdOptions(psd, "psd.");
-    AddInvertOptions(invert, "invert.");
-    AddFitOptions(fit, "fit.");
-    AddSpeedsOptions(speeds, "speeds.");
-    cl.options.add(ingest).add(psd).add(invert).add(fit).add(speeds);
-    cl.positional.add("survey", 1);
+    AddDataDirOption(cl.options, "criteria/, classes/, vehicles/, references/");
+    AddProcessOptions(cl.options);
+    cl.AddPositional("survey", "SURVEY_DIR");
     if (!cl.Parse(args)) return 0;
     const auto& v = cl.values;
-    if (v.count("data-dir")) SetDataDir(v["data-dir"].as<std::string>());
-    pipeline::ProcessOptions o;
-    o.ingest = IngestOptionsFrom(v, "ingest.");
-    o.psd = PsdOptionsFrom(v, "psd.");
-    o.invert = InvertOptionsFrom(v, "invert.");
-    o.fit = FitOptionsFrom(v, "fit.");
-    o.references = ReferencesFrom(v, "fit.");
-    o.speeds = SpeedsOptionsFrom(v, "speeds.");
-
+    UseDataDirFrom(v);
+    const pipeline::ProcessOptions o = ProcessOptionsFrom(v);
     const fs::path survey = v["survey"].as<std::string>();
     const fs::path out_dir = v["out"].as<std::string>();
-    std::vector<fs::path> inputs{fs::is_regular_file(survey) ? fs::absolute(survey).parent_path() : survey,
-                                 o.references};
-    if (v.count("data-dir")) inputs.emplace_back(v["data-dir"].as<std::string>());
-    for (const std::string& c : o.speeds.classes) {
-      if (std::error_code ec; fs::exists(c, ec)) inputs.emplace_back(c);
-    }
+    std::vector<fs::path> inputs = DataInputsFrom(v, o.speeds.classes);
+    inputs.push_back(fs::is_regular_file(survey) ? fs::absolute(survey).parent_path() : survey);
+    inputs.push_back(o.references);
     OutputFolder out(out_dir, inputs);
     const bool quiet = v["quiet"].as<bool>();
     const pipeline::StageProgress progress = [&](const std::string& stage, double seconds) {

@@ -21,7 +21,7 @@ int RunPsd(const std::vector<std::string>& args) {
         ("out", po::value<std::string>()->required(), "output folder: created, or replaced as a whole if trackride wrote it "
          "(docs/output-folders.md)");
     AddPsdOptions(cl.options);
-    cl.positional.add("input", 1);
+    cl.AddPositional("input", "INGEST_DIR");
     if (!cl.Parse(args)) return 0;
     const spectral::PsdOptions options = PsdOptionsFrom(cl.values);
     const std::filesystem::path in = cl.values["input"].as<std::string>();

@@ -30,7 +30,7 @@ int RunReport(const std::vector<std::string>& args) {
         "data-dir", po::value<std::string>(),
         "folder holding references/, the reference spectra drawn (default: the installed data, or "
         "$TRACKRIDE_DATA)");
-    cl.positional.add("dir", 1);
+    cl.AddPositional("dir", "DIR");
     if (!cl.Parse(args)) return 0;
     const auto& v = cl.values;
     if (v.count("data-dir")) SetDataDir(v["data-dir"].as<std::string>());

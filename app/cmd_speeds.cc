@@ -5,12 +5,8 @@
 
 #include "app/cli.h"
 #include "app/stage_options.h"
-#include "core/channel_io.h"
-#include "core/data_dir.h"
 #include "core/output_folder.h"
-#include "core/units.h"
 #include "pipeline/stages.h"
-#include "vehicle_response/spectra.h"
 
 namespace trackride::app {
 namespace {
@@ -35,58 +31,45 @@ int RunSpeeds(const std::vector<std::string>& args) {
          "folder written by trackride ingest for the same survey: the record the kinematic limits are checked on")
         ("input", po::value<std::vector<std::string>>()->composing(),
          "design study: roughness quantity:A:n, e.g. vertical_profile:5e-7:4 (A in m^2 (cycles/m)^(n-1)); repeatable")
-        ("json", po::bool_switch(), "print speeds.json to stdout instead of the summary")
-        ("data-dir", po::value<std::string>(),
-         "folder holding criteria/, classes/, vehicles/ (default: the installed data, or $TRACKRIDE_DATA)");
+        ("json", po::bool_switch(), "print speeds.json to stdout (full precision) instead of the summary");
+    AddDataDirOption(cl.options, "criteria/, classes/, vehicles/");
     AddSpeedsOptions(cl.options);
-    cl.positional.add("input-dir", 1);
+    cl.AddPositional("input-dir", "FIT_DIR");
     if (!cl.Parse(args)) return 0;
     const auto& v = cl.values;
-    if (v.count("data-dir")) SetDataDir(v["data-dir"].as<std::string>());
+    UseDataDirFrom(v);
     const pipeline::SpeedsStageOptions o = SpeedsOptionsFrom(v);
-
     if (v.count("input-dir") && v.count("input")) throw UsageError("give FIT_DIR or --input, not both");
-    if (!v.count("input-dir") && !v.count("input")) throw UsageError("FIT_DIR or --input quantity:A:n is required");
-    if (v.count("input-dir") && !v.count("out")) throw UsageError("--out DIR is required with FIT_DIR");
+    if (!v.count("input-dir") && !v.count("input")) throw UsageError("FIT_DIR is missing (or --input quantity:A:n)");
+    if (v.count("input-dir") && !v.count("out")) throw UsageError("--out DIR is missing: it is required with FIT_DIR");
     if (v.count("input") && v.count("ingest")) throw UsageError("--ingest needs FIT_DIR (a design study has no survey record)");
 
+    // The output folder before the work: it locks, and refuses an --out overlapping an input.
+    std::vector<fs::path> inputs = DataInputsFrom(v, o.classes);
+    for (const char* key : {"input-dir", "ingest"}) {
+      if (v.count(key)) inputs.emplace_back(v[key].as<std::string>());
+    }
+    const std::vector<speeds::TrackInput> design = v.count("input") ? DesignInputsFrom(v) : std::vector<speeds::TrackInput>{};
+    std::optional<OutputFolder> out;
+    if (v.count("out")) out.emplace(v["out"].as<std::string>(), v.count("input-dir") ? inputs : std::vector<fs::path>{});
     speeds::SpeedsArtefact a;
     if (v.count("input-dir")) {
-      // The output folder first: it locks, and refuses an --out that overlaps an input, before
-      // anything is computed.
-      std::vector<fs::path> inputs;
-      for (const char* key : {"input-dir", "ingest", "data-dir"}) {
-        if (v.count(key)) inputs.emplace_back(v[key].as<std::string>());
-      }
-      for (const std::string& c : o.classes) {
-        if (std::error_code ec; fs::exists(c, ec)) inputs.emplace_back(c);
-      }
-      OutputFolder out(v["out"].as<std::string>(), inputs);
       std::optional<fs::path> ingest;
       if (v.count("ingest")) ingest = v["ingest"].as<std::string>();
-      a = pipeline::SpeedsFolderStage(v["input-dir"].as<std::string>(), ingest, o, out);
-      out.Commit();
+      a = pipeline::SpeedsFolderStage(v["input-dir"].as<std::string>(), ingest, o, *out);
     } else {
-      std::vector<speeds::TrackInput> design;
-      for (const std::string& text : v["input"].as<std::vector<std::string>>()) {
-        const vehicle_response::InputSpectrum s = vehicle_response::ParsePowerLawOption(text, "--input");
-        design.push_back({.quantity = *ParseQuantity(s.quantity()), .a = s.a(), .n = s.n()});
-      }
       Json options = o.ToJson();
       options["design_inputs"] = v["input"].as<std::vector<std::string>>();
-      std::optional<OutputFolder> out;
-      if (v.count("out")) out.emplace(v["out"].as<std::string>(), std::vector<fs::path>{});
       a = pipeline::SpeedsDesignStage(design, o, options, out ? &*out : nullptr);
-      if (out) out->Commit();
     }
-    const std::string json = speeds::SpeedsJson(a);
+    if (out) out->Commit();
     if (v["json"].as<bool>()) {
-      std::cout << json;
-    } else {
-      std::cout << speeds::SpeedsText(a);
-      for (const std::string& w : a.warnings) std::cout << "warning: " << w << '\n';
-      if (v.count("out")) std::cout << "wrote " << (fs::path(v["out"].as<std::string>()) / "speeds.md").string() << '\n';
+      std::cout << speeds::SpeedsJson(a);
+      return 0;
     }
+    std::cout << speeds::SpeedsText(a);
+    for (const std::string& w : a.warnings) std::cout << "warning: " << w << '\n';
+    if (v.count("out")) std::cout << "wrote " << (fs::path(v["out"].as<std::string>()) / "speeds.md").string() << '\n';
     return 0;
   });
 }

@@ -45,7 +45,7 @@ int RunSynth(const std::vector<std::string>& args) {
         ("seed", po::value<std::string>(),
          "random seed, an integer in [0, 2^63 - 1], overriding the spec's `seed`; default: the "
          "spec's (1 if it has none)");
-    cl.positional.add("spec", 1);
+    cl.AddPositional("spec", "SPEC.toml");
     if (!cl.Parse(args)) return 0;  // --help printed
     const std::filesystem::path spec_path = cl.values["spec"].as<std::string>();
     const std::filesystem::path out = cl.values["out"].as<std::string>();

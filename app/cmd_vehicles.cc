@@ -18,7 +18,7 @@ int RunVehicles(const std::vector<std::string>& args) {
     cl.options.add_options()
         ("vehicle", po::value<std::string>(), "catalogue name or vehicle TOML file (default: the whole catalogue)")
         ("json", po::bool_switch(), "print JSON instead of a table");
-    cl.positional.add("vehicle", 1);
+    cl.AddPositional("vehicle", "VEHICLE");
     if (!cl.Parse(args)) return 0;
     std::vector<std::string> names;
     if (cl.values.count("vehicle")) {

@@ -1,8 +1,11 @@
 #include "app/stage_options.h"
 
 #include <charconv>
+#include <cmath>
 
 #include "core/data_dir.h"
+#include "core/spectrum_io.h"
+#include "core/track.h"
 #include "core/units.h"
 #include "fit/references.h"
 
@@ -18,15 +21,6 @@ struct Names {
 
 // Boost's default text for a double without trailing digits ("0.1", not "0.100000").
 std::string Text(double v) { return FormatDouble(v); }
-
-// A speed option given in mph or km/h (at most one of the two); returns mph.
-std::optional<double> SpeedOption(const po::variables_map& v, const Names& n, const char* name) {
-  const std::string mph = n(name) + std::string("-mph"), kmh = n(name) + std::string("-kmh");
-  if (v.count(mph) && v.count(kmh)) throw OptionError("--" + mph, "give the speed in mph or in km/h, not both");
-  if (v.count(mph)) return v[mph].as<double>();
-  if (v.count(kmh)) return MpsToMph(v[kmh].as<double>() / 3.6);
-  return std::nullopt;
-}
 
 }  // namespace
 
@@ -245,17 +239,16 @@ void AddSpeedsOptions(po::options_description& d, const std::string& prefix) {
   d.add_options()
       (n("class").c_str(), po::value<std::vector<std::string>>()->composing(),
        "vehicle class (a name from the data's classes/ or a class file); repeatable. Default: the survey's "
-       "`vehicles`, else every manriding class")
-      (n("max-speed-mph").c_str(), po::value<double>(),
-       ("end of the speed scan [mph] (default " + Text(o.search.max_speed_mph) + ")").c_str())
-      (n("max-speed-kmh").c_str(), po::value<double>(), "end of the speed scan [km/h] (instead of --max-speed-mph)")
-      (n("min-speed-mph").c_str(), po::value<double>(),
-       ("walking pace, where the scan starts [mph] (default " + Text(o.search.min_speed_mph) + ")").c_str())
-      (n("min-speed-kmh").c_str(), po::value<double>(), "where the scan starts [km/h] (instead of --min-speed-mph)")
+       "`vehicles`, else every manriding class");
+  AddSpeedOption(d, n("max-speed"), "end of the speed scan", o.search.max_speed_mph);
+  AddSpeedOption(d, n("min-speed"), "walking pace, where the scan starts (km/h: to the nearest --refine-mph)",
+                 o.search.min_speed_mph);
+  // The scan's grid is in mph (docs/speeds.md): its steps are mph only.
+  d.add_options()
       (n("step-mph").c_str(), po::value<double>()->default_value(o.search.step_mph, Text(o.search.step_mph)),
        "grid of the scan [mph]")
       (n("refine-mph").c_str(), po::value<double>()->default_value(o.search.refine_mph, Text(o.search.refine_mph)),
-       "resolution of the first failure [mph]")
+       "resolution of the first failure [mph], dividing 1 mph")
       (n("amax-step-mph").c_str(),
        po::value<double>()->default_value(o.search.amax_step_mph, Text(o.search.amax_step_mph)),
        "speed step of the A_max(V) table [mph]")
@@ -267,11 +260,14 @@ void AddSpeedsOptions(po::options_description& d, const std::string& prefix) {
 pipeline::SpeedsStageOptions SpeedsOptionsFrom(const po::variables_map& v, const std::string& prefix) {
   const Names n{prefix};
   pipeline::SpeedsStageOptions o;
-  if (const auto s = SpeedOption(v, n, "max-speed")) o.search.max_speed_mph = *s;
-  if (const auto s = SpeedOption(v, n, "min-speed")) o.search.min_speed_mph = *s;
   o.search.step_mph = v[n("step-mph")].as<double>();
   o.search.refine_mph = v[n("refine-mph")].as<double>();
   o.search.amax_step_mph = v[n("amax-step-mph")].as<double>();
+  if (const auto s = SpeedMphFrom(v, n("max-speed"))) o.search.max_speed_mph = *s;
+  if (const auto s = SpeedMphFrom(v, n("min-speed"))) {
+    // The scan starts on its grid: a walking pace in km/h goes to the nearest refinement.
+    o.search.min_speed_mph = v.count(n("min-speed-kmh")) ? std::round(*s / o.search.refine_mph) * o.search.refine_mph : *s;
+  }
   if (v.count(n("bands-hz"))) {
     const auto pair = ParseNumberPair(n.Flag("bands-hz"), v[n("bands-hz")].as<std::string>());
     o.band_lo_hz = pair[0];
@@ -280,6 +276,127 @@ pipeline::SpeedsStageOptions SpeedsOptionsFrom(const po::variables_map& v, const
   if (v.count(n("class"))) o.classes = v[n("class")].as<std::vector<std::string>>();
   WithOptionPrefix(prefix, [&] { o.Validate(); });
   return o;
+}
+
+void AddDataDirOption(po::options_description& d, const std::string& what) {
+  d.add_options()("data-dir", po::value<std::string>(),
+                  ("folder holding " + what + " (default: the installed data, or $TRACKRIDE_DATA)").c_str());
+}
+
+void UseDataDirFrom(const po::variables_map& v) {
+  if (v.count("data-dir")) SetDataDir(v["data-dir"].as<std::string>());
+}
+
+std::vector<std::filesystem::path> DataInputsFrom(const po::variables_map& v, const std::vector<std::string>& classes) {
+  std::vector<std::filesystem::path> inputs;
+  if (v.count("data-dir")) inputs.emplace_back(v["data-dir"].as<std::string>());
+  for (const std::string& c : classes) {
+    if (std::error_code ec; std::filesystem::exists(c, ec)) inputs.emplace_back(c);
+  }
+  return inputs;
+}
+
+std::vector<speeds::TrackInput> DesignInputsFrom(const po::variables_map& v) {
+  std::vector<speeds::TrackInput> design;
+  for (const std::string& text : v["input"].as<std::vector<std::string>>()) {
+    const vehicle_response::InputSpectrum s = vehicle_response::ParsePowerLawOption(text, "--input");
+    design.push_back({.quantity = *ParseQuantity(s.quantity()), .a = s.a(), .n = s.n()});
+  }
+  return design;
+}
+
+void AddProcessOptions(po::options_description& d) {
+  po::options_description ingest("ingest options", 100), psd("psd options", 100), invert("invert options", 100),
+      fit("fit options", 100), speeds("speeds options", 100);
+  AddIngestOptions(ingest, "ingest.");
+  AddPsdOptions(psd, "psd.");
+  AddInvertOptions(invert, "invert.");
+  AddFitOptions(fit, "fit.");
+  AddSpeedsOptions(speeds, "speeds.");
+  d.add(ingest).add(psd).add(invert).add(fit).add(speeds);
+}
+
+pipeline::ProcessOptions ProcessOptionsFrom(const po::variables_map& v) {
+  pipeline::ProcessOptions o;
+  o.ingest = IngestOptionsFrom(v, "ingest.");
+  o.psd = PsdOptionsFrom(v, "psd.");
+  o.invert = InvertOptionsFrom(v, "invert.");
+  o.fit = FitOptionsFrom(v, "fit.");
+  o.references = ReferencesFrom(v, "fit.");
+  o.speeds = SpeedsOptionsFrom(v, "speeds.");
+  return o;
+}
+
+void AddRespondOptions(po::options_description& d) {
+  const vehicle_response::BandOptions b;
+  const vehicle_response::FrequencyGridOptions g;
+  const vehicle_response::StepTableOptions st;
+  d.add_options()("vehicle", po::value<std::string>()->required(), "catalogue name or vehicle TOML file");
+  AddSpeedOption(d, "speed", "speed (one of the two is required)");
+  d.add_options()
+      ("input", po::value<std::string>(), "power law quantity:A:n, S = A/Omega^n, Omega in cycles/m (e.g. vertical_profile:5e-8:4)")
+      ("spectrum", po::value<std::string>(), "tabulated track spectrum: a .psd.json artefact of domain \"track\"")
+      ("bands", po::value<std::string>()->default_value(Text(b.lo_hz) + ":" + Text(b.hi_hz)),
+       "nominal centres of the first and last third-octave band [Hz], lo:hi")
+      ("points-per-band", po::value<int>()->default_value(b.points_per_band), "Simpson intervals per band (even)")
+      ("linear", po::bool_switch(), "ignore flange contact (tread stiffness only)")
+      ("transfer", po::bool_switch(), "print the transfer functions H(f) of every output instead of band rms")
+      ("step-rail-mm", po::value<double>(),
+       "time response to a step of this height in one rail [mm] (vertical profile h/2, eq 2.1), RK4 (§8.3-8.4)")
+      ("duration-s", po::value<double>()->default_value(st.duration_s), "with --step-rail-mm: simulated time [s]")
+      ("dt-s", po::value<double>()->default_value(st.dt_s, Text(st.dt_s)), "with --step-rail-mm: RK4 step [s]")
+      ("sample-s", po::value<double>()->default_value(st.sample_s, Text(st.sample_s)), "with --step-rail-mm: printing interval [s]")
+      ("f-min-hz", po::value<double>()->default_value(g.f_min_hz, Text(g.f_min_hz)), "with --transfer: first frequency [Hz]")
+      ("f-max-hz", po::value<double>()->default_value(g.f_max_hz, Text(g.f_max_hz)), "with --transfer: last frequency [Hz]")
+      ("step-hz", po::value<double>()->default_value(g.step_hz, Text(g.step_hz)), "with --transfer: frequency step [Hz]")
+      ("json", po::bool_switch(), "print JSON (full precision, with provenance)");
+}
+
+RespondRequest RespondRequestFrom(const po::variables_map& v) {
+  RespondRequest r;
+  const std::optional<double> mph = SpeedMphFrom(v, "speed", 224);
+  if (!mph) throw UsageError("the speed is missing: give --speed-mph or --speed-kmh");
+  r.speed_mph = *mph;
+  const auto number = [&](const char* key) { return v[key].as<double>(); };
+  const bool linear = v["linear"].as<bool>();
+  r.provenance_options = {{"vehicle", v["vehicle"].as<std::string>()}, {"speed_mph", r.speed_mph}};
+  if (v.count("input")) {
+    r.input = vehicle_response::ParsePowerLawOption(v["input"].as<std::string>(), "--input");
+    r.provenance_options["input"] = v["input"].as<std::string>();
+  }
+  if (v.count("step-rail-mm")) {
+    r.kind = RespondRequest::Kind::kStep;
+    r.step = {.rail_step_mm = number("step-rail-mm"), .speed_mps = MphToMps(r.speed_mph),
+              .duration_s = number("duration-s"), .dt_s = number("dt-s"), .sample_s = number("sample-s")};
+    r.provenance_options.update({{"step_rail_mm", r.step.rail_step_mm}, {"duration_s", r.step.duration_s},
+                                 {"dt_s", r.step.dt_s}, {"sample_s", r.step.sample_s}});
+  } else if (v["transfer"].as<bool>()) {
+    r.kind = RespondRequest::Kind::kTransfer;
+    r.grid = {.f_min_hz = number("f-min-hz"), .f_max_hz = number("f-max-hz"), .step_hz = number("step-hz")};
+    if (linear) r.input.reset();  // the tread-only response: no describing function
+    r.provenance_options.update({{"transfer", true}, {"f_min_hz", r.grid.f_min_hz}, {"f_max_hz", r.grid.f_max_hz},
+                                 {"step_hz", r.grid.step_hz}, {"linear", linear}});
+  } else {
+    if (v.count("input") == v.count("spectrum")) throw UsageError("give exactly one of --input quantity:A:n or --spectrum FILE");
+    if (v.count("spectrum")) {
+      const std::string path = v["spectrum"].as<std::string>();
+      r.input = vehicle_response::InputSpectrum::Table(ReadSpectrumArtefact(path).spectrum, path);
+      r.inputs.push_back({path, Sha256File(path)});
+    }
+    const std::string bands = v["bands"].as<std::string>();
+    const auto colon = bands.find(':');
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument("bands");
+      r.bands.bands = {.lo_hz = std::stod(bands.substr(0, colon)), .hi_hz = std::stod(bands.substr(colon + 1)),
+                       .points_per_band = v["points-per-band"].as<int>()};
+    } catch (const std::exception&) {
+      throw OptionError("--bands", "expected lo:hi in Hz, e.g. 1:20");
+    }
+    r.bands.speed_mps = MphToMps(r.speed_mph);
+    r.bands.linear_only = linear;
+    r.provenance_options.update({{"bands", bands}, {"points_per_band", r.bands.bands.points_per_band}, {"linear", linear}});
+  }
+  return r;
 }
 
 }  // namespace trackride::app

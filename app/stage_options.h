@@ -3,14 +3,21 @@
 // `--psd.overlap` (prefix "psd."), and an error names the option as the user typed it.
 #pragma once
 
+#include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "app/cli.h"
 #include "fit/stage.h"
 #include "ingest/ingest.h"
 #include "inversion/invert.h"
+#include "pipeline/process.h"
 #include "pipeline/speeds_stage.h"
 #include "spectral/psd.h"
+#include "vehicle_response/report.h"
+#include "vehicle_response/spectra.h"
+#include "vehicle_response/step_table.h"
 
 namespace trackride::app {
 
@@ -31,5 +38,34 @@ std::filesystem::path ReferencesFrom(const po::variables_map& v, const std::stri
 // speeds' options (the scan, the bands, --class); --data-dir is the command's own.
 void AddSpeedsOptions(po::options_description& d, const std::string& prefix = "");
 pipeline::SpeedsStageOptions SpeedsOptionsFrom(const po::variables_map& v, const std::string& prefix = "");
+
+// --data-dir (criteria/, classes/, vehicles/, references/), `what` naming which the command reads.
+void AddDataDirOption(po::options_description& d, const std::string& what);
+// Sets the data folder if --data-dir was given: before anything reads the data.
+void UseDataDirFrom(const po::variables_map& v);
+// What an output folder must not overlap besides the command's own inputs: --data-dir and each
+// class given as a file.
+std::vector<std::filesystem::path> DataInputsFrom(const po::variables_map& v, const std::vector<std::string>& classes);
+// A design study's roughness from repeatable --input quantity:A:n.
+std::vector<speeds::TrackInput> DesignInputsFrom(const po::variables_map& v);
+
+// process: every stage's options as --STAGE.OPTION, in a group per stage.
+void AddProcessOptions(po::options_description& d);
+pipeline::ProcessOptions ProcessOptionsFrom(const po::variables_map& v);
+
+// respond's options: the speed (mph or km/h), what to compute and its settings, and the provenance
+// options and inputs they give (the vehicle's file is the command's).
+struct RespondRequest {
+  enum class Kind { kBands, kTransfer, kStep } kind = Kind::kBands;
+  double speed_mph = 0;
+  std::optional<vehicle_response::InputSpectrum> input;  // --input, or --spectrum's table
+  vehicle_response::RespondOptions bands;
+  vehicle_response::FrequencyGridOptions grid;
+  vehicle_response::StepTableOptions step;
+  Json provenance_options;
+  std::vector<InputFile> inputs;  // --spectrum's file
+};
+void AddRespondOptions(po::options_description& d);
+RespondRequest RespondRequestFrom(const po::variables_map& v);
 
 }  // namespace trackride::app

@@ -5,11 +5,13 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -188,6 +190,32 @@ std::string FormatDouble(double value) {
   std::string out;
   AppendDouble(out, value);
   return out;
+}
+
+std::string RoundForPeople(double v, int significant, double zero_below) {
+  if (!std::isfinite(v)) return v > 0 ? "inf" : v < 0 ? "-inf" : "nan";
+  const double mag = std::abs(v);
+  if (mag == 0 || mag < zero_below) return "0";
+  char buf[64];
+  const auto trim = [](std::string m) {
+    if (m.find('.') != std::string::npos) {
+      while (m.back() == '0') m.pop_back();
+      if (m.back() == '.') m.pop_back();
+    }
+    return m;
+  };
+  if (mag >= 1e-4 && mag < 1e6) {
+    const int digits = static_cast<int>(std::floor(std::log10(mag)));
+    const int decimals = std::max(0, significant - 1 - digits);
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    std::string out = trim(buf);
+    return out == "-0" ? "0" : out;
+  }
+  std::snprintf(buf, sizeof buf, "%.*e", significant - 1, v);
+  const std::string text = buf;
+  const auto e = text.find('e');
+  const int exponent = std::stoi(text.substr(e + 1));
+  return trim(text.substr(0, e)) + "e" + std::to_string(exponent);
 }
 
 Sha256::Sha256() : ctx_(EVP_MD_CTX_new()) {

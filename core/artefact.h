@@ -76,6 +76,13 @@ std::string FormatDouble(double value);
 // Appends FormatDouble(value) to `out` without a temporary string.
 void AppendDouble(std::string& out, double value);
 
+// `value` for people (text output, messages): about `significant` significant digits with
+// trailing zeros dropped, fixed notation from 1e-4 to 1e6 ("0.9", "1.389", "236"), else
+// scientific without "+" or leading zeros ("3.14e-8"). A magnitude below `zero_below` (a
+// round-off residue on the scale of its quantity, e.g. 1e-9 for a damping ratio) and a
+// negative zero print as "0", never "-0" or "-0.000". Artefacts keep FormatDouble.
+std::string RoundForPeople(double value, int significant = 4, double zero_below = 0);
+
 // Incremental SHA-256 (OpenSSL EVP), for the input hashes in provenance.
 class Sha256 {
  public:

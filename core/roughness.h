@@ -31,11 +31,6 @@ enum class ExponentMode {
 };
 std::string_view ExponentModeName(ExponentMode m);  // "fixed" | "free" | "selected"
 
-// v rounded for the fit's text output, to about `significant` significant digits with trailing
-// zeros dropped: fixed notation from 1e-4 to 1e6 ("0.9", "1.389", "236"), else scientific
-// without "+" or leading zeros ("3.14e-8"). Artefacts keep full precision (FormatDouble).
-std::string RoundForPeople(double v, int significant = 4);
-
 // The fitted spectrum, relative to A: S(Omega) / A  [(cycles/m)^-n].
 double RoughnessShape(RoughnessLaw law, double n, double break_cpm, double omega_cpm);
 

@@ -122,32 +122,6 @@ std::string RoughnessFit::AUnit() const {
   return "m^2 (cycles/m)^" + FormatDouble(n - 1);
 }
 
-std::string RoundForPeople(double v, int significant) {
-  if (!std::isfinite(v)) return v > 0 ? "inf" : v < 0 ? "-inf" : "nan";
-  if (v == 0) return "0";
-  const double mag = std::abs(v);
-  char buf[64];
-  const auto trim = [](std::string m) {
-    if (m.find('.') != std::string::npos) {
-      while (m.back() == '0') m.pop_back();
-      if (m.back() == '.') m.pop_back();
-    }
-    return m;
-  };
-  if (mag >= 1e-4 && mag < 1e6) {
-    const int digits = static_cast<int>(std::floor(std::log10(mag)));
-    const int decimals = std::max(0, significant - 1 - digits);
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-    std::string out = trim(buf);
-    return out == "-0" ? "0" : out;
-  }
-  std::snprintf(buf, sizeof buf, "%.*e", significant - 1, v);
-  const std::string text = buf;
-  const auto e = text.find('e');
-  const int exponent = std::stoi(text.substr(e + 1));
-  return trim(text.substr(0, e)) + "e" + std::to_string(exponent);
-}
-
 std::string RoughnessFit::BriefReport() const {
   const auto p = [](double v) { return RoundForPeople(v); };
   const auto ci = [&p](const std::array<double, 2>& c) { return "95 % CI " + p(c[0]) + " .. " + p(c[1]); };

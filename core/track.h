@@ -14,7 +14,8 @@ namespace trackride {
 //   cross-level        z_l - z_r          gauge              y_l - y_r (deviation from nominal)
 enum class Quantity { kCrossLevel, kVerticalProfile, kLateralAlignment, kGauge };
 
-// How a channel was measured (domain brief section 2). b is half the measuring vehicle's base.
+// How a channel was measured (thesis section 3.2; docs/spectral.md, "Instrument responses").
+// b is half the measuring vehicle's base.
 enum class Instrument {
   kTilt,               // roll angle phi_m = [phi(x+b) + phi(x-b)]/2, phi = cross-level/(2a)
   kGradient,           // tilt transducer turned: theta_m = [z(x-b) - z(x+b)]/(2b), an angle

@@ -1,5 +1,5 @@
 // Roughness fit: A (and n, or the break frequency) of a track spectrum by the Whittle
-// likelihood (thesis eq 3.32-3.33; domain brief section 4; docs/fit.md).
+// likelihood (thesis eq 3.32-3.33 and §3.3.4-3.3.5; docs/fit.md).
 //
 // Each unmasked bin k of the band is taken as S_k = S(Omega_k) * chi2_nu_k / nu_k, independent
 // across bins (a Gamma likelihood). For a fixed shape S = A g(Omega) the maximum-likelihood A is

@@ -1,5 +1,5 @@
-// Instrument responses H(Omega): how each survey instrument sees the track (domain brief
-// section 2; thesis section 3.2). S_measured(Omega) = |H(Omega)|^2 S_track(Omega) (eq 3.7),
+// Instrument responses H(Omega): how each survey instrument sees the track (thesis section
+// 3.2; the table in docs/spectral.md, "Instrument responses"). S_measured(Omega) = |H(Omega)|^2 S_track(Omega) (eq 3.7),
 // Omega in cycles/m, both densities one-sided per cycles/m.
 #pragma once
 

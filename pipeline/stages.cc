@@ -124,7 +124,7 @@ BatchOutcome PsdStage(const fs::path& in, const spectral::PsdOptions& o, FolderW
     const std::string name = WriteSpectrumArtefact(out.staging(), a);
     if (log != nullptr) {
       *log << "psd: " << ch.channel.name << ": " << r.averages << " segment(s) of " << r.segment_samples
-           << " samples, nu = " << FormatDouble(r.dof) << (r.note.empty() ? "" : " (" + r.note + ")") << '\n';
+           << " samples, nu = " << RoundForPeople(r.dof) << (r.note.empty() ? "" : " (" + r.note + ")") << '\n';
     }
     return name;
   };
@@ -167,7 +167,7 @@ BatchOutcome InvertStage(const fs::path& in, const inversion::InversionOptions& 
     const std::string name = WriteSpectrumArtefact(out.staging(), a);
     if (log != nullptr) {
       *log << "invert: " << m.spectrum.name << " (" << response->Name() << "): " << r.bins_used << " bins used, "
-           << r.bins_masked << " masked, surviving nu = " << FormatDouble(r.dof_surviving)
+           << r.bins_masked << " masked, surviving nu = " << RoundForPeople(r.dof_surviving)
            << (r.resampling_gain.empty() ? "" : ", chart resampling gain divided out") << '\n';
     }
     return name;

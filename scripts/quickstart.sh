@@ -7,10 +7,37 @@ set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 "$top/scripts/install-deps.sh"
 build=${BUILD_DIR:-$top/build}
-echo "building trackride in $build ..."
 mkdir -p "$build"
-BUILD_DIR=$build "$top/scripts/build.sh" -DTRACKRIDE_BUILD_TESTS=OFF > "$build/quickstart-build.log" 2>&1 ||
-  { tail -30 "$build/quickstart-build.log"; exit 1; }
+log=$build/quickstart-build.log
+echo "building trackride in $build (a few minutes on a fresh machine; full log: $log)"
+# The build's progress as it goes: ninja's "[done/total]" counter, on one line on a terminal,
+# else a line at every tenth of the way; the whole output goes to the log.
+progress() {
+  local line shown=-1 done total step
+  while IFS= read -r line; do
+    printf '%s\n' "$line" >> "$log"
+    [[ $line =~ ^\[([0-9]+)/([0-9]+)\]\ (.*)$ ]] || continue
+    done=${BASH_REMATCH[1]} total=${BASH_REMATCH[2]}
+    if [[ -t 1 ]]; then
+      step="${BASH_REMATCH[3]}"
+      printf '\r\033[K  [%s/%s] %.60s' "$done" "$total" "$step"
+    elif (( done * 10 / total > shown )); then
+      shown=$(( done * 10 / total ))
+      echo "  [$done/$total] $(( done * 100 / total )) %"
+    fi
+  done
+  [[ -t 1 ]] && echo
+  return 0
+}
+: > "$log"
+status=0
+BUILD_DIR=$build "$top/scripts/build.sh" -DTRACKRIDE_BUILD_TESTS=OFF 2>&1 | progress || status=$?
+if (( status != 0 )) || [[ ! -x $build/app/trackride ]]; then
+  echo "the build failed; the end of $log:"
+  tail -30 "$log"
+  exit 1
+fi
+echo "built $build/app/trackride"
 trackride=$build/app/trackride
 out=${OUT_DIR:-$top/out}
 for survey in "$top"/samples/*/survey.toml; do

@@ -1,5 +1,5 @@
-// One-sided power spectral density of a survey channel (domain brief section 3; thesis
-// section 3.3.2): the library behind `trackride psd`. docs/spectral.md gives the method,
+// One-sided power spectral density of a survey channel (thesis section 3.3.2; conventions in
+// docs/spectral.md): the library behind `trackride psd`. docs/spectral.md gives the method,
 // conventions and defaults.
 #pragma once
 

@@ -25,7 +25,7 @@ struct Exposure {
 Exposure ParseExposure(const std::string& text, const std::string& field);
 
 // One piece of a boundary's shape: between from_hz and to_hz the limit is
-// a_ref * (f / reference_hz)^exponent (iso2631-fdp: z is sqrt(4/f) below 4 Hz, flat to 8 Hz,
+// a_ref * (f / reference_hz)^exponent (ISO 2631 fatigue-decreased proficiency, docs/speeds.md: z is sqrt(4/f) below 4 Hz, flat to 8 Hz,
 // f/8 above; xy is flat to 2 Hz, f/2 above).
 struct ShapePiece {
   double from_hz = 0, to_hz = 0;

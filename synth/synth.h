@@ -2,7 +2,7 @@
 // and the tests. An irregularity with the one-sided spectrum S(Omega) = A / Omega^n is
 // synthesised as a sum of cosines with exact amplitudes and random phases; it is then read
 // through an instrument's geometry, evaluated from the definition of each instrument
-// (shifted copies of the track, domain brief section 2), not from its transfer function.
+// (shifted copies of the track, thesis section 3.2), not from its transfer function.
 // docs/synth.md has the method, the spec format and the fields of truth.json.
 #pragma once
 
@@ -32,7 +32,7 @@ struct IrregularityOptions {
   double omega_min_cpm = 0;  // lowest component (>= 1/L)
   double omega_max_cpm = 0;  // highest component
   std::uint64_t seed = 1;
-  // false: exact amplitudes a_k (the generator). true: each a_k is also scaled by an
+  // false: exact amplitudes a_k (the deterministic-amplitude generator). true: each a_k is also scaled by an
   // independent Rayleigh variate sqrt(E), E ~ Exp(1), i.e. a stationary Gaussian process,
   // whose periodogram ordinates at Omega_k are S(Omega_k) * chi2_2 / 2 (for statistics tests).
   bool random_amplitudes = false;
@@ -42,7 +42,7 @@ struct IrregularityOptions {
   void Validate() const;
 };
 
-// How an instrument sees the track (domain brief section 2; b = half_base_m).
+// How an instrument sees the track (thesis section 3.2, docs/spectral.md; b = half_base_m).
 struct InstrumentGeometry {
   Instrument instrument = Instrument::kDirect;
   double half_base_m = 0;  // tilt, gradient, mid_chord

@@ -7,7 +7,8 @@ add_library(trackride_vehicle_response
   spectra.cc
   response.cc
   catalogue.cc
-  report.cc)
+  report.cc
+  step_table.cc)
 target_link_libraries(trackride_vehicle_response PUBLIC trackride_core Eigen3::Eigen
                                                  PRIVATE tomlplusplus::tomlplusplus)
 trackride_target_defaults(trackride_vehicle_response)

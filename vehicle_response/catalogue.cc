@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "core/toml_reader.h"
 
 namespace trackride::vehicle_response {
 
@@ -43,8 +44,10 @@ Vehicle LoadVehicle(const std::string& s, const std::string& option) {
   }
   std::string list;
   for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  const auto close = ClosestWord(s, names);
   throw InputError(InputLocation{.field = option},
-                   "\"" + s + "\" is neither a vehicle file nor a catalogue name; expected one of " + list);
+                   "\"" + s + "\" is neither a vehicle file nor a catalogue name" +
+                       (close ? "; did you mean \"" + *close + "\"?" : "") + " (catalogue: " + list + ")");
 }
 
 InputFile VehicleInputFile(const std::string& s, const std::string& option) {

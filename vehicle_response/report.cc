@@ -29,6 +29,9 @@ std::string Sci(double v) {
 // A round-off-level quantity: its digits depend on the CPU's libm variant (FMA or not), so the
 // generated validation.md gives only the bound, keeping it the same on every machine.
 std::string Below(double v, double bound) { return v < bound ? "< " + Sci(bound) : Sci(v); }
+// Text for people: about 4 significant digits ("n/a" where undefined); `zero_below` a round-off
+// residue on the quantity's scale (a damping ratio or a phase of 1e-17 is 0).
+std::string P(double v, double zero_below = 0) { return std::isfinite(v) ? RoundForPeople(v, 4, zero_below) : "n/a"; }
 Json Num(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 }  // namespace
@@ -120,30 +123,30 @@ Json ToJson(const RespondResult& r) {
 
 std::string FormatText(const RespondResult& r) {
   std::ostringstream out;
-  out << "vehicle " << r.vehicle << " at " << Fixed(MpsToMph(r.rms.speed_mps), 2) << " mph ("
-      << Fixed(MpsToKmh(r.rms.speed_mps), 2) << " km/h, " << Fixed(r.rms.speed_mps, 3) << " m/s)\n";
+  out << "vehicle " << r.vehicle << " at " << P(MpsToMph(r.rms.speed_mps)) << " mph ("
+      << P(MpsToKmh(r.rms.speed_mps)) << " km/h, " << P(r.rms.speed_mps) << " m/s)\n";
   out << "input " << r.input << "\n";
   out << "rms acceleration in one-third-octave bands (eq 2.63, 4.1; base-10 bands, integrated over the band edges)\n";
   out << "band_hz";
   for (const auto& o : r.rms.outputs) out << '\t' << o.name << '[' << o.unit << ']';
   out << '\n';
   for (std::size_t b = 0; b < r.rms.bands.size(); ++b) {
-    out << FormatDouble(r.rms.bands[b].nominal_hz);
-    for (const auto& o : r.rms.outputs) out << '\t' << (o.covered[b] ? Sci(o.rms[b]) : "not-covered");
+    out << P(r.rms.bands[b].nominal_hz);
+    for (const auto& o : r.rms.outputs) out << '\t' << (o.covered[b] ? P(o.rms[b]) : "not-covered");
     out << '\n';
   }
   out << "all";
-  for (const auto& o : r.rms.outputs) out << '\t' << Sci(o.total_rms);
+  for (const auto& o : r.rms.outputs) out << '\t' << P(o.total_rms);
   out << '\n';
   for (const auto& o : r.rms.outputs) {
     if (!o.force_n) continue;
-    out << o.name << ": force sqrt(2) m a_rms = " << Fixed(*o.force_n, 1) << " N (eq 4.24-4.29)";
-    if (o.force_ratio) out << ", ratio to wheel load = " << Fixed(*o.force_ratio, 4);
+    out << o.name << ": force sqrt(2) m a_rms = " << P(*o.force_n) << " N (eq 4.24-4.29)";
+    if (o.force_ratio) out << ", ratio to wheel load = " << P(*o.force_ratio);
     out << '\n';
   }
   if (r.flange_contact_solved) {
     out << "flange contact: describing function solved at " << r.flange_nodes << " frequencies ("
-        << r.flange_nodes_in_contact << " in contact), max residual " << Sci(r.flange_max_residual_m)
+        << r.flange_nodes_in_contact << " in contact), max residual " << P(r.flange_max_residual_m)
         << " m, max iterations " << r.flange_max_iterations << '\n';
   }
   return out.str();
@@ -196,16 +199,16 @@ Json ToJson(const TransferTable& t) {
 
 std::string FormatText(const TransferTable& t) {
   std::ostringstream out;
-  out << "vehicle " << t.vehicle << " at " << Fixed(MpsToMph(t.speed_mps), 2) << " mph (" << Fixed(MpsToKmh(t.speed_mps), 2)
+  out << "vehicle " << t.vehicle << " at " << P(MpsToMph(t.speed_mps)) << " mph (" << P(MpsToKmh(t.speed_mps))
       << " km/h): transfer functions per unit track input (eq 2.38)"
       << (t.describing_function ? ", flange contact by the describing function" : "") << "\nfreq_hz";
   for (std::size_t o = 0; o < t.names.size(); ++o) out << "\t|" << t.names[o] << "|[" << t.units[o] << "]\tphase[rad]";
   out << '\n';
   for (std::size_t k = 0; k < t.freq_hz.size(); ++k) {
-    out << FormatDouble(t.freq_hz[k]);
+    out << P(t.freq_hz[k]);
     for (std::size_t o = 0; o < t.names.size(); ++o) {
       const Complex h = t.h(static_cast<long>(o), static_cast<long>(k));
-      out << '\t' << Sci(std::abs(h)) << '\t' << Fixed(std::arg(h), 4);
+      out << '\t' << P(std::abs(h)) << '\t' << P(std::arg(h), 1e-9);
     }
     out << '\n';
   }
@@ -252,23 +255,23 @@ Json ToJson(const LinearSystem& s, const ModesResult& m, const std::optional<Cri
 std::string FormatText(const LinearSystem& s, const ModesResult& m, const std::optional<CriticalSpeedResult>& c) {
   std::ostringstream out;
   out << "vehicle " << s.vehicle << " (" << PlaneName(s.plane) << ", " << s.n() << " DOF)";
-  if (m.speed_mps) out << " at " << Fixed(MpsToMph(*m.speed_mps), 2) << " mph (" << Fixed(MpsToKmh(*m.speed_mps), 2) << " km/h)";
+  if (m.speed_mps) out << " at " << P(MpsToMph(*m.speed_mps)) << " mph (" << P(MpsToKmh(*m.speed_mps)) << " km/h)";
   out << "\nmodes: eigenvalues of the first-order system (eq 5.44-5.46)\n";
   out << "damped_hz\tundamped_hz\tdamping_ratio\tdominant_dof (share)\n";
   for (const Mode& md : m.modes) {
-    out << (md.oscillatory ? Fixed(md.damped_hz, 3) : std::string("overdamped")) << '\t'
-        << Fixed(md.undamped_hz, 3) << '\t' << Fixed(md.damping_ratio, 3) << '\t' << md.dominant_dof
-        << " (" << Fixed(md.dominant_share, 2) << ")\n";
+    out << (md.oscillatory ? P(md.damped_hz) : std::string("overdamped")) << '\t'
+        << P(md.undamped_hz) << '\t' << P(md.damping_ratio, 1e-9) << '\t' << md.dominant_dof
+        << " (" << P(md.dominant_share) << ")\n";
   }
-  out << "max relative residual " << Sci(m.max_residual) << '\n';
+  out << "max relative residual " << P(m.max_residual) << '\n';
   if (c) {
     if (c->found) {
-      out << "critical speed " << Fixed(MpsToMph(c->speed_mps), 2) << " mph (" << Fixed(MpsToKmh(c->speed_mps), 2)
-          << " km/h, " << Fixed(c->speed_mps, 3) << " m/s), hunting at " << Fixed(c->freq_hz, 2)
-          << " Hz (bracket " << Sci(c->bracket_mps) << " m/s, " << c->iterations << " bisections)\n";
+      out << "critical speed " << P(MpsToMph(c->speed_mps)) << " mph (" << P(MpsToKmh(c->speed_mps))
+          << " km/h, " << P(c->speed_mps) << " m/s), hunting at " << P(c->freq_hz)
+          << " Hz (bracket " << P(c->bracket_mps) << " m/s, " << c->iterations << " bisections)\n";
     } else {
-      out << "critical speed: stable up to " << Fixed(MpsToMph(c->v_max_mps), 1) << " mph ("
-          << Fixed(MpsToKmh(c->v_max_mps), 1) << " km/h), the end of the scan\n";
+      out << "critical speed: stable up to " << P(MpsToMph(c->v_max_mps)) << " mph ("
+          << P(MpsToKmh(c->v_max_mps)) << " km/h), the end of the scan\n";
     }
   }
   return out.str();

@@ -55,7 +55,8 @@ struct Band {
   double lower_hz = 0, upper_hz = 0;  // centre * 10^(-/+ 1/20)
 };
 
-// The base-10 third-octave bands whose nominal centres lie in [lo, hi] Hz (iso2631-fdp.md).
+// The base-10 third-octave bands whose nominal centres lie in [lo, hi] Hz (base-10 bands;
+// nominal centres as ISO 2631 tabulates its limits, docs/speeds.md).
 std::vector<Band> ThirdOctaveBands(double lo_hz, double hi_hz);
 
 }  // namespace trackride::vehicle_response

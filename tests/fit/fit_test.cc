@@ -53,7 +53,7 @@ TEST(WhittleFit, FixedNIsUnbiasedAndItsIntervalCoversOver200SinglePeriodograms) 
   // A_hat / A = chi2_254 / 254 exactly: mean 1, sd sqrt(2/254) = 0.0887 per seed, so the mean of
   // 200 seeds has sd 0.0887 / sqrt(200) = 0.0063; the 5 % window is 8 sd wide each way.
   EXPECT_NEAR(sum_ratio / seeds, 1.0, 0.05);
-  // The interval is exact, so covered ~ Binomial(200, 0.95): mean 190, sd 3.08. The issue's
+  // The interval is exact, so covered ~ Binomial(200, 0.95): mean 190, sd 3.08. The accepted
   // 91-99 % window is 182 .. 198 seeds, -2.6 / +2.6 sd: P(outside) = P(<= 181) + P(>= 199)
   // ~ 0.003 + 0.0004 for a correct interval.
   EXPECT_GE(covered, 182);
@@ -61,7 +61,7 @@ TEST(WhittleFit, FixedNIsUnbiasedAndItsIntervalCoversOver200SinglePeriodograms) 
 }
 
 TEST(WhittleFit, LogLeastSquaresOfRawOrdinatesIsLowByEulersConstant) {
-  // Checks the synthetic data (and the brief's bias argument) independently of the fit: for
+  // Checks the synthetic data (and the bias argument of docs/fit.md) independently of the fit: for
   // nu = 2, E ln(S_k / S) = psi(1) - ln 1 = -0.5772, so a log fit gives A 44 % low.
   const auto s = [](double om) { return kA2 / (om * om); };
   double sum_log = 0;
@@ -289,7 +289,7 @@ TEST(WhittleFit, HannWelchIntervalWithTheWindowsInflationCoversOver200Records) {
   // band 0.03 .. 1.0 cycles/m (357 bins). With the Hann inflation the interval should be a 95 %
   // interval (approximately: Welch bins are only approximately chi2 and the inflation assumes a
   // locally flat spectrum); without it, the pooled dof are overstated 1.94 times and the interval
-  // is too narrow by sqrt(1.94), covering ~83 %. The 91 .. 99 % window separates them.
+  // is too narrow by sqrt(1.94), covering ~83 %. The accepted 91 .. 99 % window separates them.
   const auto s = [](double om) { return om < kLowCut ? 0.0 : kA2 / (om * om); };
   FitOptions with = WelchBand();
   FitOptions without = WelchBand();

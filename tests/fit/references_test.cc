@@ -47,7 +47,7 @@ TEST(References, FraConversionToCyclesPerMetrePreservesVariance) {
   // S_cyc(Omega) dOmega = S_rad(w) dw, w = 2 pi Omega, cm^2 -> m^2: the variance in a band must
   // be the same computed either way. Independent midpoint sums on a fine log grid.
   const ReferenceSpectrum& r = Find("fra-class-4-vertical");
-  const double k = 0.25, a = 0.5376, wc = 0.8245;  // source values, references.md
+  const double k = 0.25, a = 0.5376, wc = 0.8245;  // source values (Hamid et al. 1983; docs/fit.md)
   const auto s_rad_m2 = [&](double w) { return 1e-4 * k * a * wc * wc / (w * w * (w * w + wc * wc)); };
   const double lo = 0.02, hi = 2.0;  // cycles/m
   const int steps = 200000;

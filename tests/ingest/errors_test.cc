@@ -1,4 +1,4 @@
-// Every bad input named by the issue: exit code 2 and one line naming file, line, column or
+// Every kind of bad input: exit code 2 and one line naming file, line, column or
 // field, and what was expected; nothing written.
 #include <gtest/gtest.h>
 

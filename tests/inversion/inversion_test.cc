@@ -80,9 +80,10 @@ double Coverage(const Spectrum& t, const Case& c, std::size_t* used, double lo =
 
 TEST(Inversion, EachInstrumentInvertsToTheTrackWithinItsLimits) {
   // Truth inside the chi-square 95 % limits (nu ~ 32 from 17 hann segments) on >= 90 % of
-  // the unmasked bins (the criterion; 95 % expected, the rest is the hann smoothing
+  // the unmasked bins (the acceptance criterion; 95 % expected, the rest is the hann smoothing
   // bias beside the masked bands). Defaults throughout: psd 100 m hann 50 % linear detrend,
-  // water level 0.1, guard 1 bin. Reference A from the domain brief.
+  // water level 0.1, guard 1 bin. Reference A: the thesis's mine values
+  // (§3.3.4-3.3.5, docs/fit.md "References and comparisons").
   const Case cases[] = {
       {Instrument::kTilt, Quantity::kCrossLevel, 1e-7, 2},
       {Instrument::kGradient, Quantity::kVerticalProfile, 2e-8, 4},
@@ -175,7 +176,7 @@ TEST(Inversion, AxleVehicleCorrectionRecoversTheProfileOverTheBandItAllows) {
   EXPECT_EQ(without.report["response_parameters"]["vehicle_correction"], false);
 }
 
-// The closed-form zeros of each instrument (domain brief section 2), written out here.
+// The closed-form zeros of each instrument (thesis section 3.2, docs/spectral.md), written out here.
 std::vector<double> ExpectedZeros(Instrument i, double hi) {
   std::vector<double> z;
   for (int k = 0;; ++k) {

@@ -1,5 +1,5 @@
 // The irregularity and its instrument readings against hand-evaluated sums and closed-form
-// spectra. The transfer functions below are written here from the domain brief (section 2)
+// spectra. The transfer functions below are written here from the thesis (section 3.2)
 // as independent truth; the library evaluates the instruments' definitions instead.
 #include <algorithm>
 #include <cmath>
@@ -30,7 +30,7 @@ InstrumentGeometry Geometry(Instrument i) {
 const Instrument kAll[] = {Instrument::kTilt, Instrument::kGradient, Instrument::kMidChord,
                            Instrument::kAxleAccelerometer, Instrument::kDirect};
 
-// |H(Omega)|^2 from the closed forms of the domain brief, section 2.
+// |H(Omega)|^2 from the closed forms of thesis section 3.2 (docs/spectral.md).
 double ClosedFormGain2(const InstrumentGeometry& g, double omega) {
   const double b = g.half_base_m;
   switch (g.instrument) {
@@ -239,7 +239,7 @@ TEST(Irregularity, RandomAmplitudesGiveChiSquaredOrdinatesWithMeanTheSpectrum) {
 
 TEST(Irregularity, EachInstrumentsRecordHasSpectrumGainSquaredTimesTrackSpectrum) {
   // The reading's periodogram over one period must equal |H(Omega)|^2 S(Omega) with H from
-  // the closed forms (domain brief section 2), to rounding: relative 1e-9, plus 1e-12 of the
+  // the closed forms (thesis section 3.2), to rounding: relative 1e-9, plus 1e-12 of the
   // largest ordinate for bins near the instrument's zeros, where the expected value vanishes.
   const std::size_t n = 512;
   const double dx = 0.18, period = n * dx;

@@ -78,7 +78,7 @@ TEST(RespondCommand, PrintsBandRmsWithUnits) {
   const CommandRun r = Trackride("respond two_axle_car --speed-mph 15 --input vertical_profile:5e-8:4");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("front_of_vehicle[m/s2]"));
-  EXPECT_THAT(r.out, HasSubstr("15.00 mph"));
+  EXPECT_THAT(r.out, HasSubstr("15 mph (24.14 km/h"));
   EXPECT_THAT(r.out, HasSubstr("km/h"));
 }
 
