@@ -64,7 +64,7 @@ TEST(FormatsDoc, EveryWorkedSurveyTomlIsAcceptedByIngest) {
   std::vector<std::string> instruments;
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     const std::string& toml = "\n" + blocks[b];
-    const fs::path dir = fs::path(testing::TempDir()) / ("formats_doc_" + std::to_string(b));
+    const fs::path dir = fs::path(::testing::TempDir()) / ("formats_doc_" + std::to_string(b));
     fs::remove_all(dir);
     fs::create_directories(dir / "survey");
     std::ofstream(dir / "survey" / "survey.toml") << blocks[b];

@@ -23,7 +23,7 @@ using ::testing::Not;
 const std::string kSamples = std::string(TRACKRIDE_SOURCE_DIR) + "/samples/";
 
 fs::path Scratch(const std::string& name) {
-  const fs::path p = fs::path(testing::TempDir()) / ("cli_" + name);
+  const fs::path p = fs::path(::testing::TempDir()) / ("cli_" + name);
   fs::remove_all(p);
   return p;
 }
@@ -154,6 +154,7 @@ TEST(TextOutput, EveryCommandPrintsNumbersForPeople) {
       "vehicles",
       "modes two_axle_car",
       "modes gondola_car",
+      "modes suspensionless_locomotive",  // damping ratios of 0 (round-off either side)
       "modes wheelset --speed-mph 7 --critical-speed",
       "respond two_axle_car --speed-mph 13 --input vertical_profile:5e-8:4",
       "respond wheelset --speed-kmh 20 --input lateral_alignment:5e-6:2",
