@@ -44,7 +44,7 @@ int RunModes(const std::vector<std::string>& args) {
     const std::optional<double> mph = SpeedMphFrom(cl.values, "speed", 224);
     const std::optional<double> speed = mph ? std::optional(MphToMps(*mph)) : std::nullopt;
     const double v_max_mph = SpeedMphFrom(cl.values, "v-max").value_or(kScanTopMph);
-    if (s.SpeedDependent() && !speed) throw OptionError("--speed-mph", "vehicle \"" + v.name + "\" has creep terms (1/V): give a speed");
+    if (s.SpeedDependent() && !speed) throw OptionError("--speed-mph", "vehicle \"" + v.name + "\" has creep terms (1/V): give a speed, --speed-mph or --speed-kmh");
     const auto modes = vehicle_response::ComputeModes(s, speed);
     std::optional<vehicle_response::CriticalSpeedResult> crit;
     if (cl.values["critical-speed"].as<bool>()) {

@@ -20,9 +20,9 @@ int RunProcess(const std::vector<std::string>& args) {
                    "DIR/5-speeds (the same files as the single commands), the speed table at the top\n"
                    "(DIR/speeds.csv, speeds.json, speeds.md), the report DIR/report.html and\n"
                    "DIR/process.json; all or nothing: a failure leaves DIR as it was. Every stage's\n"
-                   "options are available with the stage's\n"
-                   "name before them: --psd.segment-m 50, --fit.n free, --speeds.class two_axle_car\n"
-                   "(the single commands' --help describe them). Progress on stderr.");
+                   "options are available with the stage's name before them: --psd.segment-m 50,\n"
+                   "--fit.n free, --speeds.class two_axle_car, --speeds.max-speed-kmh 60 (the single\n"
+                   "commands' --help describe them). Progress on stderr.");
     cl.options.add_options()
         ("survey", po::value<std::string>()->required(), "SURVEY_DIR: the survey folder, or its survey.toml")
         ("out", po::value<std::string>()->required(),

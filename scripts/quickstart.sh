@@ -40,6 +40,7 @@ fi
 echo "built $build/app/trackride"
 trackride=$build/app/trackride
 out=${OUT_DIR:-$top/out}
+mkdir -p "$out"
 for survey in "$top"/samples/*/survey.toml; do
   dir=$(dirname "$survey")
   name=$(basename "$dir")
