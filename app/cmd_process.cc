@@ -31,25 +31,12 @@ int RunProcess(const std::vector<std::string>& args) {
         ("data-dir", po::value<std::string>(),
          "folder holding criteria/, classes/, vehicles/, references/ (default: the installed data, or $TRACKRIDE_DATA)")
         ("quiet", po::bool_switch(), "no progress lines on stderr");
-    po::options_description ingest("ingest options", 100), psd("psd options", 100), invert("invert options", 100),
-        fit("fit options", 100), speeds("speeds options", 100);
-    AddIngestOptions(ingest, "ingest.");
-    AddPsdOptions(psd, "psd.");
-    AddInvertOptions(invert, "invert.");
-    AddFitOptions(fit, "fit.");
-    AddSpeedsOptions(speeds, "speeds.");
-    cl.options.add(ingest).add(psd).add(invert).add(fit).add(speeds);
+    AddProcessOptions(cl.options);
     cl.positional.add("survey", 1);
     if (!cl.Parse(args)) return 0;
     const auto& v = cl.values;
     if (v.count("data-dir")) SetDataDir(v["data-dir"].as<std::string>());
-    pipeline::ProcessOptions o;
-    o.ingest = IngestOptionsFrom(v, "ingest.");
-    o.psd = PsdOptionsFrom(v, "psd.");
-    o.invert = InvertOptionsFrom(v, "invert.");
-    o.fit = FitOptionsFrom(v, "fit.");
-    o.references = ReferencesFrom(v, "fit.");
-    o.speeds = SpeedsOptionsFrom(v, "speeds.");
+    const pipeline::ProcessOptions o = ProcessOptionsFrom(v);
 
     const fs::path survey = v["survey"].as<std::string>();
     const fs::path out_dir = v["out"].as<std::string>();

@@ -282,4 +282,26 @@ pipeline::SpeedsStageOptions SpeedsOptionsFrom(const po::variables_map& v, const
   return o;
 }
 
+void AddProcessOptions(po::options_description& d) {
+  po::options_description ingest("ingest options", 100), psd("psd options", 100), invert("invert options", 100),
+      fit("fit options", 100), speeds("speeds options", 100);
+  AddIngestOptions(ingest, "ingest.");
+  AddPsdOptions(psd, "psd.");
+  AddInvertOptions(invert, "invert.");
+  AddFitOptions(fit, "fit.");
+  AddSpeedsOptions(speeds, "speeds.");
+  d.add(ingest).add(psd).add(invert).add(fit).add(speeds);
+}
+
+pipeline::ProcessOptions ProcessOptionsFrom(const po::variables_map& v) {
+  pipeline::ProcessOptions o;
+  o.ingest = IngestOptionsFrom(v, "ingest.");
+  o.psd = PsdOptionsFrom(v, "psd.");
+  o.invert = InvertOptionsFrom(v, "invert.");
+  o.fit = FitOptionsFrom(v, "fit.");
+  o.references = ReferencesFrom(v, "fit.");
+  o.speeds = SpeedsOptionsFrom(v, "speeds.");
+  return o;
+}
+
 }  // namespace trackride::app

@@ -9,6 +9,7 @@
 #include "fit/stage.h"
 #include "ingest/ingest.h"
 #include "inversion/invert.h"
+#include "pipeline/process.h"
 #include "pipeline/speeds_stage.h"
 #include "spectral/psd.h"
 
@@ -31,5 +32,10 @@ std::filesystem::path ReferencesFrom(const po::variables_map& v, const std::stri
 // speeds' options (the scan, the bands, --class); --data-dir is the command's own.
 void AddSpeedsOptions(po::options_description& d, const std::string& prefix = "");
 pipeline::SpeedsStageOptions SpeedsOptionsFrom(const po::variables_map& v, const std::string& prefix = "");
+
+// Every stage's options with the stage's name before them (--psd.segment-m), as trackride
+// process and trackride run take them, and read back into ProcessOptions.
+void AddProcessOptions(po::options_description& d);
+pipeline::ProcessOptions ProcessOptionsFrom(const po::variables_map& v);
 
 }  // namespace trackride::app

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "core/data_dir.h"
+#include "pipeline/run_threads.h"
 #include "pipeline/vehicle_model.h"
 #include "speeds/criteria.h"
 #include "speeds/kinematic.h"
@@ -159,7 +160,7 @@ SpeedsStageResult SpeedsStage(const SpeedsStageInput& in, const SpeedsStageOptio
       }
     }
   };
-  const std::size_t threads = std::min<std::size_t>(classes.size(), std::max(1u, std::thread::hardware_concurrency()));
+  const std::size_t threads = std::min<std::size_t>(classes.size(), StageThreads());
   std::vector<std::thread> pool;
   for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();

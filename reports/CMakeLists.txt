@@ -18,6 +18,6 @@ add_custom_command(
   COMMENT "Inlining Chart.js and the report's script and style sheet"
   VERBATIM)
 
-add_library(trackride_reports html_report.cc report_plots.cc survey_folders.cc reference_curves.cc html.cc ${assets_cc})
+add_library(trackride_reports html_report.cc report_plots.cc survey_folders.cc reference_curves.cc html.cc roads_html.cc ${assets_cc})
 target_link_libraries(trackride_reports PUBLIC trackride_core)
 trackride_target_defaults(trackride_reports)
