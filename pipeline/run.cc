@@ -10,6 +10,7 @@
 #include <set>
 #include <sys/stat.h>
 #include <thread>
+#include <unistd.h>
 
 #include "core/data_dir.h"
 #include "core/error.h"
@@ -354,10 +355,10 @@ void LinkTables(const fs::path& out) {
   for (const std::string& name : names) {
     const fs::path link = out / name;
     const fs::path to = fs::path(kRunCurrentFolder) / name;
-    std::error_code ec;
-    if (fs::is_symlink(link, ec) && fs::read_symlink(link, ec) == to) continue;
     const fs::path tmp = out / ("." + name + ".trackride-link");
-    fs::remove(tmp, ec);
+    std::error_code ec;
+    fs::remove(tmp, ec);  // a killed run's
+    if (fs::is_symlink(link, ec) && fs::read_symlink(link, ec) == to) continue;
     fs::create_symlink(to, tmp, ec);
     if (!ec) fs::rename(tmp, link, ec);
     if (ec) throw InputError({.file = link.string(), .field = "--out"}, "could not link the table (" + ec.message() + ")");
@@ -548,6 +549,7 @@ RunOutcome RunArchive(const fs::path& archive, const fs::path& out, const RunOpt
   }
   // The lock of DIR for the whole run: the writer of DIR/current, committed last.
   OutputFolder current(out / kRunCurrentFolder, data_inputs);
+  log("holding " + out.string() + " (pid " + std::to_string(::getpid()) + ")");
   LinkTables(out);
   const fs::path runs_dir = out / kRunRunsFolder;
   EnsureOutputDir(runs_dir);
@@ -619,6 +621,7 @@ RunOutcome RunArchive(const fs::path& archive, const fs::path& out, const RunOpt
   }
   outcome.exit_code = ExitCodeOf(outcome);
   CommitTables(current, o, entries, cache.ToJson(), outcomes, &scan, outcome, false);
+  log("committed the tables of " + std::to_string(entries.size()) + " survey runs (pid " + std::to_string(::getpid()) + ")");
 
   // After the commit: folders of runs no longer in the archive (or in this shard) go, and what
   // killed writers left in DIR/runs/.

@@ -23,6 +23,7 @@ add_subdirectory(speeds)
 add_subdirectory(folders)
 add_subdirectory(process)
 add_subdirectory(reports)
+add_subdirectory(run)
 
 # The installed tree, moved, runs the main job; the .deb declares its dependencies.
 add_test(NAME Install.MovedTreeRunsTheMainJobAndThePackageDeclaresItsDependencies
