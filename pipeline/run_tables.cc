@@ -420,7 +420,9 @@ RoadTables BuildRoadTables(const Json& runs, const std::vector<double>& posted) 
       std::string change = r.value("change_mph", Json()).is_number()
                                ? (r.at("change_mph").get<double>() >= 0 ? "+" : "") + mph(r.at("change_mph")) + " since " +
                                      r.at("previous_survey_date").get<std::string>()
-                               : std::string("first survey");
+                               : r.value("previous_survey_date", Json()).is_string()
+                                   ? "none before (" + r.at("previous_survey_date").get<std::string>() + ")"
+                                   : std::string("first survey");
       std::string trend = "";
       if (ci.is_array()) {
         std::ostringstream s;

@@ -99,7 +99,12 @@ TEST(RoadTrend, RateIntervalOfAYearlySurveyedRoadCoversTheTrueRate) {
                         << "quantity = \"cross_level\"\ninstrument = \"tilt\"\na = " << a0 * std::exp(rate * k)
                         << "\nn = 2\nformat = \"chart\"\nlength_m = 184.32\nhalf_base_m = 1.25\npoint_spacing_m = 0.18\n"
                         << "jitter = 0.5\ngrid_spacing_m = 0.36\nx_units = \"m\"\nx_resolution = 0.001\ny_units = \"deg\"\n"
-                        << "y_resolution = 0.0001\nreading_noise = 0.001\nrandom_amplitudes = true\n";
+                        << "y_resolution = 0.0001\nreading_noise = 0.001\nrandom_amplitudes = true\n"
+                        << "\n[[channel]]\nname = \"gradient\"\nquantity = \"vertical_profile\"\ninstrument = \"gradient\"\n"
+                        << "a = " << 5e-8 * std::exp(rate * k) << "\nn = 4\nformat = \"chart\"\nlength_m = 184.32\n"
+                        << "half_base_m = 1.25\npoint_spacing_m = 0.18\njitter = 0.5\ngrid_spacing_m = 0.36\nx_units = \"m\"\n"
+                        << "x_resolution = 0.001\ny_units = \"deg\"\ny_resolution = 0.0001\nreading_noise = 0.002\n"
+                        << "random_amplitudes = true\n";
     const CommandRun s = Trackride("synth " + spec.string() + " --out " + (root / "archive" / std::to_string(2000 + k)).string());
     ASSERT_EQ(s.code, 0) << s.out;
   }
@@ -122,6 +127,14 @@ TEST(RoadTrend, RateIntervalOfAYearlySurveyedRoadCoversTheTrueRate) {
   EXPECT_LE(lo, rate);
   EXPECT_GE(hi, rate);
   EXPECT_TRUE((*trend)["significant"].get<bool>());
+  // The speed falls as the road gets rougher, and the table says from when it would be below
+  // the posted limit it holds now: after the latest survey.
+  const Json& row = road["rows"][0];
+  ASSERT_TRUE(row["permissible_mph"].is_number()) << row.dump(1);
+  EXPECT_LT(row["change_mph"].get<double>(), 0) << row.dump(1);
+  ASSERT_TRUE(row["forecast"]["drops_on"].is_string()) << row.dump(1);
+  EXPECT_GE(row["forecast"]["drops_on"].get<std::string>(), "2005-06-01");
+  EXPECT_LE(row["forecast"]["limit_mph"].get<double>(), row["permissible_mph"].get<double>());
   // The page plots it: a chart per trend and one of the speeds.
   const std::string html = Slurp(root / "out" / "roads.html");
   EXPECT_THAT(html, ::testing::HasSubstr("Yearly road"));
