@@ -245,6 +245,19 @@ Json RehashDataFiles(const Json& recorded, Context& c) {
   return a;
 }
 
+// The write id a committed folder's marker names ("" if it has none): a run folder removed or
+// replaced by hand since is written again.
+std::string FolderWriteId(const fs::path& dir) {
+  try {
+    const Json m = ReadJsonFile(dir / kFolderMarker);
+    return m.value("write_id", "");
+  } catch (const InputError&) {
+    return "";
+  } catch (const Json::exception&) {
+    return "";
+  }
+}
+
 enum class Outcome { kProcessed, kUnchanged, kFailed };
 
 struct Done {
@@ -279,7 +292,7 @@ Done ProcessRun(const FoundRun& run, const Json& previous, Context& c) {
                {"inputs", std::move(inputs)},
                {"data_files", last_key.is_object() ? RehashDataFiles(last_key.at("data_files"), c) : Json()}};
     const std::string status = previous.is_object() ? previous.value("status", "") : "";
-    if (!c.o->force && status == "ok" && last_key == key) {
+    if (!c.o->force && status == "ok" && last_key == key && FolderWriteId(c.runs_dir / run.id) == previous.value("write_id", "")) {
       d.entry = previous;
       d.entry["survey"] = survey;
       d.outcome = Outcome::kUnchanged;
@@ -539,6 +552,10 @@ RunOutcome RunArchive(const fs::path& archive, const fs::path& out, const RunOpt
                      "expected a folder apart from the archive; it overlaps ARCHIVE " + archive.string());
   }
   ArchiveScan scan = ScanArchive(archive);
+  if (scan.runs.empty()) {
+    throw InputError({.file = archive.string(), .field = "ARCHIVE"},
+                     "expected survey runs (folders holding a survey.toml); found none");
+  }
   CheckRunFolder(out);
   std::vector<fs::path> data_inputs{archive, o.process.references};
   for (DataKind k : {DataKind::kClasses, DataKind::kCriteria}) {
@@ -568,10 +585,6 @@ RunOutcome RunArchive(const fs::path& archive, const fs::path& out, const RunOpt
   RunOutcome outcome;
   outcome.found = runs.size();
   outcome.archive_problems = scan.unreadable;
-  if (runs.empty() && scan.runs.empty()) {
-    throw InputError({.file = archive.string(), .field = "ARCHIVE"},
-                     "expected survey runs (folders holding a survey.toml); found none");
-  }
 
   Context c{.archive = archive, .out = out, .runs_dir = runs_dir, .o = &o,
             .options_sha256 = Sha256Hex(o.process.ToJson().dump()), .cache = &cache, .data_inputs = data_inputs};

@@ -256,6 +256,7 @@ TEST_F(RunArchive, NothingReadableIsExitTwo) {
   CommandRun r = Run();
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_THAT(r.out, HasSubstr("found none"));
+  EXPECT_FALSE(fs::exists(dir_ / "out"));  // left as it was
   // Every run bad: exit 2, the summary says why.
   fs::create_directories(dir_ / "archive" / "bad");
   trackride::folders::WriteText(dir_ / "archive" / "bad" / "survey.toml", "[survey]\ncolliery = 3\n");
@@ -349,24 +350,25 @@ TEST_F(RunArchive, KilledAtSeededMomentsLeavesThePreviousOrTheNewStateAndTheReru
   CopyArchiveAndOut();
   const fs::path out = dir_ / "out";
   // Two states of the archive: as the samples are (the reference), and with one reading of one
-  // chart changed. Each kill falls in a run that has the other to make.
+  // chart changed (its tables made here, uninterrupted, timed). Each kill falls in a run that
+  // goes from the tables in place to the other ones.
   const fs::path csv = dir_ / "archive" / "north" / "ellington-main-arterial" / "gradient.csv";
   const std::string original = Slurp(csv), changed = OneReadingChanged(original);
-  std::map<std::string, std::string> reference_b;
-  {
-    fs::copy(dir_ / "archive", dir_ / "archive-b", fs::copy_options::recursive);
-    trackride::folders::WriteText(dir_ / "archive-b" / "north" / "ellington-main-arterial" / "gradient.csv", changed);
-    const CommandRun b = Trackride("run " + Quote(dir_ / "archive-b") + " --out " + Quote(dir_ / "out-b") + " --jobs 2 --quiet");
-    ASSERT_EQ(b.code, 0) << b.out;
-    reference_b = Tables(dir_ / "out-b");
-    ASSERT_NE(reference_b, reference_);
-  }
+  trackride::folders::WriteText(csv, changed);
+  const auto t0 = std::chrono::steady_clock::now();
+  const CommandRun b = Trackride("run " + Quote(dir_ / "archive") + " --out " + Quote(out) + " --quiet");
+  const auto took = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0);
+  ASSERT_EQ(b.code, 0) << b.out;
+  const std::map<std::string, std::string> reference_b = Tables(out);
+  ASSERT_NE(reference_b, reference_);
   std::mt19937_64 rng(20261218);
-  std::uniform_int_distribution<int> delay_ms(0, 1500);
+  std::uniform_int_distribution<long> delay_ms(0, took.count() * 6 / 5);  // over the whole run and a little past
   int old_at_kill = 0, new_at_kill = 0;
   const int kills = 20;
   for (int k = 0; k < kills; ++k) {
-    trackride::folders::WriteText(csv, k % 2 == 0 ? changed : original);
+    const auto before = Tables(out);
+    const bool to_b = before == reference_;
+    trackride::folders::WriteText(csv, to_b ? changed : original);
     const pid_t pid = Spawn(Launch{.args = {"run", (dir_ / "archive").string(), "--out", out.string(), "--quiet"},
                                    .env = {"TRACKRIDE_TEST_WRITE_DELAY_MS=3"},
                                    .err = dir_ / "killed.txt"});
@@ -375,9 +377,9 @@ TEST_F(RunArchive, KilledAtSeededMomentsLeavesThePreviousOrTheNewStateAndTheReru
     Wait(pid);
     // At any moment the tables are whole: those before this run, or those after it.
     const auto now = Tables(out);
-    const bool is_a = now == reference_, is_b = now == reference_b;
-    EXPECT_TRUE(is_a || is_b) << "kill " << k << ": the tables are neither the previous nor the new ones";
-    ((k % 2 == 0) == is_b ? new_at_kill : old_at_kill)++;
+    EXPECT_TRUE(now == before || now == (to_b ? reference_b : reference_))
+        << "kill " << k << ": the tables are neither the previous nor the new ones";
+    (now == before ? old_at_kill : new_at_kill)++;
   }
   trackride::folders::WriteText(csv, original);
   const CommandRun r = Trackride("run " + Quote(dir_ / "archive") + " --out " + Quote(out) + " --quiet");
