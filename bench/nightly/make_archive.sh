@@ -10,6 +10,12 @@ n=${3:-1000}
 spec=$(mktemp --suffix=.toml)
 trap 'rm -f "$spec"' EXIT
 mkdir -p "$archive"
+# A [[channel]] table: name, quantity, instrument, A, n, reading noise [deg].
+chart() {
+  printf '[[channel]]\nname = "%s"\nquantity = "%s"\ninstrument = "%s"\na = %s\nn = %s\nformat = "chart"\n' "$1" "$2" "$3" "$4" "$5"
+  printf 'length_m = 92.16\nhalf_base_m = 1.25\npoint_spacing_m = 0.18\njitter = 0.5\ngrid_spacing_m = 0.36\n'
+  printf 'x_units = "m"\nx_resolution = 0.001\ny_units = "deg"\ny_resolution = 0.0001\nreading_noise = %s\n' "$6"
+}
 for ((i = 0; i < n; i++)); do
   colliery=$((i % 10)); road=$(((i / 10) % 5)); year=$((1980 + i / 50))
   out="$archive/colliery-$colliery/road-$road/$year-$i"
@@ -23,41 +29,9 @@ road = "Road $road"
 date = $year-06-01
 gauge_m = 0.762
 
-[[channel]]
-name = "cross-level"
-quantity = "cross_level"
-instrument = "tilt"
-a = $a
-n = 2
-format = "chart"
-length_m = 92.16
-half_base_m = 1.25
-point_spacing_m = 0.18
-jitter = 0.5
-grid_spacing_m = 0.36
-x_units = "m"
-x_resolution = 0.001
-y_units = "deg"
-y_resolution = 0.0001
-reading_noise = 0.002
+$(chart cross-level cross_level tilt "$a" 2 0.002)
 
-[[channel]]
-name = "gradient"
-quantity = "vertical_profile"
-instrument = "gradient"
-a = 5e-8
-n = 4
-format = "chart"
-length_m = 92.16
-half_base_m = 1.25
-point_spacing_m = 0.18
-jitter = 0.5
-grid_spacing_m = 0.36
-x_units = "m"
-x_resolution = 0.001
-y_units = "deg"
-y_resolution = 0.0001
-reading_noise = 0.005
+$(chart gradient vertical_profile gradient 5e-8 4 0.005)
 TOML
   "$trackride" synth "$spec" --out "$out" > /dev/null
 done

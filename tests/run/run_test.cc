@@ -94,7 +94,26 @@ class RunArchive : public ::testing::Test {
     for (const char* s : {"shireoaks-drift-road", "blidworth-abdy-seam"}) {
       fs::copy(kSamples / s, root_ / "archive" / "south" / "1983" / s);
     }
-    cold_ = Trackride("run " + Quote(root_ / "archive") + " --out " + Quote(root_ / "reference") + " --jobs 2");
+    // The cold run is made once per build of trackride and shared by the test processes (ctest
+    // runs each test in its own), under a lock: its folder is copied, never written by a test.
+    const fs::path shared = fs::path(TRACKRIDE_BINARY).parent_path().parent_path() / "tests" / "run" /
+                            ("reference-" + std::to_string(fs::last_write_time(TRACKRIDE_BINARY).time_since_epoch().count()));
+    fs::create_directories(shared.parent_path());
+    const int fd = ::open((shared.string() + ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+    ASSERT_GE(fd, 0);
+    ::flock(fd, LOCK_EX);
+    if (!fs::exists(shared / "done")) {
+      fs::remove_all(shared);
+      fs::create_directories(shared);
+      fs::copy(root_ / "archive", shared / "archive", fs::copy_options::recursive);
+      const CommandRun cold = Trackride("run " + Quote(shared / "archive") + " --out " + Quote(shared / "out") + " --jobs 2");
+      trackride::folders::WriteText(shared / "cold.txt", cold.out);
+      trackride::folders::WriteText(shared / "done", std::to_string(cold.code));
+    }
+    ::close(fd);
+    cold_.out = Slurp(shared / "cold.txt");
+    cold_.code = std::stoi(Slurp(shared / "done"));
+    fs::copy(shared / "out", root_ / "reference", fs::copy_options::recursive | fs::copy_options::copy_symlinks);
     reference_ = Tables(root_ / "reference");
   }
   static void TearDownTestSuite() {
@@ -347,8 +366,13 @@ TEST_F(RunArchive, TwoConcurrentRunsNeverInterleave) {
 }
 
 TEST_F(RunArchive, KilledAtSeededMomentsLeavesThePreviousOrTheNewStateAndTheRerunCompletesIt) {
-  CopyArchiveAndOut();
+  // One class, so that a run takes a fraction of a second and 20 kills land all over it.
+  fs::copy(root_ / "archive", dir_ / "archive", fs::copy_options::recursive);
   const fs::path out = dir_ / "out";
+  const std::string options = " --speeds.class two_axle_car --quiet";
+  const CommandRun a = Trackride("run " + Quote(dir_ / "archive") + " --out " + Quote(out) + " --jobs 2" + options);
+  ASSERT_EQ(a.code, 0) << a.out;
+  const std::map<std::string, std::string> reference_a = Tables(out);
   // Two states of the archive: as the samples are (the reference), and with one reading of one
   // chart changed (its tables made here, uninterrupted, timed). Each kill falls in a run that
   // goes from the tables in place to the other ones.
@@ -356,35 +380,35 @@ TEST_F(RunArchive, KilledAtSeededMomentsLeavesThePreviousOrTheNewStateAndTheReru
   const std::string original = Slurp(csv), changed = OneReadingChanged(original);
   trackride::folders::WriteText(csv, changed);
   const auto t0 = std::chrono::steady_clock::now();
-  const CommandRun b = Trackride("run " + Quote(dir_ / "archive") + " --out " + Quote(out) + " --quiet");
+  const std::vector<std::string> args{"run",   (dir_ / "archive").string(), "--out", out.string(), "--quiet",
+                                      "--speeds.class", "two_axle_car"};
+  const Launch slowed{.args = args, .env = {"TRACKRIDE_TEST_WRITE_DELAY_MS=3"}, .err = dir_ / "killed.txt"};
+  ASSERT_EQ(Wait(Spawn(slowed)), 0) << Slurp(dir_ / "killed.txt");
   const auto took = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0);
-  ASSERT_EQ(b.code, 0) << b.out;
   const std::map<std::string, std::string> reference_b = Tables(out);
-  ASSERT_NE(reference_b, reference_);
+  ASSERT_NE(reference_b, reference_a);
   std::mt19937_64 rng(20261218);
-  std::uniform_int_distribution<long> delay_ms(0, took.count() * 6 / 5);  // over the whole run and a little past
+  std::uniform_int_distribution<long> delay_ms(0, took.count() * 3 / 2);  // over the whole run and past it
   int old_at_kill = 0, new_at_kill = 0;
   const int kills = 20;
   for (int k = 0; k < kills; ++k) {
     const auto before = Tables(out);
-    const bool to_b = before == reference_;
+    const bool to_b = before == reference_a;
     trackride::folders::WriteText(csv, to_b ? changed : original);
-    const pid_t pid = Spawn(Launch{.args = {"run", (dir_ / "archive").string(), "--out", out.string(), "--quiet"},
-                                   .env = {"TRACKRIDE_TEST_WRITE_DELAY_MS=3"},
-                                   .err = dir_ / "killed.txt"});
+    const pid_t pid = Spawn(slowed);
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
     ::kill(pid, SIGKILL);
     Wait(pid);
     // At any moment the tables are whole: those before this run, or those after it.
     const auto now = Tables(out);
-    EXPECT_TRUE(now == before || now == (to_b ? reference_b : reference_))
+    EXPECT_TRUE(now == before || now == (to_b ? reference_b : reference_a))
         << "kill " << k << ": the tables are neither the previous nor the new ones";
     (now == before ? old_at_kill : new_at_kill)++;
   }
   trackride::folders::WriteText(csv, original);
-  const CommandRun r = Trackride("run " + Quote(dir_ / "archive") + " --out " + Quote(out) + " --quiet");
+  const CommandRun r = Trackride("run " + Quote(dir_ / "archive") + " --out " + Quote(out) + options);
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_EQ(Tables(out), reference_);
+  EXPECT_EQ(Tables(out), reference_a);
   EXPECT_EQ(Temporaries(out), std::vector<std::string>{});
   // Every run folder is whole: its files are those its marker lists.
   for (const auto& e : fs::directory_iterator(out / "runs")) {
