@@ -327,6 +327,73 @@ pipeline::ProcessOptions ProcessOptionsFrom(const po::variables_map& v) {
   return o;
 }
 
+namespace {
+// "I/N" with 1 <= I <= N.
+std::pair<int, int> ParseShard(const std::string& text) {
+  const auto slash = text.find('/');
+  if (slash != std::string::npos) {
+    int i = 0, n = 0;
+    const char* end = text.data() + text.size();
+    const auto a = std::from_chars(text.data(), text.data() + slash, i);
+    const auto b = std::from_chars(text.data() + slash + 1, end, n);
+    if (a.ec == std::errc() && a.ptr == text.data() + slash && b.ec == std::errc() && b.ptr == end && n >= 1 &&
+        i >= 1 && i <= n) {
+      return {i, n};
+    }
+  }
+  throw OptionError("--shard", "expected I/N with 1 <= I <= N (\"2/3\"), got \"" + text + "\"");
+}
+
+std::string JoinMph(const std::vector<double>& mph) {
+  std::string s;
+  for (double x : mph) s += (s.empty() ? "" : ",") + Text(x);
+  return s;
+}
+
+std::vector<double> ParseMphList(const std::string& text) {
+  std::vector<double> out;
+  std::size_t from = 0;
+  while (from <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', from), text.size());
+    const std::string item = text.substr(from, comma - from);
+    double mph = 0;
+    const auto r = std::from_chars(item.data(), item.data() + item.size(), mph);
+    if (item.empty() || r.ec != std::errc() || r.ptr != item.data() + item.size()) {
+      throw OptionError("--trend.limits-mph", "expected speeds in mph separated by commas, got \"" + text + "\"");
+    }
+    out.push_back(mph);
+    from = comma + 1;
+  }
+  return out;
+}
+}  // namespace
+
+void AddRunOptions(po::options_description& d) {
+  const pipeline::RunOptions o;
+  d.add_options()
+      ("jobs", po::value<unsigned>()->default_value(o.jobs), "survey runs processed at once (0: the machine's cores)")
+      ("force", po::bool_switch(), "process every run again, changed or not")
+      ("shard", po::value<std::string>(), "I/N: process only the runs of shard I of N (by id hash)")
+      ("merge", po::value<std::vector<std::string>>()->multitoken(),
+       "build DIR's tables from the shard folders given (each written with --shard)")
+      ("wait", po::bool_switch(),
+       "if another trackride run holds DIR, wait for it (up to TRACKRIDE_LOCK_WAIT_S, default 3600 s) "
+       "instead of exiting 2 at once")
+      ("trend.limits-mph", po::value<std::string>()->default_value(JoinMph(o.posted_limits_mph)),
+       "the posted speed limits [mph], comma-separated, for the trend's next lower limit");
+}
+
+pipeline::RunOptions RunOptionsFrom(const po::variables_map& v) {
+  pipeline::RunOptions o;
+  o.process = ProcessOptionsFrom(v);
+  o.jobs = v["jobs"].as<unsigned>();
+  o.force = v["force"].as<bool>();
+  if (v.count("shard")) std::tie(o.shard_index, o.shard_count) = ParseShard(v["shard"].as<std::string>());
+  o.posted_limits_mph = ParseMphList(v["trend.limits-mph"].as<std::string>());
+  o.Validate();
+  return o;
+}
+
 void AddRespondOptions(po::options_description& d) {
   const vehicle_response::BandOptions b;
   const vehicle_response::FrequencyGridOptions g;

@@ -13,6 +13,7 @@
 #include "ingest/ingest.h"
 #include "inversion/invert.h"
 #include "pipeline/process.h"
+#include "pipeline/run.h"
 #include "pipeline/speeds_stage.h"
 #include "spectral/psd.h"
 #include "vehicle_response/report.h"
@@ -52,6 +53,11 @@ std::vector<speeds::TrackInput> DesignInputsFrom(const po::variables_map& v);
 // process: every stage's options as --STAGE.OPTION, in a group per stage.
 void AddProcessOptions(po::options_description& d);
 pipeline::ProcessOptions ProcessOptionsFrom(const po::variables_map& v);
+
+// run: --jobs, --force, --shard I/N, --merge, --wait, --trend.limits-mph (RunOptions' defaults);
+// RunOptionsFrom reads them with the process options and validates.
+void AddRunOptions(po::options_description& d);
+pipeline::RunOptions RunOptionsFrom(const po::variables_map& v);
 
 // respond's options: the speed (mph or km/h), what to compute and its settings, and the provenance
 // options and inputs they give (the vehicle's file is the command's).
