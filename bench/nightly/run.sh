@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # trackride run over a synthetic archive: a cold run (every survey run processed) and a warm
-# rerun (nothing changed: hashing only), at --jobs 1 and --jobs 2, timed by farm-bench (wall,
-# CPU and peak memory of the whole process); runs per second from the medians.
+# rerun (nothing changed: hashing only), at --jobs 1 and --jobs 2, timed as whole processes by hyperfine
+# (Debian package hyperfine); runs per second from the medians.
 # Usage: bench/nightly/run.sh [BUILD_DIR] [N_RUNS] [REPEATS]
 set -euo pipefail
 build=${1:-build-bench}
@@ -20,12 +20,12 @@ archive="$work/archive-$n"
 echo "archive: $n survey runs in $archive"
 for jobs in 1 2; do
   out="$work/out-j$jobs"
-  # Cold: DIR emptied before every timed run (rm inside the command, a small part of its time).
+  # Cold: DIR emptied before every timed run (outside the timing).
   echo "== cold, --jobs $jobs"
-  farm-bench -n "$repeats" --warmup 0 --timeout 3600 -- \
-    sh -c "rm -rf '$out' && exec '$trackride' run '$archive' --out '$out' --jobs $jobs --quiet > /dev/null"
+  hyperfine -N -r "$repeats" -w 0 --prepare "rm -rf '$out'" \
+    "'$trackride' run '$archive' --out '$out' --jobs $jobs --quiet"
   echo "== warm rerun (nothing changed), --jobs $jobs"
-  farm-bench -n "$repeats" --warmup 1 --timeout 3600 -- "$trackride" run "$archive" --out "$out" --jobs "$jobs" --quiet
+  hyperfine -N -r "$repeats" -w 1 "'$trackride' run '$archive' --out '$out' --jobs $jobs --quiet"
 done
 # Where a cold run's time goes: one survey run's stages (trackride process prints each).
 first=$(find "$archive" -name survey.toml | sort | head -1 | xargs dirname)
