@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "pipeline/process.h"
+#include "speeds/table.h"
 
 namespace trackride::pipeline {
 namespace {
@@ -437,7 +438,8 @@ RoadTables BuildRoadTables(const Json& runs, const std::vector<double>& posted) 
       if (r.at("stale_reason").is_string()) flags += (flags.empty() ? "" : ": ") + r.at("stale_reason").get<std::string>();
       md += "| " + Cell(road.colliery) + " | " + Cell(road.road) + " | " +
             Cell(r.at("class").is_string() ? r.at("class").get<std::string>() : "(no result)") + " | " +
-            (r.value("at_scan_max", false) && r.at("permissible_mph").is_number() ? "&ge; " : "") + mph(r.at("permissible_mph")) +
+            (r.value("at_scan_max", false) && r.at("permissible_mph").is_number() ? "&ge; " : "") +
+            (r.at("permissible_mph").is_number() ? speeds::HumanSpeed(r.at("permissible_mph").get<double>()) : "none") +
             " | " + Cell(r.at("permissible_mph").is_number() ? r.value("governing", "") : r.value("gap", "")) +
             " | " + r.value("survey_date", "") + " | " + Cell(flags) + " | " + change + " | " + trend + " | " + below + " |\n";
     }
