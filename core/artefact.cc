@@ -81,6 +81,17 @@ Json ReadJsonFile(const std::filesystem::path& path) {
   }
 }
 
+double JsonNumber(const Json& j, const char* key, const std::string& file, const std::string& prefix, double lo,
+                  double hi, const std::string& what) {
+  const double v = JsonMember<double>(j, key, file, prefix);
+  if (!(std::isfinite(v) && v >= lo && v <= hi)) {
+    throw InputError({.file = file, .field = prefix + key},
+                     "expected " + what + " in [" + FormatDouble(lo) + ", " + FormatDouble(hi) + "], got " +
+                         FormatDouble(v));
+  }
+  return v;
+}
+
 std::uint64_t JsonCount(const Json& j, const char* key, const std::string& file, const std::string& prefix,
                         std::uint64_t max) {
   const InputError bad({.file = file, .field = prefix + key},
@@ -108,6 +119,12 @@ std::uint64_t JsonCount(const Json& j, const char* key, const std::string& file,
 
 std::filesystem::path FileInFolder(const std::filesystem::path& dir, const std::string& name,
                                    const std::string& file, const std::string& field) {
+  constexpr std::size_t kMaxName = 255;  // NAME_MAX on Linux
+  if (name.size() > kMaxName) {
+    throw ForeignFileError({.file = file, .field = field},
+                           "expected a file name of at most " + std::to_string(kMaxName) + " bytes; got one of " +
+                               std::to_string(name.size()) + " (\"" + name.substr(0, 40) + "...\")");
+  }
   if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
       name.find('\0') != std::string::npos) {
     throw ForeignFileError({.file = file, .field = field},
@@ -117,6 +134,10 @@ std::filesystem::path FileInFolder(const std::filesystem::path& dir, const std::
   std::error_code ec;
   if (std::filesystem::is_symlink(std::filesystem::symlink_status(path, ec))) {
     const std::filesystem::path real = std::filesystem::canonical(path, ec);
+    if (ec == std::errc::too_many_symbolic_link_levels) {
+      throw ForeignFileError({.file = file, .field = field},
+                             "expected a file in the artefact's folder; \"" + name + "\" is a loop of symbolic links");
+    }
     const std::filesystem::path folder = std::filesystem::canonical(dir, ec);
     if (ec || real.parent_path() != folder) {
       throw ForeignFileError({.file = file, .field = field},

@@ -3,8 +3,10 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -25,12 +27,41 @@ T JsonMember(const Json& j, const char* key, const std::string& file, const std:
   if (!j.is_object() || !j.contains(key)) {
     throw InputError({.file = file, .field = prefix + key}, "expected this member");
   }
-  try {
-    return j.at(key).get<T>();
-  } catch (const Json::exception&) {
-    throw InputError({.file = file, .field = prefix + key}, "has the wrong type");
+  const Json& v = j.at(key);
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+    // nlohmann converts a float or an out-of-range integer with a plain cast (undefined
+    // behaviour for 1e300): only an integer in T's range is one.
+    using Limits = std::numeric_limits<T>;
+    bool fits = false;
+    if (v.is_number_unsigned()) {
+      fits = v.get<std::uint64_t>() <= static_cast<std::uint64_t>(Limits::max());
+    } else if (v.is_number_integer()) {
+      const std::int64_t i = v.get<std::int64_t>();
+      if (i >= 0) {
+        fits = static_cast<std::uint64_t>(i) <= static_cast<std::uint64_t>(Limits::max());
+      } else if constexpr (std::is_signed_v<T>) {
+        fits = i >= static_cast<std::int64_t>(Limits::min());
+      }
+    }
+    if (!fits) {
+      throw InputError({.file = file, .field = prefix + key},
+                       "expected an integer from " + std::to_string(Limits::min()) + " to " +
+                           std::to_string(Limits::max()));
+    }
+    return v.is_number_unsigned() ? static_cast<T>(v.get<std::uint64_t>()) : static_cast<T>(v.get<std::int64_t>());
+  } else {
+    try {
+      return v.get<T>();
+    } catch (const Json::exception&) {
+      throw InputError({.file = file, .field = prefix + key}, "has the wrong type");
+    }
   }
 }
+
+// A required member `key` of `j` that is a finite number in [lo, hi] (`what` says what it is,
+// with its unit). Throws InputError naming the file and the field (`prefix` + key) otherwise.
+double JsonNumber(const Json& j, const char* key, const std::string& file, const std::string& prefix, double lo,
+                  double hi, const std::string& what);
 
 // A required member `key` of `j` that counts something (samples, bins): a whole number from 0
 // to `max`, checked before it can size anything (-1, 2.5 or 1e18 are refused, not converted).

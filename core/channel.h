@@ -12,6 +12,15 @@
 
 namespace trackride {
 
+// Bounds no survey reaches, checked wherever a channel is read (survey files and artefacts), so
+// that every later product, square and step count stays finite: a distance within 1000 km of
+// the start, a reading within 1e6 of its SI unit (m, rad, m/s2), a grid step from 10 um to 100 m.
+inline constexpr double kMaxDistance_m = 1e6;
+inline constexpr double kMaxReadingSi = 1e6;
+inline constexpr double kMinSpacing_m = 1e-5;
+inline constexpr double kMaxSpacing_m = 100.0;
+inline constexpr double kMaxSpeed_mps = 50.0;  // 112 mph: no mine vehicle runs faster
+
 // The road a survey run belongs to ([survey] of survey.toml).
 struct SurveyInfo {
   std::string colliery;  // with `road`, identifies a road

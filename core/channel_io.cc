@@ -26,6 +26,16 @@ void CheckFormatVersion(const Json& j, const std::string& file) {
 
 }  // namespace
 
+void ReadChannelGeometry(const Json& ch, const std::string& file, const std::string& prefix, Channel& c) {
+  c.spacing_m = JsonNumber(ch, "spacing_m", file, prefix, kMinSpacing_m, kMaxSpacing_m, "a grid spacing in m");
+  if (ch.contains("half_base_m")) {
+    c.half_base_m = JsonNumber(ch, "half_base_m", file, prefix, 1e-3, 20, "a half base in m");
+  }
+  if (ch.contains("speed_mps")) {
+    c.speed_mps = JsonNumber(ch, "speed_mps", file, prefix, 1e-3, kMaxSpeed_mps, "a speed in m/s");
+  }
+}
+
 double ResamplingResponse::PowerGainAt(double f_cpm) const {
   const std::size_t n = frequency_cpm.size();
   if (n < 2 || power_gain.size() != n) return 1.0;
@@ -61,7 +71,8 @@ ResamplingResponse ResamplingFromJson(const Json& j, const std::string& file, co
                                       double spacing_m) {
   ResamplingResponse r;
   r.method = JsonMember<std::string>(j, "method", file, prefix);
-  r.median_point_spacing_m = JsonMember<double>(j, "median_point_spacing_m", file, prefix);
+  r.median_point_spacing_m =
+      JsonNumber(j, "median_point_spacing_m", file, prefix, 0, kMaxDistance_m, "a point spacing in m");
   r.compensate = JsonMember<bool>(j, "compensate", file, prefix);
   r.frequency_cpm = JsonMember<std::vector<double>>(j, "frequency_cpm", file, prefix);
   r.power_gain = JsonMember<std::vector<double>>(j, "power_gain", file, prefix);
@@ -69,7 +80,7 @@ ResamplingResponse ResamplingFromJson(const Json& j, const std::string& file, co
   if (r.method != "linear" && r.method != "pchip") {
     throw InputError({.file = file, .field = prefix + "method"}, "expected linear | pchip");
   }
-  if (!(r.median_point_spacing_m > 0) || !std::isfinite(r.median_point_spacing_m)) {
+  if (!(r.median_point_spacing_m > 0)) {
     throw InputError({.file = file, .field = prefix + "median_point_spacing_m"}, "expected a spacing > 0 m");
   }
   if (r.power_gain.size() != r.frequency_cpm.size() || (r.compensate && r.power_gain.size() < 2)) {
@@ -114,7 +125,7 @@ SurveyInfo SurveyInfoFromJson(const Json& j, const std::string& file) {
   s.colliery = JsonMember<std::string>(j, "colliery", file);
   s.road = JsonMember<std::string>(j, "road", file);
   s.date = JsonMember<std::string>(j, "date", file);
-  s.gauge_m = JsonMember<double>(j, "gauge_m", file);
+  s.gauge_m = JsonNumber(j, "gauge_m", file, "survey.", 0.3, 2.0, "a track gauge in m");
   if (j.contains("bed")) s.bed = JsonMember<std::string>(j, "bed", file);
   if (j.contains("vehicles")) s.vehicles = JsonMember<std::vector<std::string>>(j, "vehicles", file, "survey.");
   return s;
@@ -201,15 +212,13 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
   c.instrument = *ins;
   c.format = JsonMember<std::string>(ch, "format", file);
   c.source_axis = JsonMember<std::string>(ch, "source_axis", file);
-  c.spacing_m = JsonMember<double>(ch, "spacing_m", file);
-  if (!(c.spacing_m > 0)) throw InputError({.file = file, .field = "channel.spacing_m"}, "expected > 0");
-  if (ch.contains("half_base_m")) c.half_base_m = JsonMember<double>(ch, "half_base_m", file);
-  if (ch.contains("speed_mps")) c.speed_mps = JsonMember<double>(ch, "speed_mps", file);
+  ReadChannelGeometry(ch, file, "channel.", c);
   if (ch.contains("resampling")) {
     c.resampling = ResamplingFromJson(ch.at("resampling"), file, "channel.resampling.", c.spacing_m);
   }
   for (const Json& g : JsonMember<Json>(j, "gaps", file)) {
-    c.gaps.push_back({JsonMember<double>(g, "start_m", file), JsonMember<double>(g, "end_m", file),
+    c.gaps.push_back({JsonNumber(g, "start_m", file, "gaps.", -kMaxDistance_m, kMaxDistance_m, "a distance in m"),
+                      JsonNumber(g, "end_m", file, "gaps.", -kMaxDistance_m, kMaxDistance_m, "a distance in m"),
                       static_cast<std::int64_t>(JsonCount(g, "samples", file, "gaps.")),
                       JsonMember<bool>(g, "interpolated", file)});
   }
@@ -233,7 +242,8 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
   }
   c.segments.resize(segs.size());
   for (std::size_t k = 0; k < segs.size(); ++k) {
-    c.segments[k].start_m = JsonMember<double>(segs[k], "start_m", file);
+    c.segments[k].start_m =
+        JsonNumber(segs[k], "start_m", file, "segments.", -kMaxDistance_m, kMaxDistance_m, "a distance in m");
     c.segments[k].values.reserve(std::min<std::uint64_t>(seg_samples[k], cols.rows()));
   }
   for (std::size_t r = 0; r < cols.rows(); ++r) {
@@ -243,6 +253,11 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
         seg != std::floor(seg)) {
       throw InputError({.file = csv_path.string(), .line = cols.LineOfRow(r)},
                        "expected a value and a segment index listed in " + file);
+    }
+    if (!(std::abs(v) <= kMaxReadingSi)) {
+      throw InputError({.file = csv_path.string(), .line = cols.LineOfRow(r), .column = cols.field_index[0],
+                        .field = c.value_column()},
+                       "expected a value within " + FormatDouble(kMaxReadingSi) + " (SI), got " + FormatDouble(v));
     }
     c.segments[static_cast<std::size_t>(seg)].values.push_back(v);
   }

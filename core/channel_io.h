@@ -69,5 +69,8 @@ Json ToJson(const ResamplingResponse& r);
 ResamplingResponse ResamplingFromJson(const Json& j, const std::string& file, const std::string& prefix,
                                       double spacing_m);
 SurveyInfo SurveyInfoFromJson(const Json& j, const std::string& file);
+// Reads spacing_m, half_base_m and speed_mps of the channel object `ch` (fields `prefix` + key)
+// into `c`, each within the bounds of core/channel.h. Throws InputError otherwise.
+void ReadChannelGeometry(const Json& ch, const std::string& file, const std::string& prefix, Channel& c);
 
 }  // namespace trackride

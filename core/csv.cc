@@ -21,6 +21,11 @@ constexpr std::size_t kMaxLineBytes = std::size_t{1} << 24;  // 16 MiB: no surve
 // The columns grow by this many rows at a time (within the reserved capacity), so that the
 // fast path can store through raw pointers with one bound test per row.
 constexpr std::size_t kBlockRows = std::size_t{1} << 16;
+// At most this many rows are reserved from a file's size before they are seen: a sparse or
+// padded file's size says nothing of its rows, and growth by kBlockRows handles the rest.
+constexpr std::size_t kMaxReserveRows = std::size_t{1} << 24;
+// At most this many data rows (1 GiB of doubles per column): far beyond any survey record.
+constexpr std::size_t kMaxRows = std::size_t{1} << 27;
 
 std::string_view Trim(std::string_view s) {
   std::size_t b = 0, e = s.size();
@@ -268,7 +273,7 @@ class Parser {
       const auto hits = std::count(fields.begin(), fields.end(), requested_[c]);
       if (hits == 0) {
         throw InputError({.file = name_, .line = line_no_, .field = "column \"" + requested_[c] + "\""},
-                         "expected this column in the header; the header has: " + all);
+                         "expected this column in the header; the header has: " + all + DelimiterHint(line));
       }
       if (hits > 1) {
         throw InputError({.file = name_, .line = line_no_, .field = "column \"" + requested_[c] + "\""},
@@ -279,6 +284,18 @@ class Parser {
       out_.field_index[c] = static_cast<int>(idx) + 1;
     }
     skipped_ = true;
+  }
+
+  // A header that holds another common delimiter than the one in use names the key to set.
+  std::string DelimiterHint(std::string_view line) const {
+    if (options_.delimiter != ',') return "";
+    const bool semicolon = line.find(';') != std::string_view::npos;
+    const bool tab = line.find('\t') != std::string_view::npos;
+    if (!semicolon && !tab) return "";
+    const char* const found = semicolon ? "\";\"" : "a tab";
+    const char* const value = semicolon ? "\";\"" : "\"\\t\"";
+    return std::string(" (the header contains ") + found + ", not the delimiter \",\": if the file is separated by " +
+           found + ", set delimiter = " + value + " in its [[channel]] of survey.toml)";
   }
 
   void Row(std::string_view line) {
@@ -310,6 +327,10 @@ class Parser {
 
   // Makes room for kBlockRows more rows, without passing the reserved capacity (no copy).
   void Grow() {
+    if (room_ >= kMaxRows) {
+      throw InputError({.file = name_, .line = line_no_ + 1},
+                       "expected at most " + std::to_string(kMaxRows) + " data rows (is this a survey record?)");
+    }
     std::size_t want = room_ + kBlockRows;
     const std::size_t capacity = out_.values.empty() ? 0 : out_.values.front().capacity();
     if (room_ < capacity && want > capacity) want = capacity;
@@ -437,8 +458,8 @@ CsvColumns ReadCsvColumns(const std::filesystem::path& path, const std::string& 
     // not copied by repeated vector growth (peak memory stays near the parsed doubles).
     if (!reserved && parser.rows() > 0 && consumed > 0 && out.bytes > consumed) {
       const double bytes_per_row = static_cast<double>(consumed) / static_cast<double>(parser.rows());
-      const auto estimate = static_cast<std::size_t>(1.05 * static_cast<double>(out.bytes) / bytes_per_row) + 16;
-      parser.Reserve(estimate);
+      const double estimate = 1.05 * static_cast<double>(out.bytes) / bytes_per_row + 16;
+      parser.Reserve(static_cast<std::size_t>(std::min(estimate, static_cast<double>(kMaxReserveRows))));
       reserved = true;
     }
     kept = avail - start;

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace trackride {
 
@@ -26,7 +27,8 @@ struct InputLocation {
 };
 
 // Bad input data: a malformed file, an impossible value, an option out of range.
-// what() is one line: "FILE:LINE:COLUMN: FIELD: expected ...".
+// what() is one line: "FILE:LINE:COLUMN: FIELD: expected ...", with control characters from
+// any part escaped (EscapeControl).
 class InputError : public std::runtime_error {
  public:
   InputError(InputLocation where, const std::string& problem);
@@ -45,6 +47,13 @@ InputError OptionError(const std::string& option, const std::string& problem);
 
 // Formats a location as "file:line:column: field: " (parts that are unknown are omitted).
 std::string FormatLocation(const InputLocation& where);
+
+// `text` with every control character (below U+0020, and U+007F) written as an escape: "\n",
+// "\r", "\t", otherwise "\xHH". A name or value read from a file is printed through it, so
+// that it cannot move the terminal's cursor, change its colours or split a one-line message.
+std::string EscapeControl(std::string_view text);
+// True if `text` holds a control character (EscapeControl would change it).
+bool HasControl(std::string_view text);
 
 // Runs `f`; an InputError about an option "--name" (no file) is rethrown as about
 // "--<prefix>name": a stage's option as `trackride process` spells it ("--psd.overlap").

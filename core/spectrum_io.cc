@@ -196,15 +196,15 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
   c.instrument = *ci;
   c.format = JsonMember<std::string>(ch, "format", file, "channel.");
   c.source_axis = JsonMember<std::string>(ch, "source_axis", file, "channel.");
-  c.spacing_m = JsonMember<double>(ch, "spacing_m", file, "channel.");
-  if (ch.contains("half_base_m")) c.half_base_m = JsonMember<double>(ch, "half_base_m", file, "channel.");
-  if (ch.contains("speed_mps")) c.speed_mps = JsonMember<double>(ch, "speed_mps", file, "channel.");
+  ReadChannelGeometry(ch, file, "channel.", c);
   if (ch.contains("resampling")) {
     c.resampling = ResamplingFromJson(ch.at("resampling"), file, "channel.resampling.", c.spacing_m);
   }
   if (ch.contains("segments")) {
     for (const Json& seg : ch.at("segments")) {
-      c.segments.push_back({JsonMember<double>(seg, "start_m", file, "channel.segments."), {}});
+      c.segments.push_back(
+          {JsonNumber(seg, "start_m", file, "channel.segments.", -kMaxDistance_m, kMaxDistance_m, "a distance in m"),
+           {}});
       a.segment_samples.push_back(JsonCount(seg, "samples", file, "channel.segments."));
     }
   }
@@ -231,10 +231,16 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
   } else {
     throw InputError({.file = file, .field = "spectrum.frequency_unit"}, "expected \"cycles/m\" or \"Hz\"");
   }
-  s.bin_width = JsonMember<double>(sp, "bin_width", file, "spectrum.");
+  s.bin_width = JsonNumber(sp, "bin_width", file, "spectrum.", 0, 1e6, "a bin width");
   if (!(s.bin_width > 0)) throw InputError({.file = file, .field = "spectrum.bin_width"}, "expected > 0");
   const std::uint64_t bins = JsonCount(sp, "bins", file, "spectrum.");
-  if (sp.contains("confidence_level")) s.confidence_level = JsonMember<double>(sp, "confidence_level", file, "spectrum.");
+  if (sp.contains("confidence_level")) {
+    s.confidence_level = JsonNumber(sp, "confidence_level", file, "spectrum.", 0, 1, "a probability");
+    if (!(s.confidence_level > 0 && s.confidence_level < 1)) {
+      throw InputError({.file = file, .field = "spectrum.confidence_level"},
+                       "expected a probability strictly between 0 and 1, got " + FormatDouble(s.confidence_level));
+    }
+  }
   a.estimation = j.value("estimation", Json::object());
   a.provenance = j.value("provenance", Json::object());
 
@@ -301,6 +307,24 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
       throw InputError({.file = csv_file, .line = cols.LineOfRow(r), .column = cols.field_index[0],
                         .field = names[0]},
                        "expected frequencies in ascending order");
+    }
+    // A spectral density is a mean power: never negative, and a bin that is used has power
+    // (a zero would be divided into, or its logarithm taken).
+    const bool used = s.masked[r] == 0;
+    constexpr std::size_t kDensityColumns[] = {1, 3, 4};  // density, lower, upper
+    for (std::size_t d = 0; d < (limits ? 3u : 1u); ++d) {
+      const std::size_t col = kDensityColumns[d];
+      const double v = cols.values[col][r];
+      if (IsMissing(v) || (v > 0 && v < 1e100) || (v == 0 && !used)) continue;
+      throw InputError({.file = csv_file, .line = cols.LineOfRow(r), .column = cols.field_index[col],
+                        .field = names[col]},
+                       std::string("expected a density > 0") + (used ? "" : " (or 0 at a masked bin)") +
+                           " and below 1e100, got " + FormatDouble(v));
+    }
+    if (!(s.frequency[r] >= 0)) {
+      throw InputError({.file = csv_file, .line = cols.LineOfRow(r), .column = cols.field_index[0],
+                        .field = names[0]},
+                       "expected a frequency >= 0");
     }
     if (!(s.dof[r] > 0)) {
       throw InputError({.file = csv_file, .line = cols.LineOfRow(r), .column = cols.field_index[2],

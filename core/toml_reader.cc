@@ -48,6 +48,11 @@ std::optional<std::string> ClosestWord(const std::string& word, const std::vecto
   return best;
 }
 
+std::string DidYouMean(const std::string& word, const std::vector<std::string>& allowed) {
+  const auto close = ClosestWord(word, allowed);
+  return close ? "; did you mean \"" + *close + "\"?" : "";
+}
+
 toml::table ParseTomlFile(const std::filesystem::path& path, const std::string& display) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError({.file = display}, "expected a TOML file");
@@ -91,6 +96,20 @@ std::optional<std::string> TomlTable::OptionalString(const std::string& key) con
 
 std::string TomlTable::String(const std::string& key) const {
   const auto v = OptionalString(key);
+  if (!v) throw Error(key, "expected this key (a string)");
+  return *v;
+}
+
+std::optional<std::string> TomlTable::OptionalName(const std::string& key) const {
+  auto v = OptionalString(key);
+  if (v && HasControl(*v)) {
+    throw Error(key, "expected a name without control characters (newline, tab, escape), got \"" + *v + "\"");
+  }
+  return v;
+}
+
+std::string TomlTable::Name(const std::string& key) const {
+  const auto v = OptionalName(key);
   if (!v) throw Error(key, "expected this key (a string)");
   return *v;
 }

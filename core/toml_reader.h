@@ -34,6 +34,10 @@ class TomlTable {
 
   std::string String(const std::string& key) const;  // required, non-empty
   std::optional<std::string> OptionalString(const std::string& key) const;
+  // A string that names something and is printed (a name, a column, a file): as String, and
+  // without control characters (a newline or an escape sequence in a name is a slip).
+  std::string Name(const std::string& key) const;
+  std::optional<std::string> OptionalName(const std::string& key) const;
   bool Bool(const std::string& key) const;
   std::optional<bool> OptionalBool(const std::string& key) const;
   // A finite number (TOML integer or float) in [lo, hi]; `what` says what it is, with its unit.
@@ -61,5 +65,8 @@ class TomlTable {
 // The allowed word closest to `word` by edit distance, if it is close enough to be a slip
 // (at most a third of its letters, and at most 3 edits). For "did you mean ..." messages.
 std::optional<std::string> ClosestWord(const std::string& word, const std::vector<std::string>& allowed);
+// "; did you mean \"x\"?" for the ClosestWord x of `word`, or "" if none is close.
+std::string DidYouMean(const std::string& word, const std::vector<std::string>& allowed);
+
 
 }  // namespace trackride

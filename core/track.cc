@@ -63,6 +63,16 @@ std::optional<Instrument> ParseInstrument(std::string_view s) {
 
 std::string AllQuantityNames() { return JoinNames(kQuantities); }
 std::string AllInstrumentNames() { return JoinNames(kInstruments); }
+std::vector<std::string> QuantityNames() {
+  std::vector<std::string> out;
+  for (const auto& [value, name] : kQuantities) out.emplace_back(name);
+  return out;
+}
+std::vector<std::string> InstrumentNames() {
+  std::vector<std::string> out;
+  for (const auto& [value, name] : kInstruments) out.emplace_back(name);
+  return out;
+}
 
 Dimension MeasuredDimension(Instrument i) {
   switch (i) {

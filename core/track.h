@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 #include <string_view>
 
 #include "core/units.h"
@@ -29,6 +30,8 @@ std::optional<Quantity> ParseQuantity(std::string_view s);
 std::optional<Instrument> ParseInstrument(std::string_view s);
 std::string AllQuantityNames();    // "cross_level | vertical_profile | ..."
 std::string AllInstrumentNames();  // "tilt | gradient | ..."
+std::vector<std::string> QuantityNames();    // for "did you mean"
+std::vector<std::string> InstrumentNames();
 
 // The dimension of what an instrument records: angle (tilt, gradient), acceleration
 // (axle accelerometer) or length (mid-chord, direct).

@@ -62,4 +62,10 @@ std::string UnitNamesOf(Dimension d) {
   return out;
 }
 
+std::vector<std::string> AllUnitNames() {
+  std::vector<std::string> out;
+  for (const Unit& u : kUnits) out.emplace_back(u.name);
+  return out;
+}
+
 }  // namespace trackride

@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace trackride {
 
@@ -26,6 +27,8 @@ std::optional<Unit> FindUnit(std::string_view name);
 
 // Comma-separated list of the units of a dimension, for "expected one of ..." messages.
 std::string UnitNamesOf(Dimension d);
+// Every unit name, of every dimension (for "did you mean").
+std::vector<std::string> AllUnitNames();
 
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kStandardGravity_mps2 = 9.80665;  // CGPM 1901; the thesis rounds to 9.8

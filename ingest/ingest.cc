@@ -79,8 +79,19 @@ Rows ReadRows(const Survey& survey, const ChannelSpec& spec, const IngestOptions
                                  "(leave the point out instead)");
     }
     rows.x_m[r] *= x_scale;
+    if (!(std::abs(rows.x_m[r]) <= kMaxDistance_m)) {
+      throw InputError(where(0), "expected a distance within " + FormatDouble(kMaxDistance_m / 1000) +
+                                     " km of the start (no survey is longer), got " + FormatDouble(rows.x_m[r]) +
+                                     " m");
+    }
     if (IsMissing(rows.y[r])) continue;
     const double v = rows.y[r] * spec.y.unit.to_si;
+    if (!(std::abs(v) <= kMaxReadingSi)) {
+      throw InputError(where(1), "expected a reading within " + FormatDouble(kMaxReadingSi) + " " +
+                                     std::string(SiUnitName(spec.y.unit.dimension)) +
+                                     " (beyond any instrument, with or without the magnitude check), got " +
+                                     FormatDouble(rows.y[r]) + " " + std::string(spec.y.unit.name));
+    }
     if (options.check_magnitudes && std::abs(v) > limit.max_abs_si) {
       throw InputError(where(1), "expected " + std::string(limit.what) + " (no track has more), got " +
                                      FormatDouble(rows.y[r]) + " " + std::string(spec.y.unit.name));
@@ -215,7 +226,14 @@ void IngestLogged(Rows& rows, const ChannelSpec& spec, const IngestOptions& opti
   }
   // Each row's sample index from the median step; every step must be a whole number of
   // sample steps (a jump of k steps means k - 1 rows are missing).
+  // The bounds of core/channel.h, checked even with --no-magnitude-check.
   const double rough_step = MedianSpacing(rows.x_m);
+  if (!(rough_step >= kMinSpacing_m)) {
+    throw InputError({.file = spec.file_display, .column = rows.csv.field_index[0],
+                      .field = "column \"" + spec.x.column + "\""},
+                     "expected a sample step of at least " + FormatDouble(kMinSpacing_m) + " m, got " +
+                         FormatDouble(rough_step) + " m");
+  }
   std::vector<std::int64_t> index(n, 0);
   for (std::size_t r = 1; r < n; ++r) {
     const double steps = (rows.x_m[r] - rows.x_m[r - 1]) / rough_step;

@@ -9,82 +9,20 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/toml_reader.h"
 
 namespace trackride::ingest {
 namespace {
 
 namespace fs = std::filesystem;
 
-// Reads keys of one TOML table with locations for messages, and checks no key is unknown.
-class TableReader {
- public:
-  // Rejects any key not in `allowed` first: a misspelt key is named as such, not reported
-  // as the required key it was meant to be.
-  TableReader(const toml::table& table, std::string file, std::string prefix,
-              std::initializer_list<const char*> allowed)
-      : table_(table), file_(std::move(file)), prefix_(std::move(prefix)) {
-    for (const auto& [key, node] : table_) {
-      const std::string k(key.str());
-      if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return k == a; })) {
-        const auto& src = key.source();
-        throw InputError({.file = file_,
-                          .line = static_cast<std::int64_t>(src.begin.line),
-                          .column = static_cast<int>(src.begin.column),
-                          .field = prefix_ + k},
-                         "unknown key (see docs/formats.md for the keys of survey.toml)");
-      }
-    }
-  }
-
-  InputError Error(const std::string& key, const std::string& problem) const {
-    const toml::node* node = table_.get(key);
-    const auto& src = node ? node->source() : table_.source();
-    return InputError({.file = file_,
-                       .line = static_cast<std::int64_t>(src.begin.line),
-                       .column = static_cast<int>(src.begin.column),
-                       .field = prefix_ + key},
-                      problem);
-  }
-
-  const toml::node* Get(const std::string& key) const { return table_.get(key); }
-
-  std::string String(const std::string& key, bool required) {
-    const toml::node* node = Get(key);
-    if (node == nullptr) {
-      if (required) throw Error(key, "expected this key (a string)");
-      return {};
-    }
-    const auto v = node->value<std::string>();
-    if (!v) throw Error(key, "expected a string");
-    return *v;
-  }
-
-  std::optional<double> Number(const std::string& key, bool required, const std::string& what) {
-    const toml::node* node = Get(key);
-    if (node == nullptr) {
-      if (required) throw Error(key, "expected this key (" + what + ")");
-      return std::nullopt;
-    }
-    if (!node->is_number()) throw Error(key, "expected a number (" + what + ")");
-    const double v = *node->value<double>();
-    if (!std::isfinite(v)) throw Error(key, "expected a finite number (" + what + ")");
-    return v;
-  }
-
-  std::optional<double> Positive(const std::string& key, bool required, const std::string& what) {
-    const auto v = Number(key, required, what);
-    if (v && !(*v > 0)) throw Error(key, "expected a positive number (" + what + "), got " + FormatDouble(*v));
-    return v;
-  }
-
-  const toml::table& table() const { return table_; }
-  const std::string& file() const { return file_; }
-
- private:
-  const toml::table& table_;
-  std::string file_;
-  std::string prefix_;
-};
+// Where a manifest's numbers must lie: physical bounds (docs/formats.md, "survey.toml"; the
+// spacing's in core/channel.h), so that nothing absurd reaches the arithmetic of ingest (a
+// speed of 1e17 mph, a spacing of 5e-324 m).
+constexpr double kMinHalfBase_m = 1e-3;
+constexpr double kMaxHalfBase_m = 20.0;
+constexpr double kMinSpeed_mph = 0.01;
+constexpr double kMaxSpeed_mph = 100.0;
 
 std::string FormatDate(const toml::date& d) {
   char buf[16];
@@ -93,20 +31,22 @@ std::string FormatDate(const toml::date& d) {
   return buf;
 }
 
-ColumnSpec ReadColumn(TableReader& channel, const std::string& key, bool is_x, Dimension y_dim) {
+ColumnSpec ReadColumn(const TomlTable& channel, const std::string& key, bool is_x, Dimension y_dim) {
   const toml::node* node = channel.Get(key);
   if (node == nullptr || !node->is_table()) {
     throw channel.Error(key, "expected an inline table { column = \"...\", units = \"...\" }");
   }
-  TableReader t(*node->as_table(), channel.file(), "channel." + key + ".", {"column", "units"});
+  TomlTable t(*node->as_table(), channel.file(), "channel." + key + ".", {"column", "units"});
   ColumnSpec spec;
-  spec.column = t.String("column", true);
-  if (spec.column.empty()) throw t.Error("column", "expected a column name");
-  const std::string units = t.String("units", true);
+  spec.column = t.Name("column");
+  const std::string units = t.Name("units");
   const auto unit = FindUnit(units);
   const std::string allowed = is_x ? UnitNamesOf(Dimension::kLength) + ", s"
                                    : UnitNamesOf(y_dim);
-  if (!unit) throw t.Error("units", "unknown unit \"" + units + "\"; expected one of " + allowed);
+  if (!unit) {
+    throw t.Error("units", "unknown unit \"" + units + "\"" + DidYouMean(units, AllUnitNames()) +
+                               "; expected one of " + allowed);
+  }
   const bool fits = is_x ? (unit->dimension == Dimension::kLength || unit->dimension == Dimension::kTime)
                          : unit->dimension == y_dim;
   if (!fits) {
@@ -119,17 +59,39 @@ ColumnSpec ReadColumn(TableReader& channel, const std::string& key, bool is_x, D
 }
 
 // The channel's file, resolved; it must stay inside the survey folder (no "..", no
-// absolute path, no symbolic link out).
-fs::path ResolveInside(TableReader& channel, const fs::path& dir, const std::string& file) {
+// absolute path, no symbolic link out). Each refusal says which: a name too long for the
+// system, a link loop, or a path leading out.
+fs::path ResolveInside(const TomlTable& channel, const fs::path& dir, const std::string& file) {
   const fs::path rel(file);
   if (file.empty() || rel.is_absolute()) {
     throw channel.Error("file", "expected a path relative to survey.toml, got \"" + file + "\"");
   }
+  if (HasControl(file)) {  // NUL among them: the system would read only the part before it
+    throw channel.Error("file", "expected a file name without NUL or control characters, got \"" + file + "\"");
+  }
+  constexpr std::size_t kMaxName = 255, kMaxPath = 4095;  // NAME_MAX and PATH_MAX - 1 on Linux
+  for (const fs::path& part : rel) {
+    if (part.native().size() > kMaxName) {
+      throw channel.Error("file", "expected file and folder names of at most " + std::to_string(kMaxName) +
+                                      " bytes; one part of \"" + file.substr(0, 60) + "...\" has " +
+                                      std::to_string(part.native().size()));
+    }
+  }
+  if ((dir / rel).native().size() > kMaxPath) {
+    throw channel.Error("file", "expected a path of at most " + std::to_string(kMaxPath) + " bytes, got " +
+                                    std::to_string((dir / rel).native().size()));
+  }
   std::error_code ec;
   const fs::path base = fs::weakly_canonical(dir, ec);
   const fs::path full = fs::weakly_canonical(dir / rel, ec);
+  if (ec == std::errc::too_many_symbolic_link_levels) {
+    throw channel.Error("file", "expected a file, but \"" + file + "\" is a loop of symbolic links");
+  }
+  if (ec) {
+    throw channel.Error("file", "cannot resolve \"" + file + "\": " + ec.message());
+  }
   const auto [b, f] = std::mismatch(base.begin(), base.end(), full.begin(), full.end());
-  if (ec || b != base.end() || full == base) {
+  if (b != base.end() || full == base) {
     throw channel.Error("file", "expected a file inside the survey folder, but \"" + file +
                                     "\" resolves outside it");
   }
@@ -163,18 +125,16 @@ Survey ReadManifest(const fs::path& path) {
                      "expected valid TOML: " + std::string(e.description()));
   }
 
-  TableReader top(root, file, "", {"survey", "channel"});
+  const TomlTable top(root, file, "", {"survey", "channel"});
   const toml::node* survey_node = top.Get("survey");
   if (survey_node == nullptr || !survey_node->is_table()) {
     throw InputError({.file = file, .field = "survey"}, "expected a [survey] table");
   }
-  TableReader s(*survey_node->as_table(), file, "survey.",
-                {"colliery", "road", "date", "gauge_m", "bed", "vehicles"});
+  const TomlTable s(*survey_node->as_table(), file, "survey.",
+                    {"colliery", "road", "date", "gauge_m", "bed", "vehicles"});
   SurveyInfo& info = survey.info;
-  info.colliery = s.String("colliery", true);
-  info.road = s.String("road", true);
-  if (info.colliery.empty()) throw s.Error("colliery", "expected a colliery name");
-  if (info.road.empty()) throw s.Error("road", "expected a road name");
+  info.colliery = s.Name("colliery");
+  info.road = s.Name("road");
   {
     const toml::node* d = s.Get("date");
     if (d == nullptr) throw s.Error("date", "expected this key (a date such as 1983-10-04)");
@@ -184,20 +144,18 @@ Survey ReadManifest(const fs::path& path) {
       throw s.Error("date", "expected a TOML date such as 1983-10-04");
     }
   }
-  info.gauge_m = *s.Positive("gauge_m", true, "track gauge 2a in m");
-  if (info.gauge_m < 0.3 || info.gauge_m > 2.0) {
-    throw s.Error("gauge_m", "expected a track gauge between 0.3 and 2.0 m, got " + FormatDouble(info.gauge_m));
-  }
-  info.bed = s.String("bed", false);
+  info.gauge_m = s.Number("gauge_m", 0.3, 2.0, "a track gauge 2a in m");
+  info.bed = s.OptionalName("bed").value_or("");
   if (!info.bed.empty() && info.bed != "concrete" && info.bed != "ballast" && info.bed != "floor") {
-    throw s.Error("bed", "expected concrete | ballast | floor, got \"" + info.bed + "\"");
+    throw s.Error("bed", "expected concrete | ballast | floor, got \"" + info.bed + "\"" +
+                             DidYouMean(info.bed, {"concrete", "ballast", "floor"}));
   }
   if (const toml::node* v = s.Get("vehicles")) {
     const toml::array* list = v->as_array();
     if (list == nullptr) throw s.Error("vehicles", "expected a list of vehicle class names, e.g. [\"two_axle_car\"]");
     for (const toml::node& e : *list) {
       const auto name = e.value<std::string>();
-      if (!name || name->empty()) throw s.Error("vehicles", "expected a list of non-empty strings (vehicle class names or class files)");
+      if (!name || name->empty() || HasControl(*name)) throw s.Error("vehicles", "expected a list of non-empty strings (vehicle class names or class files) without control characters");
       if (std::find(info.vehicles.begin(), info.vehicles.end(), *name) != info.vehicles.end()) {
         throw s.Error("vehicles", "names \"" + *name + "\" twice");
       }
@@ -214,51 +172,55 @@ Survey ReadManifest(const fs::path& path) {
   std::set<std::string> names;
   for (const toml::node& node : *channels_node->as_array()) {
     if (!node.is_table()) throw InputError({.file = file, .field = "channel"}, "expected [[channel]] tables");
-    TableReader c(*node.as_table(), file, "channel.",
+    const TomlTable c(*node.as_table(), file, "channel.",
                   {"name", "file", "quantity", "instrument", "format", "x", "y", "half_base_m",
                    "spacing_m", "speed_mph", "delimiter"});
     ChannelSpec spec;
     spec.manifest_line = static_cast<std::int64_t>(node.source().begin.line);
-    spec.name = c.String("name", true);
-    if (spec.name.empty()) throw c.Error("name", "expected a non-empty channel name");
+    spec.name = c.Name("name");
     if (!names.insert(spec.name).second) {
       throw c.Error("name", "expected a unique channel name; \"" + spec.name + "\" is used twice");
     }
-    const std::string quantity = c.String("quantity", true);
+    const std::string quantity = c.Name("quantity");
     const auto q = ParseQuantity(quantity);
-    if (!q) throw c.Error("quantity", "unknown quantity \"" + quantity + "\"; expected " + AllQuantityNames());
+    if (!q) {
+      throw c.Error("quantity", "unknown quantity \"" + quantity + "\"" + DidYouMean(quantity, QuantityNames()) +
+                                    "; expected " + AllQuantityNames());
+    }
     spec.quantity = *q;
-    const std::string instrument = c.String("instrument", true);
+    const std::string instrument = c.Name("instrument");
     const auto ins = ParseInstrument(instrument);
-    if (!ins) throw c.Error("instrument", "unknown instrument \"" + instrument + "\"; expected " + AllInstrumentNames());
+    if (!ins) {
+      throw c.Error("instrument", "unknown instrument \"" + instrument + "\"" +
+                                      DidYouMean(instrument, InstrumentNames()) + "; expected " + AllInstrumentNames());
+    }
     spec.instrument = *ins;
     if (!InstrumentMeasures(spec.instrument, spec.quantity)) {
       throw c.Error("instrument", "a " + instrument + " instrument cannot measure " + quantity +
                                       "; it measures " + QuantitiesMeasuredBy(spec.instrument));
     }
-    spec.format = c.String("format", true);
+    spec.format = c.Name("format");
     if (spec.format != "chart" && spec.format != "logged") {
-      throw c.Error("format", "expected chart | logged, got \"" + spec.format + "\"");
+      throw c.Error("format", "expected chart | logged, got \"" + spec.format + "\"" +
+                                  DidYouMean(spec.format, {"chart", "logged"}));
     }
-    const std::string file_as_written = c.String("file", true);
+    const std::string file_as_written = c.String("file");
     spec.file = ResolveInside(c, survey.dir, file_as_written);
     spec.file_relative = fs::path(file_as_written).lexically_normal().string();
     spec.file_display = (survey.dir / file_as_written).lexically_normal().string();
     spec.x = ReadColumn(c, "x", true, Dimension::kLength);
     spec.y = ReadColumn(c, "y", false, MeasuredDimension(spec.instrument));
-    spec.half_base_m = c.Positive("half_base_m", false, "half base b of the measuring vehicle in m");
+    spec.half_base_m = c.OptionalNumber("half_base_m", kMinHalfBase_m, kMaxHalfBase_m,
+                                        "a half base b of the measuring vehicle in m");
     if (NeedsHalfBase(spec.instrument) && !spec.half_base_m) {
       throw c.Error("half_base_m", "expected this key: a " + instrument +
                                        " record needs the half base b of the measuring vehicle (m)");
     }
-    if (spec.half_base_m && *spec.half_base_m > 20) {
-      throw c.Error("half_base_m", "expected a half base of at most 20 m, got " + FormatDouble(*spec.half_base_m));
-    }
-    spec.spacing_m = c.Positive("spacing_m", false, "grid spacing in m");
+    spec.spacing_m = c.OptionalNumber("spacing_m", kMinSpacing_m, kMaxSpacing_m, "a grid spacing in m");
     if (spec.spacing_m && spec.format != "chart") {
       throw c.Error("spacing_m", "applies to charts only; a logged record keeps its own sample step");
     }
-    spec.speed_mph = c.Positive("speed_mph", false, "speed in mph");
+    spec.speed_mph = c.OptionalNumber("speed_mph", kMinSpeed_mph, kMaxSpeed_mph, "a manriding speed in mph");
     if (spec.x.unit.dimension == Dimension::kTime && !spec.speed_mph) {
       throw c.Error("speed_mph", "expected this key: a record against time (x in s) needs the "
                                  "constant speed to turn time into distance");
@@ -267,10 +229,7 @@ Survey ReadManifest(const fs::path& path) {
       throw c.Error("speed_mph", "expected this key: an axle accelerometer record needs the "
                                  "vehicle's speed (eq 3.19-3.20)");
     }
-    if (spec.speed_mph && *spec.speed_mph > 100) {
-      throw c.Error("speed_mph", "expected a manriding speed of at most 100 mph, got " + FormatDouble(*spec.speed_mph));
-    }
-    const std::string delimiter = c.String("delimiter", false);
+    const std::string delimiter = c.OptionalString("delimiter").value_or("");
     if (!delimiter.empty()) {
       if (delimiter != "," && delimiter != ";" && delimiter != "\t") {
         throw c.Error("delimiter", "expected \",\", \";\" or \"\\t\"");

@@ -37,7 +37,7 @@ VehicleClass LoadClassFile(const fs::path& path, const std::string& display, con
   c.path = path.string();
   {
     const TomlTable t = top.Table("class", {"name", "description", "source", "manriding", "vertical", "lateral", "notes"});
-    c.name = t.String("name");
+    c.name = t.Name("name");
     c.description = t.String("description");
     c.source = t.String("source");
     c.manriding = t.Bool("manriding");
@@ -68,9 +68,9 @@ VehicleClass LoadClassFile(const fs::path& path, const std::string& display, con
     const TomlTable t(*o, display, "occupant[" + std::to_string(k++) + "].",
                       {"name", "model", "output", "role", "axis", "exposure"});
     Occupant p;
-    p.name = t.String("name");
+    p.name = t.Name("name");
     p.model = ReadPlane(t, c);
-    p.output = t.String("output");
+    p.output = t.Name("output");
     const std::string role = t.String("role");
     if (role == "passenger") p.role = Role::kPassenger;
     else if (role == "driver") p.role = Role::kDriver;
@@ -97,9 +97,9 @@ VehicleClass LoadClassFile(const fs::path& path, const std::string& display, con
     const TomlTable t(*w, display, "wheel[" + std::to_string(k++) + "].",
                       {"name", "model", "output", "criterion", "force_mass_kg", "wheel_load_n"});
     WheelCheck x;
-    x.name = t.String("name");
+    x.name = t.Name("name");
     x.model = ReadPlane(t, c);
-    x.output = t.String("output");
+    x.output = t.Name("output");
     const std::string crit = t.String("criterion");
     if (crit == "wheel_climb") x.criterion = WheelCriterion::kWheelClimb;
     else if (crit == "wheel_lift") x.criterion = WheelCriterion::kWheelLift;

@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include "core/error.h"
+#include "core/toml_reader.h"
 #include "core/units.h"
 #include "synth/random.h"
 #include "synth/synth.h"
@@ -77,6 +78,11 @@ void ChannelSpec::Validate(const SurveyInfo& survey, std::size_t i) const {
     if (!PositiveFinite(grid_spacing_m)) throw OptionError(Key(i, "grid_spacing_m"), "expected a grid spacing > 0 [m]");
     const double points = length_m / point_spacing_m;
     if (points < 16) throw OptionError(Key(i, "point_spacing_m"), "expected at least 16 points over length_m");
+    // Sizes are bounded before anything is allocated for them.
+    if (points > 5e6) throw OptionError(Key(i, "point_spacing_m"), "expected at most 5e6 points over length_m");
+    if (length_m / grid_spacing_m > 5e6) {
+      throw OptionError(Key(i, "grid_spacing_m"), "expected at most 5e6 grid samples over length_m");
+    }
     if (duplicates < 0) throw OptionError(Key(i, "duplicates"), "expected a count >= 0");
     if (shuffled_runs < 0) throw OptionError(Key(i, "shuffled_runs"), "expected a count >= 0");
     if (shuffled_run_points < 2) throw OptionError(Key(i, "shuffled_run_points"), "expected at least 2");
@@ -131,6 +137,13 @@ void ChannelSpec::Validate(const SurveyInfo& survey, std::size_t i) const {
   const double top = omega_max_cpm > 0 ? omega_max_cpm : DefaultOmegaMax(*this, step_m);
   const double bottom = omega_min_cpm > 0 ? omega_min_cpm : 1.0 / length_m;
   if (top < bottom) throw OptionError(Key(i, "omega_max_cpm"), "expected omega_max_cpm >= omega_min_cpm");
+  // One harmonic k / period per 1/period of the band: bounded before they are allocated.
+  const double period = period_m > 0 ? period_m : 2 * length_m;
+  if ((top - bottom) * period > 2e7) {
+    throw OptionError(Key(i, period_m > 0 ? "period_m" : "length_m"),
+                      "expected at most 2e7 harmonics (omega_max_cpm - omega_min_cpm) x period, got " +
+                          FormatDouble((top - bottom) * period));
+  }
   if (format == "logged" && top > 0.5 / step_m * (1 + 1e-12)) {
     throw OptionError(Key(i, "omega_max_cpm"), "expected at most the record's Nyquist frequency 1/(2 step) = " +
                                                    FormatDouble(0.5 / step_m) + " cycles/m");
@@ -220,7 +233,8 @@ class SpecReader {
       if (!allowed.contains(k)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        Fail(&node, prefix + k, "unknown key; expected one of: " + list);
+        const std::string hint = DidYouMean(k, {allowed.begin(), allowed.end()});
+        Fail(&node, prefix + k, "unknown key" + (hint.empty() ? "; expected one of: " + list : hint));
       }
       lines_[prefix + k] = node.source().begin.line;
     }
@@ -234,7 +248,9 @@ class SpecReader {
       return std::nullopt;
     }
     if (!node->is_string()) Fail(node, prefix + key, "expected a string");
-    return std::string(*node->value<std::string_view>());
+    std::string v(*node->value<std::string_view>());
+    if (HasControl(v)) Fail(node, prefix + key, "expected a string without control characters, got \"" + v + "\"");
+    return v;
   }
 
   std::optional<double> Number(const toml::table& t, const std::string& prefix, const char* key, bool required) {
@@ -243,8 +259,19 @@ class SpecReader {
       if (required) Fail(&t, prefix + key, "missing; expected a number");
       return std::nullopt;
     }
-    if (!node->is_number()) Fail(node, prefix + key, "expected a number");
-    const double v = *node->value<double>();
+    double v = 0;
+    if (const auto* i = node->as_integer()) {
+      // toml++ gives no double for an integer beyond 2^53; none is a plausible value here.
+      constexpr std::int64_t kExact = std::int64_t{1} << 53;
+      if (i->get() > kExact || i->get() < -kExact) {
+        Fail(node, prefix + key, "expected a number within +-2^53, got " + std::to_string(i->get()));
+      }
+      v = static_cast<double>(i->get());
+    } else if (const auto* f = node->as_floating_point()) {
+      v = f->get();
+    } else {
+      Fail(node, prefix + key, "expected a number");
+    }
     if (!std::isfinite(v)) Fail(node, prefix + key, "expected a finite number");
     return v;
   }
@@ -354,11 +381,19 @@ SurveySpec ReadSurveySpec(const std::filesystem::path& toml_path) {
     c.name = *r.String(t, prefix, "name", true);
     const std::string quantity = *r.String(t, prefix, "quantity", true);
     const auto q = ParseQuantity(quantity);
-    if (!q) r.Fail(t.get("quantity"), prefix + "quantity", "expected one of: " + AllQuantityNames());
+    if (!q) {
+      r.Fail(t.get("quantity"), prefix + "quantity",
+             "unknown quantity \"" + quantity + "\"" + DidYouMean(quantity, QuantityNames()) +
+                 "; expected one of: " + AllQuantityNames());
+    }
     c.quantity = *q;
     const std::string instrument = *r.String(t, prefix, "instrument", true);
     const auto ins = ParseInstrument(instrument);
-    if (!ins) r.Fail(t.get("instrument"), prefix + "instrument", "expected one of: " + AllInstrumentNames());
+    if (!ins) {
+      r.Fail(t.get("instrument"), prefix + "instrument",
+             "unknown instrument \"" + instrument + "\"" + DidYouMean(instrument, InstrumentNames()) +
+                 "; expected one of: " + AllInstrumentNames());
+    }
     c.instrument = *ins;
     c.law.a = *r.Number(t, prefix, "a", true);
     c.law.n = *r.Number(t, prefix, "n", true);
@@ -384,8 +419,9 @@ SurveySpec ReadSurveySpec(const std::filesystem::path& toml_path) {
     c.period_m = r.Number(t, prefix, "period_m", false).value_or(c.period_m);
     c.file = r.String(t, prefix, "file", false).value_or("");
     if (!c.file.empty() && (c.file.find('/') != std::string::npos || c.file.find('\\') != std::string::npos ||
-                            c.file.front() == '.')) {
-      r.Fail(t.get("file"), prefix + "file", "expected a plain file name inside the survey folder");
+                            c.file.front() == '.' || HasControl(c.file) || c.file.size() > 255)) {
+      r.Fail(t.get("file"), prefix + "file",
+             "expected a plain file name inside the survey folder (at most 255 bytes, no control characters)");
     }
     c.x_column = r.String(t, prefix, "x_column", false).value_or("");
     c.y_column = r.String(t, prefix, "y_column", false).value_or("");

@@ -21,6 +21,7 @@ add_subdirectory(fit)
 add_subdirectory(vehicle_response)
 add_subdirectory(speeds)
 add_subdirectory(folders)
+add_subdirectory(input)
 add_subdirectory(process)
 add_subdirectory(reports)
 

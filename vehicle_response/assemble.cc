@@ -3,6 +3,7 @@
 #include <map>
 
 #include "core/error.h"
+#include "core/toml_reader.h"
 #include "vehicle_response/vehicle.h"
 
 namespace trackride::vehicle_response {
@@ -59,9 +60,12 @@ struct Builder {
       std::string known;
       for (const auto& [n, i] : body_index) known += (known.empty() ? "" : ", ") + n;
       for (const auto& [n, i] : input_index) known += ", " + n;
+      std::vector<std::string> all{"ground"};
+      for (const auto& [n, i] : body_index) all.push_back(n);
+      for (const auto& [n, i] : input_index) all.push_back(n);
       Fail(line, field,
-           "\"" + e.target + "\" is no body or input of this vehicle; expected one of " + known +
-               ", ground");
+           "\"" + e.target + "\" is no body or input of this vehicle" + DidYouMean(e.target, all) +
+               "; expected one of " + known + ", ground");
     }
     const int b = bt->second;
     auto need = [&](DofKind k, const char* why) {

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "core/toml_reader.h"
 
 namespace trackride::vehicle_response {
 
@@ -44,7 +45,8 @@ Vehicle LoadVehicle(const std::string& s, const std::string& option) {
   std::string list;
   for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
   throw InputError(InputLocation{.field = option},
-                   "\"" + s + "\" is neither a vehicle file nor a catalogue name; expected one of " + list);
+                   "\"" + s + "\" is neither a vehicle file nor a catalogue name" + DidYouMean(s, names) +
+                       "; expected one of " + list);
 }
 
 InputFile VehicleInputFile(const std::string& s, const std::string& option) {

@@ -11,6 +11,7 @@
 #include <Eigen/LU>
 #include <boost/math/tools/roots.hpp>
 
+#include "core/artefact.h"
 #include "core/error.h"
 #include "core/units.h"
 
@@ -390,16 +391,26 @@ ModesResult ComputeModes(const LinearSystem& s, std::optional<double> v) {
   const int n = s.n();
   const Eigen::MatrixXd l = DampingAt(s, v);
   Eigen::EigenSolver<Eigen::MatrixXd> es(StateMatrix(s, l));
-  if (es.info() != Eigen::Success) throw std::runtime_error("eigenvalue solver did not converge");
+  if (es.info() != Eigen::Success) {
+    throw InputError(InputLocation{.field = "vehicle " + s.vehicle},
+                     "the eigenvalue solver did not converge on this model: its masses, stiffnesses or "
+                     "dampings span too many orders of magnitude to trust its modes");
+  }
   ModesResult r;
   if (s.SpeedDependent()) r.speed_mps = v;
   const double knorm = std::max(s.K.norm(), 1e-300);
+  const double mnorm = s.M.norm(), lnorm = l.norm();
+  double max_backward_error = 0;
   std::vector<Mode> real_modes;
   for (int i = 0; i < 2 * n; ++i) {
     const Complex lam = es.eigenvalues()(i);
     const Eigen::VectorXcd phi = es.eigenvectors().col(i).head(n);
     const Eigen::MatrixXcd q = lam * lam * s.M.cast<Complex>() + lam * l.cast<Complex>() + s.K.cast<Complex>();
     r.max_residual = std::max(r.max_residual, (q * phi).norm() / (knorm * phi.norm()));
+    // The backward error of the pair (Tisseur, "Backward error and condition of polynomial
+    // eigenvalue problems", 2000): the relative change of M, L, K that makes it exact.
+    const double scale = std::norm(lam) * mnorm + std::abs(lam) * lnorm + s.K.norm();
+    max_backward_error = std::max(max_backward_error, (q * phi).norm() / (scale * phi.norm()));
     const bool osc = std::abs(lam.imag()) > 1e-9 * std::abs(lam);
     if (osc && lam.imag() < 0) continue;
     Mode m;
@@ -418,6 +429,16 @@ ModesResult ComputeModes(const LinearSystem& s, std::optional<double> v) {
       }
     }
     (osc ? r.modes : real_modes).push_back(m);
+  }
+  // A backward error far above round-off (1e-16 here) means the eigenvectors solve no model
+  // near this one: a number from them cannot be trusted, so none is given.
+  constexpr double kMaxBackwardError = 1e-6;
+  if (!(max_backward_error <= kMaxBackwardError)) {
+    throw InputError(InputLocation{.field = "vehicle " + s.vehicle},
+                     "the modes of this model cannot be trusted: the relative residual (backward error) of its "
+                     "eigen-solution is " + FormatDouble(max_backward_error) + ", expected at most " +
+                         FormatDouble(kMaxBackwardError) +
+                         "; its masses, stiffnesses and dampings span too many orders of magnitude");
   }
   std::sort(r.modes.begin(), r.modes.end(), [](const Mode& a, const Mode& b) { return a.damped_hz < b.damped_hz; });
   // Overdamped: pair the two real roots dominated by the same DOF into one mode with
@@ -493,8 +514,11 @@ CriticalSpeedResult CriticalSpeed(const LinearSystem& s, const CriticalSpeedOpti
 }
 
 void StepOptions::Validate() const {
-  if (!(std::abs(height_m) > 0) || std::abs(height_m) > 1) throw OptionError("--step-m", "must be non-zero and at most 1 m");
-  if (!(speed_mps > 0)) throw OptionError("--speed", "must be > 0");
+  // Named as the command line spells them: a step of H mm in one rail is height_m = H/2 mm.
+  if (!(std::abs(height_m) > 0) || std::abs(height_m) > 1) {
+    throw OptionError("--step-rail-mm", "must be non-zero and at most 2000 mm");
+  }
+  if (!(speed_mps > 0) || speed_mps > 100) throw OptionError("--speed-mph", "must give a speed in (0, 224] mph");
   if (!(duration_s > 0) || duration_s > 600) throw OptionError("--duration-s", "must be in (0, 600] s");
   if (!(dt_s > 0) || duration_s / dt_s > 1e7) throw OptionError("--dt-s", "must be > 0 with at most 1e7 steps");
 }

@@ -6,6 +6,7 @@
 
 #include "core/artefact.h"
 #include "core/error.h"
+#include "core/toml_reader.h"
 
 namespace trackride::vehicle_response {
 
@@ -97,7 +98,10 @@ InputSpectrum ParsePowerLawOption(const std::string& text, const std::string& op
     throw OptionError(option, "got \"" + text + "\"; expected quantity:A:n, e.g. vertical_profile:5e-8:4");
   }
   const std::string q = text.substr(0, c1);
-  if (!ParseQuantity(q)) throw OptionError(option, "unknown quantity \"" + q + "\"; expected " + AllQuantityNames());
+  if (!ParseQuantity(q)) {
+    throw OptionError(option, "unknown quantity \"" + q + "\"" + DidYouMean(q, QuantityNames()) + "; expected " +
+                                  AllQuantityNames());
+  }
   double a = 0, n = 0;
   try {
     std::size_t used = 0;
@@ -109,8 +113,14 @@ InputSpectrum ParsePowerLawOption(const std::string& text, const std::string& op
   } catch (const std::exception&) {
     throw OptionError(option, "got \"" + text + "\"; A and n must be numbers");
   }
-  if (!(a > 0) || !std::isfinite(a)) throw OptionError(option, "A must be > 0");
-  if (!(n >= 0 && n <= 8)) throw OptionError(option, "n must be in [0, 8]");
+  // A in m^2 (cycles/m)^(n-1): every road of the thesis and the FRA classes lies within 1e-12 to
+  // 1e-4; a value far outside is a slip of exponent or unit, and 1e308 overflows every response.
+  constexpr double kMinA = 1e-15, kMaxA = 1e-2;
+  if (!(a >= kMinA && a <= kMaxA)) {
+    throw OptionError(option, "got A = " + FormatDouble(a) + "; expected A in [" + FormatDouble(kMinA) + ", " +
+                                  FormatDouble(kMaxA) + "] m^2 (cycles/m)^(n-1) (the thesis's roads lie near 1e-8)");
+  }
+  if (!(n >= 0 && n <= 8)) throw OptionError(option, "got n = " + FormatDouble(n) + "; expected n in [0, 8]");
   return InputSpectrum::PowerLaw(q, a, n);
 }
 

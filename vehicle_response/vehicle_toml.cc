@@ -6,11 +6,46 @@
 
 #include <toml++/toml.h>
 
+#include "core/artefact.h"
 #include "core/error.h"
+#include "core/toml_reader.h"
 #include "vehicle_response/vehicle.h"
 
 namespace trackride::vehicle_response {
 namespace {
+
+// The physical range of a parameter: wide enough for any rail vehicle and
+// for the idealisations the catalogue uses (a rigid spring of 1e15 N/m), narrow enough that a
+// slip of units or of exponent (a mass of 1e300 kg) is refused before it reaches the solver.
+struct Range {
+  double lo, hi;
+  bool lo_open;
+  const char* what;  // with its unit
+
+  bool Contains(double v) const { return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi; }
+  std::string Text() const {
+    return std::string(what) + " in " + (lo_open ? "(" : "[") + FormatDouble(lo) + ", " + FormatDouble(hi) + "]";
+  }
+};
+constexpr Range kMass{1e-2, 1e6, false, "a mass in kg"};
+constexpr Range kInertia{0, 1e8, false, "an inertia in kg m2"};
+constexpr Range kDistance{0, 200, false, "a distance along the vehicle in m"};
+constexpr Range kOffset{-100, 100, false, "a position on the body in m"};
+constexpr Range kStiffness{0, 1e16, false, "a stiffness in N/m (N m/rad for a rotation)"};
+constexpr Range kDamping{0, 1e12, false, "a damping coefficient in N s/m (N m s/rad)"};
+constexpr Range kInertance{0, 1e8, false, "an inertance in kg (kg m2)"};
+constexpr Range kLoad{0, 1e7, true, "a load in N"};
+constexpr Range kWheelLoad{0, 1e7, false, "a load in N"};
+constexpr Range kCreepCoefficient{0, 1e10, false, "a creep coefficient in N"};
+constexpr Range kCreepFactor{0, 10, true, "a factor on the creep rule"};
+constexpr Range kConicity{0, 1, false, "an effective conicity"};
+constexpr Range kRadius{0, 2, true, "a wheel radius or semi-gauge in m"};
+constexpr Range kClearance{0, 0.1, false, "a flange clearance in m"};
+constexpr Range kFrequency{0, 1000, true, "a frequency in Hz"};
+constexpr Range kForceMass{0, 1e6, false, "a mass in kg"};
+// A model beyond these is no rail vehicle, and its eigen-solution would take minutes.
+constexpr std::size_t kMaxBodies = 50;
+constexpr std::size_t kMaxParts = 500;  // inputs, elements, wheelsets, outputs each
 
 class Reader {
  public:
@@ -33,10 +68,13 @@ class Reader {
   void CheckKeys(const toml::table& t, const std::string& where,
                  const std::set<std::string>& allowed) const {
     for (const auto& [key, node] : t) {
-      if (!allowed.count(std::string(key.str()))) {
+      const std::string k(key.str());
+      if (!allowed.count(k)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        Fail(&node, where + "." + std::string(key.str()), "unknown key; expected one of " + list);
+        const std::string hint = DidYouMean(k, {allowed.begin(), allowed.end()});
+        Fail(&node, (where.empty() ? "" : where + ".") + k,
+             "unknown key" + (hint.empty() ? "; expected one of " + list : hint));
       }
     }
   }
@@ -49,16 +87,19 @@ class Reader {
       Fail(&t, where + "." + key, "missing; expected a string");
     }
     if (!n->is_string()) Fail(n, where + "." + key, "expected a string");
-    return std::string(n->as_string()->get());
+    std::string v = n->as_string()->get();
+    if (HasControl(v)) Fail(n, where + "." + key, "expected a string without control characters, got \"" + v + "\"");
+    return v;
   }
 
-  // A finite number (integer or float). `min_exclusive`/`min_inclusive` bound it.
+  // A finite number (integer or float) within `range`.
   double Number(const toml::table& t, const std::string& where, const std::string& key,
-                std::optional<double> fallback, const char* bound) const {
+                std::optional<double> fallback, const Range& range) const {
     const toml::node* n = t.get(key);
+    const std::string expected = "expected " + range.Text();
     if (n == nullptr) {
       if (fallback) return *fallback;
-      Fail(&t, where + "." + key, std::string("missing; expected a number ") + bound);
+      Fail(&t, where + "." + key, "missing; " + expected);
     }
     double v = 0;
     if (n->is_integer()) {
@@ -66,11 +107,9 @@ class Reader {
     } else if (n->is_floating_point()) {
       v = n->as_floating_point()->get();
     } else {
-      Fail(n, where + "." + key, std::string("expected a number ") + bound);
+      Fail(n, where + "." + key, expected);
     }
-    const std::string b = bound;
-    const bool ok = std::isfinite(v) && (b == "> 0" ? v > 0 : b == ">= 0" ? v >= 0 : true);
-    if (!ok) Fail(n, where + "." + key, "got " + std::to_string(v) + "; expected a number " + b);
+    if (!range.Contains(v)) Fail(n, where + "." + key, "got " + FormatDouble(v) + "; " + expected);
     return v;
   }
 
@@ -81,6 +120,11 @@ class Reader {
       return nullptr;
     }
     if (!n->is_array_of_tables()) Fail(n, key, "expected an array of tables [[" + key + "]]");
+    const std::size_t cap = key == "body" ? kMaxBodies : kMaxParts;
+    if (n->as_array()->size() > cap) {
+      Fail(n, key, "expected at most " + std::to_string(cap) + " [[" + key + "]] tables, found " +
+                       std::to_string(n->as_array()->size()));
+    }
     return n->as_array();
   }
 
@@ -95,8 +139,8 @@ Endpoint ReadEndpoint(const Reader& r, const toml::table& t, const std::string& 
                       const std::string& side) {
   Endpoint e;
   e.target = r.String(t, where, side);
-  e.x_m = r.Number(t, where, side + "_x_m", 0.0, "");
-  e.h_m = r.Number(t, where, side + "_h_m", 0.0, "");
+  e.x_m = r.Number(t, where, side + "_x_m", 0.0, kOffset);
+  e.h_m = r.Number(t, where, side + "_h_m", 0.0, kOffset);
   return e;
 }
 
@@ -150,16 +194,16 @@ Vehicle Parse(const toml::table& root, const std::string& file) {
       const std::string wb = "body " + b.name;
       b.centre_input = r.String(t, wb, "centre_on_input", "");
       if (b.centre_input.empty()) {
-        b.mass_kg = r.Number(t, wb, "mass_kg", std::nullopt, "> 0");
+        b.mass_kg = r.Number(t, wb, "mass_kg", std::nullopt, kMass);
       } else if (t.get("mass_kg") != nullptr) {
         // Its translation is prescribed by the track: the mass would enter nothing.
         r.Fail(t.get("mass_kg"), wb + ".mass_kg",
                "a body whose centre follows an input (centre_on_input) has no bounce or sway degree "
                "of freedom, so its mass enters nothing; expected no mass_kg");
       }
-      b.pitch_inertia_kgm2 = r.Number(t, wb, "pitch_inertia_kgm2", 0.0, ">= 0");
-      b.yaw_inertia_kgm2 = r.Number(t, wb, "yaw_inertia_kgm2", 0.0, ">= 0");
-      b.roll_inertia_kgm2 = r.Number(t, wb, "roll_inertia_kgm2", 0.0, ">= 0");
+      b.pitch_inertia_kgm2 = r.Number(t, wb, "pitch_inertia_kgm2", 0.0, kInertia);
+      b.yaw_inertia_kgm2 = r.Number(t, wb, "yaw_inertia_kgm2", 0.0, kInertia);
+      b.roll_inertia_kgm2 = r.Number(t, wb, "roll_inertia_kgm2", 0.0, kInertia);
       if (!b.centre_input.empty() &&
           b.pitch_inertia_kgm2 + b.yaw_inertia_kgm2 + b.roll_inertia_kgm2 == 0) {
         r.Fail(&t, wb + ".centre_on_input",
@@ -183,9 +227,9 @@ Vehicle Parse(const toml::table& root, const std::string& file) {
       WheelInput in;
       in.name = r.String(t, "input", "name");
       claim(t, "input", in.name);
-      in.distance_m = r.Number(t, "input " + in.name, "distance_m", std::nullopt, ">= 0");
+      in.distance_m = r.Number(t, "input " + in.name, "distance_m", std::nullopt, kDistance);
       in.track_stiffness_n_per_m =
-          r.Number(t, "input " + in.name, "track_stiffness_n_per_m", 0.0, ">= 0");
+          r.Number(t, "input " + in.name, "track_stiffness_n_per_m", 0.0, kStiffness);
       in.line = r.Line(t);
       v.inputs.push_back(in);
     }
@@ -215,9 +259,9 @@ Vehicle Parse(const toml::table& root, const std::string& file) {
                v.plane == Plane::kVertical ? "expected translational | pitch"
                                            : "expected translational | yaw | roll");
       }
-      e.stiffness = r.Number(t, w, "stiffness", 0.0, ">= 0");
-      e.damping = r.Number(t, w, "damping", 0.0, ">= 0");
-      e.inertance = r.Number(t, w, "inertance", 0.0, ">= 0");
+      e.stiffness = r.Number(t, w, "stiffness", 0.0, kStiffness);
+      e.damping = r.Number(t, w, "damping", 0.0, kDamping);
+      e.inertance = r.Number(t, w, "inertance", 0.0, kInertance);
       if (e.stiffness == 0 && e.damping == 0 && e.inertance == 0) {
         r.Fail(&t, w, "expected stiffness > 0, damping > 0 or inertance > 0 (an element that does nothing)");
       }
@@ -240,32 +284,33 @@ Vehicle Parse(const toml::table& root, const std::string& file) {
       claim(t, "wheelset", ws.name);
       const std::string w = "wheelset " + ws.name;
       ws.body = r.String(t, w, "body");
-      ws.x_m = r.Number(t, w, "x_m", 0.0, "");
+      ws.x_m = r.Number(t, w, "x_m", 0.0, kOffset);
       ws.input = r.String(t, w, "input");
-      ws.axle_load_n = r.Number(t, w, "axle_load_n", std::nullopt, "> 0");
+      ws.axle_load_n = r.Number(t, w, "axle_load_n", std::nullopt, kLoad);
       // Creep: explicit f11/f22, or the thesis's rule f = factor * 2000 W^(2/3) N (eq 5.19, 7.5).
       const bool rule = t.get("creep_rule_factor") != nullptr;
       if (rule && (t.get("f11_n") || t.get("f22_n"))) {
         r.Fail(&t, w, "give either creep_rule_factor or f11_n/f22_n, not both");
       }
       if (rule) {
-        const double factor = r.Number(t, w, "creep_rule_factor", std::nullopt, "> 0");
+        const double factor = r.Number(t, w, "creep_rule_factor", std::nullopt, kCreepFactor);
         ws.f22_n = factor * 2000.0 * std::pow(ws.axle_load_n, 2.0 / 3.0);
         ws.f11_n = ws.f22_n;
       } else {
-        ws.f11_n = r.Number(t, w, "f11_n", std::nullopt, ">= 0");
-        ws.f22_n = r.Number(t, w, "f22_n", std::nullopt, "> 0");
+        ws.f11_n = r.Number(t, w, "f11_n", std::nullopt, kCreepCoefficient);
+        ws.f22_n = r.Number(t, w, "f22_n", std::nullopt, kCreepCoefficient);
+        if (!(ws.f22_n > 0)) r.Fail(t.get("f22_n"), w + ".f22_n", "expected a lateral creep coefficient > 0 N");
       }
       if (const auto* ind = t.get("independent_wheels")) {
         if (!ind->is_boolean()) r.Fail(ind, w + ".independent_wheels", "expected true | false");
         if (ind->as_boolean()->get()) ws.f11_n = 0;  // no steering couple (§2.3.4, eq 5.2)
       }
-      ws.conicity = r.Number(t, w, "conicity", 0.0, ">= 0");
-      ws.rolling_radius_m = r.Number(t, w, "rolling_radius_m", std::nullopt, "> 0");
-      ws.semi_gauge_m = r.Number(t, w, "semi_gauge_m", std::nullopt, "> 0");
-      ws.kg_tread_n_per_m = r.Number(t, w, "kg_tread_n_per_m", std::nullopt, ">= 0");
-      ws.kg_flange_n_per_m = r.Number(t, w, "kg_flange_n_per_m", 0.0, ">= 0");
-      ws.flange_clearance_m = r.Number(t, w, "flange_clearance_m", 0.0, ">= 0");
+      ws.conicity = r.Number(t, w, "conicity", 0.0, kConicity);
+      ws.rolling_radius_m = r.Number(t, w, "rolling_radius_m", std::nullopt, kRadius);
+      ws.semi_gauge_m = r.Number(t, w, "semi_gauge_m", std::nullopt, kRadius);
+      ws.kg_tread_n_per_m = r.Number(t, w, "kg_tread_n_per_m", std::nullopt, kStiffness);
+      ws.kg_flange_n_per_m = r.Number(t, w, "kg_flange_n_per_m", 0.0, kStiffness);
+      ws.flange_clearance_m = r.Number(t, w, "flange_clearance_m", 0.0, kClearance);
       if ((ws.kg_flange_n_per_m > 0) != (ws.flange_clearance_m > 0)) {
         r.Fail(&t, w, "flange contact needs both kg_flange_n_per_m > 0 and flange_clearance_m > 0");
       }
@@ -292,8 +337,8 @@ Vehicle Parse(const toml::table& root, const std::string& file) {
       if (o.body.empty() == o.input.empty()) {
         r.Fail(&t, w, "expected exactly one of body = \"...\" or input = \"...\"");
       }
-      o.x_m = r.Number(t, w, "x_m", 0.0, "");
-      o.h_m = r.Number(t, w, "h_m", 0.0, "");
+      o.x_m = r.Number(t, w, "x_m", 0.0, kOffset);
+      o.h_m = r.Number(t, w, "h_m", 0.0, kOffset);
       const std::string dir = r.String(t, w, "direction",
                                        v.plane == Plane::kVertical ? "vertical" : "lateral");
       if (v.plane == Plane::kVertical && dir == "vertical") {
@@ -311,8 +356,8 @@ Vehicle Parse(const toml::table& root, const std::string& file) {
                v.plane == Plane::kVertical ? "expected vertical | pitch"
                                            : "expected lateral | yaw | roll");
       }
-      o.force_mass_kg = r.Number(t, w, "force_mass_kg", 0.0, ">= 0");
-      o.wheel_load_n = r.Number(t, w, "wheel_load_n", 0.0, ">= 0");
+      o.force_mass_kg = r.Number(t, w, "force_mass_kg", 0.0, kForceMass);
+      o.wheel_load_n = r.Number(t, w, "wheel_load_n", 0.0, kWheelLoad);
       o.line = r.Line(t);
       v.outputs.push_back(o);
     }
@@ -325,7 +370,7 @@ Vehicle Parse(const toml::table& root, const std::string& file) {
       tr.table = r.String(t, "thesis_resonance", "table");
       tr.label = r.String(t, "thesis_resonance", "label");
       tr.dof = r.String(t, "thesis_resonance", "dof");
-      if (t.get("freq_hz")) tr.freq_hz = r.Number(t, "thesis_resonance", "freq_hz", std::nullopt, "> 0");
+      if (t.get("freq_hz")) tr.freq_hz = r.Number(t, "thesis_resonance", "freq_hz", std::nullopt, kFrequency);
       tr.note = r.String(t, "thesis_resonance", "note", "");
       v.thesis_resonances.push_back(tr);
     }

@@ -102,10 +102,10 @@ std::vector<BadCase> Cases() {
        "survey.toml:8:1: channel.half_base_m: expected this key: a tilt record needs the half base b of the "
        "measuring vehicle (m)"},
       {"zero half base", Replace(kChannel, "1.25", "0"), ok,
-       "survey.toml:16:15: channel.half_base_m: expected a positive number (half base b of the measuring vehicle in "
-       "m), got 0"},
+       "survey.toml:16:15: channel.half_base_m: expected a half base b of the measuring vehicle in m in [0.001, 20], "
+       "got 0"},
       {"misspelt key", Replace(kChannel, "half_base_m", "half_base"), ok,
-       "survey.toml:16:1: channel.half_base: unknown key (see docs/formats.md for the keys of survey.toml)"},
+       "survey.toml:16:1: channel.half_base: unknown key; did you mean \"half_base_m\"?"},
       {"missing data file", Replace(kChannel, "\"cl.csv\"", "\"nope.csv\""), ok,
        "nope.csv: expected a readable data file, found none"},
       {"bad TOML", std::string(kChannel) + "zz = = 1\n", ok, "survey.toml:17:6: expected valid TOML: Error while "

@@ -133,10 +133,9 @@ TEST(InvertCommand, BadGeometryExitsTwoNamingTheField) {
                        Bad{TiltChannel(2000, -1.0), 0.762, "channel.half_base_m"},
                        Bad{TiltChannel(2000), 0.0, "survey.gauge_m"}, Bad{accel, 0.762, "channel.speed_mps"},
                        Bad{neg, 0.762, "channel.speed_mps"}}) {
+    // Refused where the channel is first read back (psd), not carried on to invert.
     const fs::path dir = IngestFolder("geom" + std::to_string(i++), b.channel, b.gauge_m);
-    const std::string psd = (dir / "psd").string();
-    ASSERT_EQ(Trackride("psd " + (dir / "ingest").string() + " --out " + psd, dir).code, 0);
-    const CommandRun r = Trackride("invert " + psd + " --out " + (dir / "inv").string(), dir);
+    const CommandRun r = Trackride("psd " + (dir / "ingest").string() + " --out " + (dir / "psd").string(), dir);
     EXPECT_EQ(r.code, 2) << b.needle << ": " << r.err;
     EXPECT_NE(r.err.find(b.needle), std::string::npos) << r.err;
   }

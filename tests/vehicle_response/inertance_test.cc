@@ -198,7 +198,7 @@ TEST(Inertance, NegativeIsRejected) {
   const std::string e = ErrorOf(t);
   EXPECT_THAT(e, HasSubstr("bad.toml:15"));
   EXPECT_THAT(e, HasSubstr("element s.inertance: got"));
-  EXPECT_THAT(e, HasSubstr(">= 0"));
+  EXPECT_THAT(e, HasSubstr("in [0, 1e+08]"));
 }
 
 }  // namespace
