@@ -78,6 +78,8 @@ Json ReadJsonFile(const std::filesystem::path& path) {
     return Json::parse(in);
   } catch (const Json::parse_error& e) {
     throw InputError({.file = path.string()}, "expected valid JSON: " + ParseProblem(e));
+  } catch (const Json::out_of_range&) {  // a number beyond the range of a double: 1e400
+    throw InputError({.file = path.string()}, "expected valid JSON with numbers within the range of a double");
   }
 }
 
