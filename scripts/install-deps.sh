@@ -14,6 +14,9 @@ packages=(
 # The report: Chart.js, inlined into report.html by the build; headless Chromium and poppler's
 # PDF tools, with which its tests load, screenshot and print the page.
 packages+=(libjs-chart.js chromium poppler-utils)
+# The sanitizer build and the fuzzers (scripts/test.sh, scripts/fuzz.sh): clang with its
+# ASan/UBSan/libFuzzer runtimes, and llvm-symbolizer for readable reports.
+packages+=(clang libclang-rt-14-dev llvm)
 if [ "${1:-}" = "--bench" ]; then
   packages+=(python3 python3-numpy python3-scipy python3-pandas)
 fi
