@@ -80,7 +80,20 @@ Json ReadJsonFile(const std::filesystem::path& path) {
     return Json::parse(in);
   } catch (const Json::parse_error& e) {
     throw InputError({.file = path.string()}, "expected valid JSON: " + ParseProblem(e));
+  } catch (const Json::out_of_range&) {  // a number beyond the range of a double: 1e400
+    throw InputError({.file = path.string()}, "expected valid JSON with numbers within the range of a double");
   }
+}
+
+double JsonNumber(const Json& j, const char* key, const std::string& file, const std::string& prefix, double lo,
+                  double hi, const std::string& what) {
+  const double v = JsonMember<double>(j, key, file, prefix);
+  if (!(std::isfinite(v) && v >= lo && v <= hi)) {
+    throw InputError({.file = file, .field = prefix + key},
+                     "expected " + what + " in [" + FormatDouble(lo) + ", " + FormatDouble(hi) + "], got " +
+                         FormatDouble(v));
+  }
+  return v;
 }
 
 std::uint64_t JsonCount(const Json& j, const char* key, const std::string& file, const std::string& prefix,
@@ -110,6 +123,12 @@ std::uint64_t JsonCount(const Json& j, const char* key, const std::string& file,
 
 std::filesystem::path FileInFolder(const std::filesystem::path& dir, const std::string& name,
                                    const std::string& file, const std::string& field) {
+  constexpr std::size_t kMaxName = 255;  // NAME_MAX on Linux
+  if (name.size() > kMaxName) {
+    throw ForeignFileError({.file = file, .field = field},
+                           "expected a file name of at most " + std::to_string(kMaxName) + " bytes; got one of " +
+                               std::to_string(name.size()) + " (\"" + name.substr(0, 40) + "...\")");
+  }
   if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
       name.find('\0') != std::string::npos) {
     throw ForeignFileError({.file = file, .field = field},
@@ -119,6 +138,10 @@ std::filesystem::path FileInFolder(const std::filesystem::path& dir, const std::
   std::error_code ec;
   if (std::filesystem::is_symlink(std::filesystem::symlink_status(path, ec))) {
     const std::filesystem::path real = std::filesystem::canonical(path, ec);
+    if (ec == std::errc::too_many_symbolic_link_levels) {
+      throw ForeignFileError({.file = file, .field = field},
+                             "expected a file in the artefact's folder; \"" + name + "\" is a loop of symbolic links");
+    }
     const std::filesystem::path folder = std::filesystem::canonical(dir, ec);
     if (ec || real.parent_path() != folder) {
       throw ForeignFileError({.file = file, .field = field},

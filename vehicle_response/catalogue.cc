@@ -44,10 +44,9 @@ Vehicle LoadVehicle(const std::string& s, const std::string& option) {
   }
   std::string list;
   for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-  const auto close = ClosestWord(s, names);
   throw InputError(InputLocation{.field = option},
-                   "\"" + s + "\" is neither a vehicle file nor a catalogue name" +
-                       (close ? "; did you mean \"" + *close + "\"?" : "") + " (catalogue: " + list + ")");
+                   "\"" + s + "\" is neither a vehicle file nor a catalogue name" + DidYouMean(s, names) +
+                       "; expected one of " + list);
 }
 
 InputFile VehicleInputFile(const std::string& s, const std::string& option) {
