@@ -527,8 +527,8 @@ CriticalSpeedResult CriticalSpeed(const LinearSystem& s, const CriticalSpeedOpti
 
 void StepOptions::Validate() const {
   // Named as the command line spells them: a step of H mm in one rail is height_m = H/2 mm.
-  if (!(std::abs(height_m) > 0) || std::abs(height_m) > 1) {
-    throw OptionError("--step-rail-mm", "must be non-zero and at most 2000 mm");
+  if (!(std::abs(height_m) > 0) || std::abs(height_m) > 0.5) {
+    throw OptionError("--step-rail-mm", "must be a step up (> 0) or down (< 0) of at most 1000 mm");
   }
   if (!(speed_mps > 0) || speed_mps > 100) throw OptionError("--speed-mph", "must give a speed in (0, 224] mph");
   if (!(duration_s > 0) || duration_s > 600) throw OptionError("--duration-s", "must be in (0, 600] s");

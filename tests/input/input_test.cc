@@ -326,7 +326,7 @@ TEST_F(BadInput, AnAbsurdPowerLawOrStepIsRefusedNamingTheOptionAsTyped) {
   ExpectOneLineExitTwo(Launch(dir_, {"respond", "two_axle_car", "--speed-mph", "10", "--input", "vertical_profil:5e-8:4"}),
                        {"--input", "did you mean \"vertical_profile\"?"});
   const Result r = Launch(dir_, {"respond", "two_axle_car", "--speed-mph", "10", "--step-rail-mm", "1e308"});
-  ExpectOneLineExitTwo(r, {"--step-rail-mm", "at most 2000 mm"});
+  ExpectOneLineExitTwo(r, {"--step-rail-mm", "at most 1000 mm"});
   EXPECT_THAT(r.err, Not(HasSubstr("--step-m")));
 }
 
