@@ -313,7 +313,17 @@ void AddProcessOptions(po::options_description& d) {
   AddInvertOptions(invert, "invert.");
   AddFitOptions(fit, "fit.");
   AddSpeedsOptions(speeds, "speeds.");
-  d.add(ingest).add(psd).add(invert).add(fit).add(speeds);
+  po::options_description sections("section options (docs/speeds.md, \"Sections\")", 100);
+  const pipeline::SectionOptions so;
+  sections.add_options()
+      ("section-m", po::value<double>()->default_value(so.length_m, Text(so.length_m)),
+       "fixed-length sections of this length [m] along the record, each fitted and searched on its own "
+       "(0: the manifest's [[section]] tables, if any)")
+      ("section-overlap-m", po::value<double>()->default_value(so.overlap_m, Text(so.overlap_m)),
+       "with --section-m: each section overlaps the last by this much [m]")
+      ("section-train-m", po::value<double>()->default_value(so.train_m, Text(so.train_m)),
+       "train length [m] of the line-speed rule: no stretch this long lies below the line speed");
+  d.add(ingest).add(psd).add(invert).add(fit).add(speeds).add(sections);
 }
 
 pipeline::ProcessOptions ProcessOptionsFrom(const po::variables_map& v) {
@@ -324,6 +334,10 @@ pipeline::ProcessOptions ProcessOptionsFrom(const po::variables_map& v) {
   o.fit = FitOptionsFrom(v, "fit.");
   o.references = ReferencesFrom(v, "fit.");
   o.speeds = SpeedsOptionsFrom(v, "speeds.");
+  o.sections.length_m = v["section-m"].as<double>();
+  o.sections.overlap_m = v["section-overlap-m"].as<double>();
+  o.sections.train_m = v["section-train-m"].as<double>();
+  o.sections.Validate();
   return o;
 }
 

@@ -12,6 +12,13 @@
 
 namespace trackride {
 
+// A named stretch of the road ([[section]] of survey.toml): [from_m, to_m) of chainage.
+struct NamedSection {
+  std::string name;
+  double from_m = 0, to_m = 0;
+  std::int64_t manifest_line = 0;  // of the [[section]] header, for messages
+};
+
 // The road a survey run belongs to ([survey] of survey.toml).
 struct SurveyInfo {
   std::string colliery;  // with `road`, identifies a road
@@ -22,6 +29,8 @@ struct SurveyInfo {
   // Vehicle classes that run on the road (`vehicles = [...]`): class names or class files,
   // as written; empty if not stated (speeds then takes --class, else every manriding class).
   std::vector<std::string> vehicles;
+  // Sections named in the manifest, in chainage order (not written with the survey's JSON).
+  std::vector<NamedSection> sections;
 };
 
 // A stretch of record without a long gap: values[i] lies at start_m + i * spacing_m.

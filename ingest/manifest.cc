@@ -136,6 +136,33 @@ fs::path ResolveInside(TableReader& channel, const fs::path& dir, const std::str
   return full;
 }
 
+// The [[section]] tables: named, not reversed, not overlapping (the record's extent is checked
+// where the record is known, pipeline/sections.cc).
+void ReadSections(const TableReader& top, std::vector<NamedSection>& out) {
+  const toml::node* list = top.Get("section");
+  if (list == nullptr) return;
+  if (!list->is_array_of_tables()) throw top.Error("section", "expected [[section]] tables (name, from_m, to_m)");
+  for (const toml::node& node : *list->as_array()) {
+    TableReader t(*node.as_table(), top.file(), "section.", {"name", "from_m", "to_m"});
+    NamedSection s{.name = t.String("name", true), .manifest_line = static_cast<std::int64_t>(node.source().begin.line)};
+    if (s.name.empty()) throw t.Error("name", "expected a non-empty section name");
+    s.from_m = *t.Number("from_m", true, "chainage in m where the section starts");
+    s.to_m = *t.Number("to_m", true, "chainage in m where the section ends");
+    if (!(s.to_m > s.from_m)) {
+      throw t.Error("to_m", "expected to_m > from_m, got " + FormatDouble(s.from_m) + " to " + FormatDouble(s.to_m));
+    }
+    for (const NamedSection& o : out) {
+      if (o.name == s.name) throw t.Error("name", "expected a unique section name; \"" + s.name + "\" is used twice");
+      if (s.from_m < o.to_m && o.from_m < s.to_m) {
+        throw t.Error("from_m", "overlaps section \"" + o.name + "\" (" + FormatDouble(o.from_m) + " to " +
+                                    FormatDouble(o.to_m) + " m, line " + std::to_string(o.manifest_line) + ")");
+      }
+    }
+    out.push_back(std::move(s));
+  }
+  std::sort(out.begin(), out.end(), [](const NamedSection& a, const NamedSection& b) { return a.from_m < b.from_m; });
+}
+
 }  // namespace
 
 Survey ReadManifest(const fs::path& path) {
@@ -163,7 +190,7 @@ Survey ReadManifest(const fs::path& path) {
                      "expected valid TOML: " + std::string(e.description()));
   }
 
-  TableReader top(root, file, "", {"survey", "channel"});
+  TableReader top(root, file, "", {"survey", "channel", "section"});
   const toml::node* survey_node = top.Get("survey");
   if (survey_node == nullptr || !survey_node->is_table()) {
     throw InputError({.file = file, .field = "survey"}, "expected a [survey] table");
@@ -283,6 +310,7 @@ Survey ReadManifest(const fs::path& path) {
     spec.as_written = Json::parse(json.str());
     survey.channels.push_back(std::move(spec));
   }
+  ReadSections(top, info.sections);
   return survey;
 }
 

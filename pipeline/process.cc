@@ -1,6 +1,7 @@
 #include "pipeline/process.h"
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -53,7 +54,10 @@ ProcessResult ProcessSurvey(const fs::path& survey, const ProcessOptions& o, Fol
 
   ids.emplace_back(kProcessStageFolders[0], stage(0, "ingest", [&](SubFolder& f) { r.ingest = IngestStage(survey, o.ingest, f); }));
   // The run's own write: its options and the survey's files, as ingest read them.
+  std::vector<std::string> section_warnings;
+  const std::vector<NamedSection> planned = PlanSections(r.ingest, o.sections, section_warnings);
   Provenance basis{.command = "process", .options = o.ToJson(), .inputs = {{"survey.toml", r.ingest.manifest_sha256}}};
+  if (!planned.empty()) basis.options["sections"] = o.sections.ToJson();
   for (const auto& ch : r.ingest.channels) basis.inputs.push_back(ch.input);
   out.SetWriteBasis(basis);
   for (const auto& ch : r.ingest.channels) {
@@ -75,8 +79,31 @@ ProcessResult ProcessSurvey(const fs::path& survey, const ProcessOptions& o, Fol
                      r.fits = FitFolderStage(folder(2), o.fit, o.references, f);
                    }));
   for (const std::string& w : r.fits.warnings) r.warnings.push_back("fit: " + w);
+  SectionsInput sections{.list = {}, .train_m = o.sections.train_m, .options = basis.options.value("sections", Json())};
+  if (!planned.empty()) {
+    // Each section through psd, invert and fit on its cut of the channels.
+    const auto t0 = std::chrono::steady_clock::now();
+    if (progress) progress("sections", -1);
+    for (const std::string& w : section_warnings) r.warnings.push_back("sections: " + w);
+    for (std::size_t i = 0; i < planned.size(); ++i) {
+      char num[16];
+      std::snprintf(num, sizeof num, "%02zu-", i + 1);
+      const fs::path sdir = dir / kSectionsFolder / (num + SectionFolderName(planned[i].name));
+      SectionFit f = FitSection(r.ingest, planned[i], o.ingest, o.psd, o.invert, o.fit, o.references, sdir);
+      speeds::SectionSpeeds s{.section = f.section, .fits_file = "", .inputs = {}, .gap = f.gap, .classes = {}};
+      if (f.fits) {
+        s.fits_file = f.folder + "/4-fit/" + kFitsFileName;
+        for (const RoughnessFit& fit : f.fits->fits) s.inputs.push_back(speeds::RoughnessFromFit(fit, s.fits_file));
+      } else {
+        r.warnings.push_back("sections: " + f.section.name + ": " + f.gap);
+      }
+      sections.list.push_back(std::move(s));
+      r.sections.push_back(std::move(f));
+    }
+    if (progress) progress("sections", Since(t0));
+  }
   ids.emplace_back(kProcessStageFolders[4], stage(4, "speeds", [&](SubFolder& f) {
-                     r.speeds = SpeedsFolderStage(folder(3), folder(0), o.speeds, f);
+                     r.speeds = SpeedsFolderStage(folder(3), folder(0), o.speeds, f, sections);
                    }));
   for (const std::string& w : r.speeds.warnings) r.warnings.push_back("speeds: " + w);
 

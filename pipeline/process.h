@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/output_folder.h"
+#include "pipeline/sections.h"
 #include "pipeline/stages.h"
 
 namespace trackride::pipeline {
@@ -22,7 +23,8 @@ struct ProcessOptions {
   fit::StageOptions fit;
   std::filesystem::path references;  // folder of the reference spectra
   SpeedsStageOptions speeds;
-  Json ToJson() const;  // every stage's options, by stage
+  SectionOptions sections;  // fixed-length sections; the manifest's [[section]] tables otherwise
+  Json ToJson() const;  // every stage's options, by stage (sections' only where sections are made)
 };
 
 // The stage folders, in order.
@@ -33,7 +35,8 @@ inline constexpr char kReportFileName[] = "report.html";
 struct ProcessResult {
   ingest::IngestResult ingest;
   FitsArtefact fits;
-  speeds::SpeedsArtefact speeds;
+  speeds::SpeedsArtefact speeds;  // with the sections and their profiles, where asked for
+  std::vector<SectionFit> sections;
   std::vector<std::string> warnings;  // every stage's, in order, each prefixed by its stage
 };
 

@@ -123,6 +123,10 @@ SpeedsStageResult SpeedsStage(const SpeedsStageInput& in, const SpeedsStageOptio
     class_models.push_back({.vertical = model(c.vertical_model, c, "vertical"),
                             .lateral = model(c.lateral_model, c, "lateral")});
   }
+  std::vector<speeds::SectionSpeeds> sections = in.sections.list;
+  for (speeds::SectionSpeeds& s : sections) s.classes.resize(s.gap.empty() ? classes.size() : 0);
+  const std::vector<speeds::Roughness> median = speeds::MedianRoughness(sections);
+  std::vector<std::optional<double>> median_mph(classes.size());
   const auto search = [&](std::size_t i) {
     const speeds::VehicleClass& c = classes[i];
     speeds::ClassResult r = speeds::SearchClass(c, class_models[i], a.inputs, criteria, o.search);
@@ -145,6 +149,14 @@ SpeedsStageResult SpeedsStage(const SpeedsStageInput& in, const SpeedsStageOptio
       }
     }
     speeds::ApplyKinematic(r, std::move(kinematic));
+    // The sections, at their own roughness; their kinematic exceedances are the whole road's,
+    // located by chainage in the profile.
+    for (speeds::SectionSpeeds& s : sections) {
+      if (s.gap.empty()) s.classes[i] = speeds::SearchClass(c, class_models[i], s.inputs, criteria, o.search);
+    }
+    if (!median.empty()) {
+      median_mph[i] = speeds::SearchClass(c, class_models[i], median, criteria, o.search).permissible_mph.value_or(0.0);
+    }
     return r;
   };
   std::vector<std::optional<speeds::ClassResult>> results(classes.size());
@@ -167,6 +179,13 @@ SpeedsStageResult SpeedsStage(const SpeedsStageInput& in, const SpeedsStageOptio
   for (std::size_t i = 0; i < classes.size(); ++i) {
     if (failures[i]) std::rethrow_exception(failures[i]);  // the first class's error, as a serial run gives it
     a.classes.push_back(std::move(*results[i]));
+  }
+  if (!sections.empty()) {
+    for (std::size_t i = 0; i < classes.size(); ++i) {
+      a.profiles.push_back(speeds::BuildProfile(i, a.classes[i], sections, median_mph[i], in.sections.train_m));
+    }
+    a.sections = std::move(sections);
+    a.section_options = in.sections.options;
   }
   if (a.survey && !in.channels_given) {
     a.warnings.push_back("kinematic limits (twist, change of gradient) not checked: no survey record was given "

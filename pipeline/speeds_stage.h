@@ -28,6 +28,15 @@ struct SpeedsStageOptions {
   Json ToJson() const;
 };
 
+// Sections of a road: each with section, fits_file, inputs and gap filled in (the classes are
+// searched by the stage), the train length of the line-speed rule, and how they were made.
+// Empty: the whole road only.
+struct SectionsInput {
+  std::vector<speeds::SectionSpeeds> list;
+  double train_m = 100;
+  Json options;
+};
+
 struct SpeedsStageInput {
   // A road: its fits (fits.json of trackride fit), and optionally the channels of its ingest
   // output for the kinematic limits.
@@ -37,6 +46,7 @@ struct SpeedsStageInput {
   bool channels_given = false;
   // A design study: power laws, no survey.
   std::vector<speeds::TrackInput> design;
+  SectionsInput sections;
 };
 
 struct SpeedsStageResult {

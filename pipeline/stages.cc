@@ -226,11 +226,16 @@ speeds::SpeedsArtefact Speeds(const SpeedsStageInput& in, const SpeedsStageOptio
 }  // namespace
 
 speeds::SpeedsArtefact SpeedsFolderStage(const fs::path& fit_dir, const std::optional<fs::path>& ingest_dir,
-                                         const SpeedsStageOptions& o, FolderWriter& out) {
+                                         const SpeedsStageOptions& o, FolderWriter& out,
+                                         const SectionsInput& sections) {
   o.Validate();
   SpeedsStageInput in;
+  in.sections = sections;
   Provenance prov{.command = "speeds", .options = o.ToJson(), .inputs = {}};
   prov.options["design_inputs"] = nullptr;
+  for (const speeds::SectionSpeeds& s : sections.list) {
+    if (s.gap.empty()) prov.inputs.push_back({s.fits_file, Sha256File(fit_dir.parent_path() / s.fits_file)});
+  }
   const StageIndex index = ReadStageIndex(fit_dir, "fit");
   if (index.items.size() != 1) {
     throw InputError({.file = (fit_dir / "index.json").string(), .field = "items"}, "expected one fits.json");

@@ -56,10 +56,12 @@ BatchOutcome InvertStage(const std::filesystem::path& psd_dir, const inversion::
 FitsArtefact FitFolderStage(const std::filesystem::path& invert_dir, const fit::StageOptions& o,
                             const std::filesystem::path& references, FolderWriter& out);
 
-// speeds (SpeedsStage) of a fit folder, with the kinematic limits on an ingest folder if given.
+// speeds (SpeedsStage) of a fit folder, with the kinematic limits on an ingest folder if given,
+// and the road's sections if any (their fits_file relative to the fit folder's parent).
 speeds::SpeedsArtefact SpeedsFolderStage(const std::filesystem::path& fit_dir,
                                          const std::optional<std::filesystem::path>& ingest_dir,
-                                         const SpeedsStageOptions& o, FolderWriter& out);
+                                         const SpeedsStageOptions& o, FolderWriter& out,
+                                         const SectionsInput& sections = {});
 // The speeds of a design study (no survey), written into `out` if it is given.
 speeds::SpeedsArtefact SpeedsDesignStage(const std::vector<speeds::TrackInput>& inputs, const SpeedsStageOptions& o,
                                          const Json& options_for_provenance, FolderWriter* out);

@@ -122,13 +122,82 @@ std::string ClassSpeedText(const ClassResult& c) {
   return (c.at_max ? ">= " : "") + HumanSpeed(*c.permissible_mph);
 }
 
-std::string Governing(const ClassResult& c) {
+std::string Governing(const ClassResult& c) { return GoverningText(c); }
+
+// A section's fit verdict: the worst over its inputs ("good", "doubtful", "poor"), "not fitted".
+std::string SectionVerdict(const SectionSpeeds& s) {
+  if (!s.gap.empty()) return "not fitted";
+  FitQuality worst = FitQuality::kGood;
+  for (const Roughness& r : s.inputs) worst = std::max(worst, r.quality);
+  return std::string(FitQualityName(worst));
+}
+
+std::string MphCell(std::optional<double> v) { return v ? Fixed(*v, 2) : std::string("none"); }
+
+Json SectionsJson(const SpeedsArtefact& a) {
+  Json list = Json::array();
+  for (const SectionSpeeds& s : a.sections) {
+    Json inputs = Json::array();
+    for (const Roughness& r : s.inputs) {
+      inputs.push_back({{"quantity", std::string(QuantityName(r.fitted.quantity))},
+                        {"A", r.fitted.a},
+                        {"n", r.fitted.n},
+                        {"A_upper", r.upper.empty() ? Json(nullptr) : Json(r.upper.front().a)},
+                        {"fit_quality", std::string(FitQualityName(r.quality))},
+                        {"fit_quality_reasons", r.quality_reasons}});
+    }
+    Json classes = Json::array();
+    for (std::size_t i = 0; i < s.classes.size(); ++i) {
+      const ClassResult& c = s.classes[i];
+      classes.push_back({{"class", c.vehicle_class.name},
+                         {"permissible", c.permissible_mph ? SpeedJson(*c.permissible_mph) : Json(nullptr)},
+                         {"at_max_speed", c.at_max},
+                         {"at_fitted_A", c.at_fitted_mph && c.gap.empty() ? SpeedJson(*c.at_fitted_mph) : Json(nullptr)},
+                         {"governing", c.checks.empty() ? Json(nullptr) : Json(Governing(c))},
+                         {"flags", c.flags},
+                         {"gap", c.gap.empty() ? Json(nullptr) : Json(c.gap)}});
+    }
+    list.push_back({{"name", s.section.name},
+                    {"from_m", s.section.from_m},
+                    {"to_m", s.section.to_m},
+                    {"fits", s.fits_file.empty() ? Json(nullptr) : Json(s.fits_file)},
+                    {"fit_verdict", SectionVerdict(s)},
+                    {"gap", s.gap.empty() ? Json(nullptr) : Json(s.gap)},
+                    {"inputs", inputs},
+                    {"classes", classes}});
+  }
+  Json profiles = Json::array();
+  for (std::size_t i = 0; i < a.profiles.size(); ++i) {
+    const ClassProfile& p = a.profiles[i];
+    Json restrictions = Json::array();
+    for (const Restriction& r : p.restrictions) {
+      restrictions.push_back({{"kind", r.kind}, {"from_m", r.from_m}, {"to_m", r.to_m},
+                              {"speed", r.speed_mph ? SpeedJson(*r.speed_mph) : Json(nullptr)},
+                              {"governing", r.governing}, {"sections", r.sections}});
+    }
+    Json repair = Json::array();
+    for (const RepairItem& r : p.repair) {
+      repair.push_back({{"section", r.section}, {"from_m", r.from_m}, {"to_m", r.to_m},
+                        {"section_mph", r.section_mph}, {"line_speed_gain_mph", r.line_gain_mph},
+                        {"local_gain_mph", r.local_gain_mph}});
+    }
+    profiles.push_back({{"class", a.classes[i].vehicle_class.name},
+                        {"line_speed", p.line_speed_mph ? SpeedJson(*p.line_speed_mph) : Json(nullptr)},
+                        {"line_speed_rule", p.line_rule},
+                        {"at_median_roughness", p.median_mph ? SpeedJson(*p.median_mph) : Json(nullptr)},
+                        {"restrictions", restrictions},
+                        {"repair", repair}});
+  }
+  return {{"options", a.section_options}, {"sections", list}, {"profiles", profiles}};
+}
+
+}  // namespace
+
+std::string GoverningText(const ClassResult& c) {
   if (c.checks.empty()) return "";
   const CheckResult& k = c.checks[c.governing_check];
   return CriterionLabel(k.check) + " at " + k.check.name + " (" + k.check.output + "), " + Where(k);
 }
-
-}  // namespace
 
 std::string HumanNumber(double v) {
   if (!std::isfinite(v)) return "n/a";
@@ -220,13 +289,18 @@ std::string SpeedsJson(const SpeedsArtefact& a) {
          {"classes", classes},
          {"warnings", a.warnings},
          {"provenance", a.provenance}};
+  if (!a.sections.empty()) j["sections"] = SectionsJson(a);
   return j.dump(2) + "\n";
 }
 
 std::string SpeedsCsv(const SpeedsArtefact& a) {
   std::string out =
       "colliery,road,survey_date,class,check,output,criterion,axis,exposure,permissible_mph,permissible_kmh,"
-      "at_fitted_mph,at_fitted_kmh,governing,margin,class_permissible_mph,class_permissible_kmh,governs_class,flags,note\n";
+      "at_fitted_mph,at_fitted_kmh,governing,margin,class_permissible_mph,class_permissible_kmh,governs_class,flags,note";
+  // With sections: where each row applies (empty: the whole road) and the class's line speed.
+  const bool sections = !a.sections.empty();
+  out += sections ? ",section,from_m,to_m,fit_verdict,line_speed_mph,restricted\n" : "\n";
+  const std::string whole_road = sections ? ",,,,,,\n" : "\n";
   const std::string colliery = a.survey ? a.survey->colliery : "";
   const std::string road = a.survey ? a.survey->road : "";
   const std::string date = a.survey ? a.survey->date : "";
@@ -237,7 +311,7 @@ std::string SpeedsCsv(const SpeedsArtefact& a) {
     };
     if (c.checks.empty()) {
       out += CsvField(colliery) + "," + CsvField(road) + "," + date + "," + CsvField(c.vehicle_class.name) +
-             ",,,,,,,,,,,,,,," + CsvField(Join(c.flags, ";")) + "," + CsvField(c.gap) + "\n";
+             ",,,,,,,,,,,,,,," + CsvField(Join(c.flags, ";")) + "," + CsvField(c.gap) + whole_road;
       continue;
     }
     for (std::size_t i = 0; i < c.checks.size(); ++i) {
@@ -264,7 +338,41 @@ std::string SpeedsCsv(const SpeedsArtefact& a) {
                            : std::nullopt) +
              "," + CsvNumber(cls) + "," + CsvNumber(cls ? std::optional<double>(Kmh(*cls)) : std::nullopt) + "," +
              (i == c.governing_check && c.gap.empty() ? "yes" : "no") + "," + CsvField(Join(RowFlags(c, k), ";")) +
-             "," + CsvField(note) + "\n";
+             "," + CsvField(note) + whole_road;
+    }
+  }
+  for (const SectionSpeeds& sec : a.sections) {
+    for (std::size_t i = 0; i < a.classes.size(); ++i) {
+      const ClassProfile& p = a.profiles[i];
+      const std::string where = "," + CsvField(sec.section.name) + "," + FormatDouble(sec.section.from_m) + "," +
+                                FormatDouble(sec.section.to_m) + "," + CsvField(SectionVerdict(sec)) + "," +
+                                CsvNumber(p.line_speed_mph) + ",";
+      const std::string head = CsvField(colliery) + "," + CsvField(road) + "," + date + "," +
+                               CsvField(a.classes[i].vehicle_class.name) + ",";
+      if (!sec.gap.empty()) {
+        out += head + ",,,,,,,,,,,,,,NOT FITTED," + CsvField(sec.gap) + where + "\n";
+        continue;
+      }
+      const ClassResult& c = sec.classes[i];
+      const std::optional<double> v = c.permissible_mph;
+      const bool restricted = !v || (p.line_speed_mph && *v < *p.line_speed_mph - 1e-9);
+      if (c.checks.empty() || !c.gap.empty()) {
+        out += head + ",,,,,,,,,,,,,," + CsvField(Join(c.flags, ";")) + "," + CsvField(c.gap) + where +
+               (restricted ? "yes" : "no") + "\n";
+        continue;
+      }
+      const CheckResult& k = c.checks[c.governing_check];
+      const bool ride = k.check.kind == CriterionKind::kRide;
+      const std::optional<double> f = c.at_fitted_mph;
+      out += head + CsvField(k.check.name) + "," + CsvField(k.check.output) + "," +
+             std::string(CriterionName(k.check.kind)) + "," + (ride ? std::string(RideAxisName(k.check.axis)) : "") +
+             "," + (ride ? k.check.exposure.label : "") + "," + CsvNumber(v) + "," +
+             CsvNumber(v ? std::optional<double>(Kmh(*v)) : std::nullopt) + "," + CsvNumber(f) + "," +
+             CsvNumber(f ? std::optional<double>(Kmh(*f)) : std::nullopt) + "," + CsvField(Where(k)) + "," +
+             CsvNumber(std::isfinite(k.conservative.at_limit.margin) ? std::optional<double>(k.conservative.at_limit.margin)
+                                                                      : std::nullopt) +
+             "," + CsvNumber(v) + "," + CsvNumber(v ? std::optional<double>(Kmh(*v)) : std::nullopt) + ",yes," +
+             CsvField(Join(RowFlags(c, k), ";")) + "," + where + (restricted ? "yes" : "no") + "\n";
     }
   }
   return out;
@@ -285,6 +393,66 @@ std::string AmaxCsv(const SpeedsArtefact& a) {
   }
   return out;
 }
+
+namespace {
+
+std::string SectionsMarkdown(const SpeedsArtefact& a) {
+  std::ostringstream out;
+  out << "\n## Speed profile by section\n\n"
+      << "Each section fitted on its own stretch of the record; its permissible speed at the conservative end of "
+      << "its own 95 % interval (a short section has a wide one).\n\n| section | from [m] | to [m] | fit | A (95 % upper) |";
+  for (const ClassResult& c : a.classes) out << " " << c.vehicle_class.name << " [mph] |";
+  out << "\n|---|---|---|---|---|";
+  for (std::size_t i = 0; i < a.classes.size(); ++i) out << "---|";
+  out << "\n";
+  for (const SectionSpeeds& s : a.sections) {
+    std::string amp;
+    for (const Roughness& r : s.inputs) {
+      amp += (amp.empty() ? "" : "; ") + std::string(QuantityName(r.fitted.quantity)) + " " + HumanNumber(r.fitted.a) +
+             " (" + HumanNumber(r.upper.empty() ? r.fitted.a : r.upper.front().a) + ")";
+    }
+    out << "| " << s.section.name << " | " << Fixed(s.section.from_m, 1) << " | " << Fixed(s.section.to_m, 1) << " | "
+        << SectionVerdict(s) << " | " << (s.gap.empty() ? amp : s.gap) << " |";
+    for (std::size_t i = 0; i < a.classes.size(); ++i) {
+      out << " " << (s.gap.empty() ? (s.classes[i].at_max ? ">= " : "") + MphCell(s.classes[i].permissible_mph) : "-")
+          << " |";
+    }
+    out << "\n";
+  }
+  for (std::size_t i = 0; i < a.profiles.size(); ++i) {
+    const ClassProfile& p = a.profiles[i];
+    out << "\n### " << a.classes[i].vehicle_class.name << ": line speed "
+        << (p.line_speed_mph ? HumanSpeed(*p.line_speed_mph) : std::string("none")) << "\n\nLine speed: " << p.line_rule
+        << ".\n\n";
+    if (p.restrictions.empty()) {
+      out << "No local restriction.\n";
+    } else {
+      out << "| restriction | from [m] | to [m] | speed | governed by | sections |\n|---|---|---|---|---|---|\n";
+      for (const Restriction& r : p.restrictions) {
+        out << "| " << r.kind << " | " << Fixed(r.from_m, 1) << " | " << Fixed(r.to_m, 1) << " | "
+            << (r.speed_mph ? HumanSpeed(*r.speed_mph)
+                            : std::string(r.kind == "not fitted" ? "unknown: not fitted" : "none: may not run")) << " | " << r.governing
+            << " | " << Join(r.sections, ", ") << " |\n";
+      }
+    }
+    out << "\nWhere to repair (each section in turn at the road's median roughness, "
+        << (p.median_mph ? HumanSpeed(*p.median_mph) : std::string("no speed")) << "):\n\n";
+    if (p.repair.empty()) {
+      out << "No section costs speed.\n";
+    } else {
+      out << "| section | from [m] | to [m] | speed as surveyed [mph] | line speed gained [mph] | own speed gained [mph] |\n"
+          << "|---|---|---|---|---|---|\n";
+      for (const RepairItem& r : p.repair) {
+        out << "| " << r.section << " | " << Fixed(r.from_m, 1) << " | " << Fixed(r.to_m, 1) << " | "
+            << Fixed(r.section_mph, 2) << " | " << Fixed(r.line_gain_mph, 2) << " | " << Fixed(r.local_gain_mph, 2)
+            << " |\n";
+      }
+    }
+  }
+  return out.str();
+}
+
+}  // namespace
 
 std::string SpeedsMarkdown(const SpeedsArtefact& a) {
   std::ostringstream out;
@@ -349,6 +517,7 @@ std::string SpeedsMarkdown(const SpeedsArtefact& a) {
       << " (eq 4.20), or " << HumanNumber(a.criteria["wheel_climb"]["impulse_limit_s"].get<double>())
       << " s / t1 for an oscillation of frequency f, t1 = 1/(2f) (eq 4.23, 4.26)\n"
       << "- wheel lift: dP/P <= " << HumanNumber(a.criteria["wheel_lift"]["limit"].get<double>()) << " (eq 4.28)\n";
+  if (!a.sections.empty()) out << SectionsMarkdown(a);
   if (!a.warnings.empty()) {
     out << "\n## Warnings\n\n";
     for (const std::string& w : a.warnings) out << "- " << w << "\n";

@@ -10,6 +10,7 @@
 
 #include "core/artefact.h"
 #include "core/channel.h"
+#include "speeds/profile.h"
 #include "speeds/search.h"
 
 namespace trackride::speeds {
@@ -24,6 +25,10 @@ struct SpeedsArtefact {
   std::vector<std::string> warnings;
   Json provenance;
   std::string write_id;  // of the folder it is written into (OutputFolder::write_id)
+  // Sections (docs/speeds.md, "Sections"): empty unless asked for. profiles: one per class.
+  std::vector<SectionSpeeds> sections;
+  std::vector<ClassProfile> profiles;
+  Json section_options;  // how the sections were made (SectionOptions::ToJson)
 };
 
 inline constexpr char kSpeedsJsonName[] = "speeds.json";
@@ -37,6 +42,9 @@ std::string SpeedsMarkdown(const SpeedsArtefact& a);
 std::string AmaxCsv(const SpeedsArtefact& a);
 // The short table printed by `trackride speeds`: a line per class.
 std::string SpeedsText(const SpeedsArtefact& a);
+
+// What governs a class's speed: "ride vertical 4 h at driver (seat), band 8 Hz".
+std::string GoverningText(const ClassResult& c);
 
 // Number for people: about 4 significant digits ("0.0123", "1.234e-07").
 std::string HumanNumber(double v);
