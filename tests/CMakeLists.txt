@@ -22,6 +22,7 @@ add_subdirectory(vehicle_response)
 add_subdirectory(speeds)
 add_subdirectory(folders)
 add_subdirectory(process)
+add_subdirectory(sections)
 add_subdirectory(reports)
 add_subdirectory(cli)
 
