@@ -792,6 +792,7 @@ std::string Html(const ProcessedSurvey& p) {
   SurveySection(p, page);
   ProvenanceSection(p, page);
   SpeedSection(p, page);
+  ProfileSection(p, page);
   TrackSpectraSection(p, page);
   RideSection(p, page);
   AmaxSection(p, page);

@@ -65,6 +65,8 @@ void TrackSpectraSection(const ProcessedSurvey& p, Page& page);
 void RideSection(const ProcessedSurvey& p, Page& page);
 void AmaxSection(const ProcessedSurvey& p, Page& page);
 void KinematicSection(const ProcessedSurvey& p, Page& page);
+// The speed profile along the chainage and the restrictions, where speeds.json has sections.
+void ProfileSection(const ProcessedSurvey& p, Page& page);
 
 // The fit of `quantity` whose A is `a` exactly (speeds.json inputs carry the fit's A), if any.
 const RoughnessFit* FitOf(const ProcessedSurvey& p, const std::string& quantity, double a);

@@ -895,3 +895,90 @@ void KinematicSection(const ProcessedSurvey& p, Page& page) {
 }
 
 }  // namespace trackride::reports
+
+namespace trackride::reports {
+
+namespace {
+
+constexpr char kRestrictionFill[] = "rgba(239,108,0,0.22)";
+
+}  // namespace
+
+void ProfileSection(const ProcessedSurvey& p, Page& page) {
+  if (!p.speeds.contains("sections")) return;
+  const Json& sec = p.speeds["sections"];
+  page.html +=
+      "<section id=\"profile\"><h2>Speed profile along the road</h2>\n<p class=\"small\">Each "
+      "section fitted on its own stretch of the record (a short section has a wide interval), its "
+      "permissible speed at the conservative end of that interval. Orange stripes: local "
+      "restrictions (below the line speed); red stripes: stretches over a kinematic limit, where "
+      "the class may not run; dashed: each class's line speed (docs/speeds.md, "
+      "\u201cSections\u201d).</p>\n";
+  Json series = Json::array(), stripes = Json::array(), lines = Json::array();
+  double x0 = INFINITY, x1 = -INFINITY;
+  for (const Json& s : sec["sections"]) {
+    x0 = std::min(x0, Number(s, "from_m"));
+    x1 = std::max(x1, Number(s, "to_m"));
+  }
+  const Json& profiles = sec["profiles"];
+  bool restricted = false, kinematic = false;
+  for (std::size_t k = 0; k < profiles.size(); ++k) {
+    const Json& prof = profiles[k];
+    Json data = Json::array();
+    for (const Json& s : sec["sections"]) {
+      const Json& classes = s["classes"];
+      const Json* speed = k < classes.size() && classes[k]["permissible"].is_object() ? &classes[k]["permissible"] : nullptr;
+      const double v = speed ? Number(*speed, "mph") : (k < classes.size() ? 0.0 : NAN);
+      data.push_back(PlotPoint(Number(s, "from_m"), v));
+      data.push_back(PlotPoint(Number(s, "to_m"), v));
+      data.push_back(PlotPoint(Number(s, "to_m"), NAN));
+    }
+    series.push_back(Line(prof.value("class", ""), Colour(k), data, 2));
+    if (prof["line_speed"].is_object()) {
+      const double l = Number(prof["line_speed"], "mph");
+      series.push_back(Line(prof.value("class", "") + " line speed", Colour(k),
+                            Json::array({PlotPoint(x0, l), PlotPoint(x1, l)}), 1, {6, 4}));
+    }
+    for (const Json& r : prof["restrictions"]) {
+      const bool kin = r.value("kind", "") == "kinematic";
+      restricted = restricted || !kin;
+      kinematic = kinematic || kin;
+      stripes.push_back({{"from", PlotValue(Number(r, "from_m"))},
+                         {"to", PlotValue(Number(r, "to_m"))},
+                         {"color", kin ? kExceedFill : kRestrictionFill}});
+    }
+  }
+  if (restricted) series.push_back(LegendEntry("local restriction", kRestrictionFill));
+  if (kinematic) series.push_back(LegendEntry("over a kinematic limit", kExceedFill));
+  page.Figure("<b>Permissible speed along the chainage, by class</b>", "speed profile along the chainage",
+              Json{{"x", Axis("chainage [m]", false, x0, x1)},
+                   {"y", Axis("permissible speed [mph]", false, 0)},
+                   {"series", series},
+                   {"stripes", stripes},
+                   {"lines", lines}});
+  page.html += "<table class=\"compact\"><tr><th>Class</th><th class=\"num\">Line speed</th><th>Restriction</th>"
+               "<th class=\"num\">From [m]</th><th class=\"num\">To [m]</th><th class=\"num\">Speed</th>"
+               "<th>Governed by</th><th>Sections</th></tr>";
+  for (const Json& prof : profiles) {
+    const std::string line = prof["line_speed"].is_object() ? SpeedHtml(prof["line_speed"]) : "none";
+    if (prof["restrictions"].empty()) {
+      page.html += "<tr><td>" + Esc(prof.value("class", "")) + "</td><td class=\"num\">" + line +
+                   "</td><td colspan=\"6\">no local restriction</td></tr>";
+    }
+    for (const Json& r : prof["restrictions"]) {
+      std::string names;
+      for (const Json& n : r["sections"]) names += (names.empty() ? "" : ", ") + Text(n);
+      const std::string kind = r.value("kind", "");
+      page.html += "<tr><td>" + Esc(prof.value("class", "")) + "</td><td class=\"num\">" + line + "</td><td>" +
+                   Esc(kind) + "</td><td class=\"num\">" + Fixed(Number(r, "from_m"), 1) +
+                   "</td><td class=\"num\">" + Fixed(Number(r, "to_m"), 1) + "</td><td class=\"num\">" +
+                   (r["speed"].is_object() ? SpeedHtml(r["speed"])
+                                           : std::string(kind == "not fitted" ? "unknown" : "none: may not run")) +
+                   "</td><td>" + Esc(r.value("governing", "")) + "</td><td>" + Esc(names) + "</td></tr>";
+    }
+  }
+  page.html += "</table>\n<p class=\"small\">Line-speed rule: " +
+               Esc(profiles.empty() ? std::string() : profiles[0].value("line_speed_rule", "")) + ".</p>\n</section>\n";
+}
+
+}  // namespace trackride::reports

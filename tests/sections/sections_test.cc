@@ -147,6 +147,11 @@ TEST_F(Sections, NamedSectionsFindTheRoughHalfAndRestrictIt) {
   EXPECT_THAT(csv, HasSubstr(",rough half,400,800,"));
   EXPECT_THAT(csv, HasSubstr(",smooth half,0,400,"));
   EXPECT_THAT(Slurp(root_ / "named-run" / "speeds.md"), HasSubstr("## Speed profile by section"));
+  // The report: the profile along the chainage and the table of restrictions.
+  const std::string report = Slurp(root_ / "named-run" / "report.html");
+  EXPECT_THAT(report, HasSubstr("Speed profile along the road"));
+  EXPECT_THAT(report, HasSubstr("speed profile along the chainage"));
+  EXPECT_THAT(report, HasSubstr("<td>rough half</td>"));
 }
 
 TEST_F(Sections, FixedLengthSectionsSeparateAtTheChange) {
@@ -175,6 +180,7 @@ TEST_F(Sections, WithoutSectionsTheTableIsTheWholeRoadsAlone) {
   EXPECT_FALSE(j.contains("sections"));
   EXPECT_EQ(Slurp(root_ / "whole" / "speeds.csv").find("section"), std::string::npos);
   EXPECT_FALSE(fs::exists(root_ / "whole" / "sections"));
+  EXPECT_EQ(Slurp(root_ / "whole" / "report.html").find("Speed profile along the road"), std::string::npos);
 }
 
 TEST_F(Sections, ASectionTooShortToFitIsAGapNotANumber) {
