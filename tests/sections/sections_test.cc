@@ -163,6 +163,11 @@ TEST_F(Sections, FixedLengthSectionsSeparateAtTheChange) {
   for (int smooth : {0, 1}) {
     for (int rough : {2, 3}) EXPECT_LT(ci[smooth][1], ci[rough][0]) << smooth << " " << rough;
   }
+  // A quarter of the record has about a quarter of the degrees of freedom: each section's
+  // interval (upper / lower) is wider than the whole road's.
+  const Json whole = Json::parse(Slurp(root_ / "fixed" / "4-fit" / "fits.json"));
+  const Json& w = whole["fits"][0]["A_ci95"];
+  for (const auto& c : ci) EXPECT_GT(c[1] / c[0], w[1].get<double>() / w[0].get<double>());
   // A train longer than the road: the rule falls back to the lowest section, so none is restricted;
   // every section speed at the conservative end is at most that at the fitted A.
   const Json& p = j["sections"]["profiles"][0];
