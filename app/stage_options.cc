@@ -334,9 +334,10 @@ pipeline::ProcessOptions ProcessOptionsFrom(const po::variables_map& v) {
   o.fit = FitOptionsFrom(v, "fit.");
   o.references = ReferencesFrom(v, "fit.");
   o.speeds = SpeedsOptionsFrom(v, "speeds.");
-  o.sections.length_m = v["section-m"].as<double>();
-  o.sections.overlap_m = v["section-overlap-m"].as<double>();
-  o.sections.train_m = v["section-train-m"].as<double>();
+  // The section options, where the command offers them (AddProcessOptions).
+  if (v.count("section-m")) o.sections.length_m = v["section-m"].as<double>();
+  if (v.count("section-overlap-m")) o.sections.overlap_m = v["section-overlap-m"].as<double>();
+  if (v.count("section-train-m")) o.sections.train_m = v["section-train-m"].as<double>();
   o.sections.Validate();
   return o;
 }

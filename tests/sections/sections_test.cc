@@ -219,3 +219,22 @@ TEST_F(Sections, BadSectionTablesAreOneLineNamingTheManifestLine) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(SectionOptions, BadValuesExitTwoNamingTheOption) {
+  const std::string road = (std::filesystem::path(TRACKRIDE_SOURCE_DIR) / "samples" / "ellington-main-arterial").string();
+  const std::string out = (std::filesystem::temp_directory_path() / "trackride_sections_bad_options").string();
+  for (const auto& [args, option] : {std::pair{"--section-m -3", "--section-m"},
+                                     {"--section-m 30 --section-overlap-m 40", "--section-overlap-m"},
+                                     {"--section-overlap-m 5", "--section-overlap-m"},
+                                     {"--section-train-m 0", "--section-train-m"}}) {
+    const auto r = trackride::testing::Trackride("process " + road + " --out " + out + " " + args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
+    EXPECT_THAT(r.out, ::testing::HasSubstr(option));
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+}
+
+}  // namespace
