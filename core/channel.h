@@ -21,6 +21,13 @@ inline constexpr double kMinSpacing_m = 1e-5;
 inline constexpr double kMaxSpacing_m = 100.0;
 inline constexpr double kMaxSpeed_mps = 50.0;  // 112 mph: no mine vehicle runs faster
 
+// A named stretch of the road ([[section]] of survey.toml): [from_m, to_m) of chainage.
+struct NamedSection {
+  std::string name;
+  double from_m = 0, to_m = 0;
+  std::int64_t manifest_line = 0;  // of the [[section]] header, for messages
+};
+
 // The road a survey run belongs to ([survey] of survey.toml).
 struct SurveyInfo {
   std::string colliery;  // with `road`, identifies a road
@@ -31,6 +38,8 @@ struct SurveyInfo {
   // Vehicle classes that run on the road (`vehicles = [...]`): class names or class files,
   // as written; empty if not stated (speeds then takes --class, else every manriding class).
   std::vector<std::string> vehicles;
+  // Sections named in the manifest, in chainage order (not written with the survey's JSON).
+  std::vector<NamedSection> sections;
 };
 
 // A stretch of record without a long gap: values[i] lies at start_m + i * spacing_m.
