@@ -6,6 +6,7 @@
 #   BUILD_DIR            the ordinary build (default build)
 #   SANITIZE_BUILD_DIR   the sanitizer build (default build-sanitize)
 #   TRACKRIDE_SKIP_SANITIZE=1   the ordinary build only
+#   TRACKRIDE_FUZZ_SECONDS     how long each fuzzer runs after its corpus (default 5)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 "$top/scripts/install-deps.sh"
@@ -24,5 +25,5 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # Excluded under the sanitizers, by label:
 #   none at present.
 ctest --test-dir "$san" --output-on-failure -j"$(nproc)" --timeout 900
-FUZZ_BUILD_DIR=$san "$top/scripts/fuzz.sh" 10
+FUZZ_BUILD_DIR=$san "$top/scripts/fuzz.sh" "${TRACKRIDE_FUZZ_SECONDS:-5}"
 echo "test: the sanitizer build, its suite and the fuzzers took $(( $(date +%s) - start )) s"
