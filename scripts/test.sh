@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds trackride with its tests, and runs the whole suite; then the
-# same suite built by clang under AddressSanitizer + UndefinedBehaviorSanitizer (any report is
-# fatal), and every libFuzzer harness on its corpus and for a few seconds more
-# (docs/development.md, "Sanitizers and fuzzing").
+# Installs what is missing, builds trackride with its tests, and runs the whole suite.
+#   scripts/test.sh              the ordinary build and its suite (what CI runs)
+#   scripts/test.sh --sanitize   then the same suite built by clang under AddressSanitizer +
+#                                UndefinedBehaviorSanitizer (any report is fatal), and every
+#                                libFuzzer harness on its corpus and for a few seconds more
+#                                (docs/development.md, "Sanitizers and fuzzing")
 #   BUILD_DIR            the ordinary build (default build)
 #   SANITIZE_BUILD_DIR   the sanitizer build (default build-sanitize)
-#   TRACKRIDE_SKIP_SANITIZE=1   the ordinary build only
 #   TRACKRIDE_FUZZ_SECONDS     how long each fuzzer runs after its corpus (default 5)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
@@ -13,7 +14,7 @@ top=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD_DIR:-$top/build}
 BUILD_DIR=$build "$top/scripts/build.sh" -DTRACKRIDE_BUILD_TESTS=ON
 ctest --test-dir "$build" --output-on-failure -j"$(nproc)" --timeout 300
-[ "${TRACKRIDE_SKIP_SANITIZE:-0}" = 1 ] && exit 0
+[ "${1:-}" = --sanitize ] || exit 0
 
 start=$(date +%s)
 san=${SANITIZE_BUILD_DIR:-$top/build-sanitize}
