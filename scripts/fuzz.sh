@@ -12,7 +12,7 @@ seconds=${1:-60}
 build=${FUZZ_BUILD_DIR:-$top/build-sanitize}
 if [ ! -f "$build/CMakeCache.txt" ]; then
   CC=clang CXX=clang++ BUILD_DIR=$build "$top/scripts/build.sh" -DTRACKRIDE_BUILD_TESTS=ON -DTRACKRIDE_BUILD_FUZZ=ON \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g"
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only"
 fi
 cmake --build "$build" --target fuzzers -j"$(nproc)"
 

@@ -9,6 +9,12 @@ function(trackride_add_test_binary name)
     TRACKRIDE_BINARY="$<TARGET_FILE:trackride>")
   add_dependencies(${name} trackride)  # tests run the command line too
   trackride_target_defaults(${name})
+  # The tests' own code (fixtures, expectations, file handling) is compiled at -O1, which
+  # builds about a quarter faster than -O2; the code under test keeps the build's flags, and
+  # on x86-64 (SSE2, no contraction) -O1 and -O2 give the same floating-point results.
+  if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
+    target_compile_options(${name} PRIVATE -O1)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 
