@@ -20,15 +20,13 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 work=$(mktemp -d "${TMPDIR:-/tmp}/trackride-fuzz.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-failed=()
-for harness in "$build"/fuzz/fuzz_*; do
+# One harness: replay its corpus, fuzz, keep what it found; its status in $work/NAME/status.
+run_harness() {
+  local harness=$1 name corpus status=0
   name=$(basename "$harness")
-  [ -x "$harness" ] && [ -f "$harness" ] || continue
-  [ -z "${FUZZ_ONLY:-}" ] || [ "$FUZZ_ONLY" = "$name" ] || continue
   corpus=$top/fuzz/corpus/$name
   mkdir -p "$corpus" "$work/$name/new" "$work/$name/found"
-  flags=(-timeout=10 -rss_limit_mb=2048 -max_len=65536 -artifact_prefix="$work/$name/found/" -print_final_stats=0)
-  status=0
+  local flags=(-timeout=10 -rss_limit_mb=2048 -max_len=65536 -artifact_prefix="$work/$name/found/" -print_final_stats=0)
   if [ -n "$(ls -A "$corpus")" ]; then
     "$harness" "${flags[@]}" -runs=0 "$work/$name/new" "$corpus" > "$work/$name/replay.log" 2>&1 || status=$?
   fi
@@ -39,13 +37,30 @@ for harness in "$build"/fuzz/fuzz_*; do
     [ -e "$f" ] || continue
     cp "$f" "$corpus/$(basename "$f")"
   done
-  if [ "$status" -ne 0 ]; then
+  echo "$status" > "$work/$name/status"
+}
+
+# The harnesses, one per core at a time (each fuzzes on one thread).
+names=()
+for harness in "$build"/fuzz/fuzz_*; do
+  name=$(basename "$harness")
+  [ -x "$harness" ] && [ -f "$harness" ] || continue
+  [ -z "${FUZZ_ONLY:-}" ] || [ "$FUZZ_ONLY" = "$name" ] || continue
+  while [ "$(jobs -rp | wc -l)" -ge "$(nproc)" ]; do wait -n || true; done
+  run_harness "$harness" &
+  names+=("$name")
+done
+wait
+
+failed=()
+for name in "${names[@]}"; do
+  if [ "$(cat "$work/$name/status" 2>/dev/null || echo 1)" -ne 0 ]; then
     failed+=("$name")
     echo "fuzz: $name FAILED; its log:" >&2
     tail -n 60 "$work/$name"/*.log >&2
     echo "fuzz: the input is kept in fuzz/corpus/$name/" >&2
   else
-    echo "fuzz: $name: $(ls "$corpus" | wc -l) corpus inputs replayed, ${seconds} s fuzzed, nothing found"
+    echo "fuzz: $name: $(ls "$top/fuzz/corpus/$name" | wc -l) corpus inputs replayed, ${seconds} s fuzzed, nothing found"
   fi
 done
 if [ ${#failed[@]} -gt 0 ]; then
