@@ -197,8 +197,12 @@ BandGrid MakeResolvingBandGrid(const LinearSystem& s, const BandOptions& o, doub
   return GridWith(std::move(uniform.bands), intervals);
 }
 
-BandRmsResult BandRms(const LinearSystem& s, const BandGrid& grid, const Eigen::MatrixXcd& h,
-                      const InputSpectrum& input, double v) {
+namespace {
+
+// BandRms on |H|^2 as `norm(o, j)` gives it, for `rows` outputs.
+template <class Norm>
+BandRmsResult BandRmsWith(const LinearSystem& s, const BandGrid& grid, long rows, const Norm& norm,
+                          const InputSpectrum& input, double v) {
   BandRmsResult r;
   r.speed_mps = v;
   r.bands = grid.bands;
@@ -221,7 +225,7 @@ BandRmsResult BandRms(const LinearSystem& s, const BandGrid& grid, const Eigen::
       weighted[j] = weight * w2 * w2 * *su;
     }
   }
-  for (int o = 0; o < h.rows(); ++o) {
+  for (int o = 0; o < rows; ++o) {
     OutputBands ob;
     ob.name = s.outputs[o].name;
     ob.unit = s.outputs[o].unit == "rad" ? "rad/s2" : "m/s2";
@@ -235,7 +239,7 @@ BandRmsResult BandRms(const LinearSystem& s, const BandGrid& grid, const Eigen::
       if (band_covered[b]) {
         for (int i = 0; i <= p; ++i) {
           const std::size_t j = grid.first[b] + static_cast<std::size_t>(i);
-          sum += std::norm(h(o, static_cast<long>(j))) * weighted[j];
+          sum += norm(o, static_cast<long>(j)) * weighted[j];
         }
       }
       const double integral = sum * step / 3;
@@ -253,6 +257,26 @@ BandRmsResult BandRms(const LinearSystem& s, const BandGrid& grid, const Eigen::
   return r;
 }
 
+}  // namespace
+
+BandRmsResult BandRms(const LinearSystem& s, const BandGrid& grid, const Eigen::MatrixXcd& h,
+                      const InputSpectrum& input, double v) {
+  return BandRmsWith(s, grid, h.rows(), [&](int o, long j) { return std::norm(h(o, j)); }, input, v);
+}
+
+BandRmsResult BandRmsOfNorms(const LinearSystem& s, const BandGrid& grid, const Eigen::MatrixXd& h_norm,
+                             const InputSpectrum& input, double v) {
+  return BandRmsWith(s, grid, h_norm.rows(), [&](int o, long j) { return h_norm(o, j); }, input, v);
+}
+
+Eigen::MatrixXd Norms(const Eigen::MatrixXcd& h) {
+  Eigen::MatrixXd n(h.rows(), h.cols());
+  for (long j = 0; j < h.cols(); ++j) {
+    for (long o = 0; o < h.rows(); ++o) n(o, j) = std::norm(h(o, j));
+  }
+  return n;
+}
+
 double DescribingFunction(double b, double kgt, double kgf, double delta) {
   if (!(b > delta)) return kgt;  // gamma >= 1: tread only (eq 5.13)
   const double g = delta / b;
@@ -265,113 +289,173 @@ void FlangeSolveOptions::Validate() const {
   if (!(tolerance > 0 && tolerance < 1e-3)) throw OptionError("--df-tolerance", "must be in (0, 1e-3)");
 }
 
-FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<double>& freqs,
-                                  double v, const InputSpectrum& alignment,
-                                  const FlangeSolveOptions& o) {
-  o.Validate();
+std::size_t FlangeFactors::bytes() const {
+  const auto cells = static_cast<std::size_t>(t.size() + x0.size() + y.size());
+  return cells * sizeof(Complex) + freq_hz.size() * (sizeof(double) * 2 + sizeof(Complex) * 2 + sizeof(char));
+}
+
+namespace {
+
+const FlangeContact& TheFlange(const LinearSystem& s) {
   if (s.flanges.size() != 1) {
     throw InputError(InputLocation{.field = "vehicle " + s.vehicle},
                      "the describing-function solve needs exactly one wheelset with flange contact");
   }
-  const FlangeContact& fc = s.flanges[0];
+  return s.flanges[0];
+}
+
+}  // namespace
+
+FlangeFactors FactorFlangeContact(const LinearSystem& s, const std::vector<double>& freqs, double v) {
+  const FlangeContact& fc = TheFlange(s);
   const Eigen::MatrixXd l = DampingAt(s, v);
+  const long nf = static_cast<long>(freqs.size());
+  FlangeFactors r;
+  r.speed_mps = v;
+  r.freq_hz = freqs;
+  r.t.resize(s.p(), nf);
+  r.x0.resize(s.n(), nf);
+  r.y.resize(s.n(), nf);
+  r.rel0.resize(freqs.size());
+  r.gy.resize(freqs.size());
+  r.rel0_abs.resize(freqs.size());
+  r.singular.assign(freqs.size(), 0);
+  const Eigen::VectorXcd gc = fc.g.cast<Complex>();
+  Eigen::MatrixXcd a0(s.n(), s.n()), b0(s.n(), s.p());
+  Eigen::PartialPivLU<Eigen::MatrixXcd> lu(s.n());
+  Eigen::VectorXcd t(s.p()), bt(s.n()), x0(s.n()), y(s.n());
+  for (std::size_t k = 0; k < freqs.size(); ++k) {
+    const double f = freqs[k], w = kTwoPi * f;
+    const long col = static_cast<long>(k);
+    DelaysInto(s, w, v, t);
+    r.t.col(col) = t;
+    // The flange adds dn = N(B) - K_gt on one wheelset: dn g g^T to A and dn g to the input's
+    // column of B, a rank-one change. With A0 the tread-only matrix, x0 = A0^-1 B0 t and
+    // y = A0^-1 g, Sherman-Morrison gives exactly
+    //   q(dn) = x0 + dn y (t_in - g.x0) / (1 + dn g.y),   t_in - g.q(dn) = (t_in - g.x0) / (1 + dn g.y),
+    // so each trial B costs a few complex operations instead of a factorisation, and A0's
+    // factorisation serves every input at this speed.
+    a0.real() = s.K - s.M * (w * w);
+    a0.imag() = l * w;
+    b0.real() = s.D - s.E * (w * w);
+    b0.imag() = s.C * w;
+    lu.compute(a0);
+    if (!(lu.rcond() > kSingularRcond)) {
+      r.singular[k] = 1;
+      continue;
+    }
+    bt.noalias() = b0 * t;
+    x0 = lu.solve(bt);
+    y = lu.solve(gc);
+    r.x0.col(col) = x0;
+    r.y.col(col) = y;
+    const Complex t_in = t(fc.input);
+    r.rel0[k] = t_in - gc.dot(x0);  // dot conjugates its first: g is real
+    r.gy[k] = gc.dot(y);
+    r.rel0_abs[k] = std::abs(r.rel0[k]);
+  }
+  return r;
+}
+
+namespace {
+
+// B at one node (eq 5.27): B = |T_i - g.H(B)| B_a, bracketed from B = 0 and refined by TOMS 748.
+// Fills pt's amplitude, residual and iterations; returns dn = N(B) - K_gt.
+double SolveFlangeNode(const LinearSystem& s, const FlangeContact& fc, const FlangeSolveOptions& o, double f,
+                       Complex gy, double rel0_abs, FlangePoint& pt) {
+  auto dn_of = [&](double b) { return DescribingFunction(b, fc.kg_tread, fc.kg_flange, fc.clearance_m) - fc.kg_tread; };
+  auto solve = [&](double b) {
+    // |1 + dn g.y| in real arithmetic: this runs at every trial B.
+    const double dn = dn_of(b), re = 1 + dn * gy.real(), im = dn * gy.imag();
+    const double denom = std::sqrt(re * re + im * im);
+    // A(B) singular where 1 + dn g.y vanishes: the response is unbounded there.
+    if (!(denom > 1e-12)) Singular(s, f);
+    return rel0_abs / denom;  // eq 5.27: |T_i - g.H|
+  };
+  const double ba = pt.input_amplitude_m;
+  auto residual = [&](double b) { return b - ba * solve(b); };
+  const double f0 = residual(0);
+  double lo = 0, hi = ba * (1 + solve(0));
+  double fhi = residual(hi);
+  int grow = 0;
+  while (fhi <= 0 && grow < 60) {
+    lo = hi;
+    hi *= 2;
+    fhi = residual(hi);
+    ++grow;
+  }
+  if (fhi <= 0) {
+    throw InputError(InputLocation{.field = "--input"},
+                     "flange contact at " + std::to_string(f) +
+                         " Hz: no amplitude B satisfies B = |1 - h(B)| B_a (could not bracket the root)");
+  }
+  double b = 0;
+  if (f0 == 0) {
+    b = 0;
+  } else {
+    boost::uintmax_t iters = static_cast<boost::uintmax_t>(o.max_iterations);
+    const double flo = residual(lo);
+    auto tol = [&](double p, double q) { return std::abs(p - q) <= o.tolerance * std::max(std::abs(p), std::abs(q)); };
+    const auto root = boost::math::tools::toms748_solve(residual, lo, hi, flo, fhi, tol, iters);
+    if (static_cast<int>(iters) >= o.max_iterations) {
+      throw InputError(InputLocation{.field = "--input"},
+                       "flange contact at " + std::to_string(f) + " Hz: the describing-function solve did not converge in " +
+                           std::to_string(o.max_iterations) + " iterations");
+    }
+    b = 0.5 * (root.first + root.second);
+    pt.iterations = static_cast<int>(iters) + grow;
+  }
+  pt.amplitude_m = b;
+  pt.residual_m = std::abs(residual(b));
+  return dn_of(b);
+}
+
+}  // namespace
+
+FlangeResponse SolveFlangeContact(const LinearSystem& s, const FlangeFactors& fa, const InputSpectrum& alignment,
+                                  const FlangeSolveOptions& o) {
+  o.Validate();
+  const FlangeContact& fc = TheFlange(s);
+  const std::vector<double>& freqs = fa.freq_hz;
+  const double v = fa.speed_mps;
   Eigen::MatrixXd g, gu;
   OutputMatrices(s, g, gu);
   FlangeResponse r;
   r.dofs.resize(s.n(), static_cast<long>(freqs.size()));
   r.outputs.resize(static_cast<long>(s.outputs.size()), static_cast<long>(freqs.size()));
   r.points.reserve(freqs.size());
-  // Every node's work reuses these: a describing-function sweep runs at every speed of a search.
-  const Eigen::VectorXcd gc = fc.g.cast<Complex>();
   const Eigen::MatrixXcd gq = g.cast<Complex>(), gt = gu.cast<Complex>();
-  Eigen::MatrixXcd a0(s.n(), s.n()), b0(s.n(), s.p());
-  Eigen::PartialPivLU<Eigen::MatrixXcd> lu(s.n());
-  Eigen::VectorXcd t(s.p()), bt(s.n()), x0(s.n()), y(s.n()), hq(s.n());
+  Eigen::VectorXcd hq(s.n());
   for (std::size_t k = 0; k < freqs.size(); ++k) {
-    const double f = freqs[k], w = kTwoPi * f;
-    DelaysInto(s, w, v, t);
+    const double f = freqs[k];
+    const long col = static_cast<long>(k);
     FlangePoint pt;
     pt.freq_hz = f;
     pt.input_amplitude_m = std::sqrt(2 * alignment.TailVariance(f / v));  // eq 5.22-5.24
-    // The flange adds dn = N(B) - K_gt on one wheelset: dn g g^T to A and dn g to the input's
-    // column of B, a rank-one change. With A0 the tread-only matrix, x0 = A0^-1 B0 t and
-    // y = A0^-1 g, Sherman-Morrison gives exactly
-    //   q(dn) = x0 + dn y (t_in - g.x0) / (1 + dn g.y),   t_in - g.q(dn) = (t_in - g.x0) / (1 + dn g.y),
-    // so each trial B costs a few complex operations instead of a factorisation.
-    a0.real() = s.K - s.M * (w * w);
-    a0.imag() = l * w;
-    b0.real() = s.D - s.E * (w * w);
-    b0.imag() = s.C * w;
-    lu.compute(a0);
-    if (!(lu.rcond() > kSingularRcond)) Singular(s, f);
-    bt.noalias() = b0 * t;
-    x0 = lu.solve(bt);
-    y = lu.solve(gc);
-    const Complex t_in = t(fc.input);
-    const Complex rel0 = t_in - gc.dot(x0);  // dot conjugates its first: g is real
-    const Complex gy = gc.dot(y);
-    const double rel0_abs = std::abs(rel0);
-    auto dn_of = [&](double b) { return DescribingFunction(b, fc.kg_tread, fc.kg_flange, fc.clearance_m) - fc.kg_tread; };
-    auto solve = [&](double b) {
-      // |1 + dn g.y| in real arithmetic: this runs at every trial B.
-      const double dn = dn_of(b), re = 1 + dn * gy.real(), im = dn * gy.imag();
-      const double denom = std::sqrt(re * re + im * im);
-      // A(B) singular where 1 + dn g.y vanishes: the response is unbounded there.
-      if (!(denom > 1e-12)) Singular(s, f);
-      return rel0_abs / denom;  // eq 5.27: |T_i - g.H|
-    };
-    const double ba = pt.input_amplitude_m;
-    auto residual = [&](double b) { return b - ba * solve(b); };
-    const double f0 = residual(0);
-    double lo = 0, hi = ba * (1 + solve(0));
-    double fhi = residual(hi);
-    int grow = 0;
-    while (fhi <= 0 && grow < 60) {
-      lo = hi;
-      hi *= 2;
-      fhi = residual(hi);
-      ++grow;
-    }
-    if (fhi <= 0) {
-      throw InputError(InputLocation{.field = "--input"},
-                       "flange contact at " + std::to_string(f) +
-                           " Hz: no amplitude B satisfies B = |1 - h(B)| B_a (could not bracket the root)");
-    }
-    double b = 0;
-    if (f0 == 0) {
-      b = 0;
-    } else {
-      boost::uintmax_t iters = static_cast<boost::uintmax_t>(o.max_iterations);
-      const double flo = residual(lo);
-      auto tol = [&](double p, double q) { return std::abs(p - q) <= o.tolerance * std::max(std::abs(p), std::abs(q)); };
-      const auto root = boost::math::tools::toms748_solve(residual, lo, hi, flo, fhi, tol, iters);
-      if (static_cast<int>(iters) >= o.max_iterations) {
-        throw InputError(InputLocation{.field = "--input"},
-                         "flange contact at " + std::to_string(f) + " Hz: the describing-function solve did not converge in " +
-                             std::to_string(o.max_iterations) + " iterations");
-      }
-      b = 0.5 * (root.first + root.second);
-      pt.iterations = static_cast<int>(iters) + grow;
-    }
-    pt.amplitude_m = b;
-    pt.residual_m = std::abs(residual(b));
-    const double dn = dn_of(b);
-    hq = x0 + (dn * rel0 / (1.0 + dn * gy)) * y;
-    pt.stiffness_n_per_m = DescribingFunction(b, fc.kg_tread, fc.kg_flange, fc.clearance_m);
-    pt.contact = b > fc.clearance_m;
-    if (!(pt.residual_m <= 1e-6 * std::max(ba, 1e-12))) {
+    if (fa.singular[k]) Singular(s, f);
+    const double dn = SolveFlangeNode(s, fc, o, f, fa.gy[k], fa.rel0_abs[k], pt);
+    hq = fa.x0.col(col) + (dn * fa.rel0[k] / (1.0 + dn * fa.gy[k])) * fa.y.col(col);
+    pt.stiffness_n_per_m = DescribingFunction(pt.amplitude_m, fc.kg_tread, fc.kg_flange, fc.clearance_m);
+    pt.contact = pt.amplitude_m > fc.clearance_m;
+    if (!(pt.residual_m <= 1e-6 * std::max(pt.input_amplitude_m, 1e-12))) {
       throw InputError(InputLocation{.field = "--input"},
                        "flange contact at " + std::to_string(f) + " Hz: residual " + std::to_string(pt.residual_m) +
                            " m is above the tolerance");
     }
-    r.dofs.col(static_cast<long>(k)) = hq;
-    r.outputs.col(static_cast<long>(k)).noalias() = gq * hq;
-    r.outputs.col(static_cast<long>(k)).noalias() += gt * t;
+    r.dofs.col(col) = hq;
+    r.outputs.col(col).noalias() = gq * hq;
+    r.outputs.col(col).noalias() += gt * fa.t.col(col);
     r.max_residual_m = std::max(r.max_residual_m, pt.residual_m);
     r.max_iterations = std::max(r.max_iterations, pt.iterations);
     r.points.push_back(pt);
   }
   return r;
+}
+
+FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<double>& freqs, double v,
+                                  const InputSpectrum& alignment, const FlangeSolveOptions& o) {
+  o.Validate();
+  return SolveFlangeContact(s, FactorFlangeContact(s, freqs, v), alignment, o);
 }
 
 namespace {

@@ -107,6 +107,11 @@ struct BandRmsResult {
 // `h` are the output transfer functions at grid.freq_hz (n_out x nodes).
 BandRmsResult BandRms(const LinearSystem& s, const BandGrid& grid, const Eigen::MatrixXcd& h,
                       const InputSpectrum& input, double speed_mps);
+// The same from |H|^2 (h_norm = Norms(h)): the same bits, half the memory of h to keep.
+BandRmsResult BandRmsOfNorms(const LinearSystem& s, const BandGrid& grid, const Eigen::MatrixXd& h_norm,
+                             const InputSpectrum& input, double speed_mps);
+// |H|^2 element by element as BandRms takes it (std::norm).
+Eigen::MatrixXd Norms(const Eigen::MatrixXcd& h);
 
 // ---- flange contact (eq 5.5-5.15 with erratum 8; eq 5.24-5.27) ----
 // N(B) = K_gt for gamma = delta/B >= 1, else K_gt + (K_gf - K_gt)[1 - (2/pi)(asin g + g sqrt(1-g^2))].
@@ -132,12 +137,34 @@ struct FlangeResponse {
   double max_residual_m = 0;
   int max_iterations = 0;
 };
+// The part of the describing-function solve that does not depend on the input (eq 5.24-5.27
+// with the tread only): per frequency node the delays t, x0 = A0^-1 B0 t, y = A0^-1 g and the
+// scalars the root solve reads, so that a speed's nodes are factored once for every input.
+struct FlangeFactors {
+  double speed_mps = 0;
+  std::vector<double> freq_hz;
+  Eigen::MatrixXcd t;   // p x nodes: T_i = exp(-j omega l_i / V)
+  Eigen::MatrixXcd x0;  // n x nodes
+  Eigen::MatrixXcd y;   // n x nodes
+  std::vector<Complex> rel0, gy;  // per node: t_in - g.x0 and g.y
+  std::vector<double> rel0_abs;   // |rel0|
+  // Per node: A0 singular to working precision there (its LU's rcond); the solve throws on
+  // reaching that node, so an input's error is the one the node-by-node solve gives.
+  std::vector<char> singular;
+  std::size_t bytes() const;  // heap held, for the model store's bound
+};
+// Throws InputError (field "vehicle ...") unless the model has exactly one flange-contact wheelset.
+FlangeFactors FactorFlangeContact(const LinearSystem& s, const std::vector<double>& freq_hz, double speed_mps);
+
 // Solves the describing function together with the response at each frequency for a model
 // with exactly one flange-contact wheelset, bracketing the one root and refining it by TOMS 748.
 // Throws InputError (field "--input") if a root cannot be bracketed or met within tolerance.
 FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<double>& freq_hz,
                                   double speed_mps, const InputSpectrum& alignment,
                                   const FlangeSolveOptions& o = {});
+// The same on factors of `s` (FactorFlangeContact): the same arithmetic, the same bits.
+FlangeResponse SolveFlangeContact(const LinearSystem& s, const FlangeFactors& factors,
+                                  const InputSpectrum& alignment, const FlangeSolveOptions& o = {});
 
 // ---- modes (eq 5.40-5.46) ----
 struct Mode {

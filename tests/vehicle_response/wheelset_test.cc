@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/error.h"
 #include "core/units.h"
 #include "vehicle_response/catalogue.h"
 #include "vehicle_response/report.h"
@@ -73,6 +74,46 @@ TEST(FlangeContact, DiffersFromTheLinearResponseBelowFourHzAndAgreesAbove) {
       EXPECT_NEAR(df, lin, 1e-9 * lin);
     }
   }
+}
+
+// The speeds stage factors each speed once (FactorFlangeContact) and solves every input on those
+// factors: the same bits as the solve from scratch, whatever inputs came before.
+TEST(FlangeContact, SolveOnKeptFactorsEqualsTheSolveFromScratchExactly) {
+  for (const char* name : {"pair_of_wheels", "wheelset", "two_axle_car_wheels"}) {
+    SCOPED_TRACE(name);
+    const LinearSystem s = Assemble(LoadVehicle(name));
+    std::vector<double> f;
+    for (double x = 0.8; x < 25; x *= 1.07) f.push_back(x);
+    for (double mph : {2.0, 7.25, 17.5, 33.0}) {
+      SCOPED_TRACE(mph);
+      const double v = MphToMps(mph);
+      const FlangeFactors factors = FactorFlangeContact(s, f, v);
+      EXPECT_EQ(factors.speed_mps, v);
+      EXPECT_GT(factors.bytes(), f.size() * sizeof(Complex));
+      // Amplitudes from tread only to deep flange contact, in an order no search uses.
+      for (double a : {1e-4, 1e-8, 5e-6, 2e-7, 3e-5}) {
+        SCOPED_TRACE(a);
+        const InputSpectrum in = InputSpectrum::PowerLaw("lateral_alignment", a, 2);
+        const FlangeResponse kept = SolveFlangeContact(s, factors, in);
+        const FlangeResponse fresh = SolveFlangeContact(s, f, v, in);
+        ASSERT_EQ(kept.outputs.rows(), fresh.outputs.rows());
+        ASSERT_EQ(kept.outputs.cols(), fresh.outputs.cols());
+        for (long k = 0; k < fresh.outputs.cols(); ++k) {
+          for (long o = 0; o < fresh.outputs.rows(); ++o) EXPECT_EQ(kept.outputs(o, k), fresh.outputs(o, k));
+          for (long d = 0; d < fresh.dofs.rows(); ++d) EXPECT_EQ(kept.dofs(d, k), fresh.dofs(d, k));
+          const auto i = static_cast<std::size_t>(k);
+          EXPECT_EQ(kept.points[i].amplitude_m, fresh.points[i].amplitude_m);
+          EXPECT_EQ(kept.points[i].iterations, fresh.points[i].iterations);
+          EXPECT_EQ(kept.points[i].contact, fresh.points[i].contact);
+        }
+        EXPECT_EQ(kept.max_residual_m, fresh.max_residual_m);
+      }
+    }
+  }
+}
+
+TEST(FlangeContact, FactorsRefuseAModelWithoutOneFlange) {
+  EXPECT_THROW(FactorFlangeContact(Assemble(LoadVehicle("two_axle_car")), {1.0, 2.0}, 5.0), InputError);
 }
 
 TEST(FlangeContact, SolvedAmplitudeSatisfiesEq527WithSmallResidual) {
