@@ -18,8 +18,10 @@ vr::InputSpectrum ToInputSpectrum(const speeds::TrackInput& t) {
   return vr::InputSpectrum::PowerLaw(q, t.a, t.n);
 }
 
-VehicleResponseModel::VehicleResponseModel(vr::Vehicle v, const vr::BandOptions& bands, double min_speed_mps)
-    : vehicle_(std::move(v)), system_(vr::Assemble(vehicle_)), band_options_(bands) {
+VehicleResponseModel::VehicleResponseModel(vr::Vehicle v, const vr::BandOptions& bands, double min_speed_mps,
+                                           std::size_t memo_budget_bytes)
+    : vehicle_(std::move(v)), system_(vr::Assemble(vehicle_)), band_options_(bands),
+      memo_budget_bytes_(memo_budget_bytes) {
   const auto q = ParseQuantity(vehicle_.input_quantity);
   if (!q) throw InputError({.file = vehicle_.file, .field = "input_quantity"}, "unknown quantity");
   quantity_ = *q;
@@ -34,7 +36,8 @@ VehicleResponseModel::VehicleResponseModel(vr::Vehicle v, const vr::BandOptions&
                      "the model is unstable at every speed (a mode at " + FormatDouble(*f) + " Hz grows)");
   }
   // The slowest speed searched has the densest ripple of the wheel delays.
-  fixed_ = SpeedGrid{vr::MakeResolvingBandGrid(system_, bands, min_speed_mps, modes), std::nullopt};
+  fixed_ = std::make_shared<const SpeedGrid>(
+      SpeedGrid{vr::MakeResolvingBandGrid(system_, bands, min_speed_mps, modes), std::nullopt});
   if (system_.flanges.empty()) {
     cache_.emplace(system_, fixed_->grid.freq_hz);
     if (!(cache_->min_rcond() > kMinRcond)) {
@@ -45,50 +48,95 @@ VehicleResponseModel::VehicleResponseModel(vr::Vehicle v, const vr::BandOptions&
   }
 }
 
-const VehicleResponseModel::SpeedGrid& VehicleResponseModel::GridAt(double v) const {
-  if (fixed_) return *fixed_;
-  std::lock_guard<std::mutex> lock(mutex_);
-  auto it = grids_.find(v);
-  if (it == grids_.end()) {
-    const vr::ModesResult modes = vr::ComputeModes(system_, v);
-    SpeedGrid g{vr::MakeResolvingBandGrid(system_, band_options_, v, modes), vr::GrowingModeHz(modes)};
-    it = grids_.emplace(v, std::move(g)).first;
-  }
-  return it->second;
+namespace {
+
+std::size_t GridBytes(const vr::BandGrid& g) {
+  return g.bands.size() * sizeof(vr::Band) + g.intervals.size() * sizeof(int) +
+         g.first.size() * sizeof(std::size_t) + g.freq_hz.size() * sizeof(double);
 }
 
-Eigen::MatrixXcd VehicleResponseModel::Transfer(double v, const vr::InputSpectrum& input,
-                                                const vr::BandGrid& grid) const {
-  if (!system_.flanges.empty()) return vr::SolveFlangeContact(system_, grid.freq_hz, v, input).outputs;
+}  // namespace
+
+std::size_t VehicleResponseModel::memo_bytes() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (last_ && last_->first == v) return last_->second;
-  Eigen::MatrixXcd h;
+  return memo_bytes_;
+}
+
+template <class T>
+std::shared_ptr<const T> VehicleResponseModel::Find(const SpeedMemo<T>& memo, double v) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = memo.find(v);
+  return it == memo.end() ? nullptr : it->second;
+}
+
+template <class T>
+std::shared_ptr<const T> VehicleResponseModel::Keep(SpeedMemo<T>& memo, double v, std::shared_ptr<const T> x,
+                                                    std::size_t bytes) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = memo.find(v);
+  if (it != memo.end()) return it->second;  // another thread's: the same bits
+  if (memo_bytes_ + bytes > memo_budget_bytes_) return x;  // full: computed, not kept
+  memo_bytes_ += bytes;
+  memo.emplace(v, x);
+  return x;
+}
+
+std::shared_ptr<const VehicleResponseModel::SpeedGrid> VehicleResponseModel::GridAt(double v) const {
+  if (fixed_) return fixed_;
+  if (auto g = Find(grids_, v)) return g;
+  const vr::ModesResult modes = vr::ComputeModes(system_, v);
+  auto g = std::make_shared<const SpeedGrid>(
+      SpeedGrid{vr::MakeResolvingBandGrid(system_, band_options_, v, modes), vr::GrowingModeHz(modes)});
+  const std::size_t bytes = GridBytes(g->grid);
+  return Keep(grids_, v, std::move(g), bytes);
+}
+
+std::shared_ptr<const Eigen::MatrixXd> VehicleResponseModel::TransferAt(double v, const vr::BandGrid& grid) const {
+  if (auto h = Find(transfer_, v)) return h;
+  std::shared_ptr<const Eigen::MatrixXd> h;
   if (cache_) {
-    h = cache_->Outputs(v);
+    h = std::make_shared<const Eigen::MatrixXd>(vr::Norms(cache_->Outputs(v)));
   } else {
+    // A model with creep: A(omega) depends on V, factored at this speed for every input.
     const vr::ResponseCache at_speed(system_, grid.freq_hz, v);
     if (!(at_speed.min_rcond() > kMinRcond)) {
       throw InputError({.file = vehicle_.file, .field = "vehicle"},
                        "the model's dynamic matrix is singular to working precision at " + FormatDouble(v) +
                            " m/s: its response cannot be trusted");
     }
-    h = at_speed.Outputs(v);
+    h = std::make_shared<const Eigen::MatrixXd>(vr::Norms(at_speed.Outputs(v)));
   }
-  last_ = {v, h};
-  return h;
+  const std::size_t bytes = static_cast<std::size_t>(h->size()) * sizeof(double);
+  return Keep(transfer_, v, std::move(h), bytes);
+}
+
+std::shared_ptr<const vr::FlangeFactors> VehicleResponseModel::FlangeAt(double v, const vr::BandGrid& grid) const {
+  if (auto f = Find(flange_, v)) return f;
+  auto f = std::make_shared<const vr::FlangeFactors>(vr::FactorFlangeContact(system_, grid.freq_hz, v));
+  const std::size_t bytes = f->bytes();
+  return Keep(flange_, v, std::move(f), bytes);
 }
 
 speeds::ModelResponse VehicleResponseModel::Evaluate(double v, const speeds::TrackInput& t) const {
   if (t.quantity != quantity_) throw std::logic_error("vehicle " + vehicle_.name + " driven by the wrong quantity");
-  const SpeedGrid& g = GridAt(v);
-  if (g.unstable_hz) return {.outputs = {}, .unstable_hz = g.unstable_hz};
+  const std::shared_ptr<const SpeedGrid> g = GridAt(v);
+  if (g->unstable_hz) return {.outputs = {}, .unstable_hz = g->unstable_hz};
   const vr::InputSpectrum input = ToInputSpectrum(t);
-  return Rms(v, input, g.grid, Transfer(v, input, g.grid));
+  if (!system_.flanges.empty()) {
+    // The factors are the tread-only part; the describing function is solved for this input.
+    const vr::FlangeResponse fr = vr::SolveFlangeContact(system_, *FlangeAt(v, g->grid), input);
+    return Rms(v, input, g->grid, fr.outputs);
+  }
+  return Checked(v, input, vr::BandRmsOfNorms(system_, g->grid, *TransferAt(v, g->grid), input, v));
 }
 
 speeds::ModelResponse VehicleResponseModel::Rms(double v, const vr::InputSpectrum& input, const vr::BandGrid& grid,
                                                 const Eigen::MatrixXcd& h) const {
-  const vr::BandRmsResult r = vr::BandRms(system_, grid, h, input, v);
+  return Checked(v, input, vr::BandRms(system_, grid, h, input, v));
+}
+
+speeds::ModelResponse VehicleResponseModel::Checked(double v, const vr::InputSpectrum& input,
+                                                    const vr::BandRmsResult& r) const {
   speeds::ModelResponse out;
   out.outputs.reserve(r.outputs.size());
   for (const vr::OutputBands& o : r.outputs) {
@@ -107,11 +155,11 @@ speeds::ModelResponse VehicleResponseModel::Rms(double v, const vr::InputSpectru
 
 speeds::ModelResponse DirectResponseModel::Evaluate(double v, const speeds::TrackInput& t) const {
   if (!linear()) return VehicleResponseModel::Evaluate(v, t);
-  const SpeedGrid& g = GridAt(v);
-  if (g.unstable_hz) return {.outputs = {}, .unstable_hz = g.unstable_hz};
+  const std::shared_ptr<const SpeedGrid> g = GridAt(v);
+  if (g->unstable_hz) return {.outputs = {}, .unstable_hz = g->unstable_hz};
   const vr::InputSpectrum input = ToInputSpectrum(t);
   const vr::LinearSystem& s = system();
-  const std::vector<double>& f = g.grid.freq_hz;
+  const std::vector<double>& f = g->grid.freq_hz;
   Eigen::MatrixXcd h(static_cast<long>(s.outputs.size()), static_cast<long>(f.size()));
   for (std::size_t k = 0; k < f.size(); ++k) {
     const Eigen::VectorXcd q = vr::SolveDirect(s, f[k], v);
@@ -126,7 +174,7 @@ speeds::ModelResponse DirectResponseModel::Evaluate(double v, const speeds::Trac
       h(static_cast<long>(o), static_cast<long>(k)) = x;
     }
   }
-  return Rms(v, input, g.grid, h);
+  return Rms(v, input, g->grid, h);
 }
 
 }  // namespace trackride::pipeline

@@ -25,11 +25,14 @@ namespace trackride::pipeline {
 //    the critical speed, §5.4) Evaluate says so instead of giving a response; otherwise its grid
 //    follows that speed's modes, factored once per speed and shared by every input.
 //  - A model with flange contact is solved with its describing function at each speed and input
-//    (eq 5.24-5.27).
+//    (eq 5.24-5.27), on the tread-only factors of that speed, found once for every input.
+// Every speed's transfer functions (or flange factors) are kept for every input, class and thread
+// that evaluates the model, up to memo_budget_bytes.
 class VehicleResponseModel : public speeds::ResponseModel {
  public:
   VehicleResponseModel(vehicle_response::Vehicle v, const vehicle_response::BandOptions& bands,
-                       double min_speed_mps = MphToMps(2));
+                       double min_speed_mps = MphToMps(2),
+                       std::size_t memo_budget_bytes = kDefaultMemoBudgetBytes);
 
   const std::string& vehicle() const override { return vehicle_.name; }
   Quantity input_quantity() const override { return quantity_; }
@@ -48,14 +51,38 @@ class VehicleResponseModel : public speeds::ResponseModel {
     vehicle_response::BandGrid grid;
     std::optional<double> unstable_hz;
   };
-  const SpeedGrid& GridAt(double speed_mps) const;
+  std::shared_ptr<const SpeedGrid> GridAt(double speed_mps) const;
   // Band rms of every output from its transfer functions at `grid`'s nodes.
   speeds::ModelResponse Rms(double speed_mps, const vehicle_response::InputSpectrum& input,
                             const vehicle_response::BandGrid& grid, const Eigen::MatrixXcd& h) const;
+  // The search's view of band rms, refused if any is not a finite number.
+  speeds::ModelResponse Checked(double speed_mps, const vehicle_response::InputSpectrum& input,
+                                const vehicle_response::BandRmsResult& r) const;
+
+ public:
+  // Heap held by the memos below, and the most they may hold (beyond it a speed's values are
+  // computed and not kept: the same bits either way).
+  std::size_t memo_bytes() const;
+  static constexpr std::size_t kDefaultMemoBudgetBytes = std::size_t{16} << 20;
 
  private:
-  Eigen::MatrixXcd Transfer(double speed_mps, const vehicle_response::InputSpectrum& input,
-                            const vehicle_response::BandGrid& grid) const;
+  // Memos keyed by the exact speed (the search's speeds are exact grid values), shared by every
+  // class and thread that evaluates the model and, through a ModelStore, by the survey runs of
+  // a process. Each value is computed outside the lock; two threads that compute the same entry
+  // compute the same bits, and the first stored is kept. Values are held by shared_ptr, so a
+  // reader's entry stays valid whatever the memo does after the lock is released.
+  template <class T>
+  using SpeedMemo = std::map<double, std::shared_ptr<const T>>;
+  template <class T>
+  std::shared_ptr<const T> Find(const SpeedMemo<T>& memo, double v) const;
+  template <class T>
+  std::shared_ptr<const T> Keep(SpeedMemo<T>& memo, double v, std::shared_ptr<const T> x, std::size_t bytes) const;
+  // |H|^2 of a linear model's outputs at a speed (n_out x nodes, vehicle_response::Norms): all
+  // that band rms reads of H, in half its memory.
+  std::shared_ptr<const Eigen::MatrixXd> TransferAt(double speed_mps, const vehicle_response::BandGrid& grid) const;
+  // A flange model's tread-only factors at a speed (vehicle_response::FactorFlangeContact).
+  std::shared_ptr<const vehicle_response::FlangeFactors> FlangeAt(double speed_mps,
+                                                                  const vehicle_response::BandGrid& grid) const;
 
   vehicle_response::Vehicle vehicle_;
   vehicle_response::LinearSystem system_;
@@ -63,12 +90,14 @@ class VehicleResponseModel : public speeds::ResponseModel {
   Quantity quantity_ = Quantity::kVerticalProfile;
   std::vector<speeds::BandInfo> bands_;
   std::vector<std::string> names_;
-  std::optional<SpeedGrid> fixed_;                        // a model without creep
+  std::shared_ptr<const SpeedGrid> fixed_;                // a model without creep
   std::optional<vehicle_response::ResponseCache> cache_;  // and its factorisations
+  std::size_t memo_budget_bytes_ = kDefaultMemoBudgetBytes;
   mutable std::mutex mutex_;                              // guards the memos below
-  mutable std::map<double, SpeedGrid> grids_;             // a model with creep, per speed
-  // The last speed's transfer functions of a linear model (several inputs are asked at one speed).
-  mutable std::optional<std::pair<double, Eigen::MatrixXcd>> last_;
+  mutable std::size_t memo_bytes_ = 0;
+  mutable SpeedMemo<SpeedGrid> grids_;                    // a model with creep
+  mutable SpeedMemo<Eigen::MatrixXd> transfer_;           // a linear model
+  mutable SpeedMemo<vehicle_response::FlangeFactors> flange_;  // a model with flange contact
 };
 
 // The reference path for the benchmark and the tests: the same model on the same nodes, every
