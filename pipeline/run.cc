@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/output_folder.h"
 #include "ingest/manifest.h"
+#include "pipeline/model_store.h"
 #include "pipeline/run_tables.h"
 #include "pipeline/run_threads.h"
 #include "reports/roads_html.h"
@@ -586,7 +587,12 @@ RunOutcome RunArchive(const fs::path& archive, const fs::path& out, const RunOpt
   outcome.found = runs.size();
   outcome.archive_problems = scan.unreadable;
 
-  Context c{.archive = archive, .out = out, .runs_dir = runs_dir, .o = &o,
+  // One model store for every survey run of this call: the runs share the vehicle models and
+  // what they have computed (a model is keyed by its file's content, so an edited file is a new one).
+  ModelStore models;
+  RunOptions with_models = o;
+  with_models.process.speeds.models = &models;
+  Context c{.archive = archive, .out = out, .runs_dir = runs_dir, .o = &with_models,
             .options_sha256 = Sha256Hex(o.process.ToJson().dump()), .cache = &cache, .data_inputs = data_inputs};
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const unsigned jobs = o.jobs == 0 ? cores : o.jobs;

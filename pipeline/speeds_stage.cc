@@ -9,6 +9,7 @@
 #include <set>
 
 #include "core/data_dir.h"
+#include "pipeline/model_store.h"
 #include "pipeline/run_threads.h"
 #include "pipeline/vehicle_model.h"
 #include "speeds/criteria.h"
@@ -100,7 +101,11 @@ SpeedsStageResult SpeedsStage(const SpeedsStageInput& in, const SpeedsStageOptio
 
   const vehicle_response::BandOptions bands{.lo_hz = o.band_lo_hz, .hi_hz = o.band_hi_hz,
                                             .points_per_band = o.points_per_band};
-  std::map<std::string, std::unique_ptr<VehicleResponseModel>> models;
+  // This call's models by path, from the caller's store (shared by the survey runs of a
+  // process) or from one of its own.
+  ModelStore own_store;
+  ModelStore& store = o.models != nullptr ? *o.models : own_store;
+  std::map<std::string, std::shared_ptr<const VehicleResponseModel>> models;
   const auto model = [&](const std::string& name, const speeds::VehicleClass& c,
                          const std::string& key) -> const speeds::ResponseModel* {
     if (name.empty()) return nullptr;
@@ -108,9 +113,10 @@ SpeedsStageResult SpeedsStage(const SpeedsStageInput& in, const SpeedsStageOptio
     auto it = models.find(path);
     if (it == models.end()) {
       const std::string where = c.file + ": class." + key;
-      it = models.emplace(path, std::make_unique<VehicleResponseModel>(vehicle_response::LoadVehicle(path, where), bands))
-               .first;
-      result.data_files.push_back(vehicle_response::VehicleInputFile(path, where));
+      // The file's hash names the model in the store: an edited file is a new model.
+      InputFile file = vehicle_response::VehicleInputFile(path, where);
+      it = models.emplace(path, store.Get(path, file.sha256, where, bands)).first;
+      result.data_files.push_back(std::move(file));
     }
     return it->second.get();
   };

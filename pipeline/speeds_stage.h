@@ -14,6 +14,8 @@
 
 namespace trackride::pipeline {
 
+class ModelStore;
+
 struct SpeedsStageOptions {
   speeds::SearchOptions search;
   double band_lo_hz = 1;   // nominal centre of the first one-third-octave band (the thesis's range, §2.6.2)
@@ -24,6 +26,9 @@ struct SpeedsStageOptions {
   int points_per_band = 16;
   // Classes asked for on the command line; the survey's own list (`vehicles`) comes first.
   std::vector<std::string> classes;
+  // The models to use and keep (trackride run shares one store over its survey runs); null:
+  // the stage builds its own. Not an option of the result: no part of ToJson.
+  ModelStore* models = nullptr;
   void Validate() const;  // names the options --bands-hz, --min-speed-mph, ...
   Json ToJson() const;
 };

@@ -1,0 +1,53 @@
+// The vehicle models of a process, each built once per vehicle file content and band options
+// and shared, with its memos (vehicle_model.h), by every survey run that asks for it:
+// `trackride run` gives one store to all its runs; a single command's stage makes its own.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "pipeline/vehicle_model.h"
+#include "vehicle_response/response.h"
+
+namespace trackride::pipeline {
+
+class ModelStore {
+ public:
+  // At most max_models models are held (the least recently asked for goes first). Each holds
+  // its factorisations (a few MB) and its memos (VehicleResponseModel::kDefaultMemoBudgetBytes).
+  explicit ModelStore(std::size_t max_models = 16) : max_models_(max_models) {}
+
+  // The model of the vehicle `path` (LoadVehicle's argument, naming the file in messages) whose
+  // bytes have the SHA-256 `sha256`, over `bands`: built on first use (LoadVehicle(path, where)),
+  // the same object after. Throws as LoadVehicle and the model's constructor do; a model that
+  // cannot be built is not kept.
+  std::shared_ptr<const VehicleResponseModel> Get(const std::string& path, const std::string& sha256,
+                                                  const std::string& where,
+                                                  const vehicle_response::BandOptions& bands);
+
+  std::size_t size() const;
+  std::size_t memo_bytes() const;  // over the models held
+
+ private:
+  // Everything a model's construction reads: the file's bytes (by hash), the path it is named
+  // by in messages, and the band options (the slowest speed of its grid is the model's default).
+  struct Key {
+    std::string sha256, path;
+    double lo_hz = 0, hi_hz = 0;
+    int points_per_band = 0;
+    auto operator<=>(const Key&) const = default;
+  };
+  struct Entry {
+    std::shared_ptr<const VehicleResponseModel> model;
+    std::uint64_t last_use = 0;
+  };
+  std::size_t max_models_;
+  mutable std::mutex mutex_;
+  std::map<Key, Entry> models_;
+  std::uint64_t uses_ = 0;
+};
+
+}  // namespace trackride::pipeline
