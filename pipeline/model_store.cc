@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/units.h"
 #include "vehicle_response/catalogue.h"
 
 namespace trackride::pipeline {
@@ -21,7 +22,8 @@ std::shared_ptr<const VehicleResponseModel> ModelStore::Get(const std::string& p
   }
   // Built outside the lock (modes and factorisations take milliseconds): two runs that build
   // the same model at once build the same one, and the first stored is kept.
-  auto built = std::make_shared<const VehicleResponseModel>(vehicle_response::LoadVehicle(path, where), bands);
+  auto built = std::make_shared<const VehicleResponseModel>(vehicle_response::LoadVehicle(path, where), bands,
+                                                            MphToMps(2), memo_budget_bytes_);
   std::lock_guard<std::mutex> lock(mutex_);
   auto [it, inserted] = models_.emplace(key, Entry{std::move(built), 0});
   it->second.last_use = ++uses_;

@@ -63,7 +63,8 @@ class VehicleResponseModel : public speeds::ResponseModel {
   // Heap held by the memos below, and the most they may hold (beyond it a speed's values are
   // computed and not kept: the same bits either way).
   std::size_t memo_bytes() const;
-  static constexpr std::size_t kDefaultMemoBudgetBytes = std::size_t{16} << 20;
+  // Enough for the gondola car's |H|^2 at every grid speed (model_store.h: what it costs).
+  static constexpr std::size_t kDefaultMemoBudgetBytes = std::size_t{24} << 20;
 
  private:
   // Memos keyed by the exact speed (the search's speeds are exact grid values), shared by every
