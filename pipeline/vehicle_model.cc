@@ -50,10 +50,10 @@ VehicleResponseModel::VehicleResponseModel(vr::Vehicle v, const vr::BandOptions&
 
 namespace {
 
-std::size_t GridBytes(const vr::BandGrid& g) {
-  return g.bands.size() * sizeof(vr::Band) + g.intervals.size() * sizeof(int) +
-         g.first.size() * sizeof(std::size_t) + g.freq_hz.size() * sizeof(double);
-}
+// The heap a memo's value holds, for its budget.
+std::size_t BytesOf(const Eigen::MatrixXd& m) { return static_cast<std::size_t>(m.size()) * sizeof(double); }
+template <class T>
+auto BytesOf(const T& x) -> decltype(x.bytes()) { return x.bytes(); }
 
 }  // namespace
 
@@ -62,41 +62,54 @@ std::size_t VehicleResponseModel::memo_bytes() const {
   return memo_bytes_;
 }
 
-template <class T>
-std::shared_ptr<const T> VehicleResponseModel::Find(const SpeedMemo<T>& memo, double v) const {
+template <class T, class Compute>
+std::shared_ptr<const T> VehicleResponseModel::Memo(SpeedMemo<T>& memo, double v, const Compute& compute) const {
+  std::promise<std::shared_ptr<const T>> promise;
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const auto it = memo.find(v);
+    if (it != memo.end()) {
+      const std::shared_future<std::shared_ptr<const T>> value = it->second.value;
+      lock.unlock();
+      return value.get();  // kept, or being computed by another thread: waits for it
+    }
+    memo.emplace(v, MemoEntry<T>{.value = promise.get_future().share(), .bytes = 0});
+  }
+  std::shared_ptr<const T> x;
+  try {
+    x = compute();
+  } catch (...) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      memo.erase(v);
+    }
+    promise.set_exception(std::current_exception());
+    throw;
+  }
+  promise.set_value(x);
+  const std::size_t bytes = BytesOf(*x);
   std::lock_guard<std::mutex> lock(mutex_);
-  const auto it = memo.find(v);
-  return it == memo.end() ? nullptr : it->second;
-}
-
-template <class T>
-std::shared_ptr<const T> VehicleResponseModel::Keep(SpeedMemo<T>& memo, double v, std::shared_ptr<const T> x,
-                                                    std::size_t bytes) const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const auto it = memo.find(v);
-  if (it != memo.end()) return it->second;  // another thread's: the same bits
-  if (memo_bytes_ + bytes > memo_budget_bytes_) return x;  // full: computed, not kept
-  memo_bytes_ += bytes;
-  memo.emplace(v, x);
+  if (memo_bytes_ + bytes > memo_budget_bytes_) {
+    memo.erase(v);  // full: computed, not kept (the same bits either way)
+  } else {
+    memo_bytes_ += bytes;
+    memo.at(v).bytes = bytes;
+  }
   return x;
 }
 
 std::shared_ptr<const VehicleResponseModel::SpeedGrid> VehicleResponseModel::GridAt(double v) const {
   if (fixed_) return fixed_;
-  if (auto g = Find(grids_, v)) return g;
-  const vr::ModesResult modes = vr::ComputeModes(system_, v);
-  auto g = std::make_shared<const SpeedGrid>(
-      SpeedGrid{vr::MakeResolvingBandGrid(system_, band_options_, v, modes), vr::GrowingModeHz(modes)});
-  const std::size_t bytes = GridBytes(g->grid);
-  return Keep(grids_, v, std::move(g), bytes);
+  return Memo(grids_, v, [&] {
+    const vr::ModesResult modes = vr::ComputeModes(system_, v);
+    return std::make_shared<const SpeedGrid>(
+        SpeedGrid{vr::MakeResolvingBandGrid(system_, band_options_, v, modes), vr::GrowingModeHz(modes)});
+  });
 }
 
 std::shared_ptr<const Eigen::MatrixXd> VehicleResponseModel::TransferAt(double v, const vr::BandGrid& grid) const {
-  if (auto h = Find(transfer_, v)) return h;
-  std::shared_ptr<const Eigen::MatrixXd> h;
-  if (cache_) {
-    h = std::make_shared<const Eigen::MatrixXd>(vr::Norms(cache_->Outputs(v)));
-  } else {
+  return Memo(transfer_, v, [&] {
+    if (cache_) return std::make_shared<const Eigen::MatrixXd>(vr::Norms(cache_->Outputs(v)));
     // A model with creep: A(omega) depends on V, factored at this speed for every input.
     const vr::ResponseCache at_speed(system_, grid.freq_hz, v);
     if (!(at_speed.min_rcond() > kMinRcond)) {
@@ -104,17 +117,14 @@ std::shared_ptr<const Eigen::MatrixXd> VehicleResponseModel::TransferAt(double v
                        "the model's dynamic matrix is singular to working precision at " + FormatDouble(v) +
                            " m/s: its response cannot be trusted");
     }
-    h = std::make_shared<const Eigen::MatrixXd>(vr::Norms(at_speed.Outputs(v)));
-  }
-  const std::size_t bytes = static_cast<std::size_t>(h->size()) * sizeof(double);
-  return Keep(transfer_, v, std::move(h), bytes);
+    return std::make_shared<const Eigen::MatrixXd>(vr::Norms(at_speed.Outputs(v)));
+  });
 }
 
 std::shared_ptr<const vr::FlangeFactors> VehicleResponseModel::FlangeAt(double v, const vr::BandGrid& grid) const {
-  if (auto f = Find(flange_, v)) return f;
-  auto f = std::make_shared<const vr::FlangeFactors>(vr::FactorFlangeContact(system_, grid.freq_hz, v));
-  const std::size_t bytes = f->bytes();
-  return Keep(flange_, v, std::move(f), bytes);
+  return Memo(flange_, v, [&] {
+    return std::make_shared<const vr::FlangeFactors>(vr::FactorFlangeContact(system_, grid.freq_hz, v));
+  });
 }
 
 speeds::ModelResponse VehicleResponseModel::Evaluate(double v, const speeds::TrackInput& t) const {

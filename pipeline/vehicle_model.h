@@ -2,6 +2,7 @@
 // interface (speeds/search.h). This layer composes the two stages; neither includes the other.
 #pragma once
 
+#include <future>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -50,6 +51,10 @@ class VehicleResponseModel : public speeds::ResponseModel {
   struct SpeedGrid {
     vehicle_response::BandGrid grid;
     std::optional<double> unstable_hz;
+    std::size_t bytes() const {  // heap held
+      return grid.bands.size() * sizeof(vehicle_response::Band) + grid.intervals.size() * sizeof(int) +
+             grid.first.size() * sizeof(std::size_t) + grid.freq_hz.size() * sizeof(double);
+    }
   };
   std::shared_ptr<const SpeedGrid> GridAt(double speed_mps) const;
   // Band rms of every output from its transfer functions at `grid`'s nodes.
@@ -69,15 +74,21 @@ class VehicleResponseModel : public speeds::ResponseModel {
  private:
   // Memos keyed by the exact speed (the search's speeds are exact grid values), shared by every
   // class and thread that evaluates the model and, through a ModelStore, by the survey runs of
-  // a process. Each value is computed outside the lock; two threads that compute the same entry
-  // compute the same bits, and the first stored is kept. Values are held by shared_ptr, so a
-  // reader's entry stays valid whatever the memo does after the lock is released.
+  // a process. A speed's value is computed outside the lock by the first thread that asks; one
+  // that asks meanwhile waits for it rather than computing it again (two classes of one model
+  // scan the same speeds in step). Values are held by shared_ptr through a shared_future, so a
+  // reader's value stays valid whatever the memo does after the lock is released.
   template <class T>
-  using SpeedMemo = std::map<double, std::shared_ptr<const T>>;
+  struct MemoEntry {
+    std::shared_future<std::shared_ptr<const T>> value;
+    std::size_t bytes = 0;  // 0 while it is computed
+  };
   template <class T>
-  std::shared_ptr<const T> Find(const SpeedMemo<T>& memo, double v) const;
-  template <class T>
-  std::shared_ptr<const T> Keep(SpeedMemo<T>& memo, double v, std::shared_ptr<const T> x, std::size_t bytes) const;
+  using SpeedMemo = std::map<double, MemoEntry<T>>;
+  // The value of `memo` at v, compute() on the first ask. Kept while the budget allows; an
+  // error is given to every thread that waited for it and not kept (the next ask computes again).
+  template <class T, class Compute>
+  std::shared_ptr<const T> Memo(SpeedMemo<T>& memo, double v, const Compute& compute) const;
   // |H|^2 of a linear model's outputs at a speed (n_out x nodes, vehicle_response::Norms): all
   // that band rms reads of H, in half its memory.
   std::shared_ptr<const Eigen::MatrixXd> TransferAt(double speed_mps, const vehicle_response::BandGrid& grid) const;
