@@ -3,14 +3,12 @@
 #include <algorithm>
 
 #include "core/units.h"
-#include "vehicle_response/catalogue.h"
 
 namespace trackride::pipeline {
 
-std::shared_ptr<const VehicleResponseModel> ModelStore::Get(const std::string& path, const std::string& sha256,
-                                                            const std::string& where,
+std::shared_ptr<const VehicleResponseModel> ModelStore::Get(const vehicle_response::VehicleSource& source,
                                                             const vehicle_response::BandOptions& bands) {
-  const Key key{.sha256 = sha256, .path = path, .lo_hz = bands.lo_hz, .hi_hz = bands.hi_hz,
+  const Key key{.sha256 = source.file.sha256, .path = source.file.path, .lo_hz = bands.lo_hz, .hi_hz = bands.hi_hz,
                 .points_per_band = bands.points_per_band};
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -22,8 +20,8 @@ std::shared_ptr<const VehicleResponseModel> ModelStore::Get(const std::string& p
   }
   // Built outside the lock (modes and factorisations take milliseconds): two runs that build
   // the same model at once build the same one, and the first stored is kept.
-  auto built = std::make_shared<const VehicleResponseModel>(vehicle_response::LoadVehicle(path, where), bands,
-                                                            MphToMps(2), memo_budget_bytes_);
+  auto built = std::make_shared<const VehicleResponseModel>(
+      vehicle_response::ParseVehicleToml(source.text, source.file.path), bands, MphToMps(2), memo_budget_bytes_);
   std::lock_guard<std::mutex> lock(mutex_);
   auto [it, inserted] = models_.emplace(key, Entry{std::move(built), 0});
   it->second.last_use = ++uses_;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "pipeline/vehicle_model.h"
+#include "vehicle_response/catalogue.h"
 #include "vehicle_response/response.h"
 
 namespace trackride::pipeline {
@@ -25,20 +26,19 @@ class ModelStore {
                       std::size_t memo_budget_bytes = VehicleResponseModel::kDefaultMemoBudgetBytes)
       : max_models_(max_models), memo_budget_bytes_(memo_budget_bytes) {}
 
-  // The model of the vehicle `path` (LoadVehicle's argument, naming the file in messages) whose
-  // bytes have the SHA-256 `sha256`, over `bands`: built on first use (LoadVehicle(path, where)),
-  // the same object after. Throws as LoadVehicle and the model's constructor do; a model that
-  // cannot be built is not kept.
-  std::shared_ptr<const VehicleResponseModel> Get(const std::string& path, const std::string& sha256,
-                                                  const std::string& where,
+  // The model of the vehicle file `source` (vehicle_response::ReadVehicleSource) over `bands`:
+  // built from its bytes on first use, the same object for the same bytes, name and bands after.
+  // Throws as ParseVehicleToml and the model's constructor do; a model that cannot be built is
+  // not kept.
+  std::shared_ptr<const VehicleResponseModel> Get(const vehicle_response::VehicleSource& source,
                                                   const vehicle_response::BandOptions& bands);
 
   std::size_t size() const;
   std::size_t memo_bytes() const;  // over the models held
 
  private:
-  // Everything a model's construction reads: the file's bytes (by hash), the path it is named
-  // by in messages, and the band options (the slowest speed of its grid is the model's default).
+  // Everything a model's construction reads: the file's bytes (by hash), the name messages give
+  // the file, and the band options (the slowest speed of its grid is the model's default).
   struct Key {
     std::string sha256, path;
     double lo_hz = 0, hi_hz = 0;

@@ -113,10 +113,10 @@ SpeedsStageResult SpeedsStage(const SpeedsStageInput& in, const SpeedsStageOptio
     auto it = models.find(path);
     if (it == models.end()) {
       const std::string where = c.file + ": class." + key;
-      // The file's hash names the model in the store: an edited file is a new model.
-      InputFile file = vehicle_response::VehicleInputFile(path, where);
-      it = models.emplace(path, store.Get(path, file.sha256, where, bands)).first;
-      result.data_files.push_back(std::move(file));
+      // The model is built from the bytes provenance hashes: an edited file is a new model.
+      vehicle_response::VehicleSource source = vehicle_response::ReadVehicleSource(path, where);
+      it = models.emplace(path, store.Get(source, bands)).first;
+      result.data_files.push_back(std::move(source.file));
     }
     return it->second.get();
   };

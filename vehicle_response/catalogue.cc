@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "core/error.h"
@@ -47,6 +49,31 @@ Vehicle LoadVehicle(const std::string& s, const std::string& option) {
   throw InputError(InputLocation{.field = option},
                    "\"" + s + "\" is neither a vehicle file nor a catalogue name" + DidYouMean(s, names) +
                        "; expected one of " + list);
+}
+
+VehicleSource ReadVehicleSource(const std::string& s, const std::string& option) {
+  std::error_code ec;
+  std::string path = s, display = s;
+  if (!fs::is_regular_file(s, ec)) {
+    const auto names = CatalogueNames();
+    if (std::find(names.begin(), names.end(), s) == names.end()) {
+      LoadVehicle(s, option);  // throws the error naming the catalogue
+      throw std::logic_error("ReadVehicleSource: " + s + " neither a file nor a catalogue name");
+    }
+    path = (fs::path(CatalogueDir()) / (s + ".toml")).string();
+    display = "catalogue/" + s + ".toml";
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    // As LoadVehicleFile says it.
+    throw InputError(InputLocation{.file = display},
+                     "cannot read the vehicle file (expected a TOML file or a catalogue name; see trackride vehicles)");
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  VehicleSource r{.file = {display, ""}, .text = text.str()};
+  r.file.sha256 = Sha256Hex(r.text);
+  return r;
 }
 
 InputFile VehicleInputFile(const std::string& s, const std::string& option) {

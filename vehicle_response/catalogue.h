@@ -24,4 +24,14 @@ bool IsCatalogueName(const std::string& name_or_path);
 // bytes. Throws InputError as LoadVehicle does.
 InputFile VehicleInputFile(const std::string& name_or_path, const std::string& option = "VEHICLE");
 
+// The bytes LoadVehicle(name_or_path) reads, read once, with their provenance entry
+// (VehicleInputFile): ParseVehicleToml(text, file.path) is LoadVehicle's vehicle, and a model
+// built from it is the model of exactly the bytes the entry's hash names, whatever happens to
+// the file afterwards. Throws InputError as LoadVehicle does.
+struct VehicleSource {
+  InputFile file;  // file.path is also the name messages give the file
+  std::string text;
+};
+VehicleSource ReadVehicleSource(const std::string& name_or_path, const std::string& option = "VEHICLE");
+
 }  // namespace trackride::vehicle_response

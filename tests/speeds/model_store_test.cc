@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include "core/error.h"
 #include "core/units.h"
 #include "pipeline/model_store.h"
 #include "pipeline/vehicle_model.h"
@@ -102,35 +103,44 @@ TEST(ModelStore, SameContentSameModelEditedFileANewOne) {
   std::ofstream(file, std::ios::binary) << text;
   ModelStore store;
   const vr::BandOptions bands{.lo_hz = 1, .hi_hz = 20, .points_per_band = 16};
-  const auto first = store.Get(file.string(), vr::VehicleInputFile(file.string()).sha256, "test", bands);
-  const auto again = store.Get(file.string(), vr::VehicleInputFile(file.string()).sha256, "test", bands);
+  const auto first = store.Get(vr::ReadVehicleSource(file.string()), bands);
+  const auto again = store.Get(vr::ReadVehicleSource(file.string()), bands);
   EXPECT_EQ(first.get(), again.get());
   EXPECT_EQ(store.size(), 1u);
   // Other bands: another model.
-  const auto other_bands = store.Get(file.string(), vr::VehicleInputFile(file.string()).sha256, "test",
-                                     {.lo_hz = 1, .hi_hz = 20, .points_per_band = 32});
+  const auto other_bands = store.Get(vr::ReadVehicleSource(file.string()), {.lo_hz = 1, .hi_hz = 20, .points_per_band = 32});
   EXPECT_NE(other_bands.get(), first.get());
   // The file edited (a comment added): other bytes, a new model.
   std::string edited = text;
   edited += "\n# edited\n";
   std::ofstream(file, std::ios::binary | std::ios::trunc) << edited;
-  const std::string sha = vr::VehicleInputFile(file.string()).sha256;
-  const auto after = store.Get(file.string(), sha, "test", bands);
+  const auto after = store.Get(vr::ReadVehicleSource(file.string()), bands);
   EXPECT_NE(after.get(), first.get());
   EXPECT_EQ(store.size(), 3u);
   // The same bytes under another name: another model (it names its file in messages).
   const fs::path copy = dir / "copy.toml";
   fs::copy_file(file, copy);
-  const auto copied = store.Get(copy.string(), sha, "test", bands);
+  const auto copied = store.Get(vr::ReadVehicleSource(copy.string()), bands);
   EXPECT_NE(copied.get(), after.get());
   EXPECT_EQ(copied->vehicle_data().file, copy.string());
   fs::remove_all(dir);
 }
 
+TEST(ModelStore, ReadsTheBytesProvenanceNames) {
+  for (const std::string name : {"two_axle_car", "pair_of_wheels"}) {
+    const vr::VehicleSource s = vr::ReadVehicleSource(name);
+    const InputFile f = vr::VehicleInputFile(name);
+    EXPECT_EQ(s.file.path, f.path);
+    EXPECT_EQ(s.file.sha256, f.sha256);
+    EXPECT_EQ(vr::ParseVehicleToml(s.text, s.file.path).file, vr::LoadVehicle(name).file);
+  }
+  EXPECT_THROW(vr::ReadVehicleSource("no_such_vehicle"), InputError);
+}
+
 TEST(ModelStore, HoldsAtMostItsBoundAndKeepsWhatIsInUse) {
   ModelStore store(2);
   const vr::BandOptions bands{};
-  const auto get = [&](const std::string& name) { return store.Get(name, vr::VehicleInputFile(name).sha256, "test", bands); };
+  const auto get = [&](const std::string& name) { return store.Get(vr::ReadVehicleSource(name), bands); };
   const auto a = get("two_axle_car");
   const auto b = get("two_axle_locomotive");
   EXPECT_EQ(get("two_axle_car").get(), a.get());  // now the most recently used
