@@ -102,8 +102,10 @@ SpeedsStageResult SpeedsStage(const SpeedsStageInput& in, const SpeedsStageOptio
   const vehicle_response::BandOptions bands{.lo_hz = o.band_lo_hz, .hi_hz = o.band_hi_hz,
                                             .points_per_band = o.points_per_band};
   // This call's models by path, from the caller's store (shared by the survey runs of a
-  // process) or from one of its own.
-  ModelStore own_store;
+  // process) or from one of its own. One survey run revisits few speeds beyond what the search
+  // itself keeps: 4 MiB of memos a model measured as fast as 24 MiB (0.51 CPU-s a sample run)
+  // at 53 MB peak instead of 90 MB, and 5 % faster than none (22 MB).
+  ModelStore own_store(16, std::size_t{4} << 20);
   ModelStore& store = o.models != nullptr ? *o.models : own_store;
   std::map<std::string, std::shared_ptr<const VehicleResponseModel>> models;
   const auto model = [&](const std::string& name, const speeds::VehicleClass& c,
