@@ -19,9 +19,10 @@ class ModelStore {
  public:
   // At most max_models models are held (the least recently asked for goes first). Each holds
   // its factorisations (up to about 3 MB for the catalogue's) and memos of at most
-  // memo_budget_bytes. Measured over 40 synthetic survey runs (bench/nightly), the 8 models of
-  // the manriding classes held 95 MB of memos; the gondola car's grid speeds alone need 23 MB,
-  // hence the default (16 MiB cost 15 % more CPU a run, 40 MiB saved 1 %).
+  // memo_budget_bytes. Measured over 40 synthetic survey runs (bench/nightly, --jobs 1), the 8
+  // models of the manriding classes held 95 MB of memos and the process peaked at 125 MB (26 MB
+  // without the store). The gondola car's grid speeds alone need 23 MB, hence the default:
+  // 16 MiB cost 15 % more CPU (108 MB peak), 8 MiB 30 % (84 MB); 32 MiB was no faster.
   explicit ModelStore(std::size_t max_models = 16,
                       std::size_t memo_budget_bytes = VehicleResponseModel::kDefaultMemoBudgetBytes)
       : max_models_(max_models), memo_budget_bytes_(memo_budget_bytes) {}
