@@ -18,7 +18,7 @@ namespace trackride::pipeline {
 class ModelStore {
  public:
   // At most max_models models are held (the least recently asked for goes first). Each holds
-  // its factorisations (up to about 3 MB for the catalogue's) and memos of at most
+  // its factorisations (a few MB: a single run with no memos peaks at 22 MB) and memos of at most
   // memo_budget_bytes. Measured over 40 synthetic survey runs (bench/nightly, --jobs 1), the 8
   // models of the manriding classes held 95 MB of memos and the process peaked at 125 MB (26 MB
   // without the store). The gondola car's grid speeds alone need 23 MB, hence the default:
