@@ -9,6 +9,7 @@
 #include <set>
 
 #include "core/data_dir.h"
+#include "pipeline/model_store.h"
 #include "pipeline/run_threads.h"
 #include "pipeline/vehicle_model.h"
 #include "speeds/criteria.h"
@@ -100,7 +101,13 @@ SpeedsStageResult SpeedsStage(const SpeedsStageInput& in, const SpeedsStageOptio
 
   const vehicle_response::BandOptions bands{.lo_hz = o.band_lo_hz, .hi_hz = o.band_hi_hz,
                                             .points_per_band = o.points_per_band};
-  std::map<std::string, std::unique_ptr<VehicleResponseModel>> models;
+  // This call's models by path, from the caller's store (shared by the survey runs of a
+  // process) or from one of its own. One survey run revisits few speeds beyond what the search
+  // itself keeps: 4 MiB of memos a model measured as fast as 24 MiB (0.51 CPU-s a sample run)
+  // at 53 MB peak instead of 90 MB, and 5 % faster than none (22 MB).
+  ModelStore own_store(16, std::size_t{4} << 20);
+  ModelStore& store = o.models != nullptr ? *o.models : own_store;
+  std::map<std::string, std::shared_ptr<const VehicleResponseModel>> models;
   const auto model = [&](const std::string& name, const speeds::VehicleClass& c,
                          const std::string& key) -> const speeds::ResponseModel* {
     if (name.empty()) return nullptr;
@@ -108,9 +115,10 @@ SpeedsStageResult SpeedsStage(const SpeedsStageInput& in, const SpeedsStageOptio
     auto it = models.find(path);
     if (it == models.end()) {
       const std::string where = c.file + ": class." + key;
-      it = models.emplace(path, std::make_unique<VehicleResponseModel>(vehicle_response::LoadVehicle(path, where), bands))
-               .first;
-      result.data_files.push_back(vehicle_response::VehicleInputFile(path, where));
+      // The model is built from the bytes provenance hashes: an edited file is a new model.
+      vehicle_response::VehicleSource source = vehicle_response::ReadVehicleSource(path, where);
+      it = models.emplace(path, store.Get(source, bands)).first;
+      result.data_files.push_back(std::move(source.file));
     }
     return it->second.get();
   };

@@ -18,8 +18,10 @@ vr::InputSpectrum ToInputSpectrum(const speeds::TrackInput& t) {
   return vr::InputSpectrum::PowerLaw(q, t.a, t.n);
 }
 
-VehicleResponseModel::VehicleResponseModel(vr::Vehicle v, const vr::BandOptions& bands, double min_speed_mps)
-    : vehicle_(std::move(v)), system_(vr::Assemble(vehicle_)), band_options_(bands) {
+VehicleResponseModel::VehicleResponseModel(vr::Vehicle v, const vr::BandOptions& bands, double min_speed_mps,
+                                           std::size_t memo_budget_bytes)
+    : vehicle_(std::move(v)), system_(vr::Assemble(vehicle_)), band_options_(bands),
+      memo_budget_bytes_(memo_budget_bytes) {
   const auto q = ParseQuantity(vehicle_.input_quantity);
   if (!q) throw InputError({.file = vehicle_.file, .field = "input_quantity"}, "unknown quantity");
   quantity_ = *q;
@@ -34,7 +36,8 @@ VehicleResponseModel::VehicleResponseModel(vr::Vehicle v, const vr::BandOptions&
                      "the model is unstable at every speed (a mode at " + FormatDouble(*f) + " Hz grows)");
   }
   // The slowest speed searched has the densest ripple of the wheel delays.
-  fixed_ = SpeedGrid{vr::MakeResolvingBandGrid(system_, bands, min_speed_mps, modes), std::nullopt};
+  fixed_ = std::make_shared<const SpeedGrid>(
+      SpeedGrid{vr::MakeResolvingBandGrid(system_, bands, min_speed_mps, modes), std::nullopt});
   if (system_.flanges.empty()) {
     cache_.emplace(system_, fixed_->grid.freq_hz);
     if (!(cache_->min_rcond() > kMinRcond)) {
@@ -45,50 +48,105 @@ VehicleResponseModel::VehicleResponseModel(vr::Vehicle v, const vr::BandOptions&
   }
 }
 
-const VehicleResponseModel::SpeedGrid& VehicleResponseModel::GridAt(double v) const {
-  if (fixed_) return *fixed_;
+namespace {
+
+// The heap a memo's value holds, for its budget.
+std::size_t BytesOf(const Eigen::MatrixXd& m) { return static_cast<std::size_t>(m.size()) * sizeof(double); }
+template <class T>
+auto BytesOf(const T& x) -> decltype(x.bytes()) { return x.bytes(); }
+
+}  // namespace
+
+std::size_t VehicleResponseModel::memo_bytes() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  auto it = grids_.find(v);
-  if (it == grids_.end()) {
-    const vr::ModesResult modes = vr::ComputeModes(system_, v);
-    SpeedGrid g{vr::MakeResolvingBandGrid(system_, band_options_, v, modes), vr::GrowingModeHz(modes)};
-    it = grids_.emplace(v, std::move(g)).first;
-  }
-  return it->second;
+  return memo_bytes_;
 }
 
-Eigen::MatrixXcd VehicleResponseModel::Transfer(double v, const vr::InputSpectrum& input,
-                                                const vr::BandGrid& grid) const {
-  if (!system_.flanges.empty()) return vr::SolveFlangeContact(system_, grid.freq_hz, v, input).outputs;
+template <class T, class Compute>
+std::shared_ptr<const T> VehicleResponseModel::Memo(SpeedMemo<T>& memo, double v, const Compute& compute) const {
+  std::promise<std::shared_ptr<const T>> promise;
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const auto it = memo.find(v);
+    if (it != memo.end()) {
+      const std::shared_future<std::shared_ptr<const T>> value = it->second.value;
+      lock.unlock();
+      return value.get();  // kept, or being computed by another thread: waits for it
+    }
+    memo.emplace(v, MemoEntry<T>{.value = promise.get_future().share(), .bytes = 0});
+  }
+  std::shared_ptr<const T> x;
+  try {
+    x = compute();
+  } catch (...) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      memo.erase(v);
+    }
+    promise.set_exception(std::current_exception());
+    throw;
+  }
+  promise.set_value(x);
+  const std::size_t bytes = BytesOf(*x);
   std::lock_guard<std::mutex> lock(mutex_);
-  if (last_ && last_->first == v) return last_->second;
-  Eigen::MatrixXcd h;
-  if (cache_) {
-    h = cache_->Outputs(v);
+  if (memo_bytes_ + bytes > memo_budget_bytes_) {
+    memo.erase(v);  // full: computed, not kept (the same bits either way)
   } else {
+    memo_bytes_ += bytes;
+    memo.at(v).bytes = bytes;
+  }
+  return x;
+}
+
+std::shared_ptr<const VehicleResponseModel::SpeedGrid> VehicleResponseModel::GridAt(double v) const {
+  if (fixed_) return fixed_;
+  return Memo(grids_, v, [&] {
+    const vr::ModesResult modes = vr::ComputeModes(system_, v);
+    return std::make_shared<const SpeedGrid>(
+        SpeedGrid{vr::MakeResolvingBandGrid(system_, band_options_, v, modes), vr::GrowingModeHz(modes)});
+  });
+}
+
+std::shared_ptr<const Eigen::MatrixXd> VehicleResponseModel::TransferAt(double v, const vr::BandGrid& grid) const {
+  return Memo(transfer_, v, [&] {
+    if (cache_) return std::make_shared<const Eigen::MatrixXd>(vr::Norms(cache_->Outputs(v)));
+    // A model with creep: A(omega) depends on V, factored at this speed for every input.
     const vr::ResponseCache at_speed(system_, grid.freq_hz, v);
     if (!(at_speed.min_rcond() > kMinRcond)) {
       throw InputError({.file = vehicle_.file, .field = "vehicle"},
                        "the model's dynamic matrix is singular to working precision at " + FormatDouble(v) +
                            " m/s: its response cannot be trusted");
     }
-    h = at_speed.Outputs(v);
-  }
-  last_ = {v, h};
-  return h;
+    return std::make_shared<const Eigen::MatrixXd>(vr::Norms(at_speed.Outputs(v)));
+  });
+}
+
+std::shared_ptr<const vr::FlangeFactors> VehicleResponseModel::FlangeAt(double v, const vr::BandGrid& grid) const {
+  return Memo(flange_, v, [&] {
+    return std::make_shared<const vr::FlangeFactors>(vr::FactorFlangeContact(system_, grid.freq_hz, v));
+  });
 }
 
 speeds::ModelResponse VehicleResponseModel::Evaluate(double v, const speeds::TrackInput& t) const {
   if (t.quantity != quantity_) throw std::logic_error("vehicle " + vehicle_.name + " driven by the wrong quantity");
-  const SpeedGrid& g = GridAt(v);
-  if (g.unstable_hz) return {.outputs = {}, .unstable_hz = g.unstable_hz};
+  const std::shared_ptr<const SpeedGrid> g = GridAt(v);
+  if (g->unstable_hz) return {.outputs = {}, .unstable_hz = g->unstable_hz};
   const vr::InputSpectrum input = ToInputSpectrum(t);
-  return Rms(v, input, g.grid, Transfer(v, input, g.grid));
+  if (!system_.flanges.empty()) {
+    // The factors are the tread-only part; the describing function is solved for this input.
+    const vr::FlangeResponse fr = vr::SolveFlangeContact(system_, *FlangeAt(v, g->grid), input);
+    return Rms(v, input, g->grid, fr.outputs);
+  }
+  return Checked(v, input, vr::BandRmsOfNorms(system_, g->grid, *TransferAt(v, g->grid), input, v));
 }
 
 speeds::ModelResponse VehicleResponseModel::Rms(double v, const vr::InputSpectrum& input, const vr::BandGrid& grid,
                                                 const Eigen::MatrixXcd& h) const {
-  const vr::BandRmsResult r = vr::BandRms(system_, grid, h, input, v);
+  return Checked(v, input, vr::BandRms(system_, grid, h, input, v));
+}
+
+speeds::ModelResponse VehicleResponseModel::Checked(double v, const vr::InputSpectrum& input,
+                                                    const vr::BandRmsResult& r) const {
   speeds::ModelResponse out;
   out.outputs.reserve(r.outputs.size());
   for (const vr::OutputBands& o : r.outputs) {
@@ -107,11 +165,11 @@ speeds::ModelResponse VehicleResponseModel::Rms(double v, const vr::InputSpectru
 
 speeds::ModelResponse DirectResponseModel::Evaluate(double v, const speeds::TrackInput& t) const {
   if (!linear()) return VehicleResponseModel::Evaluate(v, t);
-  const SpeedGrid& g = GridAt(v);
-  if (g.unstable_hz) return {.outputs = {}, .unstable_hz = g.unstable_hz};
+  const std::shared_ptr<const SpeedGrid> g = GridAt(v);
+  if (g->unstable_hz) return {.outputs = {}, .unstable_hz = g->unstable_hz};
   const vr::InputSpectrum input = ToInputSpectrum(t);
   const vr::LinearSystem& s = system();
-  const std::vector<double>& f = g.grid.freq_hz;
+  const std::vector<double>& f = g->grid.freq_hz;
   Eigen::MatrixXcd h(static_cast<long>(s.outputs.size()), static_cast<long>(f.size()));
   for (std::size_t k = 0; k < f.size(); ++k) {
     const Eigen::VectorXcd q = vr::SolveDirect(s, f[k], v);
@@ -126,7 +184,7 @@ speeds::ModelResponse DirectResponseModel::Evaluate(double v, const speeds::Trac
       h(static_cast<long>(o), static_cast<long>(k)) = x;
     }
   }
-  return Rms(v, input, g.grid, h);
+  return Rms(v, input, g->grid, h);
 }
 
 }  // namespace trackride::pipeline
