@@ -62,8 +62,14 @@ std::size_t VehicleResponseModel::memo_bytes() const {
   return memo_bytes_;
 }
 
-template <class T, class Compute>
-std::shared_ptr<const T> VehicleResponseModel::Memo(SpeedMemo<T>& memo, double v, const Compute& compute) const {
+std::size_t VehicleResponseModel::UnitRms::bytes() const {
+  std::size_t n = outputs.size() * sizeof(speeds::OutputRms);
+  for (const speeds::OutputRms& o : outputs) n += o.band_rms.size() * sizeof(double);
+  return n;
+}
+
+template <class K, class T, class Compute>
+std::shared_ptr<const T> VehicleResponseModel::Memo(KeyedMemo<K, T>& memo, const K& v, const Compute& compute) const {
   std::promise<std::shared_ptr<const T>> promise;
   {
     std::unique_lock<std::mutex> lock(mutex_);
@@ -137,7 +143,31 @@ speeds::ModelResponse VehicleResponseModel::Evaluate(double v, const speeds::Tra
     const vr::FlangeResponse fr = vr::SolveFlangeContact(system_, *FlangeAt(v, g->grid), input);
     return Rms(v, input, g->grid, fr.outputs);
   }
-  return Checked(v, input, vr::BandRmsOfNorms(system_, g->grid, *TransferAt(v, g->grid), input, v));
+  const ShapeKey shape{.speed_mps = v, .law = t.law, .n = t.n, .break_cpm = t.break_cpm.value_or(0)};
+  const std::shared_ptr<const UnitRms> unit = Memo(unit_rms_, shape, [&] {
+    speeds::TrackInput one = t;
+    one.a = 1;
+    const vr::BandRmsResult r = vr::BandRmsOfNorms(system_, g->grid, *TransferAt(v, g->grid), ToInputSpectrum(one), v);
+    UnitRms u;
+    for (const vr::OutputBands& o : r.outputs) u.outputs.push_back({.band_rms = o.rms, .total_rms = o.total_rms});
+    return std::make_shared<const UnitRms>(std::move(u));
+  });
+  const double scale = std::sqrt(t.a);
+  speeds::ModelResponse out;
+  out.outputs = unit->outputs;
+  for (std::size_t i = 0; i < out.outputs.size(); ++i) {
+    speeds::OutputRms& o = out.outputs[i];
+    for (double& b : o.band_rms) {
+      b *= scale;
+      if (!std::isfinite(b)) {
+        throw InputError({.file = vehicle_.file, .field = "--input"},
+                         "the response of \"" + names_[i] + "\" to " + input.Describe() + " at " + FormatDouble(v) +
+                             " m/s is not a finite number");
+      }
+    }
+    o.total_rms *= scale;
+  }
+  return out;
 }
 
 speeds::ModelResponse VehicleResponseModel::Rms(double v, const vr::InputSpectrum& input, const vr::BandGrid& grid,

@@ -83,12 +83,28 @@ class VehicleResponseModel : public speeds::ResponseModel {
     std::shared_future<std::shared_ptr<const T>> value;
     std::size_t bytes = 0;  // 0 while it is computed
   };
+  template <class K, class T>
+  using KeyedMemo = std::map<K, MemoEntry<T>>;
   template <class T>
-  using SpeedMemo = std::map<double, MemoEntry<T>>;
-  // The value of `memo` at v, compute() on the first ask. Kept while the budget allows; an
+  using SpeedMemo = KeyedMemo<double, T>;
+  // The value of `memo` at `key`, compute() on the first ask. Kept while the budget allows; an
   // error is given to every thread that waited for it and not kept (the next ask computes again).
-  template <class T, class Compute>
-  std::shared_ptr<const T> Memo(SpeedMemo<T>& memo, double v, const Compute& compute) const;
+  template <class K, class T, class Compute>
+  std::shared_ptr<const T> Memo(KeyedMemo<K, T>& memo, const K& key, const Compute& compute) const;
+  // A linear model's band rms at one speed for an input of A = 1 and a given shape (quantity is
+  // the model's): every A of that shape is this times sqrt(A) (eq 2.63 is linear in S_u = A x
+  // shape), always scaled from A = 1, so a result never depends on which A was asked first.
+  struct ShapeKey {
+    double speed_mps = 0;
+    RoughnessLaw law = RoughnessLaw::kPower;
+    double n = 0;
+    double break_cpm = 0;
+    auto operator<=>(const ShapeKey&) const = default;
+  };
+  struct UnitRms {
+    std::vector<speeds::OutputRms> outputs;
+    std::size_t bytes() const;
+  };
   // |H|^2 of a linear model's outputs at a speed (n_out x nodes, vehicle_response::Norms): all
   // that band rms reads of H, in half its memory.
   std::shared_ptr<const Eigen::MatrixXd> TransferAt(double speed_mps, const vehicle_response::BandGrid& grid) const;
@@ -110,6 +126,7 @@ class VehicleResponseModel : public speeds::ResponseModel {
   mutable SpeedMemo<SpeedGrid> grids_;                    // a model with creep
   mutable SpeedMemo<Eigen::MatrixXd> transfer_;           // a linear model
   mutable SpeedMemo<vehicle_response::FlangeFactors> flange_;  // a model with flange contact
+  mutable KeyedMemo<ShapeKey, UnitRms> unit_rms_;         // a linear model, per speed and shape
 };
 
 // The reference path for the benchmark and the tests: the same model on the same nodes, every

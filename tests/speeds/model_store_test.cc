@@ -75,6 +75,38 @@ TEST(SharedModel, TwoThreadsAskingInTurnGiveWhatAFreshModelGives) {
   }
 }
 
+// A linear model's rms is proportional to sqrt(A) (eq 2.63 is linear in S_u = A x shape): 4 A
+// gives exactly twice the rms of A (x4 and x2 are exact in binary); a different n is a different
+// shape, not a scaled one. The model keeps each speed and shape's rms at A = 1 and scales it;
+// TwoThreads... checks that the answer does not depend on what was asked before, ReferencePath
+// checks it against band rms solved afresh at each A.
+TEST(SharedModel, ALinearModelsRmsScalesAsTheRootOfA) {
+  for (const char* name : {"gondola_car", "two_axle_car", "unit_train_cab_lateral"}) {
+    SCOPED_TRACE(name);
+    const VehicleResponseModel model(vr::LoadVehicle(name), vr::BandOptions{});
+    ASSERT_TRUE(model.linear());
+    const bool vertical = model.input_quantity() == Quantity::kVerticalProfile;
+    const speeds::TrackInput base{.quantity = model.input_quantity(), .a = vertical ? 5e-8 : 2e-6, .n = vertical ? 4.0 : 2.0};
+    speeds::TrackInput four = base;
+    four.a = 4 * base.a;
+    speeds::TrackInput other_n = base;
+    other_n.n = base.n + 0.5;
+    for (double mph : {4.0, 12.5, 21.0}) {
+      const double v = MphToMps(mph);
+      const speeds::ModelResponse r4 = model.Evaluate(v, four), r1 = model.Evaluate(v, base),
+                                  rn = model.Evaluate(v, other_n);
+      ASSERT_FALSE(r1.outputs.empty());
+      for (std::size_t o = 0; o < r1.outputs.size(); ++o) {
+        for (std::size_t b = 0; b < r1.outputs[o].band_rms.size(); ++b) {
+          EXPECT_EQ(r4.outputs[o].band_rms[b], 2 * r1.outputs[o].band_rms[b]) << "output " << o << " band " << b;
+        }
+        EXPECT_EQ(r4.outputs[o].total_rms, 2 * r1.outputs[o].total_rms);
+        EXPECT_NE(rn.outputs[o].total_rms, r1.outputs[o].total_rms);
+      }
+    }
+  }
+}
+
 TEST(SharedModel, AFullMemoComputesTheSameBits) {
   for (const char* name : kModels) {
     SCOPED_TRACE(name);
