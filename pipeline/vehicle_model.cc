@@ -143,6 +143,7 @@ speeds::ModelResponse VehicleResponseModel::Evaluate(double v, const speeds::Tra
     const vr::FlangeResponse fr = vr::SolveFlangeContact(system_, *FlangeAt(v, g->grid), input);
     return Rms(v, input, g->grid, fr.outputs);
   }
+  // A linear model: sqrt(A) times the band rms of this shape at A = 1 (ShapeKey).
   const ShapeKey shape{.speed_mps = v, .law = t.law, .n = t.n, .break_cpm = t.break_cpm.value_or(0)};
   const std::shared_ptr<const UnitRms> unit = Memo(unit_rms_, shape, [&] {
     speeds::TrackInput one = t;

@@ -27,8 +27,9 @@ namespace trackride::pipeline {
 //    follows that speed's modes, factored once per speed and shared by every input.
 //  - A model with flange contact is solved with its describing function at each speed and input
 //    (eq 5.24-5.27), on the tread-only factors of that speed, found once for every input.
-// Every speed's transfer functions (or flange factors) are kept for every input, class and thread
-// that evaluates the model, up to memo_budget_bytes.
+// Every speed's transfer functions (or flange factors), and a linear model's band rms per input
+// shape at A = 1, are kept for every input, class and thread that evaluates the model, up to
+// memo_budget_bytes.
 class VehicleResponseModel : public speeds::ResponseModel {
  public:
   VehicleResponseModel(vehicle_response::Vehicle v, const vehicle_response::BandOptions& bands,
