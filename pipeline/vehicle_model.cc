@@ -54,18 +54,25 @@ namespace {
 std::size_t BytesOf(const Eigen::MatrixXd& m) { return static_cast<std::size_t>(m.size()) * sizeof(double); }
 template <class T>
 auto BytesOf(const T& x) -> decltype(x.bytes()) { return x.bytes(); }
+std::size_t BytesOf(const speeds::ModelResponse& r) {
+  std::size_t n = r.outputs.size() * sizeof(speeds::OutputRms);
+  for (const speeds::OutputRms& o : r.outputs) n += o.band_rms.size() * sizeof(double);
+  return n;
+}
+
+// Band rms as the search reads it, not yet checked.
+speeds::ModelResponse SearchView(const vr::BandRmsResult& r) {
+  speeds::ModelResponse out;
+  out.outputs.reserve(r.outputs.size());
+  for (const vr::OutputBands& o : r.outputs) out.outputs.push_back({.band_rms = o.rms, .total_rms = o.total_rms});
+  return out;
+}
 
 }  // namespace
 
 std::size_t VehicleResponseModel::memo_bytes() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return memo_bytes_;
-}
-
-std::size_t VehicleResponseModel::UnitRms::bytes() const {
-  std::size_t n = outputs.size() * sizeof(speeds::OutputRms);
-  for (const speeds::OutputRms& o : outputs) n += o.band_rms.size() * sizeof(double);
-  return n;
 }
 
 template <class K, class T, class Compute>
@@ -145,29 +152,19 @@ speeds::ModelResponse VehicleResponseModel::Evaluate(double v, const speeds::Tra
   }
   // A linear model: sqrt(A) times the band rms of this shape at A = 1 (ShapeKey).
   const ShapeKey shape{.speed_mps = v, .law = t.law, .n = t.n, .break_cpm = t.break_cpm.value_or(0)};
-  const std::shared_ptr<const UnitRms> unit = Memo(unit_rms_, shape, [&] {
+  const std::shared_ptr<const speeds::ModelResponse> unit = Memo(unit_rms_, shape, [&] {
     speeds::TrackInput one = t;
     one.a = 1;
-    const vr::BandRmsResult r = vr::BandRmsOfNorms(system_, g->grid, *TransferAt(v, g->grid), ToInputSpectrum(one), v);
-    UnitRms u;
-    for (const vr::OutputBands& o : r.outputs) u.outputs.push_back({.band_rms = o.rms, .total_rms = o.total_rms});
-    return std::make_shared<const UnitRms>(std::move(u));
+    return std::make_shared<const speeds::ModelResponse>(
+        SearchView(vr::BandRmsOfNorms(system_, g->grid, *TransferAt(v, g->grid), ToInputSpectrum(one), v)));
   });
   const double scale = std::sqrt(t.a);
-  speeds::ModelResponse out;
-  out.outputs = unit->outputs;
-  for (std::size_t i = 0; i < out.outputs.size(); ++i) {
-    speeds::OutputRms& o = out.outputs[i];
-    for (double& b : o.band_rms) {
-      b *= scale;
-      if (!std::isfinite(b)) {
-        throw InputError({.file = vehicle_.file, .field = "--input"},
-                         "the response of \"" + names_[i] + "\" to " + input.Describe() + " at " + FormatDouble(v) +
-                             " m/s is not a finite number");
-      }
-    }
+  speeds::ModelResponse out = *unit;
+  for (speeds::OutputRms& o : out.outputs) {
+    for (double& b : o.band_rms) b *= scale;
     o.total_rms *= scale;
   }
+  RequireFinite(v, input, out);
   return out;
 }
 
@@ -178,20 +175,21 @@ speeds::ModelResponse VehicleResponseModel::Rms(double v, const vr::InputSpectru
 
 speeds::ModelResponse VehicleResponseModel::Checked(double v, const vr::InputSpectrum& input,
                                                     const vr::BandRmsResult& r) const {
-  speeds::ModelResponse out;
-  out.outputs.reserve(r.outputs.size());
-  for (const vr::OutputBands& o : r.outputs) {
-    speeds::OutputRms x{.band_rms = o.rms, .total_rms = o.total_rms};
-    for (double b : x.band_rms) {
+  speeds::ModelResponse out = SearchView(r);
+  RequireFinite(v, input, out);
+  return out;
+}
+
+void VehicleResponseModel::RequireFinite(double v, const vr::InputSpectrum& input, const speeds::ModelResponse& r) const {
+  for (std::size_t i = 0; i < r.outputs.size(); ++i) {
+    for (double b : r.outputs[i].band_rms) {
       if (!std::isfinite(b)) {
         throw InputError({.file = vehicle_.file, .field = "--input"},
-                         "the response of \"" + o.name + "\" to " + input.Describe() + " at " + FormatDouble(v) +
+                         "the response of \"" + names_[i] + "\" to " + input.Describe() + " at " + FormatDouble(v) +
                              " m/s is not a finite number");
       }
     }
-    out.outputs.push_back(std::move(x));
   }
-  return out;
 }
 
 speeds::ModelResponse DirectResponseModel::Evaluate(double v, const speeds::TrackInput& t) const {

@@ -64,6 +64,10 @@ class VehicleResponseModel : public speeds::ResponseModel {
   // The search's view of band rms, refused if any is not a finite number.
   speeds::ModelResponse Checked(double speed_mps, const vehicle_response::InputSpectrum& input,
                                 const vehicle_response::BandRmsResult& r) const;
+  // Throws InputError naming the output, the input and the speed if any band rms of `r` is not
+  // a finite number.
+  void RequireFinite(double speed_mps, const vehicle_response::InputSpectrum& input,
+                     const speeds::ModelResponse& r) const;
 
  public:
   // Heap held by the memos below, and the most they may hold (beyond it a speed's values are
@@ -102,10 +106,6 @@ class VehicleResponseModel : public speeds::ResponseModel {
     double break_cpm = 0;
     auto operator<=>(const ShapeKey&) const = default;
   };
-  struct UnitRms {
-    std::vector<speeds::OutputRms> outputs;
-    std::size_t bytes() const;
-  };
   // |H|^2 of a linear model's outputs at a speed (n_out x nodes, vehicle_response::Norms): all
   // that band rms reads of H, in half its memory.
   std::shared_ptr<const Eigen::MatrixXd> TransferAt(double speed_mps, const vehicle_response::BandGrid& grid) const;
@@ -127,7 +127,7 @@ class VehicleResponseModel : public speeds::ResponseModel {
   mutable SpeedMemo<SpeedGrid> grids_;                    // a model with creep
   mutable SpeedMemo<Eigen::MatrixXd> transfer_;           // a linear model
   mutable SpeedMemo<vehicle_response::FlangeFactors> flange_;  // a model with flange contact
-  mutable KeyedMemo<ShapeKey, UnitRms> unit_rms_;         // a linear model, per speed and shape
+  mutable KeyedMemo<ShapeKey, speeds::ModelResponse> unit_rms_;        // a linear model, per speed and shape
 };
 
 // The reference path for the benchmark and the tests: the same model on the same nodes, every

@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "core/error.h"
@@ -35,14 +33,20 @@ bool IsCatalogueName(const std::string& s) {
   return std::find(names.begin(), names.end(), s) != names.end();
 }
 
-Vehicle LoadVehicle(const std::string& s, const std::string& option) {
+namespace {
+
+// Where a vehicle named on the command line or in a class file is read from: the file itself, or
+// the catalogue's entry, which messages and artefacts name "catalogue/NAME.toml", never by an
+// absolute path. Throws InputError naming `option` for a name that is neither.
+struct VehiclePath {
+  std::string path, display;
+};
+VehiclePath Resolve(const std::string& s, const std::string& option) {
   std::error_code ec;
-  if (fs::is_regular_file(s, ec)) return LoadVehicleFile(s, s);
+  if (fs::is_regular_file(s, ec)) return {s, s};
   const auto names = CatalogueNames();
   if (std::find(names.begin(), names.end(), s) != names.end()) {
-    // Messages and artefacts name the catalogue entry, never an absolute path.
-    return LoadVehicleFile((fs::path(CatalogueDir()) / (s + ".toml")).string(),
-                           "catalogue/" + s + ".toml");
+    return {(fs::path(CatalogueDir()) / (s + ".toml")).string(), "catalogue/" + s + ".toml"};
   }
   std::string list;
   for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
@@ -51,40 +55,23 @@ Vehicle LoadVehicle(const std::string& s, const std::string& option) {
                        "; expected one of " + list);
 }
 
+}  // namespace
+
+Vehicle LoadVehicle(const std::string& s, const std::string& option) {
+  const VehiclePath p = Resolve(s, option);
+  return LoadVehicleFile(p.path, p.display);
+}
+
 VehicleSource ReadVehicleSource(const std::string& s, const std::string& option) {
-  std::error_code ec;
-  std::string path = s, display = s;
-  if (!fs::is_regular_file(s, ec)) {
-    const auto names = CatalogueNames();
-    if (std::find(names.begin(), names.end(), s) == names.end()) {
-      LoadVehicle(s, option);  // throws the error naming the catalogue
-      throw std::logic_error("ReadVehicleSource: " + s + " neither a file nor a catalogue name");
-    }
-    path = (fs::path(CatalogueDir()) / (s + ".toml")).string();
-    display = "catalogue/" + s + ".toml";
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    // As LoadVehicleFile says it.
-    throw InputError(InputLocation{.file = display},
-                     "cannot read the vehicle file (expected a TOML file or a catalogue name; see trackride vehicles)");
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  VehicleSource r{.file = {display, ""}, .text = text.str()};
+  const VehiclePath p = Resolve(s, option);
+  VehicleSource r{.file = {p.display, ""}, .text = ReadVehicleFileText(p.path, p.display)};
   r.file.sha256 = Sha256Hex(r.text);
   return r;
 }
 
 InputFile VehicleInputFile(const std::string& s, const std::string& option) {
-  std::error_code ec;
-  if (fs::is_regular_file(s, ec)) return InputFile{s, Sha256File(s)};
-  const auto names = CatalogueNames();
-  if (std::find(names.begin(), names.end(), s) != names.end()) {
-    return InputFile{"catalogue/" + s + ".toml", Sha256File(fs::path(CatalogueDir()) / (s + ".toml"))};
-  }
-  LoadVehicle(s, option);  // throws the error naming the catalogue
-  throw std::logic_error("VehicleInputFile: " + s + " neither a file nor a catalogue name");
+  const VehiclePath p = Resolve(s, option);
+  return InputFile{p.display, Sha256File(p.path)};
 }
 
 }  // namespace trackride::vehicle_response

@@ -130,8 +130,10 @@ struct Vehicle {
 // expected for a malformed file (unknown key, missing value, zero mass, an element joined to a
 // body that does not exist, an output on no body...). `display_path` is used in messages.
 Vehicle LoadVehicleFile(const std::string& path, const std::string& display_path);
-// The same from text (tests).
+// The same from text (the bytes ReadVehicleFileText gives, or a test's).
 Vehicle ParseVehicleToml(const std::string& text, const std::string& display_path);
+// A vehicle file's bytes; throws InputError naming `display_path` if it cannot be read.
+std::string ReadVehicleFileText(const std::string& path, const std::string& display_path);
 
 struct Dof {
   std::string name;  // "car_body.pitch"

@@ -393,7 +393,7 @@ Vehicle ParseVehicleToml(const std::string& text, const std::string& display_pat
   return Parse(root, display_path);
 }
 
-Vehicle LoadVehicleFile(const std::string& path, const std::string& display_path) {
+std::string ReadVehicleFileText(const std::string& path, const std::string& display_path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InputError(InputLocation{.file = display_path},
@@ -402,7 +402,11 @@ Vehicle LoadVehicleFile(const std::string& path, const std::string& display_path
   }
   std::stringstream ss;
   ss << in.rdbuf();
-  return ParseVehicleToml(ss.str(), display_path);
+  return ss.str();
+}
+
+Vehicle LoadVehicleFile(const std::string& path, const std::string& display_path) {
+  return ParseVehicleToml(ReadVehicleFileText(path, display_path), display_path);
 }
 
 }  // namespace trackride::vehicle_response
