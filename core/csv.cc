@@ -331,7 +331,10 @@ class Parser {
       throw InputError({.file = name_, .line = line_no_ + 1},
                        "expected at most " + std::to_string(kMaxRows) + " data rows (is this a survey record?)");
     }
-    std::size_t want = room_ + kBlockRows;
+    // A row takes at least two bytes (a value and '\n'; blank lines are skipped), so a small
+    // file's first block need not be a whole kBlockRows: zeroing it would cost more than the parse.
+    const std::size_t block = room_ == 0 ? std::min<std::uint64_t>(kBlockRows, out_.bytes / 2 + 2) : kBlockRows;
+    std::size_t want = room_ + block;
     const std::size_t capacity = out_.values.empty() ? 0 : out_.values.front().capacity();
     if (room_ < capacity && want > capacity) want = capacity;
     for (std::size_t c = 0; c < out_.values.size(); ++c) {
@@ -412,7 +415,9 @@ CsvColumns ReadCsvColumns(const std::filesystem::path& path, const std::string& 
 
   Parser parser(display_name, columns, options, out);
 
-  std::size_t size = std::max<std::size_t>(options.chunk_bytes, 4096);
+  // No bigger than the file needs (plus the byte that shows the end): a small file's read
+  // should not zero a whole chunk. A file that grows meanwhile doubles the buffer as a long line does.
+  std::size_t size = std::max<std::size_t>(std::min<std::uint64_t>(options.chunk_bytes, ec ? options.chunk_bytes : out.bytes + 1), 4096);
   std::vector<char> buf(size);
   std::unique_ptr<BackgroundHash> hash;  // after buf: destroyed (and waited for) first
   if (options.hash) hash = std::make_unique<BackgroundHash>();
