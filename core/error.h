@@ -57,12 +57,16 @@ bool HasControl(std::string_view text);
 
 // Runs `f`; an InputError about an option "--name" (no file) is rethrown as about
 // "--<prefix>name": a stage's option as `trackride process` spells it ("--psd.overlap").
+// `--data-dir` is every stage's, spelled without a prefix.
 template <typename F>
 auto WithOptionPrefix(const std::string& prefix, F f) -> decltype(f()) {
   try {
     return f();
   } catch (const InputError& e) {
-    if (prefix.empty() || !e.where().file.empty() || e.where().field.rfind("--", 0) != 0) throw;
+    if (prefix.empty() || !e.where().file.empty() || e.where().field.rfind("--", 0) != 0 ||
+        e.where().field == "--data-dir") {
+      throw;
+    }
     InputLocation where = e.where();
     where.field = "--" + prefix + where.field.substr(2);
     throw InputError(where, e.problem());

@@ -161,11 +161,13 @@ class HashCache {
 // tables: the same archive elsewhere gives the same bytes).
 Json ErrorJson(const InputError& e, const fs::path& archive) {
   InputLocation w = e.where();
-  const std::string root = fs::absolute(archive).lexically_normal().string();
-  const std::string file = fs::absolute(w.file).lexically_normal().string();
-  if (!w.file.empty() && file.size() > root.size() && file.compare(0, root.size(), root) == 0 &&
-      (file[root.size()] == '/' || root.back() == '/')) {
-    w.file = file.substr(root.size() + (root.back() == '/' ? 0 : 1));
+  if (!w.file.empty()) {  // an error may name only an option or a field
+    const std::string root = fs::absolute(archive).lexically_normal().string();
+    const std::string file = fs::absolute(w.file).lexically_normal().string();
+    if (file.size() > root.size() && file.compare(0, root.size(), root) == 0 &&
+        (file[root.size()] == '/' || root.back() == '/')) {
+      w.file = file.substr(root.size() + (root.back() == '/' ? 0 : 1));
+    }
   }
   return Json{{"file", w.file},   {"line", w.line},         {"column", w.column},
               {"field", w.field}, {"message", e.problem()}, {"text", FormatLocation(w) + e.problem()}};

@@ -285,6 +285,25 @@ TEST_F(RunArchive, NothingReadableIsExitTwo) {
   EXPECT_EQ(summary["failures"][0]["error"]["file"], "bad/survey.toml");
 }
 
+TEST_F(RunArchive, AnErrorThatNamesNoFileFailsTheRunItsSummarySaysWhy) {
+  // A data folder without the vehicle catalogue: every run's speeds stage fails with an error
+  // that names the option, not a file.
+  const fs::path data = dir_ / "data", installed = fs::path(TRACKRIDE_BINARY).parent_path().parent_path() / "share" / "trackride";
+  fs::create_directories(data);
+  for (const char* sub : {"classes", "criteria", "references"}) fs::create_directory_symlink(fs::canonical(installed / sub), data / sub);
+  fs::create_directories(dir_ / "archive");
+  fs::copy(kSamples / "shireoaks-drift-road", dir_ / "archive" / "shireoaks", fs::copy_options::recursive);
+  const CommandRun r = Run("--data-dir " + Quote(data));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(Counts(r.out), (std::array<int, 3>{0, 0, 1})) << r.out;
+  const Json summary = Json::parse(Slurp(dir_ / "out" / "summary.json"));
+  ASSERT_EQ(summary["failures"].size(), 1u);
+  const Json& e = summary["failures"][0]["error"];
+  EXPECT_EQ(e["file"], "");
+  EXPECT_EQ(e["field"], "--data-dir");
+  EXPECT_THAT(e["message"].get<std::string>(), HasSubstr("no vehicles/ folder"));
+}
+
 TEST_F(RunArchive, FindsRunsAtAnyDepthAndReportsLinkLoops) {
   fs::create_directories(dir_ / "archive" / "a" / "b" / "c");
   fs::copy(kSamples / "shireoaks-drift-road", dir_ / "archive" / "a" / "b" / "c" / "run");
