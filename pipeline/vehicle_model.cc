@@ -21,7 +21,7 @@ vr::InputSpectrum ToInputSpectrum(const speeds::TrackInput& t) {
 VehicleResponseModel::VehicleResponseModel(vr::Vehicle v, const vr::BandOptions& bands, double min_speed_mps,
                                            std::size_t memo_budget_bytes)
     : vehicle_(std::move(v)), system_(vr::Assemble(vehicle_)), band_options_(bands),
-      memo_budget_bytes_(memo_budget_bytes) {
+      matrix_budget_{.limit = memo_budget_bytes - memo_budget_bytes / 4}, rms_budget_{.limit = memo_budget_bytes / 4} {
   const auto q = ParseQuantity(vehicle_.input_quantity);
   if (!q) throw InputError({.file = vehicle_.file, .field = "input_quantity"}, "unknown quantity");
   quantity_ = *q;
@@ -72,11 +72,12 @@ speeds::ModelResponse SearchView(const vr::BandRmsResult& r) {
 
 std::size_t VehicleResponseModel::memo_bytes() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return memo_bytes_;
+  return matrix_budget_.used + rms_budget_.used;
 }
 
 template <class K, class T, class Compute>
-std::shared_ptr<const T> VehicleResponseModel::Memo(KeyedMemo<K, T>& memo, const K& v, const Compute& compute) const {
+std::shared_ptr<const T> VehicleResponseModel::Memo(KeyedMemo<K, T>& memo, Budget& budget, const K& v,
+                                                    const Compute& compute) const {
   std::promise<std::shared_ptr<const T>> promise;
   {
     std::unique_lock<std::mutex> lock(mutex_);
@@ -102,10 +103,10 @@ std::shared_ptr<const T> VehicleResponseModel::Memo(KeyedMemo<K, T>& memo, const
   promise.set_value(x);
   const std::size_t bytes = BytesOf(*x);
   std::lock_guard<std::mutex> lock(mutex_);
-  if (memo_bytes_ + bytes > memo_budget_bytes_) {
+  if (budget.used + bytes > budget.limit) {
     memo.erase(v);  // full: computed, not kept (the same bits either way)
   } else {
-    memo_bytes_ += bytes;
+    budget.used += bytes;
     memo.at(v).bytes = bytes;
   }
   return x;
@@ -113,7 +114,7 @@ std::shared_ptr<const T> VehicleResponseModel::Memo(KeyedMemo<K, T>& memo, const
 
 std::shared_ptr<const VehicleResponseModel::SpeedGrid> VehicleResponseModel::GridAt(double v) const {
   if (fixed_) return fixed_;
-  return Memo(grids_, v, [&] {
+  return Memo(grids_, matrix_budget_, v, [&] {
     const vr::ModesResult modes = vr::ComputeModes(system_, v);
     return std::make_shared<const SpeedGrid>(
         SpeedGrid{vr::MakeResolvingBandGrid(system_, band_options_, v, modes), vr::GrowingModeHz(modes)});
@@ -121,7 +122,7 @@ std::shared_ptr<const VehicleResponseModel::SpeedGrid> VehicleResponseModel::Gri
 }
 
 std::shared_ptr<const Eigen::MatrixXd> VehicleResponseModel::TransferAt(double v, const vr::BandGrid& grid) const {
-  return Memo(transfer_, v, [&] {
+  return Memo(transfer_, matrix_budget_, v, [&] {
     if (cache_) return std::make_shared<const Eigen::MatrixXd>(vr::Norms(cache_->Outputs(v)));
     // A model with creep: A(omega) depends on V, factored at this speed for every input.
     const vr::ResponseCache at_speed(system_, grid.freq_hz, v);
@@ -135,7 +136,7 @@ std::shared_ptr<const Eigen::MatrixXd> VehicleResponseModel::TransferAt(double v
 }
 
 std::shared_ptr<const vr::FlangeFactors> VehicleResponseModel::FlangeAt(double v, const vr::BandGrid& grid) const {
-  return Memo(flange_, v, [&] {
+  return Memo(flange_, matrix_budget_, v, [&] {
     return std::make_shared<const vr::FlangeFactors>(vr::FactorFlangeContact(system_, grid.freq_hz, v));
   });
 }
@@ -152,7 +153,7 @@ speeds::ModelResponse VehicleResponseModel::Evaluate(double v, const speeds::Tra
   }
   // A linear model: sqrt(A) times the band rms of this shape at A = 1 (ShapeKey).
   const ShapeKey shape{.speed_mps = v, .law = t.law, .n = t.n, .break_cpm = t.break_cpm.value_or(0)};
-  const std::shared_ptr<const speeds::ModelResponse> unit = Memo(unit_rms_, shape, [&] {
+  const std::shared_ptr<const speeds::ModelResponse> unit = Memo(unit_rms_, rms_budget_, shape, [&] {
     speeds::TrackInput one = t;
     one.a = 1;
     return std::make_shared<const speeds::ModelResponse>(

@@ -71,10 +71,12 @@ class VehicleResponseModel : public speeds::ResponseModel {
 
  public:
   // Heap held by the memos below, and the most they may hold (beyond it a speed's values are
-  // computed and not kept: the same bits either way).
+  // computed and not kept: the same bits either way). A quarter of the budget is the band rms
+  // per shape's alone: a few kB a speed, which the refinement's speeds revisit from one survey
+  // run to the next; the matrices (|H|^2, flange factors, grids) cannot crowd them out.
   std::size_t memo_bytes() const;
-  // Enough for the gondola car's |H|^2 at every grid speed (model_store.h: what it costs).
-  static constexpr std::size_t kDefaultMemoBudgetBytes = std::size_t{24} << 20;
+  // The matrices' three quarters hold the gondola car's |H|^2 at every grid speed (model_store.h).
+  static constexpr std::size_t kDefaultMemoBudgetBytes = std::size_t{32} << 20;
 
  private:
   // Memos keyed by the exact speed (the search's speeds are exact grid values), shared by every
@@ -94,8 +96,11 @@ class VehicleResponseModel : public speeds::ResponseModel {
   using SpeedMemo = KeyedMemo<double, T>;
   // The value of `memo` at `key`, compute() on the first ask. Kept while the budget allows; an
   // error is given to every thread that waited for it and not kept (the next ask computes again).
+  struct Budget {
+    std::size_t used = 0, limit = 0;
+  };
   template <class K, class T, class Compute>
-  std::shared_ptr<const T> Memo(KeyedMemo<K, T>& memo, const K& key, const Compute& compute) const;
+  std::shared_ptr<const T> Memo(KeyedMemo<K, T>& memo, Budget& budget, const K& key, const Compute& compute) const;
   // A linear model's band rms at one speed for an input of A = 1 and a given shape (quantity is
   // the model's): every A of that shape is this times sqrt(A) (eq 2.63 is linear in S_u = A x
   // shape), always scaled from A = 1, so a result never depends on which A was asked first.
@@ -121,9 +126,8 @@ class VehicleResponseModel : public speeds::ResponseModel {
   std::vector<std::string> names_;
   std::shared_ptr<const SpeedGrid> fixed_;                // a model without creep
   std::optional<vehicle_response::ResponseCache> cache_;  // and its factorisations
-  std::size_t memo_budget_bytes_ = kDefaultMemoBudgetBytes;
-  mutable std::mutex mutex_;                              // guards the memos below
-  mutable std::size_t memo_bytes_ = 0;
+  mutable std::mutex mutex_;                              // guards the memos and budgets below
+  mutable Budget matrix_budget_, rms_budget_;             // the first three memos; unit_rms_
   mutable SpeedMemo<SpeedGrid> grids_;                    // a model with creep
   mutable SpeedMemo<Eigen::MatrixXd> transfer_;           // a linear model
   mutable SpeedMemo<vehicle_response::FlangeFactors> flange_;  // a model with flange contact
