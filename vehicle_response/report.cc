@@ -111,7 +111,7 @@ Json ToJson(const RespondResult& r) {
   Json q;
   if (!r.flange_contact_solved) q["min_rcond"] = r.min_rcond;  // of A(omega) over the band nodes
   if (r.flange_contact_solved) {
-    q["flange_contact"] = {{"method", "describing function (eq 5.14 with erratum 8) solved with the response, TOMS 748"},
+    q["flange_contact"] = {{"method", "describing function (eq 5.14 with erratum 8) solved with the response: in closed form without contact, else by Newton's method within a bracket"},
                            {"max_residual_m", r.flange_max_residual_m},
                            {"max_iterations", r.flange_max_iterations},
                            {"nodes_in_contact", r.flange_nodes_in_contact},
@@ -591,7 +591,9 @@ std::string ValidationMarkdown() {
           << " | " << (p.contact ? "yes" : "no") << " | " << Sci(p.stiffness_n_per_m) << " | " << Fixed(a, 4) << " | "
           << Fixed(d, 4) << " | " << Fixed(d / a, 3) << " | " << Below(p.residual_m, 1e-12) << " | " << p.iterations << " |\n";
     }
-    out << "\nThe thesis: the solutions differ below about 4 Hz (flange contact) and are identical above.\n\n";
+    out << "\nWithout contact the describing function is the tread's stiffness and the equation for B is\n"
+           "linear: B is then solved exactly, with no iteration (0 in the last column).\n"
+           "The thesis: the solutions differ below about 4 Hz (flange contact) and are identical above.\n\n";
 
     // Fig 5.13 and the classical limit (erratum 13).
     Vehicle w = LoadVehicle("wheelset");

@@ -290,7 +290,7 @@ void FlangeSolveOptions::Validate() const {
 }
 
 std::size_t FlangeFactors::bytes() const {
-  const auto cells = static_cast<std::size_t>(t.size() + x0.size() + y.size());
+  const auto cells = static_cast<std::size_t>(t.size() + x0.size() + y.size() + out0.size() + out_y.size());
   return cells * sizeof(Complex) + freq_hz.size() * (sizeof(double) * 2 + sizeof(Complex) * 2 + sizeof(char));
 }
 
@@ -316,6 +316,11 @@ FlangeFactors FactorFlangeContact(const LinearSystem& s, const std::vector<doubl
   r.t.resize(s.p(), nf);
   r.x0.resize(s.n(), nf);
   r.y.resize(s.n(), nf);
+  Eigen::MatrixXd g, gu;
+  OutputMatrices(s, g, gu);
+  const Eigen::MatrixXcd gq = g.cast<Complex>(), gt = gu.cast<Complex>();
+  r.out0.resize(gq.rows(), nf);
+  r.out_y.resize(gq.rows(), nf);
   r.rel0.resize(freqs.size());
   r.gy.resize(freqs.size());
   r.rel0_abs.resize(freqs.size());
@@ -349,6 +354,9 @@ FlangeFactors FactorFlangeContact(const LinearSystem& s, const std::vector<doubl
     y = lu.solve(gc);
     r.x0.col(col) = x0;
     r.y.col(col) = y;
+    r.out0.col(col).noalias() = gq * x0;
+    r.out0.col(col).noalias() += gt * t;
+    r.out_y.col(col).noalias() = gq * y;
     const Complex t_in = t(fc.input);
     r.rel0[k] = t_in - gc.dot(x0);  // dot conjugates its first: g is real
     r.gy[k] = gc.dot(y);
@@ -359,7 +367,8 @@ FlangeFactors FactorFlangeContact(const LinearSystem& s, const std::vector<doubl
 
 namespace {
 
-// B at one node (eq 5.27): B = |T_i - g.H(B)| B_a, bracketed from B = 0 and refined by TOMS 748.
+// B at one node (eq 5.27): B = |T_i - g.H(B)| B_a: in closed form without contact, else
+// bracketed from B = 0 and refined by Newton's method within the bracket.
 // Fills pt's amplitude, residual and iterations; returns dn = N(B) - K_gt.
 double SolveFlangeNode(const LinearSystem& s, const FlangeContact& fc, const FlangeSolveOptions& o, double f,
                        Complex gy, double rel0_abs, FlangePoint& pt) {
@@ -374,7 +383,15 @@ double SolveFlangeNode(const LinearSystem& s, const FlangeContact& fc, const Fla
   };
   const double ba = pt.input_amplitude_m;
   auto residual = [&](double b) { return b - ba * solve(b); };
-  const double f0 = residual(0);
+  // Up to the clearance N(B) is the tread's stiffness (eq 5.13): dn = 0 and eq 5.27 is linear,
+  // B = |T_i - g.x0| B_a. Where that B stays within the clearance it is the smallest root,
+  // exactly, with no iteration.
+  if (const double b_tread = ba * rel0_abs; b_tread <= fc.clearance_m) {
+    pt.amplitude_m = b_tread;
+    pt.residual_m = std::abs(residual(b_tread));
+    pt.iterations = 0;
+    return 0;
+  }
   double lo = 0, hi = ba * (1 + solve(0));
   double fhi = residual(hi);
   int grow = 0;
@@ -389,22 +406,35 @@ double SolveFlangeNode(const LinearSystem& s, const FlangeContact& fc, const Fla
                      "flange contact at " + std::to_string(f) +
                          " Hz: no amplitude B satisfies B = |1 - h(B)| B_a (could not bracket the root)");
   }
-  double b = 0;
-  if (f0 == 0) {
-    b = 0;
-  } else {
-    boost::uintmax_t iters = static_cast<boost::uintmax_t>(o.max_iterations);
-    const double flo = residual(lo);
-    auto tol = [&](double p, double q) { return std::abs(p - q) <= o.tolerance * std::max(std::abs(p), std::abs(q)); };
-    const auto root = boost::math::tools::toms748_solve(residual, lo, hi, flo, fhi, tol, iters);
-    if (static_cast<int>(iters) >= o.max_iterations) {
-      throw InputError(InputLocation{.field = "--input"},
-                       "flange contact at " + std::to_string(f) + " Hz: the describing-function solve did not converge in " +
-                           std::to_string(o.max_iterations) + " iterations");
+  // Newton's method on the residual, kept inside the bracket [max(lo, clearance), hi] (the
+  // residual is negative at the clearance: b_tread lies above it), from b_tread. Above the
+  // clearance, with g = clearance / B,
+  //   dn'(B) = (K_gf - K_gt) (4 / pi) g sqrt(1 - g^2) / B                  (eq 5.14 differentiated)
+  //   d residual / dB = 1 + B_a |rel0| (re g.y_re + im g.y_im) dn'(B) / |1 + dn g.y|^3.
+  const double kgd = fc.kg_flange - fc.kg_tread;
+  auto residual_and_slope = [&](double x) {
+    const double dn = dn_of(x), re = 1 + dn * gy.real(), im = dn * gy.imag();
+    const double denom = std::sqrt(re * re + im * im);
+    if (!(denom > 1e-12)) Singular(s, f);
+    double slope = 1;
+    if (x > fc.clearance_m) {
+      const double g = fc.clearance_m / x;
+      const double dn_db = kgd * (4 / kPi) * g * std::sqrt(1 - g * g) / x;
+      slope += ba * rel0_abs * (re * gy.real() + im * gy.imag()) * dn_db / (denom * denom * denom);
     }
-    b = 0.5 * (root.first + root.second);
-    pt.iterations = static_cast<int>(iters) + grow;
+    return std::make_pair(x - ba * rel0_abs / denom, slope);
+  };
+  const double from = std::max(lo, fc.clearance_m);
+  const int digits = static_cast<int>(std::ceil(-std::log2(o.tolerance))) + 1;
+  boost::uintmax_t iters = static_cast<boost::uintmax_t>(o.max_iterations);
+  const double b = boost::math::tools::newton_raphson_iterate(residual_and_slope, std::clamp(ba * rel0_abs, from, hi),
+                                                              from, hi, digits, iters);
+  if (static_cast<int>(iters) >= o.max_iterations) {
+    throw InputError(InputLocation{.field = "--input"},
+                     "flange contact at " + std::to_string(f) + " Hz: the describing-function solve did not converge in " +
+                         std::to_string(o.max_iterations) + " iterations");
   }
+  pt.iterations = static_cast<int>(iters) + grow;
   pt.amplitude_m = b;
   pt.residual_m = std::abs(residual(b));
   return dn_of(b);
@@ -418,14 +448,10 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const FlangeFactors& fa
   const FlangeContact& fc = TheFlange(s);
   const std::vector<double>& freqs = fa.freq_hz;
   const double v = fa.speed_mps;
-  Eigen::MatrixXd g, gu;
-  OutputMatrices(s, g, gu);
   FlangeResponse r;
   r.dofs.resize(s.n(), static_cast<long>(freqs.size()));
   r.outputs.resize(static_cast<long>(s.outputs.size()), static_cast<long>(freqs.size()));
   r.points.reserve(freqs.size());
-  const Eigen::MatrixXcd gq = g.cast<Complex>(), gt = gu.cast<Complex>();
-  Eigen::VectorXcd hq(s.n());
   for (std::size_t k = 0; k < freqs.size(); ++k) {
     const double f = freqs[k];
     const long col = static_cast<long>(k);
@@ -434,7 +460,7 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const FlangeFactors& fa
     pt.input_amplitude_m = std::sqrt(2 * alignment.TailVariance(f / v));  // eq 5.22-5.24
     if (fa.singular[k]) Singular(s, f);
     const double dn = SolveFlangeNode(s, fc, o, f, fa.gy[k], fa.rel0_abs[k], pt);
-    hq = fa.x0.col(col) + (dn * fa.rel0[k] / (1.0 + dn * fa.gy[k])) * fa.y.col(col);
+    const Complex c = dn * fa.rel0[k] / (1.0 + dn * fa.gy[k]);  // q(dn) = x0 + c y (Sherman-Morrison)
     pt.stiffness_n_per_m = DescribingFunction(pt.amplitude_m, fc.kg_tread, fc.kg_flange, fc.clearance_m);
     pt.contact = pt.amplitude_m > fc.clearance_m;
     if (!(pt.residual_m <= 1e-6 * std::max(pt.input_amplitude_m, 1e-12))) {
@@ -442,9 +468,8 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const FlangeFactors& fa
                        "flange contact at " + std::to_string(f) + " Hz: residual " + std::to_string(pt.residual_m) +
                            " m is above the tolerance");
     }
-    r.dofs.col(col) = hq;
-    r.outputs.col(col).noalias() = gq * hq;
-    r.outputs.col(col).noalias() += gt * fa.t.col(col);
+    r.dofs.col(col) = fa.x0.col(col) + c * fa.y.col(col);
+    r.outputs.col(col) = fa.out0.col(col) + c * fa.out_y.col(col);
     r.max_residual_m = std::max(r.max_residual_m, pt.residual_m);
     r.max_iterations = std::max(r.max_iterations, pt.iterations);
     r.points.push_back(pt);

@@ -146,6 +146,9 @@ struct FlangeFactors {
   Eigen::MatrixXcd t;   // p x nodes: T_i = exp(-j omega l_i / V)
   Eigen::MatrixXcd x0;  // n x nodes
   Eigen::MatrixXcd y;   // n x nodes
+  // The outputs are linear in the DOFs: with q(dn) = x0 + c y, outputs = out0 + c out_y, where
+  // out0 = G x0 + G_u t and out_y = G y (m x nodes), so that an input costs m products a node.
+  Eigen::MatrixXcd out0, out_y;
   std::vector<Complex> rel0, gy;  // per node: t_in - g.x0 and g.y
   std::vector<double> rel0_abs;   // |rel0|
   // Per node: A0 singular to working precision there (its LU's rcond); the solve throws on
@@ -157,7 +160,9 @@ struct FlangeFactors {
 FlangeFactors FactorFlangeContact(const LinearSystem& s, const std::vector<double>& freq_hz, double speed_mps);
 
 // Solves the describing function together with the response at each frequency for a model
-// with exactly one flange-contact wheelset, bracketing the one root and refining it by TOMS 748.
+// with exactly one flange-contact wheelset: where the tread-only amplitude stays within the
+// clearance it is the root, exactly; otherwise the root above the clearance is bracketed and
+// refined by Newton's method inside the bracket.
 // Throws InputError (field "--input") if a root cannot be bracketed or met within tolerance.
 FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<double>& freq_hz,
                                   double speed_mps, const InputSpectrum& alignment,

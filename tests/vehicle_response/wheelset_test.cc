@@ -127,6 +127,44 @@ TEST(FlangeContact, SolvedAmplitudeSatisfiesEq527WithSmallResidual) {
   }
 }
 
+// Eq 5.27 checked from the solved DOFs, not from the solver's own residual: B = |T_i - g.q| B_a
+// at every node, from tread only to deep flange contact; a node without contact (B within the
+// clearance) is solved in closed form, with no iteration, and N(B) is the tread's stiffness there.
+TEST(FlangeContact, EveryNodeSatisfiesEq527FromItsDofsAndOnlyContactIterates) {
+  for (const char* name : {"pair_of_wheels", "wheelset", "two_axle_car_wheels"}) {
+    SCOPED_TRACE(name);
+    const LinearSystem s = Assemble(LoadVehicle(name));
+    const FlangeContact& fc = s.flanges.at(0);
+    std::vector<double> f;
+    for (double x = 0.8; x < 25; x *= 1.07) f.push_back(x);
+    int contact = 0, free = 0;
+    for (double mph : {2.0, 12.0, 33.0}) {
+      const FlangeFactors factors = FactorFlangeContact(s, f, MphToMps(mph));
+      for (double a : {1e-8, 2e-7, 5e-6, 1e-4}) {
+        SCOPED_TRACE(testing::Message() << mph << " mph, A = " << a);
+        const FlangeResponse r = SolveFlangeContact(s, factors, InputSpectrum::PowerLaw("lateral_alignment", a, 2));
+        for (std::size_t k = 0; k < f.size(); ++k) {
+          const auto col = static_cast<long>(k);
+          const FlangePoint& p = r.points[k];
+          const Complex rel = factors.t(fc.input, col) - fc.g.cast<Complex>().dot(r.dofs.col(col));
+          EXPECT_NEAR(p.amplitude_m, std::abs(rel) * p.input_amplitude_m, 1e-10 * p.input_amplitude_m) << f[k] << " Hz";
+          EXPECT_EQ(p.contact, p.amplitude_m > fc.clearance_m);
+          if (p.contact) {
+            ++contact;
+            EXPECT_GT(p.iterations, 0);
+          } else {
+            ++free;
+            EXPECT_EQ(p.iterations, 0);
+            EXPECT_EQ(p.stiffness_n_per_m, fc.kg_tread);
+          }
+        }
+      }
+    }
+    EXPECT_GT(contact, 0);
+    EXPECT_GT(free, 0);
+  }
+}
+
 TEST(FlangeContact, WheelRailForceIsSqrt2MassTimesRms) {
   const Vehicle v = LoadVehicle("pair_of_wheels");
   RespondOptions o;
