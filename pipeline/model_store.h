@@ -21,8 +21,10 @@ class ModelStore {
   // its factorisations (a few MB: a single run with no memos peaks at 22 MB) and memos of at most
   // memo_budget_bytes. Measured over 40 synthetic survey runs (bench/nightly, --jobs 1), the 8
   // models of the manriding classes held 95 MB of memos and the process peaked at 125 MB (26 MB
-  // without the store). The gondola car's grid speeds alone need 23 MB, hence the default:
-  // 16 MiB cost 15 % more CPU (108 MB peak), 8 MiB 30 % (84 MB); 32 MiB was no faster.
+  // without the store). The gondola car's grid speeds alone need 23 MB: at 24 MiB for all memos,
+  // 16 MiB cost 15 % more CPU (108 MB peak), 8 MiB 30 % (84 MB). The default, 32 MiB, gives the
+  // matrices those 24 MiB and the band rms per shape the other 8 (vehicle_model.h): 0.82 of the
+  // CPU of 24 MiB shared, at the same peak.
   explicit ModelStore(std::size_t max_models = 16,
                       std::size_t memo_budget_bytes = VehicleResponseModel::kDefaultMemoBudgetBytes)
       : max_models_(max_models), memo_budget_bytes_(memo_budget_bytes) {}
