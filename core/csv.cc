@@ -417,7 +417,8 @@ CsvColumns ReadCsvColumns(const std::filesystem::path& path, const std::string& 
 
   // No bigger than the file needs (plus the byte that shows the end): a small file's read
   // should not zero a whole chunk. A file that grows meanwhile doubles the buffer as a long line does.
-  std::size_t size = std::max<std::size_t>(std::min<std::uint64_t>(options.chunk_bytes, ec ? options.chunk_bytes : out.bytes + 1), 4096);
+  const std::uint64_t needed = ec ? options.chunk_bytes : out.bytes + 1;
+  std::size_t size = std::max<std::size_t>(std::min<std::uint64_t>(options.chunk_bytes, needed), 4096);
   std::vector<char> buf(size);
   std::unique_ptr<BackgroundHash> hash;  // after buf: destroyed (and waited for) first
   if (options.hash) hash = std::make_unique<BackgroundHash>();

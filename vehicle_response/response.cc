@@ -427,8 +427,14 @@ double SolveFlangeNode(const LinearSystem& s, const FlangeContact& fc, const Fla
   const double from = std::max(lo, fc.clearance_m);
   const int digits = static_cast<int>(std::ceil(-std::log2(o.tolerance))) + 1;
   boost::uintmax_t iters = static_cast<boost::uintmax_t>(o.max_iterations);
-  const double b = boost::math::tools::newton_raphson_iterate(residual_and_slope, std::clamp(ba * rel0_abs, from, hi),
-                                                              from, hi, digits, iters);
+  double b = 0;
+  try {
+    b = boost::math::tools::newton_raphson_iterate(residual_and_slope, std::clamp(ba * rel0_abs, from, hi), from, hi,
+                                                   digits, iters);
+  } catch (const boost::math::evaluation_error& e) {  // the bracket lost its change of sign
+    throw InputError(InputLocation{.field = "--input"},
+                     "flange contact at " + std::to_string(f) + " Hz: the describing-function solve failed (" + e.what() + ")");
+  }
   if (static_cast<int>(iters) >= o.max_iterations) {
     throw InputError(InputLocation{.field = "--input"},
                      "flange contact at " + std::to_string(f) + " Hz: the describing-function solve did not converge in " +
