@@ -407,15 +407,19 @@ TEST_F(RunArchive, KilledAtSeededMomentsLeavesThePreviousOrTheNewStateAndTheReru
   const std::map<std::string, std::string> reference_b = Tables(out);
   ASSERT_NE(reference_b, reference_a);
   std::mt19937_64 rng(20261218);
-  std::uniform_int_distribution<long> delay_ms(0, took.count() * 3 / 2);  // over the whole run and past it
-  int old_at_kill = 0, new_at_kill = 0;
-  const int kills = 20;
-  for (int k = 0; k < kills; ++k) {
+  std::uniform_real_distribution<double> moment(0, 1.5);  // of `took`: over the whole run and past it
+  int old_at_kill = 0, new_at_kill = 0, kills = 0;
+  // 20 seeded kills; then, only while every kill so far fell on one side of the commit (the
+  // machine slower or faster than when `took` was timed), more, over a range that widens, until
+  // both sides are seen.
+  for (; kills < 20 || ((old_at_kill == 0 || new_at_kill == 0) && kills < 60); ++kills) {
+    const int k = kills;
+    const double stretch = k < 20 ? 1 : 1 + 0.25 * (k - 19);
     const auto before = Tables(out);
     const bool to_b = before == reference_a;
     trackride::folders::WriteText(csv, to_b ? changed : original);
     const pid_t pid = Spawn(slowed);
-    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
+    std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<long>(moment(rng) * stretch * took.count())));
     ::kill(pid, SIGKILL);
     Wait(pid);
     // At any moment the tables are whole: those before this run, or those after it.
