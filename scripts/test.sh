@@ -30,8 +30,15 @@ CC=clang CXX=clang++ BUILD_DIR=$san "$top/scripts/build.sh" -DTRACKRIDE_BUILD_TE
   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-# Excluded under the sanitizers, by label:
-#   none at present.
-ctest --test-dir "$san" --output-on-failure -j"$(nproc)" --timeout 900
+# Not run again under the sanitizers (the ordinary half runs them): tests whose time goes to
+# repeating code paths that other tests already take under the sanitizers, or to programs that
+# are not ours.
+#   ChartNoise, ChartResampling   30 seeded survey runs each, through the same commands
+#   RunArchive.Killed, KilledWrite   kill -9 at 20 or more moments of runs the other run,
+#                                 process and folder tests make whole
+#   Install                       cmake --install and a .deb, then the same commands again
+#   ReportInBrowser               Chromium, on a report the report tests write and check
+not_again='^(ChartNoise|ChartResampling|KilledWrite|Install|ReportInBrowser)\.|^RunArchive\.Killed'
+ctest --test-dir "$san" --output-on-failure -j"$(nproc)" --timeout 900 -E "$not_again"
 FUZZ_BUILD_DIR=$san "$top/scripts/fuzz.sh" "${TRACKRIDE_FUZZ_SECONDS:-5}"
 echo "test: the sanitizer build, its suite and the fuzzers took $(( $(date +%s) - start )) s"

@@ -9,12 +9,11 @@ function(trackride_add_test_binary name)
     TRACKRIDE_BINARY="$<TARGET_FILE:trackride>")
   add_dependencies(${name} trackride)  # tests run the command line too
   trackride_target_defaults(${name})
-  # The tests' own code (fixtures, expectations, file handling) is compiled at -O1, which
-  # builds about a quarter faster than -O2; the code under test keeps the build's flags, and
-  # on x86-64 (SSE2, no contraction) -O1 and -O2 give the same floating-point results.
-  if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
-    target_compile_options(${name} PRIVATE -O1)
-  endif()
+  # The tests' own code (fixtures, expectations, file handling) is compiled at -O0: it builds
+  # fastest (clang's -O1 with the sanitizers takes twice as long), and a test's time goes to the
+  # code under test, which keeps the build's flags. On x86-64 (SSE2, no contraction) the
+  # floating-point results are the same at every level.
+  target_compile_options(${name} PRIVATE -O0)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 
