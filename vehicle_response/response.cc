@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -70,6 +71,46 @@ std::vector<double> FrequencyGridOptions::Frequencies() const {
   return f;
 }
 
+double RcondEstimate::operator()(const Eigen::MatrixXcd& a, const Eigen::PartialPivLU<Eigen::MatrixXcd>& lu) {
+  const long n = a.rows();
+  if (n == 0) return std::numeric_limits<double>::infinity();
+  const double a_norm = a.cwiseAbs().colwise().sum().maxCoeff();  // ||A||_1
+  if (a_norm == 0) return 0;
+  if (n == 1) return 1;
+  // Algorithm 4.1: from x = (1/n, ..., 1/n), ascend ||A^-1 x||_1 over the unit vectors, along
+  // the sign of A^-1 x mapped back by A^-H, for at most 4 steps while the bound grows.
+  w_ = Eigen::VectorXcd::Ones(n) / Complex(static_cast<double>(n));
+  v_ = lu.solve(w_);
+  double bound = v_.lpNorm<1>(), last_bound = bound;
+  Eigen::Index j = -1, last_j = -1;
+  for (int step = 0; step < 4; ++step) {
+    for (long i = 0; i < n; ++i) {
+      const double m = std::abs(v_(i));
+      sign_(i) = m == 0 ? Complex(1) : v_(i) / m;
+    }
+    w_ = lu.adjoint().solve(sign_);
+    w_.real().cwiseAbs().maxCoeff(&j);
+    if (j == last_j) break;
+    w_.setZero();
+    w_(j) = 1;
+    v_ = lu.solve(w_);
+    bound = v_.lpNorm<1>();
+    if (bound <= last_bound) break;
+    last_j = j;
+    last_bound = bound;
+  }
+  // Algorithm 5.1: a second bound from x_i = (-1)^i (1 + i / (n - 1)), which large entries
+  // cannot escape by cancellation along the path above.
+  Complex sign(1);
+  for (long i = 0; i < n; ++i) {
+    w_(i) = sign * (1.0 + static_cast<double>(i) / static_cast<double>(n - 1));
+    sign = -sign;
+  }
+  v_ = lu.solve(w_);
+  const double inverse_norm = std::max(bound, 2 * v_.lpNorm<1>() / (3 * static_cast<double>(n)));
+  return inverse_norm == 0 ? 0 : 1 / inverse_norm / a_norm;
+}
+
 ResponseCache::ResponseCache(const LinearSystem& s, std::vector<double> freq_hz,
                              std::optional<double> creep_speed, const Eigen::MatrixXd* extra_k,
                              const Eigen::MatrixXd* extra_d)
@@ -83,6 +124,8 @@ ResponseCache::ResponseCache(const LinearSystem& s, std::vector<double> freq_hz,
   x_.resize(s.n(), p * static_cast<long>(freq_hz_.size()));
   out_x_.resize(static_cast<long>(s.outputs.size()), p * static_cast<long>(freq_hz_.size()));
   Eigen::MatrixXcd a(s.n(), s.n()), b(s.n(), s.p());
+  Eigen::PartialPivLU<Eigen::MatrixXcd> lu(s.n());
+  RcondEstimate rcond(s.n());
   long col = 0;
   for (double f : freq_hz_) {
     const double w = kTwoPi * f;
@@ -90,8 +133,8 @@ ResponseCache::ResponseCache(const LinearSystem& s, std::vector<double> freq_hz,
     a.imag() = l * w;
     b.real() = d - s.E * (w * w);  // (E s^2 + C s + D) at s = j omega
     b.imag() = s.C * w;
-    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(a);
-    const double rc = lu.rcond();
+    lu.compute(a);
+    const double rc = rcond(a, lu);
     if (!(rc > kSingularRcond)) Singular(s, f);
     min_rcond_ = std::min(min_rcond_, rc);
     x_.middleCols(col, p) = lu.solve(b);
@@ -328,6 +371,7 @@ FlangeFactors FactorFlangeContact(const LinearSystem& s, const std::vector<doubl
   const Eigen::VectorXcd gc = fc.g.cast<Complex>();
   Eigen::MatrixXcd a0(s.n(), s.n()), b0(s.n(), s.p());
   Eigen::PartialPivLU<Eigen::MatrixXcd> lu(s.n());
+  RcondEstimate rcond(s.n());
   Eigen::VectorXcd t(s.p()), bt(s.n()), x0(s.n()), y(s.n());
   for (std::size_t k = 0; k < freqs.size(); ++k) {
     const double f = freqs[k], w = kTwoPi * f;
@@ -345,7 +389,7 @@ FlangeFactors FactorFlangeContact(const LinearSystem& s, const std::vector<doubl
     b0.real() = s.D - s.E * (w * w);
     b0.imag() = s.C * w;
     lu.compute(a0);
-    if (!(lu.rcond() > kSingularRcond)) {
+    if (!(rcond(a0, lu) > kSingularRcond)) {
       r.singular[k] = 1;
       continue;
     }
@@ -373,14 +417,18 @@ namespace {
 double SolveFlangeNode(const LinearSystem& s, const FlangeContact& fc, const FlangeSolveOptions& o, double f,
                        Complex gy, double rel0_abs, FlangePoint& pt) {
   auto dn_of = [&](double b) { return DescribingFunction(b, fc.kg_tread, fc.kg_flange, fc.clearance_m) - fc.kg_tread; };
-  auto solve = [&](double b) {
-    // |1 + dn g.y| in real arithmetic: this runs at every trial B.
-    const double dn = dn_of(b), re = 1 + dn * gy.real(), im = dn * gy.imag();
-    const double denom = std::sqrt(re * re + im * im);
-    // A(B) singular where 1 + dn g.y vanishes: the response is unbounded there.
-    if (!(denom > 1e-12)) Singular(s, f);
-    return rel0_abs / denom;  // eq 5.27: |T_i - g.H|
+  // 1 + dn g.y, whose modulus divides |T_i - g.x0| (Sherman-Morrison), in real arithmetic: this
+  // runs at every trial B. A(B) is singular where it vanishes: the response is unbounded there.
+  struct Denominator {
+    double re, im, abs;
   };
+  auto denominator = [&](double dn) {
+    const double re = 1 + dn * gy.real(), im = dn * gy.imag();
+    const Denominator d{re, im, std::sqrt(re * re + im * im)};
+    if (!(d.abs > 1e-12)) Singular(s, f);
+    return d;
+  };
+  auto solve = [&](double b) { return rel0_abs / denominator(dn_of(b)).abs; };  // eq 5.27: |T_i - g.H|
   const double ba = pt.input_amplitude_m;
   auto residual = [&](double b) { return b - ba * solve(b); };
   // Up to the clearance N(B) is the tread's stiffness (eq 5.13): dn = 0 and eq 5.27 is linear,
@@ -413,16 +461,14 @@ double SolveFlangeNode(const LinearSystem& s, const FlangeContact& fc, const Fla
   //   d residual / dB = 1 + B_a |rel0| (re g.y_re + im g.y_im) dn'(B) / |1 + dn g.y|^3.
   const double kgd = fc.kg_flange - fc.kg_tread;
   auto residual_and_slope = [&](double x) {
-    const double dn = dn_of(x), re = 1 + dn * gy.real(), im = dn * gy.imag();
-    const double denom = std::sqrt(re * re + im * im);
-    if (!(denom > 1e-12)) Singular(s, f);
+    const Denominator d = denominator(dn_of(x));
     double slope = 1;
     if (x > fc.clearance_m) {
       const double g = fc.clearance_m / x;
       const double dn_db = kgd * (4 / kPi) * g * std::sqrt(1 - g * g) / x;
-      slope += ba * rel0_abs * (re * gy.real() + im * gy.imag()) * dn_db / (denom * denom * denom);
+      slope += ba * rel0_abs * (d.re * gy.real() + d.im * gy.imag()) * dn_db / (d.abs * d.abs * d.abs);
     }
-    return std::make_pair(x - ba * rel0_abs / denom, slope);
+    return std::make_pair(x - ba * rel0_abs / d.abs, slope);
   };
   const double from = std::max(lo, fc.clearance_m);
   const int digits = static_cast<int>(std::ceil(-std::log2(o.tolerance))) + 1;

@@ -25,6 +25,22 @@ struct FrequencyGridOptions {
   std::vector<double> Frequencies() const;
 };
 
+// The reciprocal condition number in the 1-norm, 1 / (||A||_1 ||A^-1||_1), of a matrix A from
+// its LU factors, with ||A^-1||_1 estimated by Hager's method as refined by Higham (N. J. Higham,
+// "FORTRAN codes for estimating the one-norm of a real or complex matrix", ACM TOMS 14, 1988,
+// algorithms 4.1 and 5.1). It takes the steps of Eigen's PartialPivLU::rcond(), so it gives
+// the same numbers, but keeps its vectors between calls: the sweeps estimate it for a matrix
+// per frequency and speed, and the temporaries of rcond() cost about as much as its solves.
+class RcondEstimate {
+ public:
+  explicit RcondEstimate(long n) : v_(n), w_(n), sign_(n) {}
+  // `lu` holds the factors of `a` (n x n).
+  double operator()(const Eigen::MatrixXcd& a, const Eigen::PartialPivLU<Eigen::MatrixXcd>& lu);
+
+ private:
+  Eigen::VectorXcd v_, w_, sign_;
+};
+
 // A(omega) = K - M omega^2 + j omega L factored once per frequency (eq 2.36-2.38), kept as
 // X_D = A^-1 D and X_C = A^-1 C, so that for any speed V
 //   H(f, V) = (X_D + j omega X_C) T(f, V),  T_i = exp(-j omega l_i / V),
