@@ -35,6 +35,9 @@ std::map<std::string, std::string> Tables(const fs::path& dir) {
   return t;
 }
 
+// The failures `dir`/summary.json records, each with its run and error.
+Json Failures(const fs::path& dir) { return Json::parse(Slurp(dir / "summary.json"))["failures"]; }
+
 // Every file below `dir`, by relative path, with its bytes.
 std::map<std::string, std::string> Tree(const fs::path& dir) {
   std::map<std::string, std::string> t;
@@ -240,9 +243,9 @@ TEST_F(RunArchive, CorruptRunFailsAloneAndItsRoadKeepsItsResultFlaggedStale) {
   const CommandRun r = Run();
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_EQ(Counts(r.out), (std::array<int, 3>{0, 3, 1})) << r.out;
-  const Json summary = Json::parse(Slurp(dir_ / "out" / "summary.json"));
-  ASSERT_EQ(summary["failures"].size(), 1u);
-  const Json& e = summary["failures"][0]["error"];
+  const Json failures = Failures(dir_ / "out");
+  ASSERT_EQ(failures.size(), 1u);
+  const Json& e = failures[0]["error"];
   EXPECT_EQ(e["file"], "south/1983/blidworth-abdy-seam/cross-level.csv");
   EXPECT_EQ(e["line"], 10);
   EXPECT_EQ(e["field"], "column \"roll\"");
@@ -281,8 +284,7 @@ TEST_F(RunArchive, NothingReadableIsExitTwo) {
   trackride::folders::WriteText(dir_ / "archive" / "bad" / "survey.toml", "[survey]\ncolliery = 3\n");
   r = Run();
   EXPECT_EQ(r.code, 2) << r.out;
-  const Json summary = Json::parse(Slurp(dir_ / "out" / "summary.json"));
-  EXPECT_EQ(summary["failures"][0]["error"]["file"], "bad/survey.toml");
+  EXPECT_EQ(Failures(dir_ / "out").at(0)["error"]["file"], "bad/survey.toml");
 }
 
 TEST_F(RunArchive, AnErrorThatNamesNoFileFailsTheRunItsSummarySaysWhy) {
@@ -296,9 +298,9 @@ TEST_F(RunArchive, AnErrorThatNamesNoFileFailsTheRunItsSummarySaysWhy) {
   const CommandRun r = Run("--data-dir " + Quote(data));
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_EQ(Counts(r.out), (std::array<int, 3>{0, 0, 1})) << r.out;
-  const Json summary = Json::parse(Slurp(dir_ / "out" / "summary.json"));
-  ASSERT_EQ(summary["failures"].size(), 1u);
-  const Json& e = summary["failures"][0]["error"];
+  const Json failures = Failures(dir_ / "out");
+  ASSERT_EQ(failures.size(), 1u);
+  const Json& e = failures[0]["error"];
   EXPECT_EQ(e["file"], "");
   EXPECT_EQ(e["field"], "--data-dir");
   EXPECT_THAT(e["message"].get<std::string>(), HasSubstr("no vehicles/ folder"));
@@ -413,8 +415,7 @@ TEST_F(RunArchive, KilledAtSeededMomentsLeavesThePreviousOrTheNewStateAndTheReru
   // machine slower or faster than when `took` was timed), more, over a range that widens, until
   // both sides are seen.
   for (; kills < 20 || ((old_at_kill == 0 || new_at_kill == 0) && kills < 60); ++kills) {
-    const int k = kills;
-    const double stretch = k < 20 ? 1 : 1 + 0.25 * (k - 19);
+    const double stretch = kills < 20 ? 1 : 1 + 0.25 * (kills - 19);
     const auto before = Tables(out);
     const bool to_b = before == reference_a;
     trackride::folders::WriteText(csv, to_b ? changed : original);
@@ -425,7 +426,7 @@ TEST_F(RunArchive, KilledAtSeededMomentsLeavesThePreviousOrTheNewStateAndTheReru
     // At any moment the tables are whole: those before this run, or those after it.
     const auto now = Tables(out);
     EXPECT_TRUE(now == before || now == (to_b ? reference_b : reference_a))
-        << "kill " << k << ": the tables are neither the previous nor the new ones";
+        << "kill " << kills << ": the tables are neither the previous nor the new ones";
     (now == before ? old_at_kill : new_at_kill)++;
   }
   trackride::folders::WriteText(csv, original);
