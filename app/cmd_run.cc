@@ -1,5 +1,4 @@
 // trackride run: the nightly reprocessing of a survey archive (pipeline/run.h, docs/nightly.md).
-#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <mutex>
@@ -39,11 +38,6 @@ int RunRun(const std::vector<std::string>& args) {
     const auto& v = cl.values;
     UseDataDirFrom(v);
     const pipeline::RunOptions o = RunOptionsFrom(v);
-
-    // The lock of DIR: at once (exit 2 naming the holder), or waiting with --wait.
-    if (std::getenv("TRACKRIDE_LOCK_WAIT_S") == nullptr || !v["wait"].as<bool>()) {
-      ::setenv("TRACKRIDE_LOCK_WAIT_S", v["wait"].as<bool>() ? "3600" : "0", 1);
-    }
 
     const bool quiet = v["quiet"].as<bool>();
     std::ofstream log_file;

@@ -1,7 +1,9 @@
 #include "app/stage_options.h"
 
 #include <charconv>
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 
 #include "core/data_dir.h"
 #include "core/spectrum_io.h"
@@ -405,6 +407,13 @@ pipeline::RunOptions RunOptionsFrom(const po::variables_map& v) {
   o.force = v["force"].as<bool>();
   if (v.count("shard")) std::tie(o.shard_index, o.shard_count) = ParseShard(v["shard"].as<std::string>());
   o.posted_limits_mph = ParseMphList(v["trend.limits-mph"].as<std::string>());
+  // DIR's lock: at once (exit 2 naming the holder), or with --wait up to TRACKRIDE_LOCK_WAIT_S
+  // if set, else an hour.
+  if (v["wait"].as<bool>()) {
+    o.lock_wait = std::getenv("TRACKRIDE_LOCK_WAIT_S") != nullptr ? LockWait::FromEnvironment()
+                                                                  : LockWait{std::chrono::hours(1), ""};
+    o.lock_wait.set_by = "--wait, TRACKRIDE_LOCK_WAIT_S, default 3600";
+  }
   o.Validate();
   return o;
 }

@@ -35,18 +35,6 @@ constexpr char kAlphanumeric[] = "0123456789abcdefghijklmnopqrstuvwxyzABCDEFGHIJ
 
 std::string Errno() { return std::strerror(errno); }
 
-// How long a second writer waits for the lock: TRACKRIDE_LOCK_WAIT_S seconds, default 10.
-std::chrono::milliseconds LockWait() {
-  const char* v = std::getenv("TRACKRIDE_LOCK_WAIT_S");
-  if (v == nullptr || *v == '\0') return std::chrono::seconds(10);
-  char* end = nullptr;
-  const double s = std::strtod(v, &end);
-  if (*end != '\0' || !(s >= 0 && s <= 3600)) {
-    throw OptionError("TRACKRIDE_LOCK_WAIT_S", "expected seconds from 0 to 3600, got \"" + std::string(v) + "\"");
-  }
-  return std::chrono::milliseconds(static_cast<long long>(s * 1000));
-}
-
 // Test hook: TRACKRIDE_TEST_SWAP=rename takes the two-rename swap of file systems without an
 // atomic exchange, so that its recovery is tested where the exchange exists.
 bool ExchangeAllowed() {
@@ -243,14 +231,26 @@ const std::string& SubFolder::write_id() const {
 
 void SubFolder::Finish() { WriteFolderMarker(dir_, write_id()); }
 
+LockWait LockWait::FromEnvironment() {
+  const LockWait fallback{std::chrono::seconds(10), "TRACKRIDE_LOCK_WAIT_S, default 10"};
+  const char* v = std::getenv("TRACKRIDE_LOCK_WAIT_S");
+  if (v == nullptr || *v == '\0') return fallback;
+  char* end = nullptr;
+  const double s = std::strtod(v, &end);
+  if (*end != '\0' || !(s >= 0 && s <= 3600)) {
+    throw OptionError("TRACKRIDE_LOCK_WAIT_S", "expected seconds from 0 to 3600, got \"" + std::string(v) + "\"");
+  }
+  return {std::chrono::milliseconds(static_cast<long long>(s * 1000)), fallback.set_by};
+}
+
 // The advisory lock: flock on "<parent>/.<name>.trackride-lock", which holds the holder's pid.
 // The holder removes the file before it lets go; a waiter that then gets the lock on the
 // removed file sees it is no longer the file at that name and locks again.
 class OutputFolder::Lock {
  public:
-  Lock(fs::path path, const std::string& display, const std::string& option) : path_(std::move(path)) {
-    const std::chrono::milliseconds wait = LockWait();
-    const auto deadline = std::chrono::steady_clock::now() + wait;
+  Lock(fs::path path, const std::string& display, const std::string& option, const LockWait& wait)
+      : path_(std::move(path)) {
+    const auto deadline = std::chrono::steady_clock::now() + wait.time;
     for (;;) {
       fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
       if (fd_ < 0) {
@@ -275,8 +275,8 @@ class OutputFolder::Lock {
       if (std::chrono::steady_clock::now() >= deadline) {
         throw InputError({.file = display, .field = option},
                          "is being written by another trackride process (pid " + holder + "); waited " +
-                             FormatDouble(static_cast<double>(wait.count()) / 1000) +
-                             " s for it (TRACKRIDE_LOCK_WAIT_S, default 10)");
+                             FormatDouble(static_cast<double>(wait.time.count()) / 1000) + " s for it (" +
+                             wait.set_by + ")");
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
@@ -312,7 +312,8 @@ class OutputFolder::Lock {
   int fd_ = -1;
 };
 
-OutputFolder::OutputFolder(const fs::path& target, const std::vector<fs::path>& inputs, const std::string& option)
+OutputFolder::OutputFolder(const fs::path& target, const std::vector<fs::path>& inputs, const std::string& option,
+                           const std::optional<LockWait>& lock_wait)
     : display_(target.string()), option_(option) {
   if (target.empty()) throw OptionError(option, "expected a folder name");
   target_ = Resolve(target);
@@ -329,7 +330,8 @@ OutputFolder::OutputFolder(const fs::path& target, const std::vector<fs::path>& 
     throw InputError({.file = display_, .field = option},
                      "expected a folder that can be created (" + parent_.string() + ": " + ec.message() + ")");
   }
-  lock_ = std::make_unique<Lock>(parent_ / ("." + name + kLockSuffix), display_, option_);
+  lock_ = std::make_unique<Lock>(parent_ / ("." + name + kLockSuffix), display_, option_,
+                                 lock_wait ? *lock_wait : LockWait::FromEnvironment());
 
   // Under the lock, whatever else carries our names beside the target is a killed writer's.
   if (fs::exists(fs::symlink_status(backup_, ec))) {

@@ -3,8 +3,10 @@
 // Behaviour for users, and what a kill, a full disk or a second writer leaves: docs/output-folders.md.
 #pragma once
 
+#include <chrono>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +54,15 @@ class SubFolder : public FolderWriter {
   std::string write_id_;
 };
 
+// How long a second writer waits for a folder's lock before it gives up (exit 2), and what
+// the message says sets it.
+struct LockWait {
+  std::chrono::milliseconds time;
+  std::string set_by;  // "TRACKRIDE_LOCK_WAIT_S, default 10", "--wait"
+  // TRACKRIDE_LOCK_WAIT_S seconds (0 to 3600; OptionError naming it otherwise), else 10 s.
+  static LockWait FromEnvironment();
+};
+
 // An output folder written whole or not at all.
 //
 //   OutputFolder out(out_dir, {input_dir});   // lock, refuse an overlap, staging folder
@@ -60,9 +71,9 @@ class SubFolder : public FolderWriter {
 //   out.Commit();                             // flush, swap in; without it the target is untouched
 class OutputFolder : public FolderWriter {
  public:
-  // Takes an advisory lock (flock) for `target` (a second writer waits up to
-  // TRACKRIDE_LOCK_WAIT_S seconds, default 10, then throws InputError naming the holder's pid,
-  // exit 2); removes stale temporaries beside `target` left by killed writers (and puts back a
+  // Takes an advisory lock (flock) for `target` (a second writer waits `lock_wait`, by default
+  // LockWait::FromEnvironment(), then throws InputError naming the holder's pid, exit 2);
+  // removes stale temporaries beside `target` left by killed writers (and puts back a
   // previous folder a killed two-rename swap had moved aside); refuses (InputError, field
   // `option`) a target that is, contains or lies inside any of `inputs` (survey folder, data
   // files, previous artefact folders; compared as canonical paths and as files, symlinks
@@ -71,7 +82,7 @@ class OutputFolder : public FolderWriter {
   // A target that is a symbolic link to a folder: the folder it leads to is replaced, the
   // link kept.
   OutputFolder(const std::filesystem::path& target, const std::vector<std::filesystem::path>& inputs,
-               const std::string& option = "--out");
+               const std::string& option = "--out", const std::optional<LockWait>& lock_wait = std::nullopt);
   ~OutputFolder();  // not committed: removes the staging folder, releases the lock
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;

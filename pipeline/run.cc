@@ -308,7 +308,7 @@ Done ProcessRun(const FoundRun& run, const Json& previous, Context& c) {
     }
     std::vector<fs::path> inputs_dirs{run.dir};
     inputs_dirs.insert(inputs_dirs.end(), c.data_inputs.begin(), c.data_inputs.end());
-    OutputFolder folder(c.runs_dir / run.id, inputs_dirs);
+    OutputFolder folder(c.runs_dir / run.id, inputs_dirs, "--out", c.o->lock_wait);
     std::vector<InputError> others;
     ProcessSurvey(run.dir, c.o->process, folder, nullptr, &others);
     Json result = RunResultOf(folder.staging());
@@ -384,7 +384,7 @@ void LinkTables(const fs::path& out) {
 // Leftovers of a killed writer in DIR/runs/ (".<id>.trackride-new-...", "-old", "-lock") are
 // cleared by the folder's own writer, which takes its lock; a run that is not written again
 // gets one that writes nothing.
-void ClearRunLeftovers(const fs::path& runs_dir, const std::vector<fs::path>& inputs) {
+void ClearRunLeftovers(const fs::path& runs_dir, const std::vector<fs::path>& inputs, const LockWait& wait) {
   std::set<std::string> owners;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(runs_dir, ec)) {
@@ -394,7 +394,7 @@ void ClearRunLeftovers(const fs::path& runs_dir, const std::vector<fs::path>& in
   }
   for (const std::string& id : owners) {
     try {
-      OutputFolder clear(runs_dir / id, inputs);
+      OutputFolder clear(runs_dir / id, inputs, "--out", wait);
     } catch (const InputError&) {
       // a folder holding a user's file, or another writer: left alone
     }
@@ -568,7 +568,7 @@ RunOutcome RunArchive(const fs::path& archive, const fs::path& out, const RunOpt
     }
   }
   // The lock of DIR for the whole run: the writer of DIR/current, committed last.
-  OutputFolder current(out / kRunCurrentFolder, data_inputs);
+  OutputFolder current(out / kRunCurrentFolder, data_inputs, "--out", o.lock_wait);
   log("holding " + out.string() + " (pid " + std::to_string(::getpid()) + ")");
   LinkTables(out);
   const fs::path runs_dir = out / kRunRunsFolder;
@@ -646,7 +646,7 @@ RunOutcome RunArchive(const fs::path& archive, const fs::path& out, const RunOpt
 
   // After the commit: folders of runs no longer in the archive (or in this shard) go, and what
   // killed writers left in DIR/runs/.
-  ClearRunLeftovers(runs_dir, {archive});
+  ClearRunLeftovers(runs_dir, {archive}, o.lock_wait);
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(runs_dir, ec)) {
     const std::string name = e.path().filename().string();
@@ -689,7 +689,7 @@ RunOutcome MergeShards(const std::vector<fs::path>& shards, const fs::path& out,
   }
   CheckRunFolder(out);
   std::vector<fs::path> inputs(shards.begin(), shards.end());
-  OutputFolder current(out / kRunCurrentFolder, inputs);
+  OutputFolder current(out / kRunCurrentFolder, inputs, "--out", o.lock_wait);
   LinkTables(out);
   Json entries = Json::array();
   RunOutcome r;

@@ -4,6 +4,7 @@
 // whole or not at all (core/output_folder.h), the tables and the state committed last.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "core/artefact.h"
+#include "core/output_folder.h"
 #include "pipeline/process.h"
 
 namespace trackride::pipeline {
@@ -50,6 +52,8 @@ struct RunOptions {
   unsigned jobs = 0;  // survey runs processed at once; 0: the machine's cores
   bool force = false;  // process every run, whatever the state says
   int shard_index = 1, shard_count = 1;
+  // How long to wait for DIR's lock if another run holds it (0: exit 2 at once, naming it).
+  LockWait lock_wait{std::chrono::milliseconds(0), "--wait waits for it"};
   // The posted speed limits [mph] a road's speed is signposted at: the trend's "next lower
   // limit" is the highest of these below the one the road holds now.
   std::vector<double> posted_limits_mph{5, 10, 15, 20, 25, 30, 35, 40};
@@ -66,9 +70,9 @@ struct RunOutcome {
 // One line per event (a run started, done, skipped, failed), for stderr or the log.
 using RunLog = std::function<void(const std::string& line)>;
 
-// Processes the archive into `out` (RunOptions: which runs, how many at once). The caller has
-// set the lock wait (TRACKRIDE_LOCK_WAIT_S): the lock is that of DIR/current's OutputFolder,
-// held from the start to the end. Throws InputError for a DIR that cannot be used.
+// Processes the archive into `out` (RunOptions: which runs, how many at once, how long to wait
+// for DIR's lock, which is that of DIR/current's OutputFolder, held from the start to the end).
+// Throws InputError for a DIR that cannot be used.
 RunOutcome RunArchive(const std::filesystem::path& archive, const std::filesystem::path& out, const RunOptions& o,
                       const RunLog& log);
 

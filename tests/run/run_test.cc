@@ -340,6 +340,12 @@ TEST_F(RunArchive, SecondRunOnTheSameFolderExitsNamingTheHolderOrWaits) {
   EXPECT_EQ(busy.code, 2) << busy.out;
   EXPECT_THAT(busy.out, HasSubstr("pid " + std::to_string(::getpid())));
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));  // at once, not after a wait
+  EXPECT_THAT(busy.out, HasSubstr("waited 0 s for it (--wait waits for it)"));
+  // --wait with TRACKRIDE_LOCK_WAIT_S: it waits that long, then exits 2 saying what set the wait.
+  const pid_t bounded = Spawn(Launch{.args = {"run", (dir_ / "archive").string(), "--out", (dir_ / "out").string(), "--wait"},
+                                     .env = {"TRACKRIDE_LOCK_WAIT_S=0.5"}, .err = dir_ / "bounded.txt"});
+  EXPECT_EQ(Wait(bounded), 2);
+  EXPECT_THAT(Slurp(dir_ / "bounded.txt"), HasSubstr("waited 0.5 s for it (--wait, TRACKRIDE_LOCK_WAIT_S, default 3600)"));
   // --wait: it waits until the holder lets go.
   const pid_t waiter = Spawn(Launch{.args = {"run", (dir_ / "archive").string(), "--out", (dir_ / "out").string(), "--wait"},
                                     .err = dir_ / "waiter.txt"});
