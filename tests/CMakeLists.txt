@@ -14,13 +14,16 @@ function(trackride_add_test_binary name)
   # code under test, which keeps the build's flags. On x86-64 (SSE2, no contraction) the
   # floating-point results are the same at every level.
   target_compile_options(${name} PRIVATE -O0)
-  # The headers nearly every test includes, parsed once for all the test binaries (they share
-  # their compile options): at -O0 parsing them is about a third of a test file's build.
-  if(name STREQUAL core_tests)
-    target_precompile_headers(${name} PRIVATE <algorithm> <cmath> <filesystem> <fstream> <map> <optional>
-                              <sstream> <string> <vector> <nlohmann/json.hpp> <gtest/gtest.h> <gmock/gmock.h>)
-  else()
-    target_precompile_headers(${name} REUSE_FROM core_tests)
+  # With clang, the headers nearly every test includes are parsed once for all the test
+  # binaries (they share their compile options): at -O0 that takes the test files' build from
+  # 414 to 223 s. gcc gained nothing from it.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    if(name STREQUAL core_tests)
+      target_precompile_headers(${name} PRIVATE <algorithm> <cmath> <filesystem> <fstream> <map> <optional>
+                                <sstream> <string> <vector> <nlohmann/json.hpp> <gtest/gtest.h> <gmock/gmock.h>)
+    else()
+      target_precompile_headers(${name} REUSE_FROM core_tests)
+    endif()
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
