@@ -73,6 +73,11 @@ std::vector<double> FrequencyGridOptions::Frequencies() const {
 
 double RcondEstimate::operator()(const Eigen::MatrixXcd& a, const Eigen::PartialPivLU<Eigen::MatrixXcd>& lu) {
   const long n = a.rows();
+  if (v_.size() != n) {  // made for another size
+    v_.resize(n);
+    w_.resize(n);
+    sign_.resize(n);
+  }
   if (n == 0) return std::numeric_limits<double>::infinity();
   const double a_norm = a.cwiseAbs().colwise().sum().maxCoeff();  // ||A||_1
   if (a_norm == 0) return 0;

@@ -34,7 +34,7 @@ struct FrequencyGridOptions {
 class RcondEstimate {
  public:
   explicit RcondEstimate(long n) : v_(n), w_(n), sign_(n) {}
-  // `lu` holds the factors of `a` (n x n).
+  // `lu` holds the factors of `a` (square; of another size than n, the vectors are resized).
   double operator()(const Eigen::MatrixXcd& a, const Eigen::PartialPivLU<Eigen::MatrixXcd>& lu);
 
  private:

@@ -12,11 +12,12 @@ namespace {
 
 // The estimate kept between calls gives, bit for bit, what Eigen's rcond() gives, on matrices
 // of every kind the sweeps meet: well and badly conditioned, scaled, singular, zero, 1 x 1. One
-// estimator serves a whole sequence, as in a sweep.
+// estimator serves a whole sequence, as in a sweep, and one made for another size resizes.
 TEST(RcondEstimate, GivesWhatEigensRcondGivesOnEveryKindOfMatrix) {
   std::mt19937_64 rng(20261219);
   std::normal_distribution<double> normal;
   std::uniform_int_distribution<int> small(-1, 1);
+  RcondEstimate any_size(4);  // meets every size in turn
   for (long n : {1, 2, 3, 5, 8, 13}) {
     RcondEstimate rcond(n);
     Eigen::PartialPivLU<Eigen::MatrixXcd> lu(n);
@@ -39,7 +40,8 @@ TEST(RcondEstimate, GivesWhatEigensRcondGivesOnEveryKindOfMatrix) {
       }
       if (trial == 59) a.setZero();
       lu.compute(a);
-      const double eigen = lu.rcond(), ours = rcond(a, lu);
+      const double eigen = lu.rcond(), ours = rcond(a, lu), resized = any_size(a, lu);
+      EXPECT_TRUE(resized == ours || (std::isnan(resized) && std::isnan(ours))) << n << " x " << n << ", trial " << trial;
       if (std::isnan(eigen)) {  // exactly singular: the solves divide by a zero pivot
         EXPECT_TRUE(std::isnan(ours)) << n << " x " << n << ", trial " << trial;
       } else {
