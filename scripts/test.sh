@@ -34,8 +34,8 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # repeating code paths that other tests already take under the sanitizers, or to programs that
 # are not ours.
 #   ChartNoise, ChartResampling   30 seeded survey runs each, through the same commands
-#   RunArchive.Killed, KilledWrite   kill -9 at 20 or more moments of runs the other run,
-#                                 process and folder tests make whole
+#   RunArchive.Killed, KilledWrite   kill -9 at 20 or more moments of runs whose paths the
+#                                 run, process and folder tests take whole
 #   Install                       cmake --install and a .deb, then the same commands again
 #   ReportInBrowser               Chromium, on a report the report tests write and check
 not_again='^(ChartNoise|ChartResampling|KilledWrite|Install|ReportInBrowser)\.|^RunArchive\.Killed'

@@ -15,8 +15,8 @@ function(trackride_add_test_binary name)
   # floating-point results are the same at every level.
   target_compile_options(${name} PRIVATE -O0)
   # With clang, the headers nearly every test includes are parsed once for all the test
-  # binaries (they share their compile options): at -O0 that takes the test files' build from
-  # 414 to 223 s. gcc gained nothing from it.
+  # binaries (they share their compile options): at -O0 that takes about a third off the test
+  # files' build. gcc gained nothing from it.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     if(name STREQUAL core_tests)
       target_precompile_headers(${name} PRIVATE <algorithm> <cmath> <filesystem> <fstream> <map> <optional>
