@@ -423,7 +423,6 @@ void OutputFolder::Commit() {
   CheckReplaceable();  // a file put into the target while we wrote is not lost either
   Swap();
   committed_ = true;
-  lock_.reset();
 }
 
 void OutputFolder::Swap() {

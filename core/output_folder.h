@@ -83,7 +83,7 @@ class OutputFolder : public FolderWriter {
   // link kept.
   OutputFolder(const std::filesystem::path& target, const std::vector<std::filesystem::path>& inputs,
                const std::string& option = "--out", const std::optional<LockWait>& lock_wait = std::nullopt);
-  ~OutputFolder();  // not committed: removes the staging folder, releases the lock
+  ~OutputFolder();  // releases the lock; not committed: first removes the staging folder
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;
 
@@ -98,9 +98,10 @@ class OutputFolder : public FolderWriter {
   // `target` so that any kill leaves the old or the new folder: on Linux by exchanging the two
   // names in one renameat2(RENAME_EXCHANGE), elsewhere (or on a file system without it) by
   // old -> "<.name>.trackride-old", new -> target, the old one restored by the next writer if a
-  // kill fell between the two. Then removes the old folder and releases the lock. Throws
-  // InputError (target untouched) if a file cannot be flushed or the target has gained a file
-  // trackride did not write; std::logic_error if called twice or before SetWriteBasis.
+  // kill fell between the two. Then removes the old folder. Throws InputError (target
+  // untouched) if a file cannot be flushed or the target has gained a file trackride did not
+  // write; std::logic_error if called twice or before SetWriteBasis. The lock is kept until
+  // destruction, so that what a writer does after its commit (run's clean-up) is still its own.
   void Commit();
 
  private:
