@@ -23,9 +23,11 @@
 namespace trackride::pipeline {
 
 // The artefact `item` of the folder `dir` read with `index` (a JSON file) and the CSV it names
-// (its "csv" member), with their SHA-256, for provenance. Throws InputError for an unreadable
-// item; ForeignFileError for an item of another write than the index's, a CSV name leading out
-// of `dir`, or a CSV other than the one the JSON was written with (its "csv_sha256").
+// (its "csv" member), with their SHA-256, for provenance. The CSV is not read here: its hash is
+// the one the JSON states ("csv_sha256"), which every reader of the item checks against the
+// bytes it parses (ReadChannelItem, ReadSpectrumItem), so each file is read and hashed once.
+// Throws InputError for an unreadable item; ForeignFileError for an item of another write than
+// the index's or a CSV name leading out of `dir`.
 std::vector<InputFile> ArtefactFiles(const std::filesystem::path& dir, const StageIndex& index,
                                      const std::string& item);
 
