@@ -8,3 +8,4 @@ target_link_libraries(trackride PRIVATE trackride_core trackride_ingest trackrid
                                         trackride_reports
                                         Boost::program_options)
 trackride_target_defaults(trackride)
+trackride_sanitizer_o0(trackride)

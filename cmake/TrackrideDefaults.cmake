@@ -26,3 +26,19 @@ function(trackride_target_defaults target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
 endfunction()
+
+# trackride_sanitizer_o0(<target> [HOT <source>...]): in the sanitizer build, <target> is
+# compiled at -O0, except the HOT sources, which keep the build's level. That build is there
+# to find memory errors and undefined behaviour, which the sanitizers find at -O0 as well; for
+# code where little of the suite's time goes (files, messages, options, reports) clang's -O1
+# with the sanitizers takes twice as long to build as -O0 and gains the suite little. The HOT
+# sources are those whose loops a test's time goes to.
+function(trackride_sanitizer_o0 target)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "HOT")
+  if(TRACKRIDE_SANITIZE)
+    target_compile_options(${target} PRIVATE -O0)
+    if(arg_HOT)
+      set_source_files_properties(${arg_HOT} PROPERTIES COMPILE_OPTIONS -O1)
+    endif()
+  endif()
+endfunction()
