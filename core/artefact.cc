@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <stdexcept>
 #include <system_error>
 #include <thread>
 
@@ -166,6 +167,51 @@ void EnsureOutputDir(const std::filesystem::path& dir, const std::string& option
     throw InputError({.file = dir.string(), .field = option},
                      "expected a folder that can be created and written (" + ec.message() + ")");
   }
+}
+
+StreamedFile::StreamedFile(const std::filesystem::path& path) : path_(path) {
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd_ < 0) {
+    throw InputError({.file = path.string(), .field = "--out"},
+                     std::string("expected a writable output folder (cannot create the file: ") +
+                         std::strerror(errno) + ")");
+  }
+  text_.reserve(kBlockBytes + 4096);
+}
+
+StreamedFile::~StreamedFile() {
+  if (fd_ >= 0) {  // not finished: an error on the way, so no part of it stays
+    ::close(fd_);
+    ::unlink(path_.c_str());
+  }
+}
+
+void StreamedFile::WriteOut() {
+  hash_.Update(text_.data(), text_.size());
+  if (!WriteAll(fd_, text_)) {
+    const int error = errno;
+    ::close(fd_);
+    fd_ = -1;
+    ::unlink(path_.c_str());
+    throw InputError({.file = path_.string(), .field = "--out"},
+                     std::string("could not write the file completely: ") + std::strerror(error));
+  }
+  text_.clear();
+}
+
+std::string StreamedFile::Finish() {
+  if (fd_ < 0) throw std::logic_error("StreamedFile::Finish: called twice");
+  WriteOut();
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) {
+    const int error = errno;
+    ::unlink(path_.c_str());
+    throw InputError({.file = path_.string(), .field = "--out"},
+                     std::string("could not write the file completely: ") + std::strerror(error));
+  }
+  WriteDelayForTests();
+  return hash_.HexDigest();
 }
 
 void WriteFile(const std::filesystem::path& path, std::string_view contents) {

@@ -133,6 +133,39 @@ std::string Sha256File(const std::filesystem::path& path);
 // SHA-256 of `bytes`, as lower-case hex.
 std::string Sha256Hex(std::string_view bytes);
 
+// A new file written as it is made, for a file too large to build whole in memory (a channel's
+// CSV): Append() collects text and writes it out a block at a time, hashing it on the way.
+//   StreamedFile f(dir / "ch.csv");
+//   f.Append("a,b\n");  AppendDouble(f.text(), x);  f.WriteFullBlocks();
+//   const std::string sha256 = f.Finish();
+// Errors as WriteFile's (InputError, field "--out"); a file not finished is removed.
+class StreamedFile {
+ public:
+  explicit StreamedFile(const std::filesystem::path& path);
+  ~StreamedFile();
+  StreamedFile(const StreamedFile&) = delete;
+  StreamedFile& operator=(const StreamedFile&) = delete;
+
+  std::string& text() { return text_; }  // append here; call WriteFullBlocks() now and then
+  void Append(std::string_view s) {
+    text_ += s;
+    WriteFullBlocks();
+  }
+  void WriteFullBlocks() {
+    if (text_.size() >= kBlockBytes) WriteOut();
+  }
+  std::string Finish();  // writes the rest and closes; the SHA-256 (hex) of every byte written
+
+ private:
+  static constexpr std::size_t kBlockBytes = std::size_t{1} << 20;
+  void WriteOut();
+
+  std::filesystem::path path_;
+  int fd_ = -1;
+  std::string text_;
+  Sha256 hash_;
+};
+
 // The provenance block every artefact carries: what made it, from what, with which options.
 struct InputFile {
   std::string path;    // as recorded: relative to the survey folder or input folder

@@ -136,18 +136,18 @@ std::string WriteChannelArtefact(const std::filesystem::path& dir, const Channel
   const std::string stem = SafeFileStem(c.name);
   const std::string csv_name = stem + ".csv";
 
-  std::string csv;
-  csv.reserve(40 * c.total_samples() + 64);
-  csv += "distance_m," + c.value_column() + ",segment\n";
+  // Written as it is formatted: a record's text is several times its doubles.
+  StreamedFile csv(dir / csv_name);
+  csv.Append("distance_m," + c.value_column() + ",segment\n");
   Json segments = Json::array();
   for (std::size_t k = 0; k < c.segments.size(); ++k) {
     const Segment& s = c.segments[k];
     const std::string seg = "," + std::to_string(k) + "\n";
     for (std::size_t i = 0; i < s.values.size(); ++i) {
-      AppendDouble(csv, s.start_m + static_cast<double>(i) * c.spacing_m);
-      csv += ',';
-      AppendDouble(csv, s.values[i]);
-      csv += seg;
+      AppendDouble(csv.text(), s.start_m + static_cast<double>(i) * c.spacing_m);
+      csv.text() += ',';
+      AppendDouble(csv.text(), s.values[i]);
+      csv.Append(seg);
     }
     segments.push_back({{"index", k},
                         {"start_m", s.start_m},
@@ -173,19 +173,19 @@ std::string WriteChannelArtefact(const std::filesystem::path& dir, const Channel
   if (c.half_base_m) channel["half_base_m"] = *c.half_base_m;
   if (c.speed_mps) channel["speed_mps"] = *c.speed_mps;
   if (c.resampling) channel["resampling"] = ToJson(*c.resampling);
+  const std::string csv_sha256 = csv.Finish();
   Json j{{"artefact", kChannelArtefact},
          {"format_version", kChannelFormatVersion},
          {"write_id", a.write_id},
          {"survey", ToJson(a.survey)},
          {"channel", channel},
          {"csv", csv_name},
-         {"csv_sha256", Sha256Hex(csv)},
+         {"csv_sha256", csv_sha256},
          {"samples", c.total_samples()},
          {"segments", segments},
          {"gaps", gaps},
          {"report", a.report.is_null() ? Json::object() : a.report},
          {"provenance", a.provenance}};
-  WriteFile(dir / csv_name, csv);
   WriteFile(dir / (stem + ".json"), j.dump(2) + "\n");
   return stem;
 }
