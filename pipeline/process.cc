@@ -86,7 +86,7 @@ ProcessResult ProcessSurvey(const fs::path& survey, const ProcessOptions& o, Fol
     if (progress) progress("sections", -1);
     for (const std::string& w : section_warnings) r.warnings.push_back("sections: " + w);
     for (std::size_t i = 0; i < planned.size(); ++i) {
-      char num[16];
+      char num[24];  // room for any size_t, so that no compiler sees a truncation
       std::snprintf(num, sizeof num, "%02zu-", i + 1);
       const fs::path sdir = dir / kSectionsFolder / (num + SectionFolderName(planned[i].name));
       SectionFit f = FitSection(r.ingest, planned[i], o.ingest, o.psd, o.invert, o.fit, o.references, sdir);
