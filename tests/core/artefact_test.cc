@@ -62,6 +62,51 @@ TEST(WriteFileAtomically, RemovesTheTemporaryOfAKilledWriterOnly) {
   EXPECT_EQ(Slurp(dir / "a.txt"), "new");
 }
 
+TEST(StreamedFile, WritesEveryPieceInOrderAndHashesWhatItWrote) {
+  const fs::path dir = FreshDir("streamed");
+  // Pieces of every size from 1 byte to past a block (1 MiB), about 5 MiB in all.
+  std::string expected;
+  {
+    StreamedFile f(dir / "a.csv");
+    std::mt19937 rng(7);
+    for (int i = 0; i < 300; ++i) {
+      std::string piece(std::uniform_int_distribution<std::size_t>(1, 40000)(rng), 'a' + static_cast<char>(i % 26));
+      if (i == 150) piece.assign((std::size_t{1} << 20) + 3, 'z');
+      expected += piece;
+      if (i % 2 == 0) {
+        f.Append(piece);
+      } else {
+        f.text() += piece;
+        f.WriteFullBlocks();
+      }
+    }
+    AppendDouble(f.text(), 0.1);
+    expected += "0.1";
+    const std::string sha = f.Finish();
+    EXPECT_EQ(sha, Sha256Hex(expected));
+    EXPECT_THROW(f.Finish(), std::logic_error);
+  }
+  EXPECT_EQ(Slurp(dir / "a.csv"), expected);
+  EXPECT_EQ(Sha256File(dir / "a.csv"), Sha256Hex(expected));
+}
+
+TEST(StreamedFile, AFileNotFinishedIsRemovedAndAnUnwritableFolderNamesTheFile) {
+  const fs::path dir = FreshDir("streamed_unfinished");
+  {
+    StreamedFile f(dir / "a.csv");
+    f.Append(std::string((std::size_t{1} << 20) + 10, 'x'));  // a block is already on disk
+    EXPECT_TRUE(fs::exists(dir / "a.csv"));
+  }  // an error on the way: no part of the file stays
+  EXPECT_FALSE(fs::exists(dir / "a.csv"));
+  try {
+    StreamedFile f(dir / "missing" / "a.csv");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().file, (dir / "missing" / "a.csv").string());
+    EXPECT_EQ(e.where().field, "--out");
+  }
+}
+
 TEST(SafeFileStem, KeepsPortableCharactersOnly) {
   EXPECT_EQ(SafeFileStem("cross-level"), "cross-level");
   EXPECT_EQ(SafeFileStem("left rail/2"), "left_rail_2");
