@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <span>
+#include <vector>
 
 #include "core/csv.h"
 #include "core/error.h"
@@ -234,7 +236,13 @@ void IngestLogged(Rows& rows, const ChannelSpec& spec, const IngestOptions& opti
                      "expected a sample step of at least " + FormatDouble(kMinSpacing_m) + " m, got " +
                          FormatDouble(rough_step) + " m");
   }
-  std::vector<std::int64_t> index(n, 0);
+  // Memory: only the rows that follow missing rows are listed, and x goes once it is read.
+  struct Jump {
+    std::size_t row;           // the first row after the missing ones
+    std::int64_t missing_rows;
+  };
+  std::vector<Jump> jumps;
+  std::int64_t last_index = 0;  // the last row's sample index
   for (std::size_t r = 1; r < n; ++r) {
     const double steps = (rows.x_m[r] - rows.x_m[r - 1]) / rough_step;
     const double whole = std::round(steps);
@@ -247,37 +255,61 @@ void IngestLogged(Rows& rows, const ChannelSpec& spec, const IngestOptions& opti
                            " times the record's sample step (a whole number, within 0.1, is "
                            "expected of a logged record; digitised points belong in format = \"chart\")");
     }
-    index[r] = index[r - 1] + static_cast<std::int64_t>(whole);
+    if (whole > 1) jumps.push_back({r, static_cast<std::int64_t>(whole) - 1});
+    last_index += static_cast<std::int64_t>(whole);
   }
   // The step over the whole record is exact to rounding, unlike a single difference.
-  const double step = (rows.x_m[n - 1] - rows.x_m[0]) / static_cast<double>(index[n - 1]);
+  const double step = (rows.x_m[n - 1] - rows.x_m[0]) / static_cast<double>(last_index);
   const double x0 = rows.x_m[0];
+  std::vector<double>().swap(rows.x_m);
   c.spacing_m = step;
   for (double v : rows.y) report.missing_values += IsMissing(v) ? 1 : 0;
 
-  // A block is a run of rows whose missing rows are few enough to interpolate.
+  // A block is a run of rows whose missing rows are few enough to interpolate: rows.y itself
+  // where no row is missing inside it, else a copy with the missing rows as NaN.
   auto x_at = [&](std::int64_t i) { return x0 + static_cast<double>(i) * step; };
-  std::vector<double> block{rows.y[0]};
-  std::int64_t block_start = 0;
-  auto finish_block = [&] {
-    FilledSeries f = FillAndSplit(block, x_at(block_start), step, options.max_gap_samples, c.gaps);
+  std::size_t next_jump = 0;
+  std::int64_t row_index = 0;  // the sample index of the row `first`
+  for (std::size_t first = 0; first < n;) {
+    std::size_t end = n;  // one past the block's last row
+    std::size_t j = next_jump;
+    for (; j < jumps.size(); ++j) {
+      if (jumps[j].missing_rows > options.max_gap_samples) {
+        end = jumps[j].row;
+        break;
+      }
+    }
+    const std::span<const double> rows_y(rows.y.data() + first, end - first);
+    std::vector<double> filled;
+    if (j > next_jump) {  // rows missing inside the block
+      std::int64_t samples = static_cast<std::int64_t>(end - first);
+      for (std::size_t k = next_jump; k < j; ++k) samples += jumps[k].missing_rows;
+      filled.reserve(static_cast<std::size_t>(samples));
+      std::size_t r = first;
+      for (std::size_t k = next_jump; k < j; ++k) {
+        filled.insert(filled.end(), rows.y.begin() + static_cast<std::ptrdiff_t>(r),
+                      rows.y.begin() + static_cast<std::ptrdiff_t>(jumps[k].row));
+        filled.insert(filled.end(), static_cast<std::size_t>(jumps[k].missing_rows), kMissing);
+        r = jumps[k].row;
+      }
+      filled.insert(filled.end(), rows.y.begin() + static_cast<std::ptrdiff_t>(r),
+                    rows.y.begin() + static_cast<std::ptrdiff_t>(end));
+    }
+    FilledSeries f = FillAndSplit(j > next_jump ? std::span<const double>(filled) : rows_y, x_at(row_index), step,
+                                  options.max_gap_samples, c.gaps);
     report.interpolated_samples += f.interpolated;
     report.trimmed_samples += f.trimmed;
     for (Segment& seg : f.segments) c.segments.push_back(std::move(seg));
-  };
-  for (std::size_t r = 1; r < n; ++r) {
-    const std::int64_t missing_rows = index[r] - index[r - 1] - 1;
-    if (missing_rows > options.max_gap_samples) {
-      finish_block();
-      c.gaps.push_back({x_at(index[r - 1] + 1), x_at(index[r] - 1), missing_rows, false});
-      block.assign(1, rows.y[r]);
-      block_start = index[r];
-      continue;
-    }
-    block.insert(block.end(), static_cast<std::size_t>(missing_rows), kMissing);
-    block.push_back(rows.y[r]);
+    row_index += static_cast<std::int64_t>(end - first) - 1;
+    for (std::size_t k = next_jump; k < j; ++k) row_index += jumps[k].missing_rows;
+    if (end == n) break;
+    // The long run of missing rows before `end`: a gap that is not filled.
+    const std::int64_t missing_rows = jumps[j].missing_rows;
+    c.gaps.push_back({x_at(row_index + 1), x_at(row_index + missing_rows), missing_rows, false});
+    row_index += missing_rows + 1;
+    first = end;
+    next_jump = j + 1;
   }
-  finish_block();
   std::sort(c.gaps.begin(), c.gaps.end(), [](const Gap& a, const Gap& b) { return a.start_m < b.start_m; });
   if (c.segments.empty()) {
     throw InputError({.file = spec.file_display, .field = "column \"" + spec.y.column + "\""},

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
+#include <cstdint>
 // clang-format off
 // Boost 1.74 pchip.hpp calls isnan unqualified; fpclassify.hpp declares boost::math::isnan.
 #include <boost/math/special_functions/fpclassify.hpp>
@@ -48,16 +50,40 @@ std::int64_t SortAndMerge(Points& p) {
   return merged;
 }
 
+namespace {
+
+// The k-th smallest (0-based) of the `count` positive doubles value(0) .. value(count - 1),
+// without a copy of them: positive doubles order as their bit patterns, so four passes of a
+// 16-bit histogram fix the pattern 16 bits at a time (a radix select). A copy for
+// std::nth_element would be as large as a record's x column.
+template <typename Value>
+double KthSmallestPositive(std::size_t count, const Value& value, std::size_t k) {
+  std::vector<std::size_t> histogram(std::size_t{1} << 16);
+  std::uint64_t prefix = 0;  // the high bits fixed so far
+  for (int shift = 48; shift >= 0; shift -= 16) {
+    std::fill(histogram.begin(), histogram.end(), 0);
+    const std::uint64_t fixed = shift == 48 ? 0 : ~std::uint64_t{0} << (shift + 16);
+    for (std::size_t i = 0; i < count; ++i) {
+      const auto bits = std::bit_cast<std::uint64_t>(value(i));
+      if ((bits & fixed) == prefix) ++histogram[(bits >> shift) & 0xffff];
+    }
+    std::size_t bucket = 0;
+    while (k >= histogram[bucket]) k -= histogram[bucket++];
+    prefix |= static_cast<std::uint64_t>(bucket) << shift;
+  }
+  return std::bit_cast<double>(prefix);
+}
+
+}  // namespace
+
 double MedianSpacing(const std::vector<double>& sorted_x) {
-  std::vector<double> d;
-  d.reserve(sorted_x.size());
-  for (std::size_t i = 1; i < sorted_x.size(); ++i) d.push_back(sorted_x[i] - sorted_x[i - 1]);
-  if (d.empty()) return 0;
-  const std::size_t mid = d.size() / 2;
-  std::nth_element(d.begin(), d.begin() + mid, d.end());
-  if (d.size() % 2 == 1) return d[mid];
-  const double upper = d[mid];
-  return 0.5 * (upper + *std::max_element(d.begin(), d.begin() + mid));
+  if (sorted_x.size() < 2) return 0;
+  const std::size_t count = sorted_x.size() - 1;
+  const auto step = [&](std::size_t i) { return sorted_x[i + 1] - sorted_x[i]; };
+  const std::size_t mid = count / 2;
+  const double upper = KthSmallestPositive(count, step, mid);
+  if (count % 2 == 1) return upper;
+  return 0.5 * (upper + KthSmallestPositive(count, step, mid - 1));
 }
 
 namespace {
@@ -176,7 +202,7 @@ std::vector<std::pair<std::size_t, std::size_t>> SplitAtHoles(const std::vector<
   return pieces;
 }
 
-FilledSeries FillAndSplit(const std::vector<double>& values, double x0, double step, int max_gap,
+FilledSeries FillAndSplit(std::span<const double> values, double x0, double step, int max_gap,
                           std::vector<Gap>& gaps) {
   FilledSeries out;
   const std::size_t n = values.size();
@@ -187,7 +213,19 @@ FilledSeries FillAndSplit(const std::vector<double>& values, double x0, double s
   if (first == last) return out;
 
   auto x_of = [&](std::size_t i) { return x0 + static_cast<double>(i) * step; };
-  Segment current{x_of(first), {}};
+  // A segment's values are reserved at once, to its end (the next run of more than max_gap
+  // missing samples): growing them would hold up to twice a record's size.
+  const auto start_segment = [&](std::size_t i) {
+    Segment s{x_of(i), {}};
+    std::size_t end = i, run = 0;
+    for (; end < last; ++end) {
+      run = std::isnan(values[end]) ? run + 1 : 0;
+      if (run > static_cast<std::size_t>(max_gap)) break;
+    }
+    s.values.reserve(end - i);
+    return s;
+  };
+  Segment current = start_segment(first);
   for (std::size_t i = first; i < last;) {
     if (!std::isnan(values[i])) {
       current.values.push_back(values[i++]);
@@ -206,7 +244,7 @@ FilledSeries FillAndSplit(const std::vector<double>& values, double x0, double s
       out.interpolated += run;
     } else {
       out.segments.push_back(std::move(current));
-      current = Segment{x_of(j), {}};
+      current = start_segment(j);
     }
     i = j;
   }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/channel.h"
@@ -17,7 +18,8 @@ struct Points {
 // whose y is their mean. Returns how many points were merged away.
 std::int64_t SortAndMerge(Points& p);
 
-// Median of the positive differences of sorted, distinct x.
+// Median of the positive differences of sorted, distinct x (the mean of the middle two for an
+// even count), found without a copy of them.
 double MedianSpacing(const std::vector<double>& sorted_x);
 
 // Resamples sorted, distinct points onto x_k = x.front() + k * spacing, k = 0 .. floor(
@@ -77,7 +79,7 @@ struct FilledSeries {
   std::int64_t interpolated = 0;
   std::int64_t trimmed = 0;
 };
-FilledSeries FillAndSplit(const std::vector<double>& values, double x0, double step, int max_gap,
+FilledSeries FillAndSplit(std::span<const double> values, double x0, double step, int max_gap,
                           std::vector<Gap>& gaps);
 
 }  // namespace trackride::ingest

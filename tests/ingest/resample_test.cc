@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "core/artefact.h"
@@ -24,6 +26,34 @@ TEST(SortAndMerge, SortsAndAveragesPointsAtTheSameDistance) {
 TEST(MedianSpacing, IsTheMiddleDifference) {
   EXPECT_DOUBLE_EQ(MedianSpacing({0, 0.3, 0.7, 1.0, 2.0}), 0.35);  // 0.3 0.4 0.3 1.0
   EXPECT_DOUBLE_EQ(MedianSpacing({0, 0.5, 0.7}), 0.35);
+}
+
+// The median by sorting a copy of the differences, as the definition reads, against
+// MedianSpacing (which selects without a copy) on sorted x of every kind: spacings spread over
+// many binades, many equal spacings (a logger's uniform steps), odd and even counts.
+TEST(MedianSpacing, EqualsTheSortedCopysMiddleOnEveryKindOfRecord) {
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 200; ++trial) {
+    const std::size_t n = 2 + trial % 37 + (trial % 5 == 0 ? 5000 : 0);
+    std::vector<double> x{std::uniform_real_distribution<double>(-1e3, 1e3)(rng)};
+    for (std::size_t i = 1; i < n; ++i) {
+      double step = 0;
+      switch (trial % 4) {
+        case 0: step = std::exp2(std::uniform_real_distribution<double>(-30, 10)(rng)); break;
+        case 1: step = 0.005 * static_cast<double>(1 + (rng() % 4 == 0 ? rng() % 3 : 0)); break;
+        case 2: step = std::uniform_real_distribution<double>(0.1, 0.2)(rng); break;
+        default: step = 0.36; break;
+      }
+      x.push_back(x.back() + step);
+    }
+    std::vector<double> d;
+    for (std::size_t i = 1; i < n; ++i) d.push_back(x[i] - x[i - 1]);
+    std::sort(d.begin(), d.end());
+    const std::size_t m = d.size() / 2;
+    const double expected = d.size() % 2 == 1 ? d[m] : 0.5 * (d[m] + d[m - 1]);
+    ASSERT_EQ(MedianSpacing(x), expected) << "trial " << trial << ", " << n << " points";
+  }
+  EXPECT_EQ(MedianSpacing({1.0}), 0);
 }
 
 // Both methods reproduce a straight line exactly, whatever the point spacing.
