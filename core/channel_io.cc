@@ -234,17 +234,19 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
   const std::filesystem::path csv_path =
       FileInFolder(json_path.parent_path(), JsonMember<std::string>(j, "csv", file), file, "csv");
   const std::string csv_sha256 = JsonMember<std::string>(j, "csv_sha256", file);
-  const CsvColumns cols = ReadCsvColumns(csv_path, csv_path.string(), {c.value_column(), "segment"});
+  CsvColumns cols = ReadCsvColumns(csv_path, csv_path.string(), {c.value_column(), "segment"});
   if (cols.rows() != samples) {
     throw InputError({.file = file, .field = "samples"},
                      "expected the " + std::to_string(cols.rows()) + " rows of " + csv_path.filename().string() +
                          ", found " + std::to_string(samples));
   }
   c.segments.resize(segs.size());
+  // One segment (a logged record without gaps) takes the value column itself: no copy.
+  const bool one_segment = segs.size() == 1;
   for (std::size_t k = 0; k < segs.size(); ++k) {
     c.segments[k].start_m =
         JsonNumber(segs[k], "start_m", file, "segments.", -kMaxDistance_m, kMaxDistance_m, "a distance in m");
-    c.segments[k].values.reserve(std::min<std::uint64_t>(seg_samples[k], cols.rows()));
+    if (!one_segment) c.segments[k].values.reserve(std::min<std::uint64_t>(seg_samples[k], cols.rows()));
   }
   for (std::size_t r = 0; r < cols.rows(); ++r) {
     const double seg = cols.values[1][r];
@@ -259,8 +261,9 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
                         .field = c.value_column()},
                        "expected a value within " + FormatDouble(kMaxReadingSi) + " (SI), got " + FormatDouble(v));
     }
-    c.segments[static_cast<std::size_t>(seg)].values.push_back(v);
+    if (!one_segment) c.segments[static_cast<std::size_t>(seg)].values.push_back(v);
   }
+  if (one_segment) c.segments[0].values = std::move(cols.values[0]);
   for (std::size_t k = 0; k < segs.size(); ++k) {
     if (c.segments[k].values.size() != seg_samples[k]) {
       throw InputError({.file = csv_path.string(), .field = "segment " + std::to_string(k)},

@@ -95,7 +95,7 @@ BatchOutcome PsdStage(const fs::path& in, const spectral::PsdOptions& o, FolderW
   o.Validate();
   StageIndex index;
   const ItemFunction one = [&](const std::string& item, const std::vector<InputFile>& inputs) {
-    const ChannelArtefact ch = ReadChannelItem(in, index, item);
+    ChannelArtefact ch = ReadChannelItem(in, index, item);
     const std::string file = (in / item).string();
     if (!InstrumentMeasures(ch.channel.instrument, ch.channel.quantity)) {
       throw InputError({.file = file, .field = "channel.instrument"},
@@ -114,14 +114,14 @@ BatchOutcome PsdStage(const fs::path& in, const spectral::PsdOptions& o, FolderW
     }
     SpectrumArtefact a;
     a.survey = ch.survey;
-    a.channel = ch.channel;
+    a.channel = std::move(ch.channel);  // its values too: a copy would be as large as the record
     a.spectrum = r.spectrum;
     a.estimation = r.estimation;
     a.provenance = ToJson(Provenance{.command = "psd", .options = o.ToJson(), .inputs = inputs});
     a.write_id = out.write_id();
     const std::string name = WriteSpectrumArtefact(out.staging(), a);
     if (log != nullptr) {
-      *log << "psd: " << ch.channel.name << ": " << r.averages << " segment(s) of " << r.segment_samples
+      *log << "psd: " << a.channel.name << ": " << r.averages << " segment(s) of " << r.segment_samples
            << " samples, nu = " << RoundForPeople(r.dof) << (r.note.empty() ? "" : " (" + r.note + ")") << '\n';
     }
     return name;
