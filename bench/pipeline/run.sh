@@ -24,6 +24,9 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 speed_mph=21
 speed_mps=9.38784  # 21 mph: 21 x 0.44704 m/s
+# The scaling table's largest record at 21 mph would be longer than any survey (1000 km):
+# it runs at 5 mph, 335 km for 3e7 rows.
+[ "$scaling" = 0 ] || speed_mph=5
 
 # A survey folder of one logged axle-accelerometer channel of $1 rows (200 Hz, m/s2).
 make_survey() {
