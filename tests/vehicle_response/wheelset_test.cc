@@ -141,7 +141,7 @@ TEST(FlangeContact, EveryNodeSatisfiesEq527FromItsDofsAndOnlyContactIterates) {
     for (double mph : {2.0, 12.0, 33.0}) {
       const FlangeFactors factors = FactorFlangeContact(s, f, MphToMps(mph));
       for (double a : {1e-8, 2e-7, 5e-6, 1e-4}) {
-        SCOPED_TRACE(testing::Message() << mph << " mph, A = " << a);
+        SCOPED_TRACE(::testing::Message() << mph << " mph, A = " << a);
         const FlangeResponse r = SolveFlangeContact(s, factors, InputSpectrum::PowerLaw("lateral_alignment", a, 2));
         for (std::size_t k = 0; k < f.size(); ++k) {
           const auto col = static_cast<long>(k);
