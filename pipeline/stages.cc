@@ -77,7 +77,8 @@ std::vector<InputFile> ArtefactFiles(const fs::path& dir, const StageIndex& inde
     const std::string csv = j["csv"].get<std::string>();
     const fs::path csv_path = FileInFolder(dir, csv, file, "csv");
     const auto stated = j.find("csv_sha256");
-    if (fs::exists(csv_path)) files.push_back({csv, stated != j.end() && stated->is_string() ? stated->get<std::string>() : ""});
+    const bool has_hash = stated != j.end() && stated->is_string();
+    if (fs::exists(csv_path)) files.push_back({csv, has_hash ? stated->get<std::string>() : ""});
   }
   return files;
 }
