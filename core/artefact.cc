@@ -53,22 +53,31 @@ bool WriteAll(int fd, std::string_view contents) {
   return true;
 }
 
-// Writes `contents` to a new `path`, and with `sync` flushes it to disk. Throws InputError.
-void WriteNewFile(const std::filesystem::path& path, std::string_view contents, bool sync) {
+// Creates (or truncates) `path` for writing; InputError naming it and the system's reason.
+int CreateOutputFile(const std::filesystem::path& path) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0) {
     throw InputError({.file = path.string(), .field = "--out"},
                      std::string("expected a writable output folder (cannot create the file: ") +
                          std::strerror(errno) + ")");
   }
+  return fd;
+}
+
+// A file that could not be written whole: removes what there is of it, and the error to throw.
+InputError IncompleteFile(const std::filesystem::path& path, int error) {
+  ::unlink(path.c_str());
+  return InputError({.file = path.string(), .field = "--out"},
+                    std::string("could not write the file completely: ") + std::strerror(error));
+}
+
+// Writes `contents` to a new `path`, and with `sync` flushes it to disk. Throws InputError.
+void WriteNewFile(const std::filesystem::path& path, std::string_view contents, bool sync) {
+  const int fd = CreateOutputFile(path);
   bool ok = WriteAll(fd, contents) && (!sync || ::fsync(fd) == 0);
   const int error = errno;
   ok = ::close(fd) == 0 && ok;
-  if (!ok) {
-    ::unlink(path.c_str());
-    throw InputError({.file = path.string(), .field = "--out"},
-                     std::string("could not write the file completely: ") + std::strerror(error ? error : errno));
-  }
+  if (!ok) throw IncompleteFile(path, error ? error : errno);
   WriteDelayForTests();
 }
 
@@ -169,13 +178,8 @@ void EnsureOutputDir(const std::filesystem::path& dir, const std::string& option
   }
 }
 
-StreamedFile::StreamedFile(const std::filesystem::path& path) : path_(path) {
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  if (fd_ < 0) {
-    throw InputError({.file = path.string(), .field = "--out"},
-                     std::string("expected a writable output folder (cannot create the file: ") +
-                         std::strerror(errno) + ")");
-  }
+StreamedFile::StreamedFile(const std::filesystem::path& path)
+    : path_(path), fd_(CreateOutputFile(path)) {
   text_.reserve(kBlockBytes + 4096);
 }
 
@@ -192,9 +196,7 @@ void StreamedFile::WriteOut() {
     const int error = errno;
     ::close(fd_);
     fd_ = -1;
-    ::unlink(path_.c_str());
-    throw InputError({.file = path_.string(), .field = "--out"},
-                     std::string("could not write the file completely: ") + std::strerror(error));
+    throw IncompleteFile(path_, error);
   }
   text_.clear();
 }
@@ -204,12 +206,7 @@ std::string StreamedFile::Finish() {
   WriteOut();
   const int fd = fd_;
   fd_ = -1;
-  if (::close(fd) != 0) {
-    const int error = errno;
-    ::unlink(path_.c_str());
-    throw InputError({.file = path_.string(), .field = "--out"},
-                     std::string("could not write the file completely: ") + std::strerror(error));
-  }
+  if (::close(fd) != 0) throw IncompleteFile(path_, errno);
   WriteDelayForTests();
   return hash_.HexDigest();
 }

@@ -58,7 +58,9 @@ class SubFolder : public FolderWriter {
 // the message says sets it.
 struct LockWait {
   std::chrono::milliseconds time;
-  std::string set_by;  // "TRACKRIDE_LOCK_WAIT_S, default 10", "--wait"
+  // What the message says set it: "TRACKRIDE_LOCK_WAIT_S, default 10", "--wait waits for it",
+  // "--wait, TRACKRIDE_LOCK_WAIT_S, default 3600".
+  std::string set_by;
   // TRACKRIDE_LOCK_WAIT_S seconds (0 to 3600; OptionError naming it otherwise), else 10 s.
   static LockWait FromEnvironment();
 };

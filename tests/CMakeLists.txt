@@ -15,8 +15,9 @@ function(trackride_add_test_binary name)
   # floating-point results are the same at every level.
   target_compile_options(${name} PRIVATE -O0)
   # A binary's test files are compiled together (a unity build, in batches of 8), so that the
-  # headers they share are parsed once: it halves their build with gcc. A file that defines a
-  # name another file of its binary defines too is marked SKIP_UNITY_BUILD_INCLUSION.
+  # headers they share are parsed once: it halves their build with gcc. So the names a test
+  # file defines must differ from those of the other files of its binary; what several share
+  # goes into the binary's test_util.h.
   set_target_properties(${name} PROPERTIES UNITY_BUILD ON)
   # With clang, the headers nearly every test includes are parsed once for all the test
   # binaries (they share their compile options): at -O0 that takes about a third off the test

@@ -5,5 +5,3 @@
 trackride_add_test_binary(fit_tests fit_test.cc references_test.cc roughness_io_test.cc
                           cmd_fit_test.cc synth_crosscheck_test.cc verdict_test.cc)
 target_link_libraries(fit_tests PRIVATE trackride_fit trackride_synth trackride_core Boost::boost)
-# Defines a name that another file of this binary defines too: compiled on its own.
-set_source_files_properties(cmd_fit_test.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -4,5 +4,3 @@
 trackride_add_test_binary(inversion_tests inversion_test.cc chart_resampling_test.cc fit_chain_test.cc)
 target_link_libraries(inversion_tests PRIVATE trackride_inversion trackride_spectral trackride_synth
                                               trackride_ingest trackride_fit trackride_core)
-# Defines a name that another file of this binary defines too: compiled on its own.
-set_source_files_properties(chart_resampling_test.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -24,7 +24,7 @@ namespace fs = std::filesystem;
 
 // The Ellington cross-level chart of samples/ (92 m, points 0.18 m apart with 50 % jitter, a
 // 0.36 m grid) without reading noise, and the same track logged at the grid step.
-const char* const kSurvey =
+const char* const kSurveyToml =
     "[survey]\ncolliery = \"Test\"\nroad = \"Chart bias\"\ndate = 1983-10-04\ngauge_m = 0.762\n\n"
     "[[channel]]\nname = \"cross-level\"\nquantity = \"cross_level\"\ninstrument = \"tilt\"\na = 3e-8\nn = 2\n"
     "length_m = 92.16\nhalf_base_m = 1.25\nx_units = \"m\"\ny_units = \"deg\"\n";
@@ -104,8 +104,8 @@ TEST(ChartResampling, CompensationRemovesTheInterpolationBiasFromTheFittedA) {
   const fs::path dir = fs::temp_directory_path() / ("trackride_chart_resampling_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  std::ofstream(dir / "chart.toml") << kSurvey << kChart;
-  std::ofstream(dir / "logged.toml") << kSurvey << kLogged;
+  std::ofstream(dir / "chart.toml") << kSurveyToml << kChart;
+  std::ofstream(dir / "logged.toml") << kSurveyToml << kLogged;
   constexpr int kSeeds = 30;
   std::vector<double> compensated, uncompensated, explained;
   for (int seed = 1; seed <= kSeeds; ++seed) {

@@ -8,5 +8,3 @@ trackride_add_test_binary(speeds_tests
   model_store_test.cc
   command_test.cc)
 target_link_libraries(speeds_tests PRIVATE trackride_speeds trackride_pipeline)
-# Defines a name that another file of this binary defines too: compiled on its own.
-set_source_files_properties(classes_test.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -7,6 +7,7 @@
 
 #include "pipeline/vehicle_model.h"
 #include "speeds/search.h"
+#include "test_util.h"
 #include "vehicle_response/catalogue.h"
 
 namespace trackride::speeds {
@@ -17,10 +18,7 @@ using ::testing::HasSubstr;
 
 const fs::path kClasses = fs::path(TRACKRIDE_SOURCE_DIR) / "data" / "classes";
 
-const CriteriaSet& Criteria() {
-  static const CriteriaSet c = LoadCriteria(fs::path(TRACKRIDE_SOURCE_DIR) / "data" / "criteria");
-  return c;
-}
+using testing::Criteria;
 
 TEST(Classes, EveryShippedClassBuildsItsChecksAgainstItsModels) {
   const auto names = ClassNames(kClasses);

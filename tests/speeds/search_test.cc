@@ -14,6 +14,7 @@
 #include "pipeline/speeds_stage.h"
 #include "pipeline/vehicle_model.h"
 #include "speeds/search.h"
+#include "test_util.h"
 #include "vehicle_response/catalogue.h"
 
 namespace trackride::speeds {
@@ -21,10 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const CriteriaSet& Criteria() {
-  static const CriteriaSet c = LoadCriteria(fs::path(TRACKRIDE_SOURCE_DIR) / "data" / "criteria");
-  return c;
-}
+using testing::Criteria;
 
 // One output, one band (nominal 5 Hz, where the z boundary is flat at a_ref); its rms is
 // sqrt(A / 1e-7) * limit * h(speed in mph): the ride margin is 1 / (sqrt(A/1e-7) h), known exactly.

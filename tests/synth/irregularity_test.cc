@@ -12,11 +12,12 @@
 #include "core/error.h"
 #include "core/fft.h"
 #include "synth/synth.h"
+#include "test_util.h"
 
 namespace trackride::synth {
 namespace {
 
-constexpr double kTwoPi = 2 * 3.14159265358979323846;
+using testing::kTwoPi;
 
 InstrumentGeometry Geometry(Instrument i) {
   InstrumentGeometry g;

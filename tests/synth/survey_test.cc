@@ -19,12 +19,13 @@
 #include "core/error.h"
 #include "core/units.h"
 #include "synth/synth.h"
+#include "test_util.h"
 
 namespace trackride::synth {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kTwoPi = 2 * 3.14159265358979323846;
+using testing::kTwoPi;
 
 fs::path TempDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() /

@@ -13,5 +13,3 @@ target_link_libraries(vehicle_response_tests PRIVATE trackride_vehicle_response)
 # each, and a copy at the tests' -O0 would slow the library's sweeps in this binary fivefold.
 # So it is built as response.cc is.
 set_source_files_properties(rcond_test.cc PROPERTIES COMPILE_OPTIONS -O2 SKIP_PRECOMPILE_HEADERS ON)
-# Defines a name that another file of this binary defines too: compiled on its own.
-set_source_files_properties(response_test.cc unit_train_lateral_test.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

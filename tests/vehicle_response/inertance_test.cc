@@ -17,7 +17,7 @@ namespace {
 using ::testing::HasSubstr;
 using testing::ErrorOf;
 
-constexpr double kTwoPi = 2 * kPi;
+using testing::kTwoPi;
 
 std::string Num(double x) {
   char buf[64];

@@ -14,7 +14,7 @@
 namespace trackride::vehicle_response {
 namespace {
 
-constexpr double kTwoPi = 2 * kPi;
+using testing::kTwoPi;
 
 const Mode& ModeDominatedBy(const ModesResult& r, const std::string& dof) {
   const Mode* best = nullptr;

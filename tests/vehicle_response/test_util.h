@@ -4,9 +4,12 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/units.h"
 #include "vehicle_response/vehicle.h"
 
 namespace trackride::vehicle_response::testing {
+
+inline constexpr double kTwoPi = 2 * kPi;
 
 // A single mass on a spring and damper to one input: the 1-DOF oscillator.
 inline std::string OneDofToml(double m, double k, double c) {

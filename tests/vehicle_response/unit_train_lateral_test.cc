@@ -9,11 +9,12 @@
 #include "core/units.h"
 #include "vehicle_response/catalogue.h"
 #include "vehicle_response/response.h"
+#include "test_util.h"
 
 namespace trackride::vehicle_response {
 namespace {
 
-constexpr double kTwoPi = 2 * kPi;
+using testing::kTwoPi;
 
 // The parameter list after eq 7.4, eq 5.4 and eq 7.5.
 constexpr double kM = 1060, kIzz = 350, kIb = 7000, kJ = 260, kK = 4e5, kKr = 4e5, kCr = 9e3, kH = 0.5,
