@@ -14,6 +14,7 @@ option(TRACKRIDE_BUILD_TESTS "Build the GoogleTest suites (ctest)" ON)
 option(TRACKRIDE_BUILD_BENCH "Build the benchmarks in bench/" OFF)
 option(TRACKRIDE_SANITIZE "Instrument with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(TRACKRIDE_WERROR "Treat compiler warnings as errors" OFF)
+option(TRACKRIDE_UNITY_BUILD "Compile each library's sources in batches (faster from scratch; off for quicker rebuilds of one file)" ON)
 option(TRACKRIDE_BUILD_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only)" OFF)
 
 include(GNUInstallDirs)

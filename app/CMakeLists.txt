@@ -8,4 +8,5 @@ target_link_libraries(trackride PRIVATE trackride_core trackride_ingest trackrid
                                         trackride_reports
                                         Boost::program_options)
 trackride_target_defaults(trackride)
+trackride_unity_build(trackride)
 trackride_sanitizer_o0(trackride)

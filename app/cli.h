@@ -31,8 +31,9 @@ struct Command {
   std::function<int(const std::vector<std::string>& args)> run;  // args exclude the name
 };
 
-// Subcommands register themselves from their own file: `const bool kRegistered =
-// RegisterCommand({...});` at namespace scope in app/cmd_<name>.cc.
+// Subcommands register themselves from their own file: `const bool k<Name>Registered =
+// RegisterCommand({...});` at namespace scope in app/cmd_<name>.cc (a name of its own: the
+// command files are compiled together in the unity build).
 bool RegisterCommand(Command command);
 const std::vector<Command>& Commands();  // sorted by order
 

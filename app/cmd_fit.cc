@@ -42,7 +42,7 @@ int RunFit(const std::vector<std::string>& args) {
   });
 }
 
-const bool kRegistered = RegisterCommand(
+const bool kFitRegistered = RegisterCommand(
     {"fit", "fit roughness A and n (with 95 % intervals) to track spectra; compare with references", 40, RunFit});
 
 }  // namespace

@@ -62,7 +62,7 @@ int RunIngest(const std::vector<std::string>& args) {
   });
 }
 
-const bool kRegistered = RegisterCommand(
+const bool kIngestRegistered = RegisterCommand(
     {"ingest", "read a survey run onto uniform distance grids in SI units", 10, RunIngest});
 
 }  // namespace

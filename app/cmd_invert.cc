@@ -36,7 +36,7 @@ int RunInvert(const std::vector<std::string>& args) {
   });
 }
 
-const bool kRegistered =
+const bool kInvertRegistered =
     RegisterCommand({"invert", "track spectra from measured ones through the instrument response", 30, RunInvert});
 
 }  // namespace

@@ -67,7 +67,7 @@ int RunProcess(const std::vector<std::string>& args) {
   });
 }
 
-const bool kRegistered = RegisterCommand(
+const bool kProcessRegistered = RegisterCommand(
     {"process", "one survey run end to end: ingest, psd, invert, fit, speeds, in one process", 90, RunProcess});
 
 }  // namespace

@@ -57,7 +57,7 @@ int RunReport(const std::vector<std::string>& args) {
   });
 }
 
-const bool kRegistered = RegisterCommand(
+const bool kReportRegistered = RegisterCommand(
     {"report", "one self-contained HTML page of a processed survey, to read, print on A4 and sign",
      80, RunReport});
 

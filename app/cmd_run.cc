@@ -82,7 +82,7 @@ int RunRun(const std::vector<std::string>& args) {
   });
 }
 
-const bool kRegistered = RegisterCommand(
+const bool kRunRegistered = RegisterCommand(
     {"run", "every survey run of an archive, incrementally, into per-road tables and trends", 95, RunRun});
 
 }  // namespace

@@ -74,7 +74,7 @@ int RunSpeeds(const std::vector<std::string>& args) {
   });
 }
 
-const bool kRegistered = RegisterCommand(
+const bool kSpeedsRegistered = RegisterCommand(
     {"speeds", "permissible speed of each vehicle class on a road (ride, wheel climb, wheel lift, twist)", 70,
      RunSpeeds});
 

@@ -69,7 +69,7 @@ int RunSynth(const std::vector<std::string>& args) {
   });
 }
 
-const bool kRegistered =
+const bool kSynthRegistered =
     RegisterCommand({"synth", "write a synthetic survey run with a known track spectrum", 15, RunSynth});
 
 }  // namespace

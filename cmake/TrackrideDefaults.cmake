@@ -27,6 +27,18 @@ function(trackride_target_defaults target)
   endif()
 endfunction()
 
+# trackride_unity_build(<target>): the target's sources compiled in batches of 8 (CMake's unity
+# build), with TRACKRIDE_UNITY_BUILD (on by default). Each file's own code is small beside the
+# headers it parses (nlohmann/json, Eigen, the standard library: 4 to 6 s of a 9 s compile with
+# gcc), so a batch parses them once. Names at namespace scope in the .cc files of one target
+# must therefore differ between files; a clash is a compile error, never a silent change.
+# Sources with their own COMPILE_OPTIONS (trackride_sanitizer_o0's HOT files) are compiled alone.
+function(trackride_unity_build target)
+  if(TRACKRIDE_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
+endfunction()
+
 # trackride_sanitizer_o0(<target> [HOT <source>...]): in the sanitizer build, <target> is
 # compiled at -O0, except the HOT sources, which keep the build's level. That build is there
 # to find memory errors and undefined behaviour, which the sanitizers find at -O0 as well; for

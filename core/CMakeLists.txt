@@ -8,4 +8,5 @@ target_include_directories(trackride_core PUBLIC ${PROJECT_SOURCE_DIR}
 target_link_libraries(trackride_core PUBLIC nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
                                      PRIVATE OpenSSL::Crypto PkgConfig::FFTW3)
 trackride_target_defaults(trackride_core)
+trackride_unity_build(trackride_core)
 trackride_sanitizer_o0(trackride_core HOT csv.cc)

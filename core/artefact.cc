@@ -258,6 +258,12 @@ std::string FormatDouble(double value) {
   return out;
 }
 
+std::string FormatFixed(double value, int decimals) {
+  char buf[352];  // DBL_MAX in "%.17f" is 327 characters
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
+  return buf;
+}
+
 std::string RoundForPeople(double v, int significant, double zero_below) {
   if (!std::isfinite(v)) return v > 0 ? "inf" : v < 0 ? "-inf" : "nan";
   const double mag = std::abs(v);

@@ -107,6 +107,9 @@ std::string FormatDouble(double value);
 // Appends FormatDouble(value) to `out` without a temporary string.
 void AppendDouble(std::string& out, double value);
 
+// `value` with `decimals` digits after the point (printf's "%.*f"), for tables.
+std::string FormatFixed(double value, int decimals);
+
 // `value` for people (text output, messages): about `significant` significant digits with
 // trailing zeros dropped, fixed notation from 1e-4 to 1e6 ("0.9", "1.389", "236"), else
 // scientific without "+" or leading zeros ("3.14e-8"). A magnitude below `zero_below` (a

@@ -3,3 +3,4 @@ add_library(trackride_fit fit.cc quality.cc references.cc stage.cc)
 target_link_libraries(trackride_fit PUBLIC trackride_core
                                     PRIVATE Boost::boost tomlplusplus::tomlplusplus)
 trackride_target_defaults(trackride_fit)
+trackride_unity_build(trackride_fit)

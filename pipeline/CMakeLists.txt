@@ -6,4 +6,5 @@ target_link_libraries(trackride_pipeline PUBLIC trackride_core trackride_ingest 
                                                 trackride_reports
                                          PRIVATE Threads::Threads)
 trackride_target_defaults(trackride_pipeline)
+trackride_unity_build(trackride_pipeline)
 trackride_sanitizer_o0(trackride_pipeline HOT vehicle_model.cc model_store.cc)

@@ -21,4 +21,5 @@ add_custom_command(
 add_library(trackride_reports html_report.cc report_plots.cc survey_folders.cc reference_curves.cc html.cc roads_html.cc ${assets_cc})
 target_link_libraries(trackride_reports PUBLIC trackride_core)
 trackride_target_defaults(trackride_reports)
+trackride_unity_build(trackride_reports)
 trackride_sanitizer_o0(trackride_reports)

@@ -31,7 +31,10 @@ progress() {
 }
 : > "$log"
 status=0
-BUILD_DIR=$build "$top/scripts/build.sh" -DTRACKRIDE_BUILD_TESTS=OFF 2>&1 | progress || status=$?
+# The code the test suite builds (scripts/test.sh: -O2), without the debug information of
+# CMake's default RelWithDebInfo, which took more than half of the compilers' time.
+BUILD_DIR=$build "$top/scripts/build.sh" -DTRACKRIDE_BUILD_TESTS=OFF \
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" 2>&1 | progress || status=$?
 if (( status != 0 )) || [[ ! -x $build/app/trackride ]]; then
   echo "the build failed; the end of $log:"
   tail -30 "$log"

@@ -2,3 +2,4 @@
 add_library(trackride_spectral window.cc welch.cc psd.cc)
 target_link_libraries(trackride_spectral PUBLIC trackride_core PRIVATE Boost::headers)
 trackride_target_defaults(trackride_spectral)
+trackride_unity_build(trackride_spectral)

@@ -1,19 +1,13 @@
 #include "speeds/kinematic.h"
 
 #include <cmath>
-#include <cstdio>
 #include <functional>
 
+#include "core/artefact.h"
 #include "speeds/criteria.h"
 
 namespace trackride::speeds {
 namespace {
-
-std::string Fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
 
 // Linear interpolation of a segment's values at x [m] (x within the segment).
 double At(const Segment& s, double spacing, double x) {
@@ -81,7 +75,7 @@ KinematicResult ScanTwist(const Channel& c, double gauge_m, double wheelbase_m, 
   const double to_angle = c.instrument == Instrument::kDirect ? 1 / gauge_m : 1;
   r.note = c.instrument == Instrument::kTilt
                ? "from the tilt transducer's angle, the mean of phi at +-b of its own base (b = " +
-                     Fixed(c.half_base_m.value_or(0), 3) +
+                     FormatFixed(c.half_base_m.value_or(0), 3) +
                      " m): twists shorter than that base are smoothed, so a short one may be missed"
                : "from the cross-level height / gauge";
   Scan(c, wheelbase_m, limit,
@@ -104,7 +98,7 @@ KinematicResult ScanGradientChange(const Channel& c, double overhang_m, double l
   }
   switch (c.instrument) {
     case Instrument::kGradient:
-      r.note = "from the gradient transducer's angle (over its own base 2b = " + Fixed(2 * c.half_base_m.value_or(0), 3) + " m)";
+      r.note = "from the gradient transducer's angle (over its own base 2b = " + FormatFixed(2 * c.half_base_m.value_or(0), 3) + " m)";
       Scan(c, overhang_m, limit,
            [&](const Segment& s, double x) {
              return std::abs(At(s, c.spacing_m, x + overhang_m) - At(s, c.spacing_m, x)) / overhang_m;
@@ -128,7 +122,7 @@ KinematicResult ScanGradientChange(const Channel& c, double overhang_m, double l
         return r;
       }
       // v = z(x) - [z(x+b) + z(x-b)]/2 = -(b^2/2) z'' for wavelengths long against b.
-      r.note = "from the mid-chord versine as curvature 2v/b^2 over the chord's own base (b = " + Fixed(b, 3) +
+      r.note = "from the mid-chord versine as curvature 2v/b^2 over the chord's own base (b = " + FormatFixed(b, 3) +
                " m), not over the overhang";
       Scan(c, 0, limit, [&](const Segment& s, double x) { return std::abs(At(s, c.spacing_m, x)) * 2 / (b * b); }, r);
       return r;
@@ -160,11 +154,11 @@ Json KinematicResult::ToJson() const {
 
 std::string KinematicResult::Summary() const {
   const std::string what = kind == KinematicKind::kTwist ? "twist" : "change of gradient";
-  const std::string limit = "limit 1 deg in " + Fixed(MetresPerDegree(limit_rad_per_m), 2) + " m";
+  const std::string limit = "limit 1 deg in " + FormatFixed(MetresPerDegree(limit_rad_per_m), 2) + " m";
   if (!checked) return what + " not checked on " + channel + ": " + note;
   if (exceedances.empty()) {
     return what + " within the limit on " + channel + " (worst 1 deg in " +
-           (max_rad_per_m > 0 ? Fixed(MetresPerDegree(max_rad_per_m), 2) + " m" : std::string("never")) + ", " +
+           (max_rad_per_m > 0 ? FormatFixed(MetresPerDegree(max_rad_per_m), 2) + " m" : std::string("never")) + ", " +
            limit + ")";
   }
   const Exceedance* worst = &exceedances.front();
@@ -173,9 +167,9 @@ std::string KinematicResult::Summary() const {
   }
   const std::size_t n = exceedances.size();
   return what + " over the limit on " + channel + " along " + std::to_string(n) + (n == 1 ? " stretch" : " stretches") +
-         "; worst 1 deg in " + Fixed(MetresPerDegree(worst->peak_rad_per_m), 2) + " m between " +
-         Fixed(worst->peak_at_m, 1) + " and " + Fixed(worst->peak_at_m + base_m, 1) + " m (" + limit + ", " +
-         Fixed(worst->ratio, 2) + " x the limit)";
+         "; worst 1 deg in " + FormatFixed(MetresPerDegree(worst->peak_rad_per_m), 2) + " m between " +
+         FormatFixed(worst->peak_at_m, 1) + " and " + FormatFixed(worst->peak_at_m + base_m, 1) + " m (" + limit + ", " +
+         FormatFixed(worst->ratio, 2) + " x the limit)";
 }
 
 }  // namespace trackride::speeds

@@ -1,9 +1,9 @@
 #include "speeds/table.h"
 
 #include <cmath>
-#include <cstdio>
 #include <sstream>
 
+#include "core/artefact.h"
 #include "core/channel_io.h"
 #include "core/units.h"
 
@@ -14,12 +14,6 @@ constexpr char kSpeedsArtefact[] = "trackride.speeds";
 constexpr int kSpeedsFormatVersion = 1;
 
 double Kmh(double mph) { return MpsToKmh(MphToMps(mph)); }
-
-std::string Fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
 
 Json SpeedJson(double mph) { return Json{{"mph", mph}, {"km_per_h", Kmh(mph)}}; }
 
@@ -81,7 +75,7 @@ std::string Where(const CheckResult& r) {
 
 std::string SpeedCell(const SpeedLimit& s) {
   if (s.below_min) return "none";
-  return (s.at_max ? ">= " : "") + Fixed(s.speed_mph, 2);
+  return (s.at_max ? ">= " : "") + FormatFixed(s.speed_mph, 2);
 }
 
 std::string Join(const std::vector<std::string>& v, const std::string& sep) {
@@ -132,7 +126,7 @@ std::string SectionVerdict(const SectionSpeeds& s) {
   return std::string(FitQualityName(worst));
 }
 
-std::string MphCell(std::optional<double> v) { return v ? Fixed(*v, 2) : std::string("none"); }
+std::string MphCell(std::optional<double> v) { return v ? FormatFixed(*v, 2) : std::string("none"); }
 
 Json SectionsJson(const SpeedsArtefact& a) {
   Json list = Json::array();
@@ -207,7 +201,7 @@ std::string HumanNumber(double v) {
   return s.str();
 }
 
-std::string HumanSpeed(double mph) { return Fixed(mph, 2) + " mph (" + Fixed(Kmh(mph), 2) + " km/h)"; }
+std::string HumanSpeed(double mph) { return FormatFixed(mph, 2) + " mph (" + FormatFixed(Kmh(mph), 2) + " km/h)"; }
 
 std::string SpeedsJson(const SpeedsArtefact& a) {
   Json inputs = Json::array();
@@ -411,7 +405,7 @@ std::string SectionsMarkdown(const SpeedsArtefact& a) {
       amp += (amp.empty() ? "" : "; ") + std::string(QuantityName(r.fitted.quantity)) + " " + HumanNumber(r.fitted.a) +
              " (" + HumanNumber(r.upper.empty() ? r.fitted.a : r.upper.front().a) + ")";
     }
-    out << "| " << s.section.name << " | " << Fixed(s.section.from_m, 1) << " | " << Fixed(s.section.to_m, 1) << " | "
+    out << "| " << s.section.name << " | " << FormatFixed(s.section.from_m, 1) << " | " << FormatFixed(s.section.to_m, 1) << " | "
         << SectionVerdict(s) << " | " << (s.gap.empty() ? amp : s.gap) << " |";
     for (std::size_t i = 0; i < a.classes.size(); ++i) {
       out << " " << (s.gap.empty() ? (s.classes[i].at_max ? ">= " : "") + MphCell(s.classes[i].permissible_mph) : "-")
@@ -429,7 +423,7 @@ std::string SectionsMarkdown(const SpeedsArtefact& a) {
     } else {
       out << "| restriction | from [m] | to [m] | speed | governed by | sections |\n|---|---|---|---|---|---|\n";
       for (const Restriction& r : p.restrictions) {
-        out << "| " << r.kind << " | " << Fixed(r.from_m, 1) << " | " << Fixed(r.to_m, 1) << " | "
+        out << "| " << r.kind << " | " << FormatFixed(r.from_m, 1) << " | " << FormatFixed(r.to_m, 1) << " | "
             << (r.speed_mph ? HumanSpeed(*r.speed_mph)
                             : std::string(r.kind == "not fitted" ? "unknown: not fitted" : "none: may not run")) << " | " << r.governing
             << " | " << Join(r.sections, ", ") << " |\n";
@@ -443,8 +437,8 @@ std::string SectionsMarkdown(const SpeedsArtefact& a) {
       out << "| section | from [m] | to [m] | speed as surveyed [mph] | line speed gained [mph] | own speed gained [mph] |\n"
           << "|---|---|---|---|---|---|\n";
       for (const RepairItem& r : p.repair) {
-        out << "| " << r.section << " | " << Fixed(r.from_m, 1) << " | " << Fixed(r.to_m, 1) << " | "
-            << Fixed(r.section_mph, 2) << " | " << Fixed(r.line_gain_mph, 2) << " | " << Fixed(r.local_gain_mph, 2)
+        out << "| " << r.section << " | " << FormatFixed(r.from_m, 1) << " | " << FormatFixed(r.to_m, 1) << " | "
+            << FormatFixed(r.section_mph, 2) << " | " << FormatFixed(r.line_gain_mph, 2) << " | " << FormatFixed(r.local_gain_mph, 2)
             << " |\n";
       }
     }
@@ -496,7 +490,7 @@ std::string SpeedsMarkdown(const SpeedsArtefact& a) {
       }
       for (const CheckResult& k : c.checks) {
         for (const auto& w : k.conservative.passing_windows_mph) {
-          out << "\n" << k.check.name << ": passes again from " << Fixed(w[0], 2) << " to " << Fixed(w[1], 2)
+          out << "\n" << k.check.name << ": passes again from " << FormatFixed(w[0], 2) << " to " << FormatFixed(w[1], 2)
               << " mph, above a failing speed; not offered as a limit.\n";
         }
       }

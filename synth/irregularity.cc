@@ -9,13 +9,12 @@
 #include "core/error.h"
 #include "core/fft.h"
 #include "core/units.h"
+#include "synth/checks.h"
 #include "synth/random.h"
 #include "synth/synth.h"
 
 namespace trackride::synth {
 namespace {
-
-bool PositiveFinite(double v) { return std::isfinite(v) && v > 0; }
 
 // The exact complex factor an instrument applies to one component e^{j 2 pi Omega x}, written
 // as its definition (shift operators e^{+-j beta}, beta = 2 pi Omega b, or d^2/dx^2).

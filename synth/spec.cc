@@ -10,14 +10,12 @@
 #include "core/error.h"
 #include "core/toml_reader.h"
 #include "core/units.h"
+#include "synth/checks.h"
 #include "synth/random.h"
 #include "synth/synth.h"
 
 namespace trackride::synth {
 namespace {
-
-bool PositiveFinite(double v) { return std::isfinite(v) && v > 0; }
-bool NonNegativeFinite(double v) { return std::isfinite(v) && v >= 0; }
 
 std::string Key(std::size_t index, const char* key) {
   return "channel[" + std::to_string(index + 1) + "]." + key;

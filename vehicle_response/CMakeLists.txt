@@ -12,6 +12,7 @@ add_library(trackride_vehicle_response
 target_link_libraries(trackride_vehicle_response PUBLIC trackride_core Eigen3::Eigen
                                                  PRIVATE tomlplusplus::tomlplusplus)
 trackride_target_defaults(trackride_vehicle_response)
+trackride_unity_build(trackride_vehicle_response)
 # The sanitizer build is at -O1, where clang leaves Eigen's small functions out of line; the
 # sweeps here are most of the suite's time under the sanitizers, and -O2 takes a fifth off it.
 if(TRACKRIDE_SANITIZE)
