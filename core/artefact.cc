@@ -84,10 +84,18 @@ void WriteNewFile(const std::filesystem::path& path, std::string_view contents, 
 }  // namespace
 
 Json ReadJsonFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({.file = path.string()}, "expected a readable JSON file");
+  // Read whole, then parsed from memory: from a stream the parser takes a character at a time
+  // through the stream's buffer, several times slower than from a string.
+  std::string text;
+  std::array<char, 1 << 16> buf;
+  while (in) {
+    in.read(buf.data(), buf.size());
+    text.append(buf.data(), static_cast<std::size_t>(in.gcount()));
+  }
   try {
-    return Json::parse(in);
+    return Json::parse(text);
   } catch (const Json::parse_error& e) {
     throw InputError({.file = path.string()}, "expected valid JSON: " + ParseProblem(e));
   } catch (const Json::out_of_range&) {  // a number beyond the range of a double: 1e400

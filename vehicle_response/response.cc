@@ -325,11 +325,26 @@ Eigen::MatrixXd Norms(const Eigen::MatrixXcd& h) {
   return n;
 }
 
-double DescribingFunction(double b, double kgt, double kgf, double delta) {
-  if (!(b > delta)) return kgt;  // gamma >= 1: tread only (eq 5.13)
+namespace {
+
+// N(B) and, above the clearance, g = delta / B and sqrt(1 - g^2), which its derivative (eq 5.14
+// differentiated) uses again: one square root and one arcsine a trial B.
+struct DescribingValue {
+  double n = 0;            // N(B) [N/m]
+  double g = 0, root = 0;  // 0 within the clearance
+};
+DescribingValue Describing(double b, double kgt, double kgf, double delta) {
+  if (!(b > delta)) return {kgt, 0, 0};  // gamma >= 1: tread only (eq 5.13)
   const double g = delta / b;
+  const double root = std::sqrt(1 - g * g);
   // eq 5.12 / 5.14 with erratum 8 (the tread stiffness kept).
-  return kgt + (kgf - kgt) * (1 - (2 / kPi) * (std::asin(g) + g * std::sqrt(1 - g * g)));
+  return {kgt + (kgf - kgt) * (1 - (2 / kPi) * (std::asin(g) + g * root)), g, root};
+}
+
+}  // namespace
+
+double DescribingFunction(double b, double kgt, double kgf, double delta) {
+  return Describing(b, kgt, kgf, delta).n;
 }
 
 void FlangeSolveOptions::Validate() const {
@@ -418,10 +433,10 @@ namespace {
 
 // B at one node (eq 5.27): B = |T_i - g.H(B)| B_a: in closed form without contact, else
 // bracketed from B = 0 and refined by Newton's method within the bracket.
-// Fills pt's amplitude, residual and iterations; returns dn = N(B) - K_gt.
+// Fills pt's amplitude, stiffness, residual and iterations; returns dn = N(B) - K_gt.
 double SolveFlangeNode(const LinearSystem& s, const FlangeContact& fc, const FlangeSolveOptions& o, double f,
                        Complex gy, double rel0_abs, FlangePoint& pt) {
-  auto dn_of = [&](double b) { return DescribingFunction(b, fc.kg_tread, fc.kg_flange, fc.clearance_m) - fc.kg_tread; };
+  auto describing = [&](double b) { return Describing(b, fc.kg_tread, fc.kg_flange, fc.clearance_m); };
   // 1 + dn g.y, whose modulus divides |T_i - g.x0| (Sherman-Morrison), in real arithmetic: this
   // runs at every trial B. A(B) is singular where it vanishes: the response is unbounded there.
   struct Denominator {
@@ -433,25 +448,26 @@ double SolveFlangeNode(const LinearSystem& s, const FlangeContact& fc, const Fla
     if (!(d.abs > 1e-12)) Singular(s, f);
     return d;
   };
-  auto solve = [&](double b) { return rel0_abs / denominator(dn_of(b)).abs; };  // eq 5.27: |T_i - g.H|
   const double ba = pt.input_amplitude_m;
-  auto residual = [&](double b) { return b - ba * solve(b); };
+  // eq 5.27: B - |T_i - g.H(B)| B_a, from N(B) at that B.
+  auto residual_from = [&](double b, double n) { return b - ba * (rel0_abs / denominator(n - fc.kg_tread).abs); };
   // Up to the clearance N(B) is the tread's stiffness (eq 5.13): dn = 0 and eq 5.27 is linear,
   // B = |T_i - g.x0| B_a. Where that B stays within the clearance it is the smallest root,
   // exactly, with no iteration.
   if (const double b_tread = ba * rel0_abs; b_tread <= fc.clearance_m) {
     pt.amplitude_m = b_tread;
-    pt.residual_m = std::abs(residual(b_tread));
+    pt.stiffness_n_per_m = fc.kg_tread;
+    pt.residual_m = std::abs(residual_from(b_tread, fc.kg_tread));
     pt.iterations = 0;
     return 0;
   }
-  double lo = 0, hi = ba * (1 + solve(0));
-  double fhi = residual(hi);
+  double lo = 0, hi = ba * (1 + rel0_abs / denominator(0).abs);
+  double fhi = residual_from(hi, describing(hi).n);
   int grow = 0;
   while (fhi <= 0 && grow < 60) {
     lo = hi;
     hi *= 2;
-    fhi = residual(hi);
+    fhi = residual_from(hi, describing(hi).n);
     ++grow;
   }
   if (fhi <= 0) {
@@ -466,11 +482,11 @@ double SolveFlangeNode(const LinearSystem& s, const FlangeContact& fc, const Fla
   //   d residual / dB = 1 + B_a |rel0| (re g.y_re + im g.y_im) dn'(B) / |1 + dn g.y|^3.
   const double kgd = fc.kg_flange - fc.kg_tread;
   auto residual_and_slope = [&](double x) {
-    const Denominator d = denominator(dn_of(x));
+    const DescribingValue n = describing(x);
+    const Denominator d = denominator(n.n - fc.kg_tread);
     double slope = 1;
     if (x > fc.clearance_m) {
-      const double g = fc.clearance_m / x;
-      const double dn_db = kgd * (4 / kPi) * g * std::sqrt(1 - g * g) / x;
+      const double dn_db = kgd * (4 / kPi) * n.g * n.root / x;
       slope += ba * rel0_abs * (d.re * gy.real() + d.im * gy.imag()) * dn_db / (d.abs * d.abs * d.abs);
     }
     return std::make_pair(x - ba * rel0_abs / d.abs, slope);
@@ -491,10 +507,12 @@ double SolveFlangeNode(const LinearSystem& s, const FlangeContact& fc, const Fla
                      "flange contact at " + std::to_string(f) + " Hz: the describing-function solve did not converge in " +
                          std::to_string(o.max_iterations) + " iterations");
   }
+  const double n = describing(b).n;
   pt.iterations = static_cast<int>(iters) + grow;
   pt.amplitude_m = b;
-  pt.residual_m = std::abs(residual(b));
-  return dn_of(b);
+  pt.stiffness_n_per_m = n;
+  pt.residual_m = std::abs(residual_from(b, n));
+  return n - fc.kg_tread;
 }
 
 }  // namespace
@@ -518,7 +536,6 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const FlangeFactors& fa
     if (fa.singular[k]) Singular(s, f);
     const double dn = SolveFlangeNode(s, fc, o, f, fa.gy[k], fa.rel0_abs[k], pt);
     const Complex c = dn * fa.rel0[k] / (1.0 + dn * fa.gy[k]);  // q(dn) = x0 + c y (Sherman-Morrison)
-    pt.stiffness_n_per_m = DescribingFunction(pt.amplitude_m, fc.kg_tread, fc.kg_flange, fc.clearance_m);
     pt.contact = pt.amplitude_m > fc.clearance_m;
     if (!(pt.residual_m <= 1e-6 * std::max(pt.input_amplitude_m, 1e-12))) {
       throw InputError(InputLocation{.field = "--input"},
