@@ -189,8 +189,9 @@ fs::path DataFileNow(const std::string& name, const ProcessOptions& o) {
 }
 
 // The data files a processed run used, with the hashes they had when it read them: its speeds
-// provenance (classes, vehicles, criteria) and its fit's (references).
-Json UsedDataFiles(const fs::path& dir) {
+// provenance (classes, vehicles, criteria) and its fit's (references), from its speeds.json and
+// 4-fit/fits.json.
+Json UsedDataFiles(const Json& speeds, const Json& fits) {
   std::map<std::string, std::string> files;
   const auto add = [&](const Json& provenance, bool references_only) {
     for (const Json& f : provenance.at("inputs")) {
@@ -201,8 +202,8 @@ Json UsedDataFiles(const fs::path& dir) {
     }
   };
   try {
-    add(ReadJsonFile(dir / "speeds.json").at("provenance"), false);
-    add(ReadJsonFile(dir / kProcessStageFolders[3] / "fits.json").at("provenance"), true);
+    add(speeds.at("provenance"), false);
+    add(fits.at("provenance"), true);
   } catch (const Json::exception& e) {
     throw std::logic_error(std::string("a processed folder without its provenance: ") + e.what());
   }
@@ -311,9 +312,14 @@ Done ProcessRun(const FoundRun& run, const Json& previous, Context& c) {
     OutputFolder folder(c.runs_dir / run.id, inputs_dirs, "--out", c.o->lock_wait);
     std::vector<InputError> others;
     ProcessSurvey(run.dir, c.o->process, folder, nullptr, &others);
-    Json result = RunResultOf(folder.staging());
+    // Each of the two files the state keeps from is parsed once (speeds.json is the larger
+    // part of a run's own JSON).
+    const fs::path speeds_file = folder.staging() / "speeds.json";
+    const Json speeds = ReadJsonFile(speeds_file);
+    const Json fits = ReadJsonFile(folder.staging() / kProcessStageFolders[3] / "fits.json");
+    Json result = RunResultOf(speeds, fits, speeds_file.string());
     Json done_key = key;
-    done_key["data_files"] = UsedDataFiles(folder.staging());
+    done_key["data_files"] = UsedDataFiles(speeds, fits);
     const std::string write_id = folder.write_id();
     folder.Commit();
     d.entry = Json{{"id", run.id},         {"path", run.relative}, {"status", "ok"},

@@ -9,13 +9,10 @@
 #include <boost/math/distributions/students_t.hpp>
 
 #include "core/error.h"
-#include "pipeline/process.h"
 #include "speeds/table.h"
 
 namespace trackride::pipeline {
 namespace {
-
-namespace fs = std::filesystem;
 
 constexpr double kZ95 = 1.959963984540054;  // two-sided 95 % of the normal
 constexpr double kMphToKmh = 1.609344;
@@ -168,10 +165,7 @@ Json LimitForecast(const Json& cls, const Json& source, const std::map<std::stri
 
 // ---------------------------------------------------------------------------------------------
 
-Json RunResultOf(const fs::path& dir) {
-  const std::string speeds_file = (dir / "speeds.json").string();
-  const Json s = ReadJsonFile(dir / "speeds.json");
-  const Json fits = ReadJsonFile(dir / kProcessStageFolders[3] / "fits.json");
+Json RunResultOf(const Json& s, const Json& fits, const std::string& speeds_file) {
   try {
     Json classes = Json::array();
     for (const Json& c : s.at("classes")) {

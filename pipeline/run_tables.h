@@ -5,7 +5,6 @@
 #pragma once
 
 #include <array>
-#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,8 +16,9 @@ namespace trackride::pipeline {
 // What a run's state keeps of a processed survey (its folder as `trackride process` wrote it):
 // the survey, each class's permissible speed with what governs it and its flags (speeds.json),
 // the A_max curve of the governing check, and each fitted roughness with its interval
-// (4-fit/fits.json). Throws InputError if those files are not trackride's.
-Json RunResultOf(const std::filesystem::path& process_dir);
+// (4-fit/fits.json), given parsed; `speeds_file` names speeds.json in errors. Throws InputError
+// if those files are not trackride's.
+Json RunResultOf(const Json& speeds, const Json& fits, const std::string& speeds_file);
 
 // A straight line y = a + rate (t - t0) fitted by weighted least squares to points with known
 // standard deviations; the rate's standard error from the weights, scaled by sqrt(chi2 / dof)
