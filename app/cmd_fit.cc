@@ -43,7 +43,8 @@ int RunFit(const std::vector<std::string>& args) {
 }
 
 const bool kFitRegistered = RegisterCommand(
-    {"fit", "fit roughness A and n (with 95 % intervals) to track spectra; compare with references", 40, RunFit});
+    {"fit", "fit roughness A and n (with 95 % intervals) to track spectra; compare with references",
+     40, RunFit});
 
 }  // namespace
 }  // namespace trackride::app

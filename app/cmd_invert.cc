@@ -36,8 +36,8 @@ int RunInvert(const std::vector<std::string>& args) {
   });
 }
 
-const bool kInvertRegistered =
-    RegisterCommand({"invert", "track spectra from measured ones through the instrument response", 30, RunInvert});
+const bool kInvertRegistered = RegisterCommand(
+    {"invert", "track spectra from measured ones through the instrument response", 30, RunInvert});
 
 }  // namespace
 }  // namespace trackride::app

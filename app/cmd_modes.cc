@@ -71,7 +71,8 @@ int RunModes(const std::vector<std::string>& args) {
   });
 }
 
-const bool kModesRegistered = RegisterCommand({"modes", "resonances, damping and critical speed of a vehicle", 55, RunModes});
+const bool kModesRegistered =
+    RegisterCommand({"modes", "resonances, damping and critical speed of a vehicle", 55, RunModes});
 
 }  // namespace
 }  // namespace trackride::app

@@ -68,7 +68,8 @@ int RunProcess(const std::vector<std::string>& args) {
 }
 
 const bool kProcessRegistered = RegisterCommand(
-    {"process", "one survey run end to end: ingest, psd, invert, fit, speeds, in one process", 90, RunProcess});
+    {"process", "one survey run end to end: ingest, psd, invert, fit, speeds, in one process", 90,
+     RunProcess});
 
 }  // namespace
 }  // namespace trackride::app

@@ -32,7 +32,8 @@ int RunPsd(const std::vector<std::string>& args) {
   });
 }
 
-const bool kPsdRegistered = RegisterCommand({"psd", "one-sided PSD of each channel (Welch or periodogram)", 20, RunPsd});
+const bool kPsdRegistered =
+    RegisterCommand({"psd", "one-sided PSD of each channel (Welch or periodogram)", 20, RunPsd});
 
 }  // namespace
 }  // namespace trackride::app

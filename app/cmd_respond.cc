@@ -53,7 +53,8 @@ int RunRespond(const std::vector<std::string>& args) {
   });
 }
 
-const bool kRespondRegistered = RegisterCommand({"respond", "band rms response of a vehicle to a track spectrum", 60, RunRespond});
+const bool kRespondRegistered = RegisterCommand(
+    {"respond", "band rms response of a vehicle to a track spectrum", 60, RunRespond});
 
 }  // namespace
 }  // namespace trackride::app

@@ -83,7 +83,8 @@ int RunRun(const std::vector<std::string>& args) {
 }
 
 const bool kRunRegistered = RegisterCommand(
-    {"run", "every survey run of an archive, incrementally, into per-road tables and trends", 95, RunRun});
+    {"run", "every survey run of an archive, incrementally, into per-road tables and trends", 95,
+     RunRun});
 
 }  // namespace
 }  // namespace trackride::app

@@ -75,7 +75,8 @@ int RunSpeeds(const std::vector<std::string>& args) {
 }
 
 const bool kSpeedsRegistered = RegisterCommand(
-    {"speeds", "permissible speed of each vehicle class on a road (ride, wheel climb, wheel lift, twist)", 70,
+    {"speeds",
+     "permissible speed of each vehicle class on a road (ride, wheel climb, wheel lift, twist)", 70,
      RunSpeeds});
 
 }  // namespace

@@ -69,8 +69,8 @@ int RunSynth(const std::vector<std::string>& args) {
   });
 }
 
-const bool kSynthRegistered =
-    RegisterCommand({"synth", "write a synthetic survey run with a known track spectrum", 15, RunSynth});
+const bool kSynthRegistered = RegisterCommand(
+    {"synth", "write a synthetic survey run with a known track spectrum", 15, RunSynth});
 
 }  // namespace
 }  // namespace trackride::app

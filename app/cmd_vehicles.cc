@@ -50,7 +50,8 @@ int RunVehicles(const std::vector<std::string>& args) {
   });
 }
 
-const bool kVehiclesRegistered = RegisterCommand({"vehicles", "list the vehicle catalogue or describe a vehicle file", 50, RunVehicles});
+const bool kVehiclesRegistered = RegisterCommand(
+    {"vehicles", "list the vehicle catalogue or describe a vehicle file", 50, RunVehicles});
 
 }  // namespace
 }  // namespace trackride::app

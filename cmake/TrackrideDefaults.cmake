@@ -31,8 +31,10 @@ endfunction()
 # build), with TRACKRIDE_UNITY_BUILD (on by default). Each file's own code is small beside the
 # headers it parses (nlohmann/json, Eigen, the standard library: 4 to 6 s of a 9 s compile with
 # gcc), so a batch parses them once. Names at namespace scope in the .cc files of one target
-# must therefore differ between files; a clash is a compile error, never a silent change.
-# Sources with their own COMPILE_OPTIONS (trackride_sanitizer_o0's HOT files) are compiled alone.
+# must therefore differ between files, anonymous namespaces included: a clash is mostly a
+# compile error, but two helpers of one name with different parameters would silently become
+# one overload set. Sources with their own COMPILE_OPTIONS (trackride_sanitizer_o0's HOT files,
+# vehicle_response/response.cc in the sanitizer build) are compiled alone.
 function(trackride_unity_build target)
   if(TRACKRIDE_UNITY_BUILD)
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)

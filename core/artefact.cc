@@ -84,17 +84,20 @@ void WriteNewFile(const std::filesystem::path& path, std::string_view contents, 
 }  // namespace
 
 Json ReadJsonFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path);
   if (!in) throw InputError({.file = path.string()}, "expected a readable JSON file");
-  // Read whole, then parsed from memory: from a stream the parser takes a character at a time
-  // through the stream's buffer, several times slower than from a string.
-  std::string text;
-  std::array<char, 1 << 16> buf;
-  while (in) {
-    in.read(buf.data(), buf.size());
-    text.append(buf.data(), static_cast<std::size_t>(in.gcount()));
-  }
+  std::error_code ec;
+  const bool regular = std::filesystem::is_regular_file(path, ec);
   try {
+    if (!regular) return Json::parse(in);  // a pipe or a device: parsed as it comes
+    // A file is read whole, then parsed from memory: from a stream the parser takes a character
+    // at a time through the stream's buffer, several times slower. A read error comes out of
+    // sgetn as std::ios_base::failure, as it did out of the parser's reads.
+    std::string text;
+    std::array<char, 1 << 16> buf;
+    for (std::streamsize n; (n = in.rdbuf()->sgetn(buf.data(), buf.size())) > 0;) {
+      text.append(buf.data(), static_cast<std::size_t>(n));
+    }
     return Json::parse(text);
   } catch (const Json::parse_error& e) {
     throw InputError({.file = path.string()}, "expected valid JSON: " + ParseProblem(e));

@@ -83,17 +83,22 @@ std::string ValidationMarkdown() {
 
   out << "### Criteria figures (§4.3.4, §4.3.8)\n\n"
       << "| quantity | thesis | computed |\n|---|---|---|\n"
-      << "| Nadal's ratio, delta = 70 deg, mu = 0.3 (eq 4.19) | 1.34 | " << FormatFixed(criteria.wheel_climb.nadal_ratio, 4) << " |\n"
-      << "| 80 % of it (eq 4.20) | 1.07, used as 1 | " << FormatFixed(criteria.wheel_climb.steady_exact, 4) << ", used as "
+      << "| Nadal's ratio, delta = 70 deg, mu = 0.3 (eq 4.19) | 1.34 | "
+      << FormatFixed(criteria.wheel_climb.nadal_ratio, 4) << " |\n"
+      << "| 80 % of it (eq 4.20) | 1.07, used as 1 | "
+      << FormatFixed(criteria.wheel_climb.steady_exact, 4) << ", used as "
       << sp::HumanNumber(criteria.wheel_climb.steady_limit) << " |\n"
       << "| impulse limit, eq 4.21's values (eq 4.22) | 0.024 / t1 | "
-      << FormatFixed(criteria.wheel_climb.impulse_exact_s / criteria.wheel_climb.margin, 4) << " / t1 |\n"
-      << "| 80 % of it (eq 4.23) | 0.02 / t1 | " << FormatFixed(criteria.wheel_climb.impulse_exact_s, 4) << " / t1, used as "
+      << FormatFixed(criteria.wheel_climb.impulse_exact_s / criteria.wheel_climb.margin, 4)
+      << " / t1 |\n"
+      << "| 80 % of it (eq 4.23) | 0.02 / t1 | "
+      << FormatFixed(criteria.wheel_climb.impulse_exact_s, 4) << " / t1, used as "
       << sp::HumanNumber(criteria.wheel_climb.impulse_limit_s) << " / t1 |\n"
       << "| twist, h = 25 mm, 2a = 0.76 m, 2b = 2.5 m (eq 4.32) | 1 deg in 1.33 m | 1 deg in "
       << FormatFixed(sp::MetresPerDegree(sp::TwistLimit_rad_per_m(0.025, 0.76, 2.5)), 3) << " m |\n"
       << "| change of gradient, z_c = 0.1 m, c = 2.26 m (eq 4.34) | 1 deg in 1.78 m | 1 deg in "
-      << FormatFixed(sp::MetresPerDegree(sp::GradientChangeLimit_rad_per_m(0.1, 2.26)), 3) << " m |\n";
+      << FormatFixed(sp::MetresPerDegree(sp::GradientChangeLimit_rad_per_m(0.1, 2.26)), 3)
+      << " m |\n";
 
   const Loaded car = Load("two_axle_car", criteria);
   const Loaded gondola = Load("gondola_car", criteria);
@@ -113,13 +118,17 @@ std::string ValidationMarkdown() {
     const sp::CheckResult& front = r.checks[0];
     const double a8 = AmaxAt(front, 8), v = front.at_fitted.speed_mph;
     const double slope = std::log(5e-7 / a8) / std::log(8 / v);
-    out << "\nAt the front seats the limit is " << FormatFixed(v, 2) << " mph; at 8 mph the largest acceptable A there is "
+    out << "\nAt the front seats the limit is " << FormatFixed(v, 2)
+        << " mph; at 8 mph the largest acceptable A there is "
         << FormatFixed(100 * (1 - a8 / 5e-7), 0) << " % below 5e-7.\n"
-        << "A_max falls steeply with speed here (as V^-" << FormatFixed(slope, 1) << " between " << FormatFixed(v, 1)
-        << " and 8 mph: the car-body's pitch at 6.3 Hz), so a small\n"
-        << "speed step is a large step in A: the thesis's recommendation, read off the logarithmic plot of Fig 8.9\n"
-        << "and rounded to a whole mph, lies " << FormatFixed(8 - v, 1) << " mph above the model's limit. trackride reports the lower\n"
-        << "speed, and the rear seats (" << FormatFixed(r.checks[1].at_fitted.speed_mph, 2) << " mph), which the thesis did not assess, govern.\n";
+        << "A_max falls steeply with speed here (as V^-" << FormatFixed(slope, 1) << " between "
+        << FormatFixed(v, 1) << " and 8 mph: the car-body's pitch at 6.3 Hz), so a small\n"
+        << "speed step is a large step in A: the thesis's recommendation, read off the logarithmic "
+           "plot of Fig 8.9\n"
+        << "and rounded to a whole mph, lies " << FormatFixed(8 - v, 1)
+        << " mph above the model's limit. trackride reports the lower\n"
+        << "speed, and the rear seats (" << FormatFixed(r.checks[1].at_fitted.speed_mph, 2)
+        << " mph), which the thesis did not assess, govern.\n";
   }
   {
     const sp::ClassResult r4 = VerticalRide(gondola, 5e-8, criteria);
@@ -132,7 +141,9 @@ std::string ValidationMarkdown() {
       for (const sp::CheckResult& k : r->checks) {
         if (r == &r1 && k.check.role != sp::Role::kDriver) continue;
         std::string w;
-        for (const auto& x : k.at_fitted.passing_windows_mph) w += (w.empty() ? "" : ", ") + FormatFixed(x[0], 2) + " to " + FormatFixed(x[1], 2) + " mph";
+        for (const auto& x : k.at_fitted.passing_windows_mph)
+          w += (w.empty() ? "" : ", ") + FormatFixed(x[0], 2) + " to " + FormatFixed(x[1], 2) +
+               " mph";
         out << "| " << k.check.output << " | " << k.check.exposure.label << " | " << Limit(k.at_fitted) << " | "
             << (w.empty() ? "-" : w) << " |\n";
       }

@@ -22,4 +22,7 @@ add_library(trackride_reports html_report.cc report_plots.cc survey_folders.cc r
 target_link_libraries(trackride_reports PUBLIC trackride_core)
 trackride_target_defaults(trackride_reports)
 trackride_unity_build(trackride_reports)
+# The inlined assets (about 1 MB of bytes) compile alone, so that a change to the page's script
+# or style sheet does not recompile the library's sources.
+set_source_files_properties(${assets_cc} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 trackride_sanitizer_o0(trackride_reports)

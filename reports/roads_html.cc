@@ -12,7 +12,9 @@ namespace {
 
 constexpr const char* kColours[] = {"#1f4e9c", "#b5301f", "#2e7d32", "#8e44ad", "#c77700", "#00838f", "#555555"};
 
-std::string StringOrEmpty(const Json& v) { return v.is_string() ? v.get<std::string>() : std::string(); }
+std::string StringOrEmpty(const Json& v) {
+  return v.is_string() ? v.get<std::string>() : std::string();
+}
 
 std::string Mph(const Json& v) { return v.is_number() ? Fixed(v.get<double>(), 2) + " mph" : std::string("none"); }
 
@@ -50,9 +52,10 @@ Json RoughnessChart(const Json& trend) {
     series.push_back({{"kind", "line"}, {"label", "trend " + Num(r, 3) + " ln A per year"}, {"color", kColours[1]},
                       {"data", line}, {"width", 1.5}, {"dash", {6, 3}}});
   }
-  return Json{{"x", {{"label", "survey date [year]"}, {"log", false}}},
-              {"y", {{"label", "A [" + UnitText(StringOrEmpty(trend.at("A_unit"))) + "]"}, {"log", true}}},
-              {"series", series}};
+  return Json{
+      {"x", {{"label", "survey date [year]"}, {"log", false}}},
+      {"y", {{"label", "A [" + UnitText(StringOrEmpty(trend.at("A_unit"))) + "]"}, {"log", true}}},
+      {"series", series}};
 }
 
 Json SpeedChart(const Json& road) {
@@ -60,7 +63,8 @@ Json SpeedChart(const Json& road) {
   std::vector<std::string> classes;
   for (const Json& s : road.at("surveys")) {
     for (const Json& c : s.at("classes")) {
-      if (std::find(classes.begin(), classes.end(), StringOrEmpty(c.at("class"))) == classes.end()) classes.push_back(StringOrEmpty(c.at("class")));
+      if (std::find(classes.begin(), classes.end(), StringOrEmpty(c.at("class"))) == classes.end())
+        classes.push_back(StringOrEmpty(c.at("class")));
     }
   }
   for (std::size_t i = 0; i < classes.size(); ++i) {
@@ -68,7 +72,8 @@ Json SpeedChart(const Json& road) {
     for (const Json& s : road.at("surveys")) {
       for (const Json& c : s.at("classes")) {
         if (StringOrEmpty(c.at("class")) == classes[i] && c.at("permissible_mph").is_number()) {
-          data.push_back(XY(Year(StringOrEmpty(s.at("date"))), c.at("permissible_mph").get<double>()));
+          data.push_back(
+              XY(Year(StringOrEmpty(s.at("date"))), c.at("permissible_mph").get<double>()));
         }
       }
     }
@@ -98,31 +103,41 @@ std::string RoadsHtml(const Json& roads) {
     for (const Json& r : road.at("rows")) {
       const Json fc = r.value("forecast", Json());
       std::string change = r.value("change_mph", Json()).is_number()
-                               ? Fixed(r.at("change_mph").get<double>(), 2) + " mph since " + StringOrEmpty(r.at("previous_survey_date"))
+                               ? Fixed(r.at("change_mph").get<double>(), 2) + " mph since " +
+                                     StringOrEmpty(r.at("previous_survey_date"))
                                : "";
       std::string flags;
-      for (const Json& f : r.at("flags")) flags += "<span class=\"flag\">" + Esc(StringOrEmpty(f)) + "</span> ";
+      for (const Json& f : r.at("flags"))
+        flags += "<span class=\"flag\">" + Esc(StringOrEmpty(f)) + "</span> ";
       if (r.at("stale_reason").is_string()) flags += Esc(StringOrEmpty(r.at("stale_reason")));
-      body += "<tr><td>" + Esc(StringOrEmpty(road.at("colliery"))) + "</td><td>" + Esc(StringOrEmpty(road.at("road"))) + "</td><td>" +
-              Esc(r.at("class").is_string() ? StringOrEmpty(r.at("class")) : "(no result)") + "</td><td class=\"num\">" +
-              (r.value("at_scan_max", false) && r.at("permissible_mph").is_number() ? "&ge; " : "") +
-              Esc(Mph(r.at("permissible_mph"))) + "</td><td>" +
-              Esc(r.at("permissible_mph").is_number() ? r.value("governing", "") : r.value("gap", "")) + "</td><td>" + Esc(r.value("survey_date", "")) + "</td><td>" + flags +
-              "</td><td>" + Esc(change) + "</td><td>" +
-              Esc(fc.is_object() && fc.at("drops_on").is_string()
-                      ? StringOrEmpty(fc.at("drops_on")) + " (below " + Fixed(fc.at("limit_mph").get<double>(), 0) + " mph)"
-                      : fc.is_object() && fc.at("note").is_string() ? StringOrEmpty(fc.at("note")) : "") +
-              "</td></tr>\n";
+      body +=
+          "<tr><td>" + Esc(StringOrEmpty(road.at("colliery"))) + "</td><td>" +
+          Esc(StringOrEmpty(road.at("road"))) + "</td><td>" +
+          Esc(r.at("class").is_string() ? StringOrEmpty(r.at("class")) : "(no result)") +
+          "</td><td class=\"num\">" +
+          (r.value("at_scan_max", false) && r.at("permissible_mph").is_number() ? "&ge; " : "") +
+          Esc(Mph(r.at("permissible_mph"))) + "</td><td>" +
+          Esc(r.at("permissible_mph").is_number() ? r.value("governing", "") : r.value("gap", "")) +
+          "</td><td>" + Esc(r.value("survey_date", "")) + "</td><td>" + flags + "</td><td>" +
+          Esc(change) + "</td><td>" +
+          Esc(fc.is_object() && fc.at("drops_on").is_string()
+                  ? StringOrEmpty(fc.at("drops_on")) + " (below " +
+                        Fixed(fc.at("limit_mph").get<double>(), 0) + " mph)"
+              : fc.is_object() && fc.at("note").is_string() ? StringOrEmpty(fc.at("note"))
+                                                            : "") +
+          "</td></tr>\n";
     }
   }
   body += "</table>\n";
   for (const Json& road : roads.at("roads")) {
     if (road.at("surveys").size() < 2) continue;
-    const std::string name = StringOrEmpty(road.at("colliery")) + ", " + StringOrEmpty(road.at("road"));
+    const std::string name =
+        StringOrEmpty(road.at("colliery")) + ", " + StringOrEmpty(road.at("road"));
     body += "<h2>" + Esc(name) + "</h2>\n";
     figure("Permissible speed of each class against the survey date: " + name, SpeedChart(road));
     for (const Json& t : road.at("trends")) {
-      std::string caption = StringOrEmpty(t.at("quantity")) + " roughness A (n = " + Num(t.at("n").get<double>(), 3) + ")";
+      std::string caption = StringOrEmpty(t.at("quantity")) +
+                            " roughness A (n = " + Num(t.at("n").get<double>(), 3) + ")";
       if (t.at("rate_ln_A_per_year").is_number()) {
         caption += ": ln A changes by " + Num(t.at("rate_ln_A_per_year").get<double>(), 3) + " per year (95 % " +
                    Num(t.at("rate_ci95_per_year")[0].get<double>(), 3) + " to " +

@@ -98,7 +98,8 @@ KinematicResult ScanGradientChange(const Channel& c, double overhang_m, double l
   }
   switch (c.instrument) {
     case Instrument::kGradient:
-      r.note = "from the gradient transducer's angle (over its own base 2b = " + FormatFixed(2 * c.half_base_m.value_or(0), 3) + " m)";
+      r.note = "from the gradient transducer's angle (over its own base 2b = " +
+               FormatFixed(2 * c.half_base_m.value_or(0), 3) + " m)";
       Scan(c, overhang_m, limit,
            [&](const Segment& s, double x) {
              return std::abs(At(s, c.spacing_m, x + overhang_m) - At(s, c.spacing_m, x)) / overhang_m;
@@ -122,8 +123,8 @@ KinematicResult ScanGradientChange(const Channel& c, double overhang_m, double l
         return r;
       }
       // v = z(x) - [z(x+b) + z(x-b)]/2 = -(b^2/2) z'' for wavelengths long against b.
-      r.note = "from the mid-chord versine as curvature 2v/b^2 over the chord's own base (b = " + FormatFixed(b, 3) +
-               " m), not over the overhang";
+      r.note = "from the mid-chord versine as curvature 2v/b^2 over the chord's own base (b = " +
+               FormatFixed(b, 3) + " m), not over the overhang";
       Scan(c, 0, limit, [&](const Segment& s, double x) { return std::abs(At(s, c.spacing_m, x)) * 2 / (b * b); }, r);
       return r;
     }
@@ -154,22 +155,25 @@ Json KinematicResult::ToJson() const {
 
 std::string KinematicResult::Summary() const {
   const std::string what = kind == KinematicKind::kTwist ? "twist" : "change of gradient";
-  const std::string limit = "limit 1 deg in " + FormatFixed(MetresPerDegree(limit_rad_per_m), 2) + " m";
+  const std::string limit =
+      "limit 1 deg in " + FormatFixed(MetresPerDegree(limit_rad_per_m), 2) + " m";
   if (!checked) return what + " not checked on " + channel + ": " + note;
   if (exceedances.empty()) {
     return what + " within the limit on " + channel + " (worst 1 deg in " +
-           (max_rad_per_m > 0 ? FormatFixed(MetresPerDegree(max_rad_per_m), 2) + " m" : std::string("never")) + ", " +
-           limit + ")";
+           (max_rad_per_m > 0 ? FormatFixed(MetresPerDegree(max_rad_per_m), 2) + " m"
+                              : std::string("never")) +
+           ", " + limit + ")";
   }
   const Exceedance* worst = &exceedances.front();
   for (const Exceedance& e : exceedances) {
     if (e.ratio > worst->ratio) worst = &e;
   }
   const std::size_t n = exceedances.size();
-  return what + " over the limit on " + channel + " along " + std::to_string(n) + (n == 1 ? " stretch" : " stretches") +
-         "; worst 1 deg in " + FormatFixed(MetresPerDegree(worst->peak_rad_per_m), 2) + " m between " +
-         FormatFixed(worst->peak_at_m, 1) + " and " + FormatFixed(worst->peak_at_m + base_m, 1) + " m (" + limit + ", " +
-         FormatFixed(worst->ratio, 2) + " x the limit)";
+  return what + " over the limit on " + channel + " along " + std::to_string(n) +
+         (n == 1 ? " stretch" : " stretches") + "; worst 1 deg in " +
+         FormatFixed(MetresPerDegree(worst->peak_rad_per_m), 2) + " m between " +
+         FormatFixed(worst->peak_at_m, 1) + " and " + FormatFixed(worst->peak_at_m + base_m, 1) +
+         " m (" + limit + ", " + FormatFixed(worst->ratio, 2) + " x the limit)";
 }
 
 }  // namespace trackride::speeds

@@ -126,7 +126,9 @@ std::string SectionVerdict(const SectionSpeeds& s) {
   return std::string(FitQualityName(worst));
 }
 
-std::string MphCell(std::optional<double> v) { return v ? FormatFixed(*v, 2) : std::string("none"); }
+std::string MphCell(std::optional<double> v) {
+  return v ? FormatFixed(*v, 2) : std::string("none");
+}
 
 Json SectionsJson(const SpeedsArtefact& a) {
   Json list = Json::array();
@@ -201,7 +203,9 @@ std::string HumanNumber(double v) {
   return s.str();
 }
 
-std::string HumanSpeed(double mph) { return FormatFixed(mph, 2) + " mph (" + FormatFixed(Kmh(mph), 2) + " km/h)"; }
+std::string HumanSpeed(double mph) {
+  return FormatFixed(mph, 2) + " mph (" + FormatFixed(Kmh(mph), 2) + " km/h)";
+}
 
 std::string SpeedsJson(const SpeedsArtefact& a) {
   Json inputs = Json::array();
@@ -405,8 +409,9 @@ std::string SectionsMarkdown(const SpeedsArtefact& a) {
       amp += (amp.empty() ? "" : "; ") + std::string(QuantityName(r.fitted.quantity)) + " " + HumanNumber(r.fitted.a) +
              " (" + HumanNumber(r.upper.empty() ? r.fitted.a : r.upper.front().a) + ")";
     }
-    out << "| " << s.section.name << " | " << FormatFixed(s.section.from_m, 1) << " | " << FormatFixed(s.section.to_m, 1) << " | "
-        << SectionVerdict(s) << " | " << (s.gap.empty() ? amp : s.gap) << " |";
+    out << "| " << s.section.name << " | " << FormatFixed(s.section.from_m, 1) << " | "
+        << FormatFixed(s.section.to_m, 1) << " | " << SectionVerdict(s) << " | "
+        << (s.gap.empty() ? amp : s.gap) << " |";
     for (std::size_t i = 0; i < a.classes.size(); ++i) {
       out << " " << (s.gap.empty() ? (s.classes[i].at_max ? ">= " : "") + MphCell(s.classes[i].permissible_mph) : "-")
           << " |";
@@ -423,10 +428,12 @@ std::string SectionsMarkdown(const SpeedsArtefact& a) {
     } else {
       out << "| restriction | from [m] | to [m] | speed | governed by | sections |\n|---|---|---|---|---|---|\n";
       for (const Restriction& r : p.restrictions) {
-        out << "| " << r.kind << " | " << FormatFixed(r.from_m, 1) << " | " << FormatFixed(r.to_m, 1) << " | "
+        out << "| " << r.kind << " | " << FormatFixed(r.from_m, 1) << " | "
+            << FormatFixed(r.to_m, 1) << " | "
             << (r.speed_mph ? HumanSpeed(*r.speed_mph)
-                            : std::string(r.kind == "not fitted" ? "unknown: not fitted" : "none: may not run")) << " | " << r.governing
-            << " | " << Join(r.sections, ", ") << " |\n";
+                            : std::string(r.kind == "not fitted" ? "unknown: not fitted"
+                                                                 : "none: may not run"))
+            << " | " << r.governing << " | " << Join(r.sections, ", ") << " |\n";
       }
     }
     out << "\nWhere to repair (each section in turn at the road's median roughness, "
@@ -437,8 +444,9 @@ std::string SectionsMarkdown(const SpeedsArtefact& a) {
       out << "| section | from [m] | to [m] | speed as surveyed [mph] | line speed gained [mph] | own speed gained [mph] |\n"
           << "|---|---|---|---|---|---|\n";
       for (const RepairItem& r : p.repair) {
-        out << "| " << r.section << " | " << FormatFixed(r.from_m, 1) << " | " << FormatFixed(r.to_m, 1) << " | "
-            << FormatFixed(r.section_mph, 2) << " | " << FormatFixed(r.line_gain_mph, 2) << " | " << FormatFixed(r.local_gain_mph, 2)
+        out << "| " << r.section << " | " << FormatFixed(r.from_m, 1) << " | "
+            << FormatFixed(r.to_m, 1) << " | " << FormatFixed(r.section_mph, 2) << " | "
+            << FormatFixed(r.line_gain_mph, 2) << " | " << FormatFixed(r.local_gain_mph, 2)
             << " |\n";
       }
     }
@@ -490,8 +498,9 @@ std::string SpeedsMarkdown(const SpeedsArtefact& a) {
       }
       for (const CheckResult& k : c.checks) {
         for (const auto& w : k.conservative.passing_windows_mph) {
-          out << "\n" << k.check.name << ": passes again from " << FormatFixed(w[0], 2) << " to " << FormatFixed(w[1], 2)
-              << " mph, above a failing speed; not offered as a limit.\n";
+          out << "\n"
+              << k.check.name << ": passes again from " << FormatFixed(w[0], 2) << " to "
+              << FormatFixed(w[1], 2) << " mph, above a failing speed; not offered as a limit.\n";
         }
       }
     }

@@ -13,6 +13,8 @@ target_link_libraries(trackride_vehicle_response PUBLIC trackride_core Eigen3::E
                                                  PRIVATE tomlplusplus::tomlplusplus)
 trackride_target_defaults(trackride_vehicle_response)
 trackride_unity_build(trackride_vehicle_response)
+# response.cc, which holds the decompositions, compiles alone and beside the batch of the rest.
+set_source_files_properties(response.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # The sanitizer build is at -O1, where clang leaves Eigen's small functions out of line; the
 # sweeps here are most of the suite's time under the sanitizers, and -O2 takes a fifth off it.
 if(TRACKRIDE_SANITIZE)

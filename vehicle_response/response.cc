@@ -436,7 +436,9 @@ namespace {
 // Fills pt's amplitude, stiffness, residual and iterations; returns dn = N(B) - K_gt.
 double SolveFlangeNode(const LinearSystem& s, const FlangeContact& fc, const FlangeSolveOptions& o, double f,
                        Complex gy, double rel0_abs, FlangePoint& pt) {
-  auto describing = [&](double b) { return Describing(b, fc.kg_tread, fc.kg_flange, fc.clearance_m); };
+  auto describing = [&](double b) {
+    return Describing(b, fc.kg_tread, fc.kg_flange, fc.clearance_m);
+  };
   // 1 + dn g.y, whose modulus divides |T_i - g.x0| (Sherman-Morrison), in real arithmetic: this
   // runs at every trial B. A(B) is singular where it vanishes: the response is unbounded there.
   struct Denominator {
@@ -450,7 +452,9 @@ double SolveFlangeNode(const LinearSystem& s, const FlangeContact& fc, const Fla
   };
   const double ba = pt.input_amplitude_m;
   // eq 5.27: B - |T_i - g.H(B)| B_a, from N(B) at that B.
-  auto residual_from = [&](double b, double n) { return b - ba * (rel0_abs / denominator(n - fc.kg_tread).abs); };
+  auto residual_from = [&](double b, double n) {
+    return b - ba * (rel0_abs / denominator(n - fc.kg_tread).abs);
+  };
   // Up to the clearance N(B) is the tread's stiffness (eq 5.13): dn = 0 and eq 5.27 is linear,
   // B = |T_i - g.x0| B_a. Where that B stays within the clearance it is the smallest root,
   // exactly, with no iteration.
@@ -482,11 +486,11 @@ double SolveFlangeNode(const LinearSystem& s, const FlangeContact& fc, const Fla
   //   d residual / dB = 1 + B_a |rel0| (re g.y_re + im g.y_im) dn'(B) / |1 + dn g.y|^3.
   const double kgd = fc.kg_flange - fc.kg_tread;
   auto residual_and_slope = [&](double x) {
-    const DescribingValue n = describing(x);
-    const Denominator d = denominator(n.n - fc.kg_tread);
+    const DescribingValue dv = describing(x);
+    const Denominator d = denominator(dv.n - fc.kg_tread);
     double slope = 1;
     if (x > fc.clearance_m) {
-      const double dn_db = kgd * (4 / kPi) * n.g * n.root / x;
+      const double dn_db = kgd * (4 / kPi) * dv.g * dv.root / x;
       slope += ba * rel0_abs * (d.re * gy.real() + d.im * gy.imag()) * dn_db / (d.abs * d.abs * d.abs);
     }
     return std::make_pair(x - ba * rel0_abs / d.abs, slope);
@@ -535,7 +539,8 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const FlangeFactors& fa
     pt.input_amplitude_m = std::sqrt(2 * alignment.TailVariance(f / v));  // eq 5.22-5.24
     if (fa.singular[k]) Singular(s, f);
     const double dn = SolveFlangeNode(s, fc, o, f, fa.gy[k], fa.rel0_abs[k], pt);
-    const Complex c = dn * fa.rel0[k] / (1.0 + dn * fa.gy[k]);  // q(dn) = x0 + c y (Sherman-Morrison)
+    const Complex c =
+        dn * fa.rel0[k] / (1.0 + dn * fa.gy[k]);  // q(dn) = x0 + c y (Sherman-Morrison)
     pt.contact = pt.amplitude_m > fc.clearance_m;
     if (!(pt.residual_m <= 1e-6 * std::max(pt.input_amplitude_m, 1e-12))) {
       throw InputError(InputLocation{.field = "--input"},

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The main job's build from scratch (scripts/quickstart.sh: the trackride command, no tests),
-# against the build before it was made faster (each source alone, CMake's default RelWithDebInfo),
-# in turn, each in a fresh folder with the compiler cache off. Prints each build's wall and CPU
-# seconds (GNU time) and, at the end, the medians and the ratio.
+# against each source compiled alone at CMake's default RelWithDebInfo (-O2 -g), in turn, each
+# in a fresh folder with the compiler cache off. Prints each build's wall and CPU seconds (GNU
+# time) and, at the end, the medians and the ratio. Needs the packages time and bc.
 # Usage: bench/build/run.sh [REPEATS]      (default 1; a build of either kind takes minutes)
 set -euo pipefail
 repeats=${1:-1}

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -39,6 +40,20 @@ TEST(FormatDouble, ReadsBackToTheSameBits) {
   }
   EXPECT_EQ(FormatDouble(0.36), "0.36");
   EXPECT_EQ(FormatDouble(1e-8), "1e-08");
+}
+
+TEST(FormatFixed, GivesTheDecimalsAskedForRoundedToNearestAndLargeValuesWhole) {
+  EXPECT_EQ(FormatFixed(3.14159, 2), "3.14");
+  EXPECT_EQ(FormatFixed(0.125, 2), "0.12");  // 0.125 is exact: a tie, to even
+  EXPECT_EQ(FormatFixed(0.375, 2), "0.38");
+  EXPECT_EQ(FormatFixed(2.0, 0), "2");
+  EXPECT_EQ(FormatFixed(-0.004, 2), "-0.00");
+  // 1e300 has 301 digits before the point: none is cut off.
+  const std::string big = FormatFixed(1e300, 1);
+  ASSERT_EQ(big.size(), 303u);
+  EXPECT_EQ(big.substr(0, 4), "1000");
+  EXPECT_EQ(big.substr(big.size() - 2), ".0");
+  EXPECT_EQ(FormatFixed(-std::numeric_limits<double>::max(), 17).size(), 1 + 309 + 1 + 17u);
 }
 
 TEST(WriteFileAtomically, LeavesOnlyTheFinishedFile) {
