@@ -31,6 +31,7 @@ std::string UnitNamesOf(Dimension d);
 std::vector<std::string> AllUnitNames();
 
 inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kTwoPi = 2 * kPi;
 inline constexpr double kStandardGravity_mps2 = 9.80665;  // CGPM 1901; the thesis rounds to 9.8
 inline constexpr double kMetresPerFoot = 0.3048;           // international foot (exact)
 inline constexpr double kMetresPerSecondPerMph = 0.44704;  // exact

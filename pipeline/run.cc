@@ -312,8 +312,7 @@ Done ProcessRun(const FoundRun& run, const Json& previous, Context& c) {
     OutputFolder folder(c.runs_dir / run.id, inputs_dirs, "--out", c.o->lock_wait);
     std::vector<InputError> others;
     ProcessSurvey(run.dir, c.o->process, folder, nullptr, &others);
-    // Each of the two files the state keeps from is parsed once (speeds.json is the larger
-    // part of a run's own JSON).
+    // speeds.json and fits.json, parsed once for both the state entry and the data-file list.
     const fs::path speeds_file = folder.staging() / "speeds.json";
     const Json speeds = ReadJsonFile(speeds_file);
     const Json fits = ReadJsonFile(folder.staging() / kProcessStageFolders[3] / "fits.json");

@@ -19,7 +19,7 @@ packages+=(libjs-chart.js chromium poppler-utils)
 packages+=(clang libclang-rt-14-dev llvm)
 if [ "${1:-}" = "--bench" ]; then
   packages+=(python3 python3-numpy python3-scipy python3-pandas)
-  # The whole-process timers of bench/nightly (hyperfine) and bench/build (GNU time, bc).
+  # The whole-process timers of bench/nightly (hyperfine) and bench/build_time (GNU time, bc).
   packages+=(hyperfine time bc)
 fi
 

@@ -19,7 +19,6 @@
 namespace trackride::vehicle_response {
 namespace {
 
-constexpr double kTwoPi = 2 * kPi;
 constexpr double kSingularRcond = 1e-14;
 
 Eigen::MatrixXd DampingAt(const LinearSystem& s, std::optional<double> v) {

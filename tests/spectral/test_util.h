@@ -7,9 +7,9 @@
 #include <random>
 #include <vector>
 
-namespace trackride::spectral::testing {
+#include "core/units.h"
 
-inline constexpr double kTwoPi = 6.283185307179586476925;
+namespace trackride::spectral::testing {
 
 // Standard normal variates by Box-Muller from a seeded mt19937_64 (the same sequence on every
 // platform, unlike std::normal_distribution).

@@ -17,7 +17,6 @@ namespace {
 
 using testing::DirectDft;
 using testing::GaussianNoise;
-using testing::kTwoPi;
 
 Channel MakeChannel(std::vector<std::vector<double>> stretches, double spacing_m) {
   Channel c;

@@ -11,13 +11,12 @@
 
 #include "core/error.h"
 #include "core/fft.h"
+#include "core/units.h"
 #include "synth/synth.h"
-#include "test_util.h"
 
 namespace trackride::synth {
 namespace {
 
-using testing::kTwoPi;
 
 InstrumentGeometry Geometry(Instrument i) {
   InstrumentGeometry g;

@@ -19,13 +19,11 @@
 #include "core/error.h"
 #include "core/units.h"
 #include "synth/synth.h"
-#include "test_util.h"
 
 namespace trackride::synth {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::kTwoPi;
 
 fs::path TempDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() /

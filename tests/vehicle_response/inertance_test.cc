@@ -17,7 +17,6 @@ namespace {
 using ::testing::HasSubstr;
 using testing::ErrorOf;
 
-using testing::kTwoPi;
 
 std::string Num(double x) {
   char buf[64];

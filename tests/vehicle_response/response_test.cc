@@ -14,7 +14,6 @@
 namespace trackride::vehicle_response {
 namespace {
 
-using testing::kTwoPi;
 
 const Mode& ModeDominatedBy(const ModesResult& r, const std::string& dof) {
   const Mode* best = nullptr;

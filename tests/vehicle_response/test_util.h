@@ -9,8 +9,6 @@
 
 namespace trackride::vehicle_response::testing {
 
-inline constexpr double kTwoPi = 2 * kPi;
-
 // A single mass on a spring and damper to one input: the 1-DOF oscillator.
 inline std::string OneDofToml(double m, double k, double c) {
   return "[vehicle]\nname = \"one_dof\"\nplane = \"vertical\"\n"

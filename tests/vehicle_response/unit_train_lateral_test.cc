@@ -14,7 +14,6 @@
 namespace trackride::vehicle_response {
 namespace {
 
-using testing::kTwoPi;
 
 // The parameter list after eq 7.4, eq 5.4 and eq 7.5.
 constexpr double kM = 1060, kIzz = 350, kIb = 7000, kJ = 260, kK = 4e5, kKr = 4e5, kCr = 9e3, kH = 0.5,

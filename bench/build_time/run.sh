@@ -3,7 +3,7 @@
 # against each source compiled alone at CMake's default RelWithDebInfo (-O2 -g), in turn, each
 # in a fresh folder with the compiler cache off. Prints each build's wall and CPU seconds (GNU
 # time) and, at the end, the medians and the ratio. Needs the packages time and bc.
-# Usage: bench/build/run.sh [REPEATS]      (default 1; a build of either kind takes minutes)
+# Usage: bench/build_time/run.sh [REPEATS]      (default 1; a build of either kind takes minutes)
 set -euo pipefail
 repeats=${1:-1}
 top=$(cd "$(dirname "$0")/../.." && pwd)
