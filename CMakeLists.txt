@@ -28,6 +28,8 @@ find_package(OpenSSL REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_package(Threads REQUIRED)
+# The binary hand-off between stages (core/hdf5_table.h): Debian's serial HDF5 C library.
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5>=1.10)
 
 # Stage libraries stand on core/ and never include one another; only pipeline/ and app/ compose them.
 add_subdirectory(core)

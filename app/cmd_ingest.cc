@@ -14,17 +14,20 @@ int RunIngest(const std::vector<std::string>& args) {
   return RunGuarded("ingest", [&] {
     CommandLine cl("ingest", "SURVEY_DIR --out DIR [options]",
                    "Reads a survey run (SURVEY_DIR: a folder with survey.toml, or the survey.toml itself) and\n"
-                   "writes each channel on a uniform distance grid in SI units: DIR/<channel>.csv\n"
-                   "(distance_m, value, segment), DIR/<channel>.json (metadata, what was merged,\n"
-                   "interpolated or split, provenance) and DIR/index.json. Formats: docs/formats.md.");
+                   "writes each channel on a uniform distance grid in SI units: DIR/<channel>.h5 (HDF5;\n"
+                   "with --csv DIR/<channel>.csv) holding distance_m, value and segment,\n"
+                   "DIR/<channel>.json (metadata, what was merged, interpolated or split, provenance)\n"
+                   "and DIR/index.json. Formats: docs/formats.md.");
     cl.options.add_options()
         ("survey", po::value<std::string>()->required(), "SURVEY_DIR: the survey folder, or its survey.toml")
         ("out", po::value<std::string>()->required(), "output folder: created, or replaced as a whole if trackride wrote it "
          "(docs/output-folders.md)");
     AddIngestOptions(cl.options);
+    AddDataFormatOption(cl.options);
     cl.AddPositional("survey", "SURVEY_DIR");
     if (!cl.Parse(args)) return 0;
-    const ingest::IngestOptions options = IngestOptionsFrom(cl.values);
+    ingest::IngestOptions options = IngestOptionsFrom(cl.values);
+    options.data_format = DataFormatFrom(cl.values);
 
     // The survey folder holds the manifest and every data file (they must resolve inside it).
     const std::filesystem::path survey = cl.values["survey"].as<std::string>();

@@ -22,9 +22,11 @@ int RunInvert(const std::vector<std::string>& args) {
         ("out", po::value<std::string>()->required(), "output folder: created, or replaced as a whole if trackride wrote it "
          "(docs/output-folders.md)");
     AddInvertOptions(cl.options);
+    AddDataFormatOption(cl.options);
     cl.AddPositional("input", "PSD_DIR");
     if (!cl.Parse(args)) return 0;
-    const inversion::InversionOptions options = InvertOptionsFrom(cl.values);
+    inversion::InversionOptions options = InvertOptionsFrom(cl.values);
+    options.data_format = DataFormatFrom(cl.values);
     const std::filesystem::path in = cl.values["input"].as<std::string>();
     const std::filesystem::path out = cl.values["out"].as<std::string>();
     OutputFolder folder(out, {in});

@@ -21,9 +21,11 @@ int RunPsd(const std::vector<std::string>& args) {
         ("out", po::value<std::string>()->required(), "output folder: created, or replaced as a whole if trackride wrote it "
          "(docs/output-folders.md)");
     AddPsdOptions(cl.options);
+    AddDataFormatOption(cl.options);
     cl.AddPositional("input", "INGEST_DIR");
     if (!cl.Parse(args)) return 0;
-    const spectral::PsdOptions options = PsdOptionsFrom(cl.values);
+    spectral::PsdOptions options = PsdOptionsFrom(cl.values);
+    options.data_format = DataFormatFrom(cl.values);
     const std::filesystem::path in = cl.values["input"].as<std::string>();
     const std::filesystem::path out = cl.values["out"].as<std::string>();
     OutputFolder folder(out, {in});

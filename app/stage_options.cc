@@ -26,6 +26,17 @@ std::string Text(double v) { return FormatDouble(v); }
 
 }  // namespace
 
+void AddDataFormatOption(po::options_description& d) {
+  d.add_options()(
+      "csv",
+      "write each channel's and spectrum's per-row data as CSV (<name>.csv), for people and "
+      "spreadsheets, instead of HDF5 (<name>.h5); the same numbers (docs/formats.md)");
+}
+
+DataFormat DataFormatFrom(const po::variables_map& v) {
+  return v.count("csv") != 0 ? DataFormat::kCsv : DataFormat::kHdf5;
+}
+
 void AddIngestOptions(po::options_description& d, const std::string& prefix) {
   const Names n{prefix};
   const ingest::IngestOptions o;
@@ -325,7 +336,9 @@ void AddProcessOptions(po::options_description& d) {
        "with --section-m: each section overlaps the last by this much [m]")
       ("section-train-m", po::value<double>()->default_value(so.train_m, Text(so.train_m)),
        "train length [m] of the line-speed rule: no stretch this long lies below the line speed");
-  d.add(ingest).add(psd).add(invert).add(fit).add(speeds).add(sections);
+  po::options_description files("output files", 100);
+  AddDataFormatOption(files);
+  d.add(files).add(ingest).add(psd).add(invert).add(fit).add(speeds).add(sections);
 }
 
 pipeline::ProcessOptions ProcessOptionsFrom(const po::variables_map& v) {
@@ -336,6 +349,7 @@ pipeline::ProcessOptions ProcessOptionsFrom(const po::variables_map& v) {
   o.fit = FitOptionsFrom(v, "fit.");
   o.references = ReferencesFrom(v, "fit.");
   o.speeds = SpeedsOptionsFrom(v, "speeds.");
+  o.ingest.data_format = o.psd.data_format = o.invert.data_format = DataFormatFrom(v);
   // The section options, where the command offers them (AddProcessOptions).
   if (v.count("section-m")) o.sections.length_m = v["section-m"].as<double>();
   if (v.count("section-overlap-m")) o.sections.overlap_m = v["section-overlap-m"].as<double>();

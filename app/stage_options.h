@@ -22,6 +22,10 @@
 
 namespace trackride::app {
 
+// --csv: the stages' per-row data as CSV files instead of HDF5 (docs/formats.md).
+void AddDataFormatOption(po::options_description& d);
+DataFormat DataFormatFrom(const po::variables_map& v);
+
 void AddIngestOptions(po::options_description& d, const std::string& prefix = "");
 ingest::IngestOptions IngestOptionsFrom(const po::variables_map& v, const std::string& prefix = "");
 

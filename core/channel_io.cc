@@ -131,15 +131,13 @@ SurveyInfo SurveyInfoFromJson(const Json& j, const std::string& file) {
   return s;
 }
 
-std::string WriteChannelArtefact(const std::filesystem::path& dir, const ChannelArtefact& a) {
-  const Channel& c = a.channel;
-  const std::string stem = SafeFileStem(c.name);
-  const std::string csv_name = stem + ".csv";
+namespace {
 
+// The per-row table of a channel, "distance_m,<value column>,segment", as CSV text; its SHA-256.
+std::string WriteChannelCsv(const std::filesystem::path& path, const Channel& c) {
   // Written as it is formatted: a record's text is several times its doubles.
-  StreamedFile csv(dir / csv_name);
+  StreamedFile csv(path);
   csv.Append("distance_m," + c.value_column() + ",segment\n");
-  Json segments = Json::array();
   for (std::size_t k = 0; k < c.segments.size(); ++k) {
     const Segment& s = c.segments[k];
     const std::string seg = "," + std::to_string(k) + "\n";
@@ -149,6 +147,106 @@ std::string WriteChannelArtefact(const std::filesystem::path& dir, const Channel
       AppendDouble(csv.text(), s.values[i]);
       csv.Append(seg);
     }
+  }
+  return csv.Finish();
+}
+
+// The same table as HDF5 datasets; the values are written from the segments themselves, the
+// distances and segment indices a block at a time, so memory stays at the record's.
+std::string WriteChannelHdf5(const std::filesystem::path& path, const Channel& c) {
+  Hdf5TableWriter h5(path, c.total_samples());
+  const std::size_t distance = h5.AddColumn("distance_m", "m");
+  const std::size_t value =
+      h5.AddColumn(c.value_column(), std::string(SiUnitName(c.value_dimension())));
+  const std::size_t segment = h5.AddColumn("segment", "1", Hdf5Type::kUint32);
+  constexpr std::size_t kBlock = 1 << 16;
+  std::vector<double> block;
+  std::uint64_t row = 0;
+  for (std::size_t k = 0; k < c.segments.size(); ++k) {
+    const Segment& s = c.segments[k];
+    h5.Write(value, row, s.values);
+    for (std::size_t i = 0; i < s.values.size(); i += kBlock) {
+      const std::size_t n = std::min(kBlock, s.values.size() - i);
+      block.resize(n);
+      for (std::size_t j = 0; j < n; ++j)
+        block[j] = s.start_m + static_cast<double>(i + j) * c.spacing_m;
+      h5.Write(distance, row + i, block);
+      block.assign(n, static_cast<double>(k));
+      h5.Write(segment, row + i, block);
+    }
+    row += s.values.size();
+  }
+  return h5.Finish();
+}
+
+// The HDF5 form of a channel's rows, read straight into its segments a block at a time, each
+// value checked as it comes: memory stays at the record's values. The segment dataset is checked
+// for its shape and unit but its indices are not read: the file's hash, checked first, ties it to
+// this JSON, whose segments[] its writer wrote them from (they are there for other tools).
+void ReadChannelHdf5(const Json& j, const std::filesystem::path& json_path,
+                     const DataFileName& data, std::uint64_t samples,
+                     const std::vector<std::uint64_t>& seg_samples, Channel& c) {
+  const std::string file = json_path.string();
+  std::uint64_t listed = 0;
+  for (const std::uint64_t n : seg_samples) {
+    if (n > samples - listed) {
+      throw InputError(
+          {.file = file, .field = "segments.samples"},
+          "expected segments of " + std::to_string(samples) + " samples in all (samples)");
+    }
+    listed += n;
+  }
+  if (listed != samples) {
+    throw InputError({.file = file, .field = "segments.samples"},
+                     "expected segments of " + std::to_string(samples) +
+                         " samples in all (samples), found " + std::to_string(listed));
+  }
+  const std::filesystem::path path =
+      FileInFolder(json_path.parent_path(), data.name, file, data.name_field);
+  const std::string display = path.string();
+  Hdf5TableReader h5(path, display, JsonMember<std::string>(j, data.hash_field.c_str(), file), file,
+                     data.hash_field);
+  const std::string value_column = c.value_column();
+  const std::size_t value =
+      h5.Column(value_column, std::string(SiUnitName(c.value_dimension())), samples);
+  h5.Column("segment", "1", samples);
+  // Through a block that stays in cache, so that the segment's memory is written once (a
+  // resize would first fill it with zeros).
+  constexpr std::size_t kBlock = 1 << 15;
+  std::vector<double> block(kBlock);
+  std::uint64_t row = 0;
+  for (std::size_t k = 0; k < c.segments.size(); ++k) {
+    std::vector<double>& values = c.segments[k].values;
+    values.reserve(seg_samples[k]);  // the dataset has these rows: checked against samples above
+    for (std::uint64_t i = 0; i < seg_samples[k]; i += kBlock) {
+      const std::span<double> part(block.data(),
+                                   std::min<std::uint64_t>(kBlock, seg_samples[k] - i));
+      h5.Read(value, row + i, part);
+      for (std::size_t b = 0; b < part.size(); ++b) {
+        if (!(std::abs(part[b]) <= kMaxReadingSi)) {
+          throw InputError(
+              {.file = display, .field = value_column + "[" + std::to_string(row + i + b) + "]"},
+              "expected a value within " + FormatDouble(kMaxReadingSi) + " (SI), got " +
+                  FormatDouble(part[b]));
+        }
+      }
+      values.insert(values.end(), part.begin(), part.end());
+    }
+    row += seg_samples[k];
+  }
+}
+
+}  // namespace
+
+std::string WriteChannelArtefact(const std::filesystem::path& dir, const ChannelArtefact& a,
+                                 DataFormat format) {
+  const Channel& c = a.channel;
+  const std::string stem = SafeFileStem(c.name);
+  const bool hdf5 = format == DataFormat::kHdf5;
+  const std::string data_name = stem + (hdf5 ? ".h5" : ".csv");
+  Json segments = Json::array();
+  for (std::size_t k = 0; k < c.segments.size(); ++k) {
+    const Segment& s = c.segments[k];
     segments.push_back({{"index", k},
                         {"start_m", s.start_m},
                         {"samples", s.values.size()},
@@ -173,14 +271,16 @@ std::string WriteChannelArtefact(const std::filesystem::path& dir, const Channel
   if (c.half_base_m) channel["half_base_m"] = *c.half_base_m;
   if (c.speed_mps) channel["speed_mps"] = *c.speed_mps;
   if (c.resampling) channel["resampling"] = ToJson(*c.resampling);
-  const std::string csv_sha256 = csv.Finish();
+  const std::string data_sha256 =
+      hdf5 ? WriteChannelHdf5(dir / data_name, c) : WriteChannelCsv(dir / data_name, c);
+  const std::string name_field(DataFormatName(format));
   Json j{{"artefact", kChannelArtefact},
          {"format_version", kChannelFormatVersion},
          {"write_id", a.write_id},
          {"survey", ToJson(a.survey)},
          {"channel", channel},
-         {"csv", csv_name},
-         {"csv_sha256", csv_sha256},
+         {name_field, data_name},
+         {name_field + "_sha256", data_sha256},
          {"samples", c.total_samples()},
          {"segments", segments},
          {"gaps", gaps},
@@ -225,27 +325,36 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
   a.report = j.value("report", Json::object());
   a.provenance = j.value("provenance", Json::object());
 
-  // The counts the JSON states are checked against the CSV's rows; memory is sized by the rows.
+  // The counts the JSON states are checked against the data file's rows; memory is sized by
+  // the rows.
   const std::uint64_t samples = JsonCount(j, "samples", file);
   const Json segs = JsonMember<Json>(j, "segments", file);
   if (!segs.is_array()) throw InputError({.file = file, .field = "segments"}, "expected an array");
   std::vector<std::uint64_t> seg_samples;
   for (const Json& seg : segs) seg_samples.push_back(JsonCount(seg, "samples", file, "segments."));
-  const std::filesystem::path csv_path =
-      FileInFolder(json_path.parent_path(), JsonMember<std::string>(j, "csv", file), file, "csv");
-  const std::string csv_sha256 = JsonMember<std::string>(j, "csv_sha256", file);
-  CsvColumns cols = ReadCsvColumns(csv_path, csv_path.string(), {c.value_column(), "segment"});
+  c.segments.resize(segs.size());
+  for (std::size_t k = 0; k < segs.size(); ++k) {
+    c.segments[k].start_m = JsonNumber(segs[k], "start_m", file, "segments.", -kMaxDistance_m,
+                                       kMaxDistance_m, "a distance in m");
+  }
+  const DataFileName data_name = DataFileOf(j, file);
+  if (data_name.format == DataFormat::kHdf5) {
+    ReadChannelHdf5(j, json_path, data_name, samples, seg_samples, c);
+    return a;
+  }
+  ArtefactRows data =
+      ReadArtefactRows(j, json_path, {c.value_column(), "segment"},
+                       {std::string(SiUnitName(c.value_dimension())), "1"}, samples);
+  CsvColumns& cols = data.columns;
+  const std::string data_file = data.path.string();
   if (cols.rows() != samples) {
     throw InputError({.file = file, .field = "samples"},
-                     "expected the " + std::to_string(cols.rows()) + " rows of " + csv_path.filename().string() +
-                         ", found " + std::to_string(samples));
+                     "expected the " + std::to_string(cols.rows()) + " rows of " +
+                         data.path.filename().string() + ", found " + std::to_string(samples));
   }
-  c.segments.resize(segs.size());
   // One segment (a logged record without gaps) takes the value column itself: no copy.
   const bool one_segment = segs.size() == 1;
   for (std::size_t k = 0; k < segs.size(); ++k) {
-    c.segments[k].start_m =
-        JsonNumber(segs[k], "start_m", file, "segments.", -kMaxDistance_m, kMaxDistance_m, "a distance in m");
     if (!one_segment) c.segments[k].values.reserve(std::min<std::uint64_t>(seg_samples[k], cols.rows()));
   }
   for (std::size_t r = 0; r < cols.rows(); ++r) {
@@ -253,26 +362,72 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
     const double v = cols.values[0][r];
     if (IsMissing(v) || IsMissing(seg) || seg < 0 || seg >= static_cast<double>(segs.size()) ||
         seg != std::floor(seg)) {
-      throw InputError({.file = csv_path.string(), .line = cols.LineOfRow(r)},
+      throw InputError(data.At(0, r, false),
                        "expected a value and a segment index listed in " + file);
     }
     if (!(std::abs(v) <= kMaxReadingSi)) {
-      throw InputError({.file = csv_path.string(), .line = cols.LineOfRow(r), .column = cols.field_index[0],
-                        .field = c.value_column()},
-                       "expected a value within " + FormatDouble(kMaxReadingSi) + " (SI), got " + FormatDouble(v));
+      throw InputError(data.At(0, r), "expected a value within " + FormatDouble(kMaxReadingSi) +
+                                          " (SI), got " + FormatDouble(v));
     }
     if (!one_segment) c.segments[static_cast<std::size_t>(seg)].values.push_back(v);
   }
   if (one_segment) c.segments[0].values = std::move(cols.values[0]);
   for (std::size_t k = 0; k < segs.size(); ++k) {
     if (c.segments[k].values.size() != seg_samples[k]) {
-      throw InputError({.file = csv_path.string(), .field = "segment " + std::to_string(k)},
+      throw InputError({.file = data_file, .field = "segment " + std::to_string(k)},
                        "expected as many samples as " + file + " lists");
     }
   }
-  // Last, so that a malformed CSV is reported by what is wrong in it.
-  CheckCsvHash(cols.sha256, csv_sha256, file, csv_path.filename().string());
+  data.CheckHash(file);
   return a;
+}
+
+DataFileName DataFileOf(const Json& j, const std::string& file) {
+  DataFileName d;
+  if (j.contains("hdf5")) {
+    d = {DataFormat::kHdf5, JsonMember<std::string>(j, "hdf5", file), "hdf5", "hdf5_sha256"};
+  } else if (j.contains("csv")) {
+    d = {DataFormat::kCsv, JsonMember<std::string>(j, "csv", file), "csv", "csv_sha256"};
+  } else {
+    throw InputError({.file = file, .field = "hdf5"},
+                     "expected the name of the artefact's data file (hdf5 or csv)");
+  }
+  return d;
+}
+
+InputLocation ArtefactRows::At(std::size_t c, std::size_t r, bool with_field) const {
+  if (data.format == DataFormat::kHdf5) {
+    return {.file = path.string(), .field = columns.names[c] + "[" + std::to_string(r) + "]"};
+  }
+  if (!with_field) return {.file = path.string(), .line = columns.LineOfRow(r)};
+  return {.file = path.string(),
+          .line = columns.LineOfRow(r),
+          .column = columns.field_index[c],
+          .field = columns.names[c]};
+}
+
+void ArtefactRows::CheckHash(const std::string& json_file) const {
+  if (data.format == DataFormat::kCsv)
+    CheckCsvHash(columns.sha256, written_sha256, json_file, data.name);
+}
+
+ArtefactRows ReadArtefactRows(const Json& j, const std::filesystem::path& json_path,
+                              const std::vector<std::string>& names,
+                              const std::vector<std::string>& units, std::uint64_t rows) {
+  const std::string file = json_path.string();
+  ArtefactRows r;
+  r.data = DataFileOf(j, file);
+  r.path = FileInFolder(json_path.parent_path(), r.data.name, file, r.data.name_field);
+  r.written_sha256 = JsonMember<std::string>(j, r.data.hash_field.c_str(), file);
+  if (r.data.format == DataFormat::kCsv) {
+    r.columns = ReadCsvColumns(r.path, r.path.string(), names);
+    return r;
+  }
+  r.columns.names = names;
+  r.columns.values = ReadHdf5Columns(r.path, r.path.string(), r.written_sha256, file,
+                                     r.data.hash_field, names, units, rows);
+  r.columns.sha256 = r.written_sha256;
+  return r;
 }
 
 void WriteStageIndex(const std::filesystem::path& dir, const StageIndex& index) {

@@ -1,5 +1,5 @@
-// The channel artefact: "<stem>.csv" (distance_m, value in SI, segment) and "<stem>.json"
-// (metadata, segments, the producing stage's report, provenance). docs/formats.md.
+// The channel artefact: "<stem>.h5" or "<stem>.csv" (distance_m, value in SI, segment) and
+// "<stem>.json" (metadata, segments, the producing stage's report, provenance). docs/formats.md.
 #pragma once
 
 #include <filesystem>
@@ -8,6 +8,8 @@
 
 #include "core/artefact.h"
 #include "core/channel.h"
+#include "core/csv.h"
+#include "core/hdf5_table.h"
 
 namespace trackride {
 
@@ -23,16 +25,50 @@ struct ChannelArtefact {
   std::string write_id;  // the write of the folder it is in (OutputFolder::write_id)
 };
 
-// Writes "<dir>/<stem>.csv" and "<dir>/<stem>.json" (into an OutputFolder's staging folder,
-// which makes the whole folder atomic); returns the stem used.
-std::string WriteChannelArtefact(const std::filesystem::path& dir, const ChannelArtefact& a);
+// Writes "<dir>/<stem>.h5" (or, `format` kCsv, "<stem>.csv") and "<dir>/<stem>.json" (into an
+// OutputFolder's staging folder, which makes the whole folder atomic); returns the stem used.
+std::string WriteChannelArtefact(const std::filesystem::path& dir, const ChannelArtefact& a,
+                                 DataFormat format = DataFormat::kHdf5);
 
-// Reads a channel artefact back from its JSON file (the CSV named in it sits beside it).
+// Reads a channel artefact back from its JSON file (the data file named in it sits beside it).
 // Values read back are bit-identical to those written. Throws InputError on a malformed or
-// inconsistent artefact (a format_version other than 2, a count that disagrees with the CSV),
-// ForeignFileError for a CSV name leading out of the folder or a CSV whose SHA-256 is not
-// the one written with the JSON.
+// inconsistent artefact (a format_version other than 2, a count that disagrees with the data
+// file), ForeignFileError for a data file name leading out of the folder or a data file whose
+// SHA-256 is not the one written with the JSON.
 ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path);
+
+// The file an artefact's JSON `j` (read from `file`) names for its per-row data: member "hdf5"
+// (with "hdf5_sha256") or "csv" (with "csv_sha256"). Throws InputError if it names neither.
+struct DataFileName {
+  DataFormat format = DataFormat::kHdf5;
+  std::string name;        // file name, in the JSON's folder
+  std::string name_field;  // "hdf5" | "csv"
+  std::string hash_field;  // "hdf5_sha256" | "csv_sha256"
+};
+DataFileName DataFileOf(const Json& j, const std::string& file);
+
+// An artefact's per-row data as read from its data file: the columns in request order.
+struct ArtefactRows {
+  DataFileName data;
+  std::filesystem::path path;  // the data file
+  CsvColumns columns;          // values[c][r] (names too; from a CSV also its lines and fields)
+  std::string written_sha256;  // the hash the JSON states
+
+  std::size_t rows() const { return columns.rows(); }
+  // Where row `r` of column `c` is, for a message: the CSV's line and field (`with_field`:
+  // also its index and name), or the HDF5 dataset's name and row index, "value[12]".
+  InputLocation At(std::size_t c, std::size_t r, bool with_field = true) const;
+  // A CSV's bytes were hashed while it was parsed: checks them against the JSON's hash, last,
+  // so that a malformed CSV is reported by what is wrong in it. (An HDF5 file is checked
+  // before it is parsed.) Throws ForeignFileError naming `json_file`.
+  void CheckHash(const std::string& json_file) const;
+};
+// Reads `names` (with units `units`, checked against an HDF5 file's attributes) from the data
+// file the JSON `j` of `json_path` names. `rows` is the count the JSON states: an HDF5 dataset
+// must have it; a CSV's row count is the caller's to check.
+ArtefactRows ReadArtefactRows(const Json& j, const std::filesystem::path& json_path,
+                              const std::vector<std::string>& names,
+                              const std::vector<std::string>& units, std::uint64_t rows);
 
 // The stage index "<dir>/index.json" lists a stage's outputs so the next stage finds them
 // without globbing.

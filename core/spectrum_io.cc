@@ -50,6 +50,69 @@ void CheckSizes(const SpectrumArtefact& a) {
   }
 }
 
+// The per-bin table as CSV text, columns in the order `columns` lists; its SHA-256.
+std::string WriteSpectrumCsv(const std::filesystem::path& path, const SpectrumArtefact& a,
+                             const Json& columns) {
+  const Spectrum& s = a.spectrum;
+  const bool limits = !s.lower.empty();
+  const std::size_t n = s.frequency.size();
+  std::string csv;
+  csv.reserve(32 * (6 + a.extra_columns.size()) * (n + 1));
+  bool first = true;
+  for (const Json& col : columns) {
+    if (!first) csv += ',';
+    csv += col["name"].get<std::string>();
+    first = false;
+  }
+  csv += '\n';
+  for (std::size_t k = 0; k < n; ++k) {
+    AppendDouble(csv, s.frequency[k]);
+    csv += ',';
+    AppendValue(csv, s.density[k]);
+    csv += ',';
+    AppendDouble(csv, s.dof[k]);
+    if (limits) {
+      csv += ',';
+      AppendValue(csv, s.lower[k]);
+      csv += ',';
+      AppendValue(csv, s.upper[k]);
+    }
+    csv += s.masked[k] ? ",1" : ",0";
+    for (const SpectrumColumn& e : a.extra_columns) {
+      csv += ',';
+      AppendValue(csv, e.values[k]);
+    }
+    csv += '\n';
+  }
+  WriteFile(path, csv);
+  return Sha256Hex(csv);
+}
+
+// The same table as HDF5 datasets, one per column of `columns`; a value that could not be
+// computed is NaN there, as it is empty in the CSV.
+std::string WriteSpectrumHdf5(const std::filesystem::path& path, const SpectrumArtefact& a,
+                              const Json& columns) {
+  const Spectrum& s = a.spectrum;
+  const bool limits = !s.lower.empty();
+  std::vector<const std::vector<double>*> values{&s.frequency, &s.density, &s.dof};
+  if (limits) {
+    values.push_back(&s.lower);
+    values.push_back(&s.upper);
+  }
+  const std::vector<double> masked(s.masked.begin(), s.masked.end());
+  values.push_back(&masked);
+  const std::size_t mask_column = values.size() - 1;
+  for (const SpectrumColumn& e : a.extra_columns) values.push_back(&e.values);
+  Hdf5TableWriter h5(path, s.frequency.size());
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const std::size_t c =
+        h5.AddColumn(columns[i]["name"].get<std::string>(), columns[i]["unit"].get<std::string>(),
+                     i == mask_column ? Hdf5Type::kUint8 : Hdf5Type::kFloat64);
+    h5.Write(c, 0, *values[i]);
+  }
+  return h5.Finish();
+}
+
 }  // namespace
 
 std::string FrequencyUnitName(FrequencyUnit f) {
@@ -64,12 +127,12 @@ std::string DensityUnitName(const std::string& value_unit, FrequencyUnit f) {
   return SquaredUnit(value_unit) + (f == FrequencyUnit::kCyclesPerMetre ? "/(cycles/m)" : "/Hz");
 }
 
-std::string WriteSpectrumArtefact(const std::filesystem::path& dir, const SpectrumArtefact& a) {
+std::string WriteSpectrumArtefact(const std::filesystem::path& dir, const SpectrumArtefact& a,
+                                  DataFormat format) {
   CheckSizes(a);
   const Spectrum& s = a.spectrum;
   const Channel& c = a.channel;
   const std::string stem = SafeFileStem(s.name.empty() ? c.name : s.name);
-  const std::string csv_name = stem + ".psd.csv";
   const std::string json_name = stem + ".psd.json";
   const bool limits = !s.lower.empty();
   const std::size_t n = s.frequency.size();
@@ -89,36 +152,12 @@ std::string WriteSpectrumArtefact(const std::filesystem::path& dir, const Spectr
     columns.push_back({{"name", e.name}, {"unit", e.unit}});
   }
 
-  std::string csv;
-  csv.reserve(32 * (6 + a.extra_columns.size()) * (n + 1));
-  bool first = true;
-  for (const Json& col : columns) {
-    if (!first) csv += ',';
-    csv += col["name"].get<std::string>();
-    first = false;
-  }
-  csv += '\n';
   std::size_t masked_count = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    AppendDouble(csv, s.frequency[k]);
-    csv += ',';
-    AppendValue(csv, s.density[k]);
-    csv += ',';
-    AppendDouble(csv, s.dof[k]);
-    if (limits) {
-      csv += ',';
-      AppendValue(csv, s.lower[k]);
-      csv += ',';
-      AppendValue(csv, s.upper[k]);
-    }
-    csv += s.masked[k] ? ",1" : ",0";
-    masked_count += s.masked[k] ? 1 : 0;
-    for (const SpectrumColumn& e : a.extra_columns) {
-      csv += ',';
-      AppendValue(csv, e.values[k]);
-    }
-    csv += '\n';
-  }
+  for (std::size_t k = 0; k < n; ++k) masked_count += s.masked[k] ? 1 : 0;
+  const bool hdf5 = format == DataFormat::kHdf5;
+  const std::string data_name = stem + (hdf5 ? ".psd.h5" : ".psd.csv");
+  const std::string data_sha256 = hdf5 ? WriteSpectrumHdf5(dir / data_name, a, columns)
+                                       : WriteSpectrumCsv(dir / data_name, a, columns);
 
   Json segments = Json::array();
   for (std::size_t i = 0; i < c.segments.size(); ++i) {
@@ -158,12 +197,11 @@ std::string WriteSpectrumArtefact(const std::filesystem::path& dir, const Spectr
          {"survey", ToJson(a.survey)},
          {"channel", channel},
          {"spectrum", spectrum},
-         {"csv", csv_name},
-         {"csv_sha256", Sha256Hex(csv)},
+         {std::string(DataFormatName(format)), data_name},
+         {std::string(DataFormatName(format)) + "_sha256", data_sha256},
          {"columns", columns},
          {"estimation", a.estimation.is_null() ? Json::object() : a.estimation},
          {"provenance", a.provenance.is_null() ? Json::object() : a.provenance}};
-  WriteFile(dir / csv_name, csv);
   WriteFile(dir / json_name, j.dump(2) + "\n");
   return json_name;
 }
@@ -261,11 +299,9 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
     }
   }
 
-  const std::filesystem::path csv_path =
-      FileInFolder(json_path.parent_path(), JsonMember<std::string>(j, "csv", file), file, "csv");
-  const std::string csv_file = csv_path.string();
-  const std::string csv_sha256 = JsonMember<std::string>(j, "csv_sha256", file);
-  const CsvColumns cols = ReadCsvColumns(csv_path, csv_file, names);
+  ArtefactRows data = ReadArtefactRows(j, json_path, names, units, bins);
+  const std::string csv_file = data.path.string();
+  const CsvColumns& cols = data.columns;
   if (cols.rows() != bins) {
     throw InputError({.file = csv_file}, "expected " + std::to_string(bins) + " rows as " + file +
                                              " lists, found " + std::to_string(cols.rows()));
@@ -279,8 +315,7 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
       const bool may_be_empty = col != 0 && col != 2 && col != mask_col &&
                                 cols.values[mask_col][r] == 1;
       if (!may_be_empty) {
-        throw InputError({.file = csv_file, .line = cols.LineOfRow(r), .column = cols.field_index[col],
-                          .field = names[col]},
+        throw InputError(data.At(col, r),
                          "expected a number (only a masked bin may leave it empty)");
       }
     }
@@ -298,15 +333,11 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
   s.masked.resize(bins);
   for (std::size_t r = 0; r < bins; ++r) {
     if (m[r] != 0 && m[r] != 1) {
-      throw InputError({.file = csv_file, .line = cols.LineOfRow(r), .column = cols.field_index[next],
-                        .field = "masked"},
-                       "expected 0 or 1");
+      throw InputError(data.At(next, r), "expected 0 or 1");
     }
     s.masked[r] = m[r] == 1 ? 1 : 0;
     if (r > 0 && !(s.frequency[r] > s.frequency[r - 1])) {
-      throw InputError({.file = csv_file, .line = cols.LineOfRow(r), .column = cols.field_index[0],
-                        .field = names[0]},
-                       "expected frequencies in ascending order");
+      throw InputError(data.At(0, r), "expected frequencies in ascending order");
     }
     // A spectral density is a mean power: never negative, and a bin that is used has power
     // (a zero would be divided into, or its logarithm taken).
@@ -316,27 +347,21 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
       const std::size_t col = kDensityColumns[d];
       const double v = cols.values[col][r];
       if (IsMissing(v) || (v > 0 && v < 1e100) || (v == 0 && !used)) continue;
-      throw InputError({.file = csv_file, .line = cols.LineOfRow(r), .column = cols.field_index[col],
-                        .field = names[col]},
-                       std::string("expected a density > 0") + (used ? "" : " (or 0 at a masked bin)") +
-                           " and below 1e100, got " + FormatDouble(v));
+      throw InputError(data.At(col, r), std::string("expected a density > 0") +
+                                            (used ? "" : " (or 0 at a masked bin)") +
+                                            " and below 1e100, got " + FormatDouble(v));
     }
     if (!(s.frequency[r] >= 0)) {
-      throw InputError({.file = csv_file, .line = cols.LineOfRow(r), .column = cols.field_index[0],
-                        .field = names[0]},
-                       "expected a frequency >= 0");
+      throw InputError(data.At(0, r), "expected a frequency >= 0");
     }
     if (!(s.dof[r] > 0)) {
-      throw InputError({.file = csv_file, .line = cols.LineOfRow(r), .column = cols.field_index[2],
-                        .field = "dof"},
-                       "expected degrees of freedom > 0");
+      throw InputError(data.At(2, r), "expected degrees of freedom > 0");
     }
   }
   for (std::size_t col = next + 1; col < names.size(); ++col) {
     a.extra_columns.push_back({names[col], units[col], cols.values[col]});
   }
-  // Last, so that a malformed CSV is reported by what is wrong in it.
-  CheckCsvHash(cols.sha256, csv_sha256, file, csv_path.filename().string());
+  data.CheckHash(file);
   return a;
 }
 

@@ -1,6 +1,6 @@
-// The spectrum artefact: "<stem>.psd.csv" (one row per bin) and "<stem>.psd.json" (metadata,
-// estimation settings, quality, provenance). Written by `trackride psd` and `trackride
-// invert`, read by `invert` and `fit`. Layout in docs/formats.md.
+// The spectrum artefact: "<stem>.psd.h5" or "<stem>.psd.csv" (one row per bin) and
+// "<stem>.psd.json" (metadata, estimation settings, quality, provenance). Written by `trackride
+// psd` and `trackride invert`, read by `invert` and `fit`. Layout in docs/formats.md.
 #pragma once
 
 #include <filesystem>
@@ -17,7 +17,7 @@ namespace trackride {
 // An additional per-bin column of a spectrum artefact, e.g. the diagnostic of `trackride
 // invert` (the measured density and |H|^2 beside the inverted one). One value per bin.
 struct SpectrumColumn {
-  std::string name;  // CSV header, snake_case, e.g. "response_sq"
+  std::string name;  // CSV header and HDF5 dataset name, snake_case, e.g. "response_sq"
   std::string unit;  // unit of the values, e.g. "m2/cpm", "rad2/m2", "1"
   std::vector<double> values;
 };
@@ -47,13 +47,14 @@ std::string FrequencyUnitName(FrequencyUnit f);
 // The CSV header of the frequency column: "frequency_cpm" or "frequency_hz".
 std::string FrequencyColumnName(FrequencyUnit f);
 
-// Writes the artefact into `dir` (an OutputFolder's staging folder); returns the JSON file's
-// name (relative to dir).
-std::string WriteSpectrumArtefact(const std::filesystem::path& dir, const SpectrumArtefact& a);
+// Writes the artefact into `dir` (an OutputFolder's staging folder), its per-bin table as HDF5
+// or (`format` kCsv) CSV; returns the JSON file's name (relative to dir).
+std::string WriteSpectrumArtefact(const std::filesystem::path& dir, const SpectrumArtefact& a,
+                                  DataFormat format = DataFormat::kHdf5);
 // Reads it back from its JSON file; the numbers are bit-identical to those written.
 // Throws InputError on a malformed or inconsistent artefact (a format_version other than 2, a
-// bin count that disagrees with the CSV), ForeignFileError for a CSV name leading out of the
-// folder or a CSV whose SHA-256 is not the one written with the JSON.
+// bin count that disagrees with the data file), ForeignFileError for a data file name leading
+// out of the folder or a data file whose SHA-256 is not the one written with the JSON.
 SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path);
 // Reads item `item` of the stage folder `dir` whose index is `index` (ReadStageIndex): a file
 // in the folder, of the index's write (CheckSameWrite).

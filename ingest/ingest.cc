@@ -336,7 +336,8 @@ Json IngestOptions::ToJson() const {
   return Json{{"resample", std::string(ResampleMethodName(resample))},
               {"max_gap_samples", max_gap_samples},
               {"min_points", min_points},
-              {"check_magnitudes", check_magnitudes}};
+              {"check_magnitudes", check_magnitudes},
+              {"data_format", std::string(DataFormatName(data_format))}};
 }
 
 Json ChannelReport::ToJson() const {
@@ -426,7 +427,7 @@ std::vector<std::string> WriteIngestOutput(const IngestResult& result, const Ing
     opts["manifest_channel"] = spec->as_written;
     ChannelArtefact a{result.survey.info, ch.channel, ch.report.ToJson(),
                       ToJson(Provenance{"ingest", opts, {manifest, ch.input}}), write_id};
-    items.push_back(WriteChannelArtefact(out_dir, a) + ".json");
+    items.push_back(WriteChannelArtefact(out_dir, a, options.data_format) + ".json");
     index_provenance.inputs.push_back(ch.input);
   }
   WriteStageIndex(out_dir, {"ingest", result.survey.info, items, ToJson(index_provenance), write_id});

@@ -34,6 +34,8 @@ struct IngestOptions {
   int min_points = 64;
   // Reject values no track can have (docs/formats.md "Plausibility limits").
   bool check_magnitudes = true;
+  // The per-row data file each artefact is written with: HDF5 (binary) or CSV (docs/formats.md).
+  DataFormat data_format = DataFormat::kHdf5;
 
   void Validate() const;  // throws OptionError naming the option
   Json ToJson() const;

@@ -17,9 +17,11 @@ void InversionOptions::Validate() const {
 }
 
 Json InversionOptions::ToJson() const {
-  Json j{{"water_level", water_level}, {"guard_bins", guard_bins},
+  Json j{{"water_level", water_level},
+         {"guard_bins", guard_bins},
          {"axle_correction", axle_correction.has_value()},
-         {"compensate_resampling", compensate_resampling}};
+         {"compensate_resampling", compensate_resampling},
+         {"data_format", std::string(DataFormatName(data_format))}};
   if (axle_correction) j["axle_model"] = axle_correction->ToJson();
   return j;
 }

@@ -9,6 +9,7 @@
 
 #include "core/artefact.h"
 #include "core/channel.h"
+#include "core/hdf5_table.h"
 #include "core/spectrum.h"
 #include "inversion/response.h"
 
@@ -30,6 +31,8 @@ struct InversionOptions {
   std::size_t guard_bins = 1;     // <= 50
   std::optional<AxleModel> axle_correction;  // eq 3.21-3.23 for the axle accelerometer; off by default
   bool compensate_resampling = true;  // divide out a chart's resampling gain where ingest allows it
+  // The per-row data file each artefact is written with: HDF5 (binary) or CSV (docs/formats.md).
+  DataFormat data_format = DataFormat::kHdf5;
   void Validate() const;  // throws OptionError("--water-level" / "--guard-bins")
   Json ToJson() const;
 };

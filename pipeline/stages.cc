@@ -73,12 +73,14 @@ std::vector<InputFile> ArtefactFiles(const fs::path& dir, const StageIndex& inde
   // Without a write id it is no file of this write either.
   CheckSameWrite(index, j.contains("write_id") && j["write_id"].is_string() ? j["write_id"].get<std::string>() : "none",
                  file);
-  if (j.contains("csv") && j["csv"].is_string()) {
-    const std::string csv = j["csv"].get<std::string>();
-    const fs::path csv_path = FileInFolder(dir, csv, file, "csv");
-    const auto stated = j.find("csv_sha256");
+  for (const char* format : {"hdf5", "csv"}) {
+    if (!j.contains(format) || !j[format].is_string()) continue;
+    const std::string data = j[format].get<std::string>();
+    const fs::path data_path = FileInFolder(dir, data, file, format);
+    const auto stated = j.find(std::string(format) + "_sha256");
     const bool has_hash = stated != j.end() && stated->is_string();
-    if (fs::exists(csv_path)) files.push_back({csv, has_hash ? stated->get<std::string>() : ""});
+    if (fs::exists(data_path)) files.push_back({data, has_hash ? stated->get<std::string>() : ""});
+    break;
   }
   return files;
 }
@@ -120,7 +122,7 @@ BatchOutcome PsdStage(const fs::path& in, const spectral::PsdOptions& o, FolderW
     a.estimation = r.estimation;
     a.provenance = ToJson(Provenance{.command = "psd", .options = o.ToJson(), .inputs = inputs});
     a.write_id = out.write_id();
-    const std::string name = WriteSpectrumArtefact(out.staging(), a);
+    const std::string name = WriteSpectrumArtefact(out.staging(), a, o.data_format);
     if (log != nullptr) {
       *log << "psd: " << a.channel.name << ": " << r.averages << " segment(s) of " << r.segment_samples
            << " samples, nu = " << RoundForPeople(r.dof) << (r.note.empty() ? "" : " (" + r.note + ")") << '\n';
@@ -163,7 +165,7 @@ BatchOutcome InvertStage(const fs::path& in, const inversion::InversionOptions& 
     if (!r.resampling_gain.empty()) {
       a.extra_columns.push_back({"resampling_gain", "1", r.resampling_gain});
     }
-    const std::string name = WriteSpectrumArtefact(out.staging(), a);
+    const std::string name = WriteSpectrumArtefact(out.staging(), a, o.data_format);
     if (log != nullptr) {
       *log << "invert: " << m.spectrum.name << " (" << response->Name() << "): " << r.bins_used << " bins used, "
            << r.bins_masked << " masked, surviving nu = " << RoundForPeople(r.dof_surviving)

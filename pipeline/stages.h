@@ -22,12 +22,12 @@
 
 namespace trackride::pipeline {
 
-// The artefact `item` of the folder `dir` read with `index` (a JSON file) and the CSV it names
-// (its "csv" member), with their SHA-256, for provenance. The CSV is not read here: its hash is
-// the one the JSON states ("csv_sha256"), which every reader of the item checks against the
-// bytes it parses (ReadChannelItem, ReadSpectrumItem), so each file is read and hashed once.
+// The artefact `item` of the folder `dir` read with `index` (a JSON file) and the data file it
+// names (its "hdf5" or "csv" member), with their SHA-256, for provenance. The data file is not
+// read here: its hash is the one the JSON states ("hdf5_sha256", "csv_sha256"), which every
+// reader of the item checks against the file's bytes (ReadChannelItem, ReadSpectrumItem).
 // Throws InputError for an unreadable item; ForeignFileError for an item of another write than
-// the index's or a CSV name leading out of `dir`.
+// the index's or a data file name leading out of `dir`.
 std::vector<InputFile> ArtefactFiles(const std::filesystem::path& dir, const StageIndex& index,
                                      const std::string& item);
 

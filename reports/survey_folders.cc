@@ -196,6 +196,8 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
     p.channels.push_back(ReadChannelItem(in.ingest, p.stage.ingest.index, item));
     p.channel_items.push_back(item);
     Hash(p.stage.ingest, item);
+    // The per-row data file beside it, HDF5 or CSV (whichever the stage wrote).
+    Hash(p.stage.ingest, fs::path(item).replace_extension(".h5").string());
     Hash(p.stage.ingest, fs::path(item).replace_extension(".csv").string());
   }
   const auto spectra = [](StageFolder& f, std::vector<SpectrumArtefact>& out,
@@ -204,8 +206,9 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
       out.push_back(ReadSpectrumItem(f.dir, f.index, item));
       items.push_back(item);
       Hash(f, item);
-      const std::string csv = item.substr(0, item.size() - std::string(".json").size()) + ".csv";
-      Hash(f, csv);
+      const std::string stem = item.substr(0, item.size() - std::string(".json").size());
+      Hash(f, stem + ".h5");
+      Hash(f, stem + ".csv");
     }
   };
   spectra(p.stage.psd, p.measured, p.measured_items);

@@ -8,7 +8,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libfftw3-dev libeigen3-dev libboost-program-options-dev libboost-dev
-  libtomlplusplus-dev nlohmann-json3-dev libssl-dev
+  libtomlplusplus-dev nlohmann-json3-dev libssl-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 # The report: Chart.js, inlined into report.html by the build; headless Chromium and poppler's
@@ -17,6 +17,8 @@ packages+=(libjs-chart.js chromium poppler-utils)
 # The sanitizer build and the fuzzers (scripts/test.sh, scripts/fuzz.sh): clang with its
 # ASan/UBSan/libFuzzer runtimes, and llvm-symbolizer for readable reports.
 packages+=(clang libclang-rt-14-dev llvm)
+# The test that another tool reads the HDF5 data files (h5py), and HDF5's own tools (h5dump, h5ls).
+packages+=(hdf5-tools python3 python3-h5py)
 if [ "${1:-}" = "--bench" ]; then
   packages+=(python3 python3-numpy python3-scipy python3-pandas)
   # The whole-process timers of bench/nightly (hyperfine) and bench/build_time (GNU time, bc).

@@ -65,6 +65,7 @@ Json PsdOptions::ToJson() const {
   j["detrend"] = std::string(DetrendName(detrend));
   j["frequency"] = std::string(FrequencyAxisName(frequency));
   j["confidence_level"] = confidence_level;
+  j["data_format"] = std::string(DataFormatName(data_format));
   return j;
 }
 

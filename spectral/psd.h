@@ -10,6 +10,7 @@
 
 #include "core/artefact.h"
 #include "core/channel.h"
+#include "core/hdf5_table.h"
 #include "core/spectrum.h"
 #include "spectral/welch.h"
 #include "spectral/window.h"
@@ -48,6 +49,8 @@ struct PsdOptions {
   Detrend detrend = Detrend::kLinear;    // per segment
   FrequencyAxis frequency = FrequencyAxis::kAuto;
   double confidence_level = 0.95;        // of the chi-square limits, (0, 1)
+  // The per-row data file each artefact is written with: HDF5 (binary) or CSV (docs/formats.md).
+  DataFormat data_format = DataFormat::kHdf5;
 
   // Throws OptionError naming the option ("--segment-m", "--overlap", ...) and the range.
   void Validate() const;

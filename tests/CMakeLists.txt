@@ -49,6 +49,12 @@ add_subdirectory(reports)
 add_subdirectory(cli)
 add_subdirectory(run)
 
+# Another tool reads the HDF5 data files: Debian's python3 with h5py (scripts/install-deps.sh).
+add_test(NAME Formats.H5pyReadsEachHdf5DataFileAsItsCsvForm
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/formats/hdf5_interop_test.py $<TARGET_FILE:trackride>
+                 ${PROJECT_SOURCE_DIR}/samples/ellington-main-arterial ${CMAKE_CURRENT_BINARY_DIR}/formats-interop)
+set_tests_properties(Formats.H5pyReadsEachHdf5DataFileAsItsCsvForm PROPERTIES TIMEOUT 120)
+
 # The installed tree, moved, runs the main job; the .deb declares its dependencies.
 add_test(NAME Install.MovedTreeRunsTheMainJobAndThePackageDeclaresItsDependencies
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})

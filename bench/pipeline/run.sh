@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Whole commands on a large logged record against the same work in pandas and scipy, in the
 # same run: `trackride ingest` of an axle-accelerometer record against ingest_reference.py,
-# and `trackride psd` of that ingest output against psd_reference.py. Prints the medians of
-# wall time, CPU time and peak memory of each whole process, and the ratios.
+# and `trackride psd` of that ingest output against psd_reference.py; each as trackride hands
+# its data on (HDF5) and with --csv (text, as the references do). Prints the medians of wall
+# time, CPU time and peak memory of each whole process, and the ratios.
 #   bench/pipeline/run.sh [BUILD_DIR] [ROWS] [REPEATS]     default: build-bench 10000000 3
 #   bench/pipeline/run.sh --scaling [BUILD_DIR] [REPEATS]  trackride alone, 1e5 to 3e7 rows
 set -euo pipefail
@@ -54,8 +55,9 @@ TOML
 measure() { "$python" "$here/measure.py" "$repeats" "$@"; }
 field() { sed -n "s/.*$2=\([^ ]*\).*/\1/p" <<< "$1"; }
 # Each command writes a fresh folder: the previous one is removed before each run, outside the timing.
-ingest() { measure --fresh "$work/ingest" "$trackride" ingest "$work/survey" --out "$work/ingest"; }
-psd() { measure --fresh "$work/psd" "$trackride" psd "$work/ingest" --out "$work/psd"; }
+# ingest [--csv] into $work/ingest (or ingest-csv); psd [--csv] of it into $work/psd (psd-csv).
+ingest() { measure --fresh "$work/ingest$2" "$trackride" ingest "$work/survey" --out "$work/ingest$2" $1; }
+psd() { measure --fresh "$work/psd$2" "$trackride" psd "$work/ingest$2" --out "$work/psd$2" $1; }
 
 if [ "$scaling" = 1 ]; then
   repeats=${2:-3}
@@ -63,8 +65,8 @@ if [ "$scaling" = 1 ]; then
   echo "|---|---|---|---|---|---|---|---|"
   for rows in 100000 300000 1000000 3000000 10000000 30000000; do
     make_survey "$rows"
-    i=$(ingest)
-    p=$(psd)
+    i=$(ingest "" "")
+    p=$(psd "" "")
     # The parsed samples: distance and value, 8 bytes each, per row.
     awk -v r="$rows" -v iw="$(field "$i" wall_s)" -v ip="$(field "$i" peak_mib)" \
         -v pw="$(field "$p" wall_s)" -v pp="$(field "$p" peak_mib)" 'BEGIN {
@@ -80,11 +82,14 @@ rows=${2:-10000000}
 repeats=${3:-3}
 make_survey "$rows"
 echo "record: $rows rows, $(du -m "$work/survey/axle.csv" | cut -f1) MB; medians of $repeats runs"
-ours_ingest=$(ingest)
+ours_ingest=$(ingest "" "")
+ours_ingest_csv=$(ingest --csv -csv)
 ref_ingest=$(measure "$python" "$here/ingest_reference.py" "$work/survey/axle.csv" "$speed_mps" "$work/reference-ingest.csv")
-channel_csv="$work/ingest/axle-accel.csv"
-ours_psd=$(psd)
-ref_psd=$(measure "$python" "$here/psd_reference.py" "$channel_csv" "$work/psd/axle-accel.psd.json" "$work/reference-psd.csv")
+ours_psd=$(psd "" "")
+ours_psd_csv=$(psd --csv -csv)
+# The reference reads the channel as text: trackride's own CSV form of it.
+ref_psd=$(measure "$python" "$here/psd_reference.py" "$work/ingest-csv/axle-accel.csv" "$work/psd/axle-accel.psd.json" \
+                  "$work/reference-psd.csv")
 row() {  # name, trackride's line, the reference's line
   awk -v name="$1" -v tw="$(field "$2" wall_s)" -v tc="$(field "$2" cpu_s)" -v tp="$(field "$2" peak_mib)" \
       -v rw="$(field "$3" wall_s)" -v rc="$(field "$3" cpu_s)" -v rp="$(field "$3" peak_mib)" 'BEGIN {
@@ -94,6 +99,9 @@ row() {  # name, trackride's line, the reference's line
 }
 echo "| work | trackride | reference | ratio (wall) | ratio (CPU) |"
 echo "|---|---|---|---|---|"
-row "ingest (reference: pandas read_csv, time to distance, to_csv)" "$ours_ingest" "$ref_ingest"
-row "psd of that output (reference: read_csv, scipy.signal.welch)" "$ours_psd" "$ref_psd"
-"$python" "$here/compare_psd.py" "$work/psd/axle-accel.psd.csv" "$work/reference-psd.csv"
+row "ingest, HDF5 out (reference: pandas read_csv, time to distance, to_csv)" "$ours_ingest" "$ref_ingest"
+row "ingest --csv" "$ours_ingest_csv" "$ref_ingest"
+row "psd of that output, HDF5 in and out (reference: read_csv, scipy.signal.welch)" "$ours_psd" "$ref_psd"
+row "psd --csv of the --csv output" "$ours_psd_csv" "$ref_psd"
+"$python" "$here/compare_psd.py" "$work/psd/axle-accel.psd.h5" "$work/reference-psd.csv"
+"$python" "$here/compare_psd.py" "$work/psd-csv/axle-accel.psd.csv" "$work/reference-psd.csv"

@@ -1,2 +1,3 @@
-trackride_add_test_binary(core_tests artefact_test.cc csv_test.cc fft_test.cc output_folder_test.cc units_test.cc)
+trackride_add_test_binary(core_tests artefact_test.cc csv_test.cc fft_test.cc hdf5_table_test.cc output_folder_test.cc
+                          units_test.cc)
 target_link_libraries(core_tests PRIVATE trackride_core)

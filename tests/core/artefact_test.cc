@@ -130,24 +130,9 @@ TEST(SafeFileStem, KeepsPortableCharactersOnly) {
 
 TEST(ChannelArtefact, RoundTripsBitForBit) {
   const fs::path dir = FreshDir("channel");
-  ChannelArtefact a;
-  a.survey = {"Ellington", "Main arterial road", "1983-10-04", 0.762, "concrete"};
-  Channel& c = a.channel;
-  c.name = "cross level";
-  c.quantity = Quantity::kCrossLevel;
-  c.instrument = Instrument::kTilt;
-  c.format = "chart";
-  c.source_axis = "distance";
-  c.spacing_m = 0.36;
-  c.half_base_m = 1.25;
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(-0.01, 0.01);
-  c.segments = {{0.1, {}}, {50.3, {}}};
-  for (int i = 0; i < 100; ++i) c.segments[0].values.push_back(u(rng));
-  for (int i = 0; i < 70; ++i) c.segments[1].values.push_back(u(rng));
-  c.gaps = {{36.1, 50.0, 38, false}};
-  a.provenance = ToJson(Provenance{"test", Json::object(), {}});
-  const std::string stem = WriteChannelArtefact(dir, a);
+  const ChannelArtefact a = testing::TwoSegmentChart(70, 3);
+  const Channel& c = a.channel;
+  const std::string stem = WriteChannelArtefact(dir, a, DataFormat::kCsv);
   EXPECT_EQ(stem, "cross_level");
   const std::string csv = Slurp(dir / "cross_level.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "distance_m,roll_rad,segment");
@@ -166,7 +151,7 @@ TEST(ChannelArtefact, RoundTripsBitForBit) {
 
   // Same artefact, same bytes.
   const fs::path again = FreshDir("channel_again");
-  WriteChannelArtefact(again, a);
+  WriteChannelArtefact(again, a, DataFormat::kCsv);
   EXPECT_EQ(Slurp(again / "cross_level.csv"), csv);
   EXPECT_EQ(Slurp(again / "cross_level.json"), Slurp(dir / "cross_level.json"));
 }

@@ -5,8 +5,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
+
+#include "core/channel_io.h"
 
 namespace trackride::testing {
 
@@ -23,6 +26,28 @@ inline std::string Slurp(const std::filesystem::path& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// A tilt chart's channel of two segments, 100 samples and `second_samples`, seeded values.
+inline ChannelArtefact TwoSegmentChart(std::size_t second_samples, unsigned seed) {
+  ChannelArtefact a;
+  a.survey = {"Ellington", "Main arterial road", "1983-10-04", 0.762, "concrete"};
+  Channel& c = a.channel;
+  c.name = "cross level";
+  c.quantity = Quantity::kCrossLevel;
+  c.instrument = Instrument::kTilt;
+  c.format = "chart";
+  c.source_axis = "distance";
+  c.spacing_m = 0.36;
+  c.half_base_m = 1.25;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-0.01, 0.01);
+  c.segments = {{0.1, {}}, {50.3, {}}};
+  for (int i = 0; i < 100; ++i) c.segments[0].values.push_back(u(rng));
+  for (std::size_t i = 0; i < second_samples; ++i) c.segments[1].values.push_back(u(rng));
+  c.gaps = {{36.1, 50.0, 38, false}};
+  a.provenance = ToJson(Provenance{"test", Json::object(), {}});
+  return a;
 }
 
 }  // namespace trackride::testing

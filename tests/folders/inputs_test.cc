@@ -108,20 +108,31 @@ class HostileArtefacts : public ::testing::Test {
   void SetUp() override {
     dir_ = FreshDir("hostile");
     a_ = MakeSurvey(dir_, "a", 1, 2000, 1);
-    ASSERT_EQ(Trackride({.args = {"ingest", a_.string(), "--out", (dir_ / "ref").string()}}, dir_).code, 0);
+    // The CSV form, whose files a test can spoil by hand; the HDF5 form beside it.
+    ASSERT_EQ(
+        Trackride({.args = {"ingest", a_.string(), "--out", (dir_ / "ref").string(), "--csv"}},
+                  dir_)
+            .code,
+        0);
+    ASSERT_EQ(
+        Trackride({.args = {"ingest", a_.string(), "--out", (dir_ / "ref_h5").string()}}, dir_)
+            .code,
+        0);
   }
-  // A fresh copy of the ingest output, to be spoilt.
-  fs::path Copy(const std::string& name) {
+  // A fresh copy of the ingest output (`from`: "ref", CSV, or "ref_h5"), to be spoilt.
+  fs::path Copy(const std::string& name, const std::string& from = "ref") {
     const fs::path c = dir_ / name;
     fs::remove_all(c);
-    fs::copy(dir_ / "ref", c);
+    fs::copy(dir_ / from, c);
     return c;
   }
   static ordered_json Json(const fs::path& p) { return ordered_json::parse(ReadAll(p)); }
   static void Put(const fs::path& p, const ordered_json& j) { WriteText(p, j.dump(2) + "\n"); }
   // A fresh copy of the ingest output with its JSON `file` changed by `spoil`.
-  fs::path Spoilt(const std::string& name, const std::string& file, const std::function<void(ordered_json&)>& spoil) {
-    const fs::path c = Copy(name);
+  fs::path Spoilt(const std::string& name, const std::string& file,
+                  const std::function<void(ordered_json&)>& spoil,
+                  const std::string& from = "ref") {
+    const fs::path c = Copy(name, from);
     ordered_json j = Json(c / file);
     spoil(j);
     Put(c / file, j);
@@ -140,6 +151,44 @@ class HostileArtefacts : public ::testing::Test {
   }
   fs::path dir_, a_;
 };
+
+TEST_F(HostileArtefacts, Hdf5FilesNamedOutsideTheFolderOrOfAnotherWriteAreRefused) {
+  ASSERT_TRUE(fs::exists(dir_ / "ref_h5" / "ch1.h5"));
+  ExpectRefused(
+      Spoilt(
+          "h5_passwd", "ch1.json", [](ordered_json& j) { j["hdf5"] = "/etc/passwd"; }, "ref_h5"),
+      "hdf5: expected a file name in the artefact's folder");
+  ExpectRefused(
+      Spoilt(
+          "h5_up", "ch1.json", [](ordered_json& j) { j["hdf5"] = "../ref_h5/ch1.h5"; }, "ref_h5"),
+      "hdf5: expected a file name in the artefact's folder");
+  // Not HDF5 at all, under the right name: refused by its hash before HDF5 reads it.
+  fs::path c = Copy("h5_text", "ref_h5");
+  WriteText(c / "ch1.h5", ReadAll("/etc/passwd"));
+  ExpectRefused(
+      c, "ch1.json: hdf5_sha256: expected the SHA-256 of the HDF5 file written with this file");
+  // The HDF5 file of another write.
+  const fs::path b = MakeSurvey(dir_, "b", 1, 2000, 2);
+  ASSERT_EQ(
+      Trackride({.args = {"ingest", b.string(), "--out", (dir_ / "refb_h5").string()}}, dir_).code,
+      0);
+  c = Copy("h5_mixed", "ref_h5");
+  fs::copy_file(dir_ / "refb_h5" / "ch1.h5", c / "ch1.h5", fs::copy_options::overwrite_existing);
+  ExpectRefused(
+      c, "ch1.json: hdf5_sha256: expected the SHA-256 of the HDF5 file written with this file");
+  // Counts in range but not what the file holds: refused before anything is allocated for them.
+  ExpectRefused(
+      Spoilt(
+          "h5_samples", "ch1.json", [](ordered_json& j) { j["samples"] = 1000000000000ULL; },
+          "ref_h5"),
+      "segments.samples: expected segments of 1000000000000 samples in all (samples), found 2000");
+  ExpectRefused(
+      Spoilt(
+          "h5_both", "ch1.json",
+          [](ordered_json& j) { j["samples"] = j["segments"][0]["samples"] = 1000000000000ULL; },
+          "ref_h5"),
+      "expected 1000000000000 values as");
+}
 
 TEST_F(HostileArtefacts, FilesNamedOutsideTheFolderAreNeverOpened) {
   const std::string passwd = ReadAll("/etc/passwd");
@@ -194,7 +243,10 @@ TEST_F(HostileArtefacts, AnotherFormatVersionIsRefused) {
 
 TEST_F(HostileArtefacts, AFolderMixingTwoWritesIsRefused) {
   const fs::path b = MakeSurvey(dir_, "b", 1, 2000, 2);  // the same channel name, another road
-  ASSERT_EQ(Trackride({.args = {"ingest", b.string(), "--out", (dir_ / "refb").string()}}, dir_).code, 0);
+  ASSERT_EQ(
+      Trackride({.args = {"ingest", b.string(), "--out", (dir_ / "refb").string(), "--csv"}}, dir_)
+          .code,
+      0);
   // A channel of the other write beside the index of this one (what a kill used to leave).
   fs::path c = Copy("mixed");
   fs::copy_file(dir_ / "refb" / "ch1.json", c / "ch1.json", fs::copy_options::overwrite_existing);

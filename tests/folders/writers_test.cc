@@ -78,7 +78,8 @@ TEST(FullDisk, AFileSizeLimitKeepsTheOldFolder) {
   const fs::path out = dir / "out";
   ASSERT_EQ(Trackride({.args = {"ingest", small.string(), "--out", out.string()}}, dir).code, 0);
   const Snapshot old = *SnapshotOf(out);
-  // Each channel CSV of the large run is ~650 kB; no file may pass 100 kB.
+  // Each channel's HDF5 file of the large run is ~400 kB (20 bytes a sample); no file may pass 100
+  // kB.
   const Result r = Trackride({.args = {"ingest", large.string(), "--out", out.string()}, .file_size = 100000}, dir);
   ExpectFullDiskKeepsTheOldFolder(r, out, old, "File too large");
   std::cout << "RLIMIT_FSIZE: " << r.err;
@@ -98,7 +99,9 @@ TEST(FullDisk, A2MiBTmpfsKeepsTheOldFolder) {
     fs::path p;
     ~Unmount() { ::umount2(p.c_str(), MNT_DETACH); }
   } unmount{mnt};
-  const fs::path small = MakeSurvey(dir, "small", 2, 3000, 1), large = MakeSurvey(dir, "large", 3, 20000, 2);
+  // Each channel's HDF5 file of the large run is ~1.2 MB (20 bytes a sample): they cannot all fit.
+  const fs::path small = MakeSurvey(dir, "small", 2, 3000, 1),
+                 large = MakeSurvey(dir, "large", 3, 60000, 2);
   const fs::path out = mnt / "out";
   ASSERT_EQ(Trackride({.args = {"ingest", small.string(), "--out", out.string()}}, dir).code, 0);
   const Snapshot old = *SnapshotOf(out);

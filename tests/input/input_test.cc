@@ -79,17 +79,19 @@ class BadInput : public ::testing::Test {
     args.insert(args.end(), more.begin(), more.end());
     return Launch(dir_, args);
   }
-  // A good ingest folder of a logged channel and its psd folder, to be spoilt.
+  // A good ingest folder of a logged channel and its psd folder, to be spoilt: their data files
+  // as CSV, which a test edits as text.
   fs::path GoodIngest() {
     const fs::path s = Survey("good", LoggedChannel(), {{"p.csv", LoggedCsv()}});
     const fs::path out = dir_ / "ingested";
-    const Result r = Launch(dir_, {"ingest", s.string(), "--out", out.string()});
+    const Result r = Launch(dir_, {"ingest", s.string(), "--out", out.string(), "--csv"});
     EXPECT_EQ(r.code, 0) << r.err;
     return out;
   }
   fs::path GoodPsd() {
     const fs::path in = GoodIngest(), out = dir_ / "psd";
-    const Result r = Launch(dir_, {"psd", in.string(), "--out", out.string(), "--segment-m", "5"});
+    const Result r =
+        Launch(dir_, {"psd", in.string(), "--out", out.string(), "--segment-m", "5", "--csv"});
     EXPECT_EQ(r.code, 0) << r.err;
     return out;
   }

@@ -38,7 +38,7 @@ grep -q "TRACKRIDE_DATA" "$tmp/err"
 (cd "$build" && cpack -G DEB -B "$tmp/pkg" > "$tmp/cpack.log" 2>&1) || { cat "$tmp/cpack.log"; exit 1; }
 deb=$(ls "$tmp/pkg"/*.deb)
 depends=$(dpkg-deb -f "$deb" Depends)
-for lib in libfftw3 libboost-program-options libssl libtomlplusplus; do
+for lib in libfftw3 libboost-program-options libssl libtomlplusplus libhdf5; do
   case "$depends" in *"$lib"*) ;; *) echo "Depends lacks $lib: $depends"; exit 1 ;; esac
 done
 dpkg-deb -c "$deb" > "$tmp/contents"

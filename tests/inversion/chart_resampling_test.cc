@@ -53,7 +53,8 @@ void RunToInvert(const fs::path& spec, const fs::path& dir, int seed) {
   Trackride("synth " + spec.string() + " --out " + (dir / "s").string() + " --seed " + std::to_string(seed));
   Trackride("ingest " + (dir / "s").string() + " --out " + (dir / "i").string() + " 2>/dev/null");
   Trackride("psd " + (dir / "i").string() + " --out " + (dir / "p").string());
-  Trackride("invert " + (dir / "p").string() + " --out " + (dir / "v").string());
+  Trackride("invert " + (dir / "p").string() + " --out " + (dir / "v").string() +
+            " --csv");  // read below
 }
 
 // What the resampling gain that ingest recorded predicts for the uncompensated fit: the fixed-n

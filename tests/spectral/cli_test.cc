@@ -172,10 +172,10 @@ TEST(PsdCommand, APartialBatchWritesTheGoodItemsAndExitsThree) {
   const StageIndex index = ReadStageIndex(psd, "psd");
   ASSERT_EQ(index.items.size(), 1u);
   EXPECT_EQ(index.items[0], "good.psd.json");
-  // The index's provenance names the good channel's JSON and CSV, not the failed one's.
+  // The index's provenance names the good channel's JSON and data file, not the failed one's.
   ASSERT_EQ(index.provenance["inputs"].size(), 2u);
   EXPECT_EQ(index.provenance["inputs"][0]["path"], "good.json");
-  EXPECT_EQ(index.provenance["inputs"][1]["path"], "good.csv");
+  EXPECT_EQ(index.provenance["inputs"][1]["path"], "good.h5");
 
   // invert: one spectrum readable, one whose JSON is damaged.
   fs::copy_file(fs::path(psd) / "good.psd.json", fs::path(psd) / "copy.psd.json");

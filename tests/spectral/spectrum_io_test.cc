@@ -50,10 +50,23 @@ SpectrumArtefact Sample() {
   return a;
 }
 
-TEST(SpectrumArtefact, RoundTripsBitIdentically) {
-  const auto dir = FreshDir("roundtrip");
+// Either data file, HDF5 (the default) or CSV.
+class EitherFormat : public ::testing::TestWithParam<DataFormat> {
+ protected:
+  std::string Ext() const { return GetParam() == DataFormat::kHdf5 ? ".psd.h5" : ".psd.csv"; }
+  // A folder of its own: ctest runs the two formats' tests at once.
+  std::filesystem::path Dir(const std::string& name) const {
+    return FreshDir(name + "_" + std::string(DataFormatName(GetParam())));
+  }
+};
+INSTANTIATE_TEST_SUITE_P(SpectrumArtefact, EitherFormat,
+                         ::testing::Values(DataFormat::kHdf5, DataFormat::kCsv),
+                         [](const auto& p) { return std::string(DataFormatName(p.param)); });
+
+TEST_P(EitherFormat, RoundTripsBitIdentically) {
+  const auto dir = Dir("roundtrip");
   const SpectrumArtefact a = Sample();
-  const std::string name = WriteSpectrumArtefact(dir, a);
+  const std::string name = WriteSpectrumArtefact(dir, a, GetParam());
   EXPECT_EQ(name, "cross_level_1.psd.json");
   const SpectrumArtefact b = ReadSpectrumArtefact(dir / name);
   EXPECT_EQ(b.spectrum.frequency, a.spectrum.frequency);
@@ -73,33 +86,34 @@ TEST(SpectrumArtefact, RoundTripsBitIdentically) {
   EXPECT_EQ(b.extra_columns[0].unit, "rad^2/m^2");
   EXPECT_EQ(b.estimation["window"], "hann");
   // Same artefact, same bytes.
-  const auto dir2 = FreshDir("roundtrip2");
-  WriteSpectrumArtefact(dir2, b);
+  const auto dir2 = Dir("roundtrip2");
+  WriteSpectrumArtefact(dir2, b, GetParam());
   auto slurp = [](const std::filesystem::path& p) {
     std::ifstream in(p, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), {});
   };
-  EXPECT_EQ(slurp(dir / "cross_level_1.psd.csv"), slurp(dir2 / "cross_level_1.psd.csv"));
+  EXPECT_EQ(slurp(dir / ("cross_level_1" + Ext())), slurp(dir2 / ("cross_level_1" + Ext())));
   EXPECT_EQ(slurp(dir / name), slurp(dir2 / name));
 }
 
-TEST(SpectrumArtefact, AMaskedBinMayCarryNoValueButAnUnmaskedOneMust) {
-  const auto dir = FreshDir("gaps");
+TEST_P(EitherFormat, AMaskedBinMayCarryNoValueButAnUnmaskedOneMust) {
+  const auto dir = Dir("gaps");
   SpectrumArtefact a = Sample();
   a.spectrum.domain = "track";
   a.spectrum.density[90] = std::numeric_limits<double>::quiet_NaN();
   a.spectrum.lower[90] = a.spectrum.upper[90] = a.spectrum.density[90];
-  const std::string name = WriteSpectrumArtefact(dir, a);
+  const std::string name = WriteSpectrumArtefact(dir, a, GetParam());
   const SpectrumArtefact b = ReadSpectrumArtefact(dir / name);
   EXPECT_TRUE(std::isnan(b.spectrum.density[90]));
   EXPECT_EQ(b.spectrum.masked[90], 1);
+  EXPECT_EQ(b.spectrum.density[89], a.spectrum.density[89]);
   a.spectrum.density[91] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(WriteSpectrumArtefact(dir, a), std::logic_error);
+  EXPECT_THROW(WriteSpectrumArtefact(dir, a, GetParam()), std::logic_error);
 }
 
 TEST(SpectrumArtefact, MalformedFilesAreInputErrorsNamingTheField) {
   const auto dir = FreshDir("bad");
-  const std::string name = WriteSpectrumArtefact(dir, Sample());
+  const std::string name = WriteSpectrumArtefact(dir, Sample(), DataFormat::kCsv);
   // Blank an unmasked density in the CSV.
   std::ifstream in(dir / "cross_level_1.psd.csv");
   std::string csv((std::istreambuf_iterator<char>(in)), {});
