@@ -1,5 +1,7 @@
 #include "core/csv.h"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <bit>
 #include <charconv>
@@ -99,6 +101,27 @@ inline const char* ParseFastDecimal(const char* p, double& out) {
                                 : static_cast<double>(m) * kPow10[exponent];
   out = std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) | (std::uint64_t{negative} << 63));
   return p;
+}
+
+// Touching fresh memory one 4 KiB page at a time costs more than the parsing: a page fault
+// per 512 doubles, which on the 2-core benchmark machine (a VM) took 0.4-0.5 s for 160 MB of
+// doubles, against 0.02-0.1 s in 2 MiB pages (bench/csv_read/README.md). Debian's kernel gives
+// transparent huge pages to the regions that ask ("madvise" mode). A hint only: where the
+// kernel declines, the columns are as before.
+void AdviseHugePagesForColumns(std::vector<std::vector<double>>& values) {
+#ifdef MADV_HUGEPAGE
+  constexpr std::uintptr_t kHugePage = std::uintptr_t{1} << 21;
+  for (std::vector<double>& col : values) {
+    if (col.capacity() < 2 * kHugePage / sizeof(double)) continue;  // under 4 MiB: no gain
+    const auto begin =
+        (reinterpret_cast<std::uintptr_t>(col.data()) + kHugePage - 1) & ~(kHugePage - 1);
+    const auto end =
+        reinterpret_cast<std::uintptr_t>(col.data() + col.capacity()) & ~(kHugePage - 1);
+    if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  }
+#else
+  (void)values;
+#endif
 }
 
 struct FileCloser {
@@ -202,6 +225,7 @@ class Parser {
       out_.values[c].reserve(rows);
       dst_[c] = out_.values[c].data();
     }
+    AdviseHugePagesForColumns(out_.values);
   }
 
   // Parses rows from `p` while they take the fast path; returns where it stopped: `end`, or
@@ -337,6 +361,12 @@ class Parser {
     std::size_t want = room_ + block;
     const std::size_t capacity = out_.values.empty() ? 0 : out_.values.front().capacity();
     if (room_ < capacity && want > capacity) want = capacity;
+    if (want > capacity) {
+      // Grown as resize would (twice the size, or what is wanted), but explicitly, so that the
+      // new memory asks for huge pages before it is touched.
+      for (std::vector<double>& col : out_.values) col.reserve(std::max(2 * room_, want));
+      AdviseHugePagesForColumns(out_.values);
+    }
     for (std::size_t c = 0; c < out_.values.size(); ++c) {
       out_.values[c].resize(want);
       dst_[c] = out_.values[c].data();

@@ -3,6 +3,7 @@
 
 #include <bit>
 #include <charconv>
+#include <cstdio>
 #include <fstream>
 #include <random>
 
@@ -188,6 +189,54 @@ TEST(CsvReader, MixedRowsAcrossGrowthBlocksAndChunksAreExact) {
     EXPECT_EQ(c.LineOfRow(69999), 70002);
     EXPECT_EQ(c.LineOfRow(70000), 70004);
     EXPECT_EQ(c.sha256, Sha256File(p));
+  }
+}
+
+}  // namespace
+}  // namespace trackride
+
+namespace trackride {
+namespace {
+
+// Columns of more than 4 MiB ask for huge pages; when the first chunk's bytes per row
+// underestimate the rows (long rows first, short rows after), the columns grow past the
+// reserved capacity into new memory. Values, lines and hash must be exact either way.
+TEST(CsvReader, LargeColumnsAreExactWithinAndPastTheReservedCapacity) {
+  const std::string note(60, 'a');
+  for (const bool long_head : {false, true}) {
+    std::string csv = "n,x,note\n";
+    std::vector<double> want;
+    std::mt19937_64 rng(7);
+    const int rows = 600000;
+    for (int i = 0; i < rows; ++i) {
+      char x[32];
+      const int len =
+          std::snprintf(x, sizeof x, "%d.%06d", static_cast<int>(rng() % 2000000) - 1000000,
+                        static_cast<int>(rng() % 1000000));
+      double v = 0;
+      std::from_chars(x, x + len, v);
+      want.push_back(v);
+      csv += std::to_string(i);
+      csv += ',';
+      csv.append(x, static_cast<std::size_t>(len));
+      csv += ',';
+      if (long_head && i < 20000) csv += note;  // about 80 bytes a row, against 20 after
+      csv += '\n';
+      if (i == 400000) csv += "# a comment\n";
+    }
+    const fs::path p = WriteTemp("large.csv", csv);
+    const CsvColumns c = ReadCsvColumns(p, "large.csv", {"x", "n"});
+    ASSERT_EQ(c.rows(), want.size()) << long_head;
+    for (std::size_t i = 0; i < want.size(); ++i) {
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(c.values[0][i]), std::bit_cast<std::uint64_t>(want[i]))
+          << i;
+      ASSERT_EQ(c.values[1][i], static_cast<double>(i)) << i;
+    }
+    EXPECT_EQ(c.LineOfRow(400000), 400002);
+    EXPECT_EQ(c.LineOfRow(400001), 400004);
+    EXPECT_EQ(c.LineOfRow(rows - 1), rows + 2);
+    EXPECT_EQ(c.sha256, Sha256File(p));
+    fs::remove(p);
   }
 }
 
