@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include "core/artefact.h"
@@ -238,6 +239,153 @@ TEST(CsvReader, LargeColumnsAreExactWithinAndPastTheReservedCapacity) {
     EXPECT_EQ(c.sha256, Sha256File(p));
     fs::remove(p);
   }
+}
+
+}  // namespace
+}  // namespace trackride
+
+namespace trackride {
+namespace {
+
+// The parallel reader (worker threads parse the chunks after the first, appended in file
+// order) against one thread, on files with small chunks so that there are many of them.
+struct CsvReadOutcome {
+  CsvColumns columns;
+  std::string error;  // the InputError's message, or "" when the read succeeded
+};
+
+CsvReadOutcome ReadWithThreads(const fs::path& p, bool parallel, std::size_t chunk,
+                               const std::vector<std::string>& cols = {"x", "y"}) {
+  CsvReadOptions o;
+  o.chunk_bytes = chunk;
+  o.parallel_min_bytes = parallel ? 0 : std::numeric_limits<std::uint64_t>::max();
+  CsvReadOutcome out;
+  try {
+    out.columns = ReadCsvColumns(p, "f.csv", cols, o);
+  } catch (const InputError& e) {
+    out.error = e.what();
+  }
+  return out;
+}
+
+void ExpectSameRead(const fs::path& p, std::size_t chunk,
+                    const std::vector<std::string>& cols = {"x", "y"}) {
+  const CsvReadOutcome one = ReadWithThreads(p, false, chunk, cols);
+  const CsvReadOutcome two = ReadWithThreads(p, true, chunk, cols);
+  ASSERT_EQ(two.error, one.error) << "chunk " << chunk;
+  if (!one.error.empty()) return;
+  const CsvColumns& a = one.columns;
+  const CsvColumns& b = two.columns;
+  ASSERT_EQ(b.rows(), a.rows()) << "chunk " << chunk;
+  for (std::size_t c = 0; c < a.values.size(); ++c) {
+    for (std::size_t r = 0; r < a.rows(); ++r) {
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(b.values[c][r]),
+                std::bit_cast<std::uint64_t>(a.values[c][r]))
+          << "chunk " << chunk << " column " << c << " row " << r;
+    }
+  }
+  EXPECT_EQ(b.line_runs, a.line_runs) << "chunk " << chunk;
+  EXPECT_EQ(b.header_line, a.header_line);
+  EXPECT_EQ(b.field_index, a.field_index);
+  EXPECT_EQ(b.sha256, a.sha256);
+  EXPECT_EQ(b.sha256, Sha256File(p));
+}
+
+// Seeded rows of every kind the reader handles: plain numbers, blanks, CRLF, missing values,
+// long lines, comments and blank lines alone or in runs, so that chunks start and end on each.
+std::string MixedCsv(int rows, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::string csv = "\xEF\xBB\xBF# a record\r\nx,y,note\r\n";
+  for (int i = 0; i < rows; ++i) {
+    // Before a row: sometimes a comment, a blank line, blanks alone, or several of them.
+    const char* const skipped[] = {"# comment\n", "\n", " \t \r\n", "\r\n\r\n# two\n"};
+    if (const std::uint64_t k = rng() % 16; k < 4) csv += skipped[k];
+    const std::string x = std::to_string(static_cast<int>(rng() % 100000) - 50000) + "." +
+                          std::to_string(rng() % 1000);
+    const std::string y = std::to_string(rng() % 1000) + "e-" + std::to_string(rng() % 5);
+    const std::uint64_t kind = rng() % 8;
+    if (kind == 0) {
+      csv += x + ",NA,n\r\n";
+    } else if (kind == 1) {
+      csv += "  " + x + " ,\t" + y + " ,\r\n";
+    } else if (kind == 2) {
+      csv += "," + y + "," + std::string(rng() % 90, 'a') + "\n";
+    } else {
+      csv += x + "," + y + ",\n";
+    }
+  }
+  return csv + "1.5,2.5,end";  // the last line without '\n'
+}
+
+TEST(CsvReader, ParallelReadIsTheOneThreadRead) {
+  const fs::path p = WriteTemp("par.csv", MixedCsv(12000, 11));
+  // Chunk sizes a few bytes apart move every chunk boundary, onto '\r', '\n' and comments.
+  for (std::size_t chunk = 4096; chunk < 4096 + 24; ++chunk) ExpectSameRead(p, chunk);
+  ExpectSameRead(p, 65536);
+  ExpectSameRead(p, 1 << 20);  // the whole file in the first chunk: no workers
+  const CsvReadOutcome two = ReadWithThreads(p, true, 4096);
+  ASSERT_EQ(two.error, "");
+  EXPECT_GT(two.columns.rows(), 12000u);
+  EXPECT_EQ(two.columns.values[0].back(), 1.5);
+  fs::remove(p);
+}
+
+TEST(CsvReader, ParallelReadReportsTheFirstErrorInTheFile) {
+  std::string text = MixedCsv(12000, 12);
+  std::vector<std::size_t> line_starts{0};
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n') line_starts.push_back(i + 1);
+  }
+  // Replaces line `line` (1-based) with `row`; the file's lines are fixed before any change.
+  const auto with = [&](std::vector<std::pair<std::size_t, std::string>> changes) {
+    std::string t = text;
+    std::sort(changes.rbegin(), changes.rend());
+    for (const auto& [line, row] : changes) {
+      const std::size_t b = line_starts[line - 1], e = line_starts[line] - 1;
+      t.replace(b, e - b, row);
+    }
+    return t;
+  };
+  const fs::path p = WriteTemp("parerr.csv", "");
+  const auto expect = [&](const std::string& t, const std::string& error,
+                          std::vector<std::size_t> chunks = {4096, 4101, 1 << 16}) {
+    std::ofstream(p, std::ios::binary) << t;
+    for (std::size_t chunk : chunks) {
+      ExpectSameRead(p, chunk);
+      EXPECT_EQ(ReadWithThreads(p, true, chunk).error, error) << chunk;
+    }
+  };
+  // In a later chunk only; then in two later chunks and in the first chunk and a later one.
+  expect(with({{9000, "1,2,3,4"}}),
+         "f.csv:9000: malformed row: expected 3 fields as in the header, found 4");
+  expect(with({{9000, "1,2,3,4"}, {5000, "1,nan,"}}),
+         "f.csv:5000:2: column \"y\": expected a finite number or an empty field for a missing "
+         "value, got \"nan\"");
+  expect(with({{9000, "1,2,3,4"}, {5000, "1,nan,"}, {40, "4.4.4,1,"}}),
+         "f.csv:40:1: column \"x\": expected a number, got \"4.4.4\"");
+  // A byte-order mark counts only at the start of the file, not of a chunk: with lines of 5
+  // bytes after a 9-byte header, the second chunk of 4096 bytes starts at line 819.
+  std::string bom = "x,y,note\n";
+  for (int line = 2; line < 3000; ++line)
+    bom += line == 819 ? "\xEF\xBB\xBF"
+                         "1,2,\n"
+                       : "1,2,\n";
+  expect(bom,
+         "f.csv:819:1: column \"x\": expected a number, got \"\xEF\xBB\xBF"
+         "1\"",
+         {4096});
+  expect(with({{7000,
+                "\xEF\xBB\xBF"
+                "1,2,"}}),
+         "f.csv:7000:1: column \"x\": expected a number, got \"\xEF\xBB\xBF"
+         "1\"");
+  // An overlong line, alone and after an error (the buffer doubles from 64 KiB to 16 MiB).
+  const std::string overlong((16 << 20) + 10, '1');
+  expect(text.substr(0, line_starts[9000]) + overlong + "\n1,2,\n",
+         "f.csv:9001: expected lines shorter than 16 MiB (is this a text file?)", {1 << 16});
+  expect(with({{8000, "1"}}) + overlong,
+         "f.csv:8000: malformed row: expected 3 fields as in the header, found 1", {1 << 16});
+  fs::remove(p);
 }
 
 }  // namespace
