@@ -3,16 +3,12 @@
 #include <sys/mman.h>
 
 #include <algorithm>
-#include <array>
 #include <bit>
 #include <charconv>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
 #include <cstring>
-#include <deque>
 #include <memory>
-#include <mutex>
 #include <semaphore>
 #include <string_view>
 #include <thread>
@@ -188,66 +184,10 @@ class Parser {
          const CsvReadOptions& options, CsvColumns& out)
       : name_(display_name), requested_(columns), options_(options), out_(out) {}
 
-  // A parser for a chunk of the file after `header`'s header row, on a worker thread: rows go
-  // into `scratch` (reused from chunk to chunk), lines count from the chunk's first.
-  Parser(const Parser& header, CsvColumns& scratch)
-      : name_(header.name_),
-        requested_(header.requested_),
-        options_(header.options_),
-        out_(scratch),
-        in_chunk_(true),
-        n_fields_(header.n_fields_),
-        slot_of_field_(header.slot_of_field_),
-        dst_(header.dst_.size()) {
-    scratch.values.resize(requested_.size());
-    scratch.header_line = header.out_.header_line;  // rows, not a header, from the first line
-    scratch.bytes = 2 * kBlockRows;                 // a whole first block (Grow)
-  }
-
-  // Parses [p, end), which holds whole lines (each ends in '\n').
-  void Lines(const char* p, const char* end) {
-    while (p < end) {
-      if (has_header()) {
-        p = FastRows(p, end);
-        if (p == end) break;
-      }
-      const char* const nl = static_cast<const char*>(std::memchr(p, '\n', end - p));
-      Line(std::string_view(p, nl - p));
-      p = nl + 1;
-    }
-  }
-
-  // Readies a chunk parser for the next chunk; its columns keep their size.
-  void Restart() {
-    line_no_ = 0;
-    rows_ = 0;
-    skipped_ = true;
-    out_.line_runs.clear();
-  }
-
-  // Appends what `chunk` parsed as if this parser had parsed the same lines. The columns grow
-  // by the same steps as row by row, so that a chunk parsed again here (after an error in it)
-  // finds the state that reading the whole file in one thread would have.
-  void Append(const Parser& chunk) {
-    while (rows_ + chunk.rows_ > room_) Grow();
-    for (std::size_t c = 0; c < dst_.size(); ++c) {
-      std::memcpy(dst_[c] + rows_, chunk.dst_[c], chunk.rows_ * sizeof(double));
-    }
-    for (const auto& [row, line] : chunk.out_.line_runs) {
-      // The chunk starts a run at its first row; one thread starts one there only after a
-      // skipped line, in this chunk (then the row is not its line 1) or before it.
-      if (row == 0 && line == 1 && !skipped_) continue;
-      out_.line_runs.emplace_back(rows_ + row, line_no_ + line);
-    }
-    if (chunk.line_no_ > 0) skipped_ = chunk.skipped_;
-    rows_ += chunk.rows_;
-    line_no_ += chunk.line_no_;
-  }
-
   // Handles one line without its '\n' (and '\r', removed by the caller).
   void Line(std::string_view line) {
     ++line_no_;
-    if (line_no_ == 1 && !in_chunk_ && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);
+    if (line_no_ == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     if (line.empty() || line.front() == '#' ||
         ((line.front() == ' ' || line.front() == '\t') && Trim(line).empty())) {
@@ -469,7 +409,6 @@ class Parser {
   const std::vector<std::string>& requested_;
   const CsvReadOptions& options_;
   CsvColumns& out_;
-  const bool in_chunk_ = false;  // a chunk parser: its line 1 is not the file's
   std::int64_t line_no_ = 0;
   std::size_t n_fields_ = 0;
   std::vector<int> slot_of_field_;  // field index -> requested column, or -1
@@ -477,150 +416,6 @@ class Parser {
   std::size_t rows_ = 0;             // rows stored
   std::size_t room_ = 0;             // rows the columns are sized for (>= rows_)
   bool skipped_ = true;
-};
-
-// One chunk of the file in flight in CsvParallelReader: read here, parsed by a worker into its
-// own columns, appended in file order.
-struct CsvChunk {
-  std::vector<char> bytes;
-  std::size_t whole = 0;  // [0, whole) holds the whole lines the worker parses
-  CsvColumns rows;        // the worker's columns, reused from chunk to chunk
-  std::unique_ptr<Parser> parser;
-  bool in_flight = false;  // reading thread only
-  bool parsed = false;     // under the reader's mutex
-  bool failed = false;     // the worker's parse threw: the chunk is parsed again in order
-};
-
-// Reads the rest of a large file on the reading thread while worker threads parse the chunks
-// read before, each into its own columns. The chunks are appended in file order, so values,
-// line numbers and the first error are those of one thread reading the whole file: a chunk
-// whose parse threw is parsed again by the file's parser, which throws as it would have. The
-// chunks are those the one-thread loop reads, and hashed in the same order.
-class CsvParallelReader {
- public:
-  CsvParallelReader(Parser& parser, int workers) : parser_(parser) {
-    for (CsvChunk& chunk : chunks_) chunk.parser = std::make_unique<Parser>(parser, chunk.rows);
-    for (int i = 0; i < workers; ++i) workers_.emplace_back([this] { Work(); });
-  }
-  ~CsvParallelReader() {
-    {
-      std::lock_guard lock(mutex_);
-      stop_ = true;
-    }
-    work_.notify_all();
-    for (std::thread& worker : workers_) worker.join();
-  }
-  CsvParallelReader(const CsvParallelReader&) = delete;
-  CsvParallelReader& operator=(const CsvParallelReader&) = delete;
-
-  // Reads `file` to its end; `carry` holds the `kept` bytes of an unfinished line and `size` is
-  // the read buffer's size in the one-thread loop, which this continues.
-  void Read(std::FILE* file, const char* carry, std::size_t kept, std::size_t size,
-            BackgroundHash* hash, const std::string& display_name) {
-    for (std::size_t next = 0;; next = (next + 1) % chunks_.size()) {
-      CsvChunk& chunk = chunks_[next];
-      while (chunk.in_flight) AppendOldest();
-      if (kept == size) {
-        if (size >= kMaxLineBytes) {
-          AppendAll();  // an error before this line comes first
-          throw InputError({.file = display_name, .line = parser_.line_no() + 1},
-                           "expected lines shorter than 16 MiB (is this a text file?)");
-        }
-        size *= 2;
-      }
-      if (chunk.bytes.size() < size) chunk.bytes.resize(size);
-      std::memcpy(chunk.bytes.data(), carry, kept);
-      const std::size_t got = std::fread(chunk.bytes.data() + kept, 1, size - kept, file);
-      if (got == 0 && std::ferror(file)) {
-        AppendAll();
-        throw InputError({.file = display_name}, "read error");
-      }
-      if (hash && got > 0) {
-        hash->Wait();
-        hash->Start(chunk.bytes.data() + kept, got);
-      }
-      const std::size_t avail = kept + got;
-      const void* last_nl = avail > 0 ? ::memrchr(chunk.bytes.data(), '\n', avail) : nullptr;
-      chunk.whole = last_nl ? static_cast<const char*>(last_nl) - chunk.bytes.data() + 1 : 0;
-      if (chunk.whole > 0) {
-        chunk.in_flight = true;
-        in_flight_.push_back(&chunk);
-        {
-          std::lock_guard lock(mutex_);
-          chunk.parsed = false;
-          queue_.push_back(&chunk);
-        }
-        work_.notify_one();
-      }
-      if (got == 0) {  // the end of the file: its last line may lack a '\n'
-        AppendAll();
-        if (chunk.whole < avail) {
-          parser_.Line(std::string_view(chunk.bytes.data() + chunk.whole, avail - chunk.whole));
-        }
-        return;
-      }
-      // The unfinished line moves to the next chunk; workers and the hash only read this one.
-      kept = avail - chunk.whole;
-      carry = chunk.bytes.data() + chunk.whole;
-    }
-  }
-
- private:
-  void Work() {
-    while (true) {
-      CsvChunk* chunk = nullptr;
-      {
-        std::unique_lock lock(mutex_);
-        work_.wait(lock, [this] { return stop_ || !queue_.empty(); });
-        if (stop_) return;
-        chunk = queue_.front();
-        queue_.pop_front();
-      }
-      chunk->parser->Restart();
-      chunk->failed = false;
-      try {
-        chunk->parser->Lines(chunk->bytes.data(), chunk->bytes.data() + chunk->whole);
-      } catch (...) {
-        chunk->failed = true;
-      }
-      {
-        std::lock_guard lock(mutex_);
-        chunk->parsed = true;
-      }
-      done_.notify_all();
-    }
-  }
-
-  void AppendOldest() {
-    CsvChunk& chunk = *in_flight_.front();
-    {
-      std::unique_lock lock(mutex_);
-      done_.wait(lock, [&chunk] { return chunk.parsed; });
-    }
-    in_flight_.pop_front();
-    chunk.in_flight = false;
-    // Past kMaxRows the file's parser must see each row, to throw where one thread would.
-    if (chunk.failed || parser_.rows() + chunk.parser->rows() > kMaxRows) {
-      parser_.Lines(chunk.bytes.data(), chunk.bytes.data() + chunk.whole);
-    } else {
-      parser_.Append(*chunk.parser);
-    }
-  }
-
-  void AppendAll() {
-    while (!in_flight_.empty()) AppendOldest();
-  }
-
-  Parser& parser_;
-  // Two chunks parsed while the third is read: the buffers and columns of three chunks, about
-  // 2 MB each at 1 MiB chunks, are the memory this adds.
-  std::array<CsvChunk, 3> chunks_;
-  std::deque<CsvChunk*> in_flight_;  // reading thread only, in file order
-  std::mutex mutex_;
-  std::condition_variable work_, done_;
-  std::deque<CsvChunk*> queue_;  // read, not yet taken by a worker
-  bool stop_ = false;
-  std::vector<std::thread> workers_;  // last: they start once the rest is built
 };
 
 }  // namespace
@@ -655,9 +450,7 @@ CsvColumns ReadCsvColumns(const std::filesystem::path& path, const std::string& 
   const std::uint64_t needed = ec ? options.chunk_bytes : out.bytes + 1;
   std::size_t size = std::max<std::size_t>(std::min<std::uint64_t>(options.chunk_bytes, needed), 4096);
   std::vector<char> buf(size);
-  std::unique_ptr<CsvParallelReader> parallel;  // after buf, before hash: reads its chunks
   std::unique_ptr<BackgroundHash> hash;  // after buf: destroyed (and waited for) first
-  const int workers = static_cast<int>(std::min(2u, std::thread::hardware_concurrency()));
   if (options.hash) hash = std::make_unique<BackgroundHash>();
   std::size_t kept = 0;  // bytes of an unfinished line carried at the front of buf
   std::uint64_t consumed = 0;
@@ -681,8 +474,17 @@ CsvColumns ReadCsvColumns(const std::filesystem::path& path, const std::string& 
     // Only whole lines are parsed; the unfinished last line waits for the next read.
     const void* last_nl = avail > 0 ? ::memrchr(buf.data(), '\n', avail) : nullptr;
     const std::size_t whole = last_nl ? static_cast<const char*>(last_nl) - buf.data() + 1 : 0;
-    parser.Lines(buf.data(), buf.data() + whole);
-    const std::size_t start = whole;
+    std::size_t start = 0;
+    while (start < whole) {
+      if (parser.has_header()) {
+        start = static_cast<std::size_t>(parser.FastRows(buf.data() + start, buf.data() + whole) - buf.data());
+        if (start == whole) break;
+      }
+      const void* nl = std::memchr(buf.data() + start, '\n', whole - start);
+      const std::size_t end = static_cast<const char*>(nl) - buf.data();
+      parser.Line(std::string_view(buf.data() + start, end - start));
+      start = end + 1;
+    }
     if (eof) {
       if (start < avail) parser.Line(std::string_view(buf.data() + start, avail - start));
       break;
@@ -699,13 +501,6 @@ CsvColumns ReadCsvColumns(const std::filesystem::path& path, const std::string& 
     kept = avail - start;
     if (hash) hash->Wait();  // the hash thread reads buf until then
     std::memmove(buf.data(), buf.data() + start, kept);
-    // The rest of a large file is parsed on worker threads once the columns are sized.
-    if (reserved && workers >= 2 && out.bytes > consumed &&
-        out.bytes - consumed >= options.parallel_min_bytes) {
-      parallel = std::make_unique<CsvParallelReader>(parser, workers);
-      parallel->Read(file.get(), buf.data(), kept, size, hash.get(), display_name);
-      break;
-    }
   }
   parser.Finish();
   if (hash) out.sha256 = hash->HexDigest();

@@ -20,9 +20,6 @@ struct CsvReadOptions {
   char delimiter = ',';
   std::size_t chunk_bytes = std::size_t{1} << 20;  // read size; bounds the buffer memory
   bool hash = true;                                 // compute the SHA-256 of the bytes read
-  // A file this much larger than its first chunk is parsed on two worker threads (the same
-  // results; a small file would spend more on starting them than it gains).
-  std::uint64_t parallel_min_bytes = std::uint64_t{8} << 20;
 };
 
 // The requested columns of a CSV file, as doubles (a missing value is a quiet NaN; test

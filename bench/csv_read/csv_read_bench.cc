@@ -1,7 +1,6 @@
 // Reads a logged survey CSV with trackride's reader and prints throughput and peak memory.
 //   csv_read_bench generate FILE ROWS   writes a logged record (time s, acceleration m/s2)
-//   csv_read_bench read FILE [--no-hash] [--chunk-kib=N] [--one-thread]
-//                                       reads both columns, prints one line of results
+//   csv_read_bench read FILE [--no-hash] [--chunk-kib=N]  reads both columns, prints one line of results
 // run.sh runs it beside pandas.read_csv on the same file and prints the ratio.
 #include <sys/resource.h>
 
@@ -56,15 +55,12 @@ int Generate(const char* path, long rows) {
 int main(int argc, char** argv) {
   if (argc >= 4 && std::strcmp(argv[1], "generate") == 0) return Generate(argv[2], std::atol(argv[3]));
   if (argc < 3 || std::strcmp(argv[1], "read") != 0) {
-    std::cerr << "usage: csv_read_bench generate FILE ROWS | read FILE [--no-hash] [--chunk-kib=N] "
-                 "[--one-thread]\n";
+    std::cerr << "usage: csv_read_bench generate FILE ROWS | read FILE [--no-hash] [--chunk-kib=N]\n";
     return 1;
   }
   trackride::CsvReadOptions options;
   for (int i = 3; i < argc; ++i) {
     if (std::strcmp(argv[i], "--no-hash") == 0) options.hash = false;
-    if (std::strcmp(argv[i], "--one-thread") == 0)
-      options.parallel_min_bytes = UINT64_MAX;  // no parse workers
     if (std::strncmp(argv[i], "--chunk-kib=", 12) == 0) options.chunk_bytes = std::size_t{1024} * std::atol(argv[i] + 12);
   }
   const long rss_before = PeakRssKiB();
