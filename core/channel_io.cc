@@ -8,6 +8,7 @@
 
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/huge_pages.h"
 
 namespace trackride {
 namespace {
@@ -218,6 +219,7 @@ void ReadChannelHdf5(const Json& j, const std::filesystem::path& json_path,
   for (std::size_t k = 0; k < c.segments.size(); ++k) {
     std::vector<double>& values = c.segments[k].values;
     values.reserve(seg_samples[k]);  // the dataset has these rows: checked against samples above
+    AdviseHugePages(values);
     for (std::uint64_t i = 0; i < seg_samples[k]; i += kBlock) {
       const std::span<double> part(block.data(),
                                    std::min<std::uint64_t>(kBlock, seg_samples[k] - i));

@@ -1,7 +1,5 @@
 #include "core/csv.h"
 
-#include <sys/mman.h>
-
 #include <algorithm>
 #include <bit>
 #include <charconv>
@@ -15,6 +13,7 @@
 
 #include "core/artefact.h"
 #include "core/error.h"
+#include "core/huge_pages.h"
 
 namespace trackride {
 namespace {
@@ -105,23 +104,9 @@ inline const char* ParseFastDecimal(const char* p, double& out) {
 
 // Touching fresh memory one 4 KiB page at a time costs more than the parsing: a page fault
 // per 512 doubles, which on the 2-core benchmark machine (a VM) took 0.4-0.5 s for 160 MB of
-// doubles, against 0.02-0.1 s in 2 MiB pages (bench/csv_read/README.md). Debian's kernel gives
-// transparent huge pages to the regions that ask ("madvise" mode). A hint only: where the
-// kernel declines, the columns are as before.
-void AdviseHugePagesForColumns(std::vector<std::vector<double>>& values) {
-#ifdef MADV_HUGEPAGE
-  constexpr std::uintptr_t kHugePage = std::uintptr_t{1} << 21;
-  for (std::vector<double>& col : values) {
-    if (col.capacity() < 2 * kHugePage / sizeof(double)) continue;  // under 4 MiB: no gain
-    const auto begin =
-        (reinterpret_cast<std::uintptr_t>(col.data()) + kHugePage - 1) & ~(kHugePage - 1);
-    const auto end =
-        reinterpret_cast<std::uintptr_t>(col.data() + col.capacity()) & ~(kHugePage - 1);
-    if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-  }
-#else
-  (void)values;
-#endif
+// doubles, against 0.02-0.1 s in 2 MiB pages (bench/csv_read/README.md).
+void AdviseHugePagesForColumns(const std::vector<std::vector<double>>& values) {
+  for (const std::vector<double>& col : values) AdviseHugePages(col);
 }
 
 struct FileCloser {

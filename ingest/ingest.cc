@@ -8,6 +8,7 @@
 
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/huge_pages.h"
 #include "ingest/resample.h"
 
 namespace trackride::ingest {
@@ -285,6 +286,7 @@ void IngestLogged(Rows& rows, const ChannelSpec& spec, const IngestOptions& opti
       std::int64_t samples = static_cast<std::int64_t>(end - first);
       for (std::size_t k = next_jump; k < j; ++k) samples += jumps[k].missing_rows;
       filled.reserve(static_cast<std::size_t>(samples));
+      AdviseHugePages(filled);
       std::size_t r = first;
       for (std::size_t k = next_jump; k < j; ++k) {
         filled.insert(filled.end(), rows.y.begin() + static_cast<std::ptrdiff_t>(r),

@@ -13,6 +13,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "core/huge_pages.h"
 #include "core/units.h"
 
 namespace trackride::ingest {
@@ -223,6 +224,7 @@ FilledSeries FillAndSplit(std::span<const double> values, double x0, double step
       if (run > static_cast<std::size_t>(max_gap)) break;
     }
     s.values.reserve(end - i);
+    AdviseHugePages(s.values);
     return s;
   };
   Segment current = start_segment(first);
