@@ -29,8 +29,9 @@ std::string Text(double v) { return FormatDouble(v); }
 void AddDataFormatOption(po::options_description& d) {
   d.add_options()(
       "csv",
-      "write each channel's and spectrum's per-row data as CSV (<name>.csv), for people and "
-      "spreadsheets, instead of HDF5 (<name>.h5); the same numbers (docs/formats.md)");
+      "write each channel's and spectrum's per-row data as CSV (<stem>.csv, <stem>.psd.csv), for "
+      "people and spreadsheets, instead of HDF5 (<stem>.h5, <stem>.psd.h5); the same numbers "
+      "(docs/formats.md)");
 }
 
 DataFormat DataFormatFrom(const po::variables_map& v) {

@@ -210,7 +210,7 @@ void ReadChannelHdf5(const Json& j, const std::filesystem::path& json_path,
   const std::string value_column = c.value_column();
   const std::size_t value =
       h5.Column(value_column, std::string(SiUnitName(c.value_dimension())), samples);
-  h5.Column("segment", "1", samples);
+  h5.Column("segment", "1", samples, Hdf5Type::kUint32);
   // Through a block that stays in cache, so that the segment's memory is written once (a
   // resize would first fill it with zeros).
   constexpr std::size_t kBlock = 1 << 15;
@@ -334,19 +334,19 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
   if (!segs.is_array()) throw InputError({.file = file, .field = "segments"}, "expected an array");
   std::vector<std::uint64_t> seg_samples;
   for (const Json& seg : segs) seg_samples.push_back(JsonCount(seg, "samples", file, "segments."));
-  c.segments.resize(segs.size());
-  for (std::size_t k = 0; k < segs.size(); ++k) {
-    c.segments[k].start_m = JsonNumber(segs[k], "start_m", file, "segments.", -kMaxDistance_m,
-                                       kMaxDistance_m, "a distance in m");
-  }
   const DataFileName data_name = DataFileOf(j, file);
   if (data_name.format == DataFormat::kHdf5) {
+    c.segments.resize(segs.size());
+    for (std::size_t k = 0; k < segs.size(); ++k) {
+      c.segments[k].start_m = JsonNumber(segs[k], "start_m", file, "segments.", -kMaxDistance_m,
+                                         kMaxDistance_m, "a distance in m");
+    }
     ReadChannelHdf5(j, json_path, data_name, samples, seg_samples, c);
     return a;
   }
-  ArtefactRows data =
-      ReadArtefactRows(j, json_path, {c.value_column(), "segment"},
-                       {std::string(SiUnitName(c.value_dimension())), "1"}, samples);
+  ArtefactRows data = ReadArtefactRows(j, json_path, {c.value_column(), "segment"},
+                                       {std::string(SiUnitName(c.value_dimension())), "1"},
+                                       {Hdf5Type::kFloat64, Hdf5Type::kUint32}, samples);
   CsvColumns& cols = data.columns;
   const std::string data_file = data.path.string();
   if (cols.rows() != samples) {
@@ -354,9 +354,12 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
                      "expected the " + std::to_string(cols.rows()) + " rows of " +
                          data.path.filename().string() + ", found " + std::to_string(samples));
   }
+  c.segments.resize(segs.size());
   // One segment (a logged record without gaps) takes the value column itself: no copy.
   const bool one_segment = segs.size() == 1;
   for (std::size_t k = 0; k < segs.size(); ++k) {
+    c.segments[k].start_m = JsonNumber(segs[k], "start_m", file, "segments.", -kMaxDistance_m,
+                                       kMaxDistance_m, "a distance in m");
     if (!one_segment) c.segments[k].values.reserve(std::min<std::uint64_t>(seg_samples[k], cols.rows()));
   }
   for (std::size_t r = 0; r < cols.rows(); ++r) {
@@ -385,16 +388,14 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
 }
 
 DataFileName DataFileOf(const Json& j, const std::string& file) {
-  DataFileName d;
-  if (j.contains("hdf5")) {
-    d = {DataFormat::kHdf5, JsonMember<std::string>(j, "hdf5", file), "hdf5", "hdf5_sha256"};
-  } else if (j.contains("csv")) {
-    d = {DataFormat::kCsv, JsonMember<std::string>(j, "csv", file), "csv", "csv_sha256"};
-  } else {
+  if (j.contains("hdf5") && j.contains("csv")) {
     throw InputError({.file = file, .field = "hdf5"},
-                     "expected the name of the artefact's data file (hdf5 or csv)");
+                     "expected one data file, hdf5 or csv, not both");
   }
-  return d;
+  // Without either, the message a JSON without its "csv" always had.
+  if (j.contains("hdf5"))
+    return {DataFormat::kHdf5, JsonMember<std::string>(j, "hdf5", file), "hdf5", "hdf5_sha256"};
+  return {DataFormat::kCsv, JsonMember<std::string>(j, "csv", file), "csv", "csv_sha256"};
 }
 
 InputLocation ArtefactRows::At(std::size_t c, std::size_t r, bool with_field) const {
@@ -415,7 +416,8 @@ void ArtefactRows::CheckHash(const std::string& json_file) const {
 
 ArtefactRows ReadArtefactRows(const Json& j, const std::filesystem::path& json_path,
                               const std::vector<std::string>& names,
-                              const std::vector<std::string>& units, std::uint64_t rows) {
+                              const std::vector<std::string>& units,
+                              const std::vector<Hdf5Type>& types, std::uint64_t rows) {
   const std::string file = json_path.string();
   ArtefactRows r;
   r.data = DataFileOf(j, file);
@@ -427,7 +429,7 @@ ArtefactRows ReadArtefactRows(const Json& j, const std::filesystem::path& json_p
   }
   r.columns.names = names;
   r.columns.values = ReadHdf5Columns(r.path, r.path.string(), r.written_sha256, file,
-                                     r.data.hash_field, names, units, rows);
+                                     r.data.hash_field, names, units, types, rows);
   r.columns.sha256 = r.written_sha256;
   return r;
 }

@@ -38,7 +38,8 @@ std::string WriteChannelArtefact(const std::filesystem::path& dir, const Channel
 ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path);
 
 // The file an artefact's JSON `j` (read from `file`) names for its per-row data: member "hdf5"
-// (with "hdf5_sha256") or "csv" (with "csv_sha256"). Throws InputError if it names neither.
+// (with "hdf5_sha256") or "csv" (with "csv_sha256"). Throws InputError if it names neither, or
+// both.
 struct DataFileName {
   DataFormat format = DataFormat::kHdf5;
   std::string name;        // file name, in the JSON's folder
@@ -63,12 +64,13 @@ struct ArtefactRows {
   // before it is parsed.) Throws ForeignFileError naming `json_file`.
   void CheckHash(const std::string& json_file) const;
 };
-// Reads `names` (with units `units`, checked against an HDF5 file's attributes) from the data
-// file the JSON `j` of `json_path` names. `rows` is the count the JSON states: an HDF5 dataset
-// must have it; a CSV's row count is the caller's to check.
+// Reads `names` (with units `units` and types `types`, checked against an HDF5 file's
+// datasets) from the data file the JSON `j` of `json_path` names. `rows` is the count the JSON
+// states: an HDF5 dataset must have it; a CSV's row count is the caller's to check.
 ArtefactRows ReadArtefactRows(const Json& j, const std::filesystem::path& json_path,
                               const std::vector<std::string>& names,
-                              const std::vector<std::string>& units, std::uint64_t rows);
+                              const std::vector<std::string>& units,
+                              const std::vector<Hdf5Type>& types, std::uint64_t rows);
 
 // The stage index "<dir>/index.json" lists a stage's outputs so the next stage finds them
 // without globbing.

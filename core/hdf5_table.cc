@@ -2,6 +2,11 @@
 
 #include <hdf5.h>
 
+// trackride run reads and writes several surveys' files on threads at once.
+#ifndef H5_HAVE_THREADSAFE
+#error "trackride needs a thread-safe HDF5 library (Debian's libhdf5-dev is built thread-safe)"
+#endif
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -53,9 +58,10 @@ namespace {
 
 // Called by every entry point before HDF5 is used. HDF5 prints its error stack to stderr unless
 // told not to; the stack is per thread in a thread-safe build, so it is silenced for the thread
-// it runs on. And the library is not shut down at exit: after a write that failed (a full disk)
-// HDF5 1.10 keeps the file half closed and its shutdown would crash on it; every file is closed
-// here anyway.
+// it runs on. And the library is not shut down at exit: after a close that failed (a full disk)
+// HDF5 1.10 keeps the file's id, though it has closed its descriptor, and closing it again or
+// the library's shutdown crashes on it. The writer never touches that id again (Hdf5Id::Close
+// forgets it), and every other file is closed here anyway.
 void UseHdf5() {
   static const bool once = [] {
     H5dont_atexit();
@@ -63,6 +69,18 @@ void UseHdf5() {
   }();
   (void)once;
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
+std::string TypeName(Hdf5Type t) {
+  switch (t) {
+    case Hdf5Type::kFloat64:
+      return "64-bit little-endian floats";
+    case Hdf5Type::kUint32:
+      return "unsigned 32-bit little-endian integers";
+    case Hdf5Type::kUint8:
+      return "unsigned 8-bit integers";
+  }
+  return "numbers";
 }
 
 hid_t FileType(Hdf5Type t) {
@@ -202,8 +220,8 @@ void Hdf5TableWriter::Write(std::size_t column, std::uint64_t first,
     const double max = types_[column] == Hdf5Type::kUint8 ? 255.0 : 4294967295.0;
     for (double v : values) {
       if (!(v >= 0 && v <= max && v == std::floor(v))) {
-        throw std::logic_error(
-            "Hdf5TableWriter::Write: an integer column takes whole numbers in range");
+        throw std::logic_error("Hdf5TableWriter::Write: column " + std::to_string(column) +
+                               " takes whole numbers in range, got " + FormatDouble(v));
       }
     }
   }
@@ -254,6 +272,10 @@ Hdf5TableReader::Hdf5TableReader(const std::filesystem::path& path, std::string 
     throw InputError({.file = display_},
                      "expected a readable HDF5 file (named in " + json_file + ")");
   }
+  file_bytes_ = std::filesystem::file_size(path, ec);
+  if (ec)
+    throw InputError({.file = display_},
+                     "expected a readable HDF5 file (named in " + json_file + ")");
   if (Sha256File(path) != expected_sha256) {
     throw ForeignFileError({.file = json_file, .field = hash_field},
                            "expected the SHA-256 of the HDF5 file written with this file; " +
@@ -270,17 +292,22 @@ Hdf5TableReader::Hdf5TableReader(const std::filesystem::path& path, std::string 
 Hdf5TableReader::~Hdf5TableReader() = default;
 
 std::size_t Hdf5TableReader::Column(const std::string& name, const std::string& unit,
-                                    std::uint64_t rows) {
+                                    std::uint64_t rows, Hdf5Type type) {
   UseHdf5();
   const InputLocation where{.file = display_, .field = name};
   const hid_t file = h_->file.get();
+  H5L_info_t link;
   if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0)
     throw InputError(where, "expected a dataset " + name);
+  if (H5Lget_info(file, name.c_str(), &link, H5P_DEFAULT) < 0 || link.type != H5L_TYPE_HARD) {
+    throw InputError(where, "expected a dataset in this file, not a link");
+  }
   Hdf5Id d(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
-  const Hdf5Id space(d.ok() ? H5Dget_space(d.get()) : H5I_INVALID_HID, H5Sclose);
-  const Hdf5Id type(d.ok() ? H5Dget_type(d.get()) : H5I_INVALID_HID, H5Tclose);
+  if (!d.ok()) throw InputError(where, "expected a dataset");
+  const Hdf5Id space(H5Dget_space(d.get()), H5Sclose);
+  const Hdf5Id file_type(H5Dget_type(d.get()), H5Tclose);
   hsize_t dims[1] = {0};
-  if (!space.ok() || !type.ok() || H5Sget_simple_extent_ndims(space.get()) != 1 ||
+  if (!space.ok() || !file_type.ok() || H5Sget_simple_extent_ndims(space.get()) != 1 ||
       H5Sget_simple_extent_dims(space.get(), dims, nullptr) != 1) {
     throw InputError(where, "expected a one-dimensional dataset");
   }
@@ -288,13 +315,32 @@ std::size_t Hdf5TableReader::Column(const std::string& name, const std::string& 
     throw InputError(where, "expected " + std::to_string(rows) + " values as " + json_file_ +
                                 " lists, found " + std::to_string(dims[0]));
   }
-  const H5T_class_t cls = H5Tget_class(type.get());
-  if (cls != H5T_FLOAT && cls != H5T_INTEGER) throw InputError(where, "expected numbers");
+  if (H5Tequal(file_type.get(), FileType(type)) <= 0)
+    throw InputError(where, "expected " + TypeName(type));
+  // Only the layout trackride writes: the values in this file's own bytes, the ones that were
+  // hashed. Never a layout that reads other files (external storage, a virtual dataset) or whose
+  // stated length needs no bytes behind it (chunks, filters): the length sizes memory.
+  const Hdf5Id dcpl(H5Dget_create_plist(d.get()), H5Pclose);
+  if (!dcpl.ok() || H5Pget_layout(dcpl.get()) != H5D_CONTIGUOUS ||
+      H5Pget_external_count(dcpl.get()) != 0 || H5Pget_nfilters(dcpl.get()) != 0) {
+    throw InputError(
+        where,
+        "expected a contiguous dataset without filters or external storage, as trackride "
+        "writes");
+  }
+  const std::uint64_t bytes =
+      rows * H5Tget_size(file_type.get());  // rows <= 2^53, at most 8 bytes each
+  const haddr_t offset = H5Dget_offset(d.get());
+  if (rows > 0 && (H5Dget_storage_size(d.get()) != bytes || offset == HADDR_UNDEF ||
+                   offset > file_bytes_ || bytes > file_bytes_ - offset)) {
+    throw InputError(where, "expected its " + std::to_string(rows) + " values stored in the file");
+  }
   const std::optional<std::string> found = StringAttribute(d.get(), "unit");
   if (found != unit) {
-    throw InputError(where, "expected the unit \"" + unit + "\" as " + json_file_ +
-                                " lists, found " +
-                                (found ? "\"" + *found + "\"" : std::string("none")));
+    throw InputError(
+        where,
+        "expected the unit \"" + unit + "\" as " + json_file_ + " lists, found " +
+            (found ? "\"" + *found + "\"" : std::string("none (or not a fixed-length string)")));
   }
   h_->datasets.push_back(std::move(d));
   names_.push_back(name);
@@ -321,14 +367,24 @@ std::vector<std::vector<double>> ReadHdf5Columns(
     const std::filesystem::path& path, const std::string& display,
     const std::string& expected_sha256, const std::string& json_file, const std::string& hash_field,
     const std::vector<std::string>& names, const std::vector<std::string>& units,
-    std::uint64_t rows) {
-  if (names.size() != units.size()) throw std::logic_error("ReadHdf5Columns: a unit per column");
+    const std::vector<Hdf5Type>& types, std::uint64_t rows) {
+  if (names.size() != units.size() || names.size() != types.size()) {
+    throw std::logic_error("ReadHdf5Columns: a unit and a type per column");
+  }
   Hdf5TableReader reader(path, display, expected_sha256, json_file, hash_field);
   std::vector<std::vector<double>> out(names.size());
   for (std::size_t c = 0; c < names.size(); ++c) {
-    const std::size_t column = reader.Column(names[c], units[c], rows);
+    const std::size_t column = reader.Column(names[c], units[c], rows, types[c]);
     out[c].resize(rows);
     reader.Read(column, 0, out[c]);
+    // As in a CSV, where "inf" is not a number: a value is finite or missing (NaN).
+    for (std::size_t r = 0; r < out[c].size(); ++r) {
+      if (std::isinf(out[c][r])) {
+        throw InputError(
+            {.file = display, .field = names[c] + "[" + std::to_string(r) + "]"},
+            "expected a finite number or NaN (a missing value), got " + FormatDouble(out[c][r]));
+      }
+    }
   }
   return out;
 }

@@ -2,8 +2,11 @@
 // "unit" attribute, no other objects (layout: docs/formats.md). h5py, MATLAB, R and HDF5's own
 // tools read it. Written without object times, so the same values give the same bytes.
 //
-// HDF5's parser is not hardened against hostile files, so a reader hands it only a file whose
-// SHA-256 is the one its JSON states, that is bytes a trackride writer produced.
+// A reader first checks the file's SHA-256 against the one its JSON states: that catches a file
+// changed since, or one of another write. It is an integrity check, not a signature (whoever can
+// change the file can change the JSON too), so the reader also takes only the plain layout
+// trackride writes, whose values lie in the file's own bytes: never a link, external storage, a
+// virtual dataset, chunks or filters. HDF5's parser itself is not hardened against hostile files.
 #pragma once
 
 #include <cstdint>
@@ -70,29 +73,33 @@ class Hdf5TableReader {
   Hdf5TableReader(const Hdf5TableReader&) = delete;
   Hdf5TableReader& operator=(const Hdf5TableReader&) = delete;
 
-  // Checks the dataset `name`: one-dimensional, `rows` numbers, the attribute unit = `unit`;
-  // returns its index for Read.
-  std::size_t Column(const std::string& name, const std::string& unit, std::uint64_t rows);
+  // Checks the dataset `name`: one-dimensional, `rows` values of `type`, contiguous in this file
+  // (no link, filter, chunks or external storage), the attribute unit = `unit`; returns its
+  // index for Read.
+  std::size_t Column(const std::string& name, const std::string& unit, std::uint64_t rows,
+                     Hdf5Type type = Hdf5Type::kFloat64);
   // Reads rows [first, first + out.size()) of column `column` into `out`, as doubles.
   void Read(std::size_t column, std::uint64_t first, std::span<double> out);
 
  private:
   struct Handles;
   std::string display_, json_file_;
+  std::uint64_t file_bytes_ = 0;
   std::unique_ptr<Handles> h_;
   std::vector<std::string> names_;
   std::vector<std::uint64_t> rows_;
 };
 
-// Reads the columns `names` (whose "unit" attributes must be `units`, one each) of the HDF5
-// table `path`, each a 1-D numeric dataset of `rows` values, as doubles. First checks the file's
-// SHA-256 against `expected_sha256`, the hash the JSON `json_file` states (field
-// `hash_field`): ForeignFileError if it differs, before HDF5 parses a byte. `display` is how
-// messages name the file. Throws InputError naming the file and the dataset otherwise.
+// Reads the columns `names` (whose "unit" attributes must be `units` and types `types`, one
+// each) of the HDF5 table `path`, each a 1-D dataset of `rows` values, as doubles; a value is
+// finite or NaN (missing), as in a CSV. First checks the file's SHA-256 against
+// `expected_sha256`, the hash the JSON `json_file` states (field `hash_field`): ForeignFileError
+// if it differs, before HDF5 opens it. `display` is how messages name the file. Throws
+// InputError naming the file and the dataset otherwise.
 std::vector<std::vector<double>> ReadHdf5Columns(
     const std::filesystem::path& path, const std::string& display,
     const std::string& expected_sha256, const std::string& json_file, const std::string& hash_field,
     const std::vector<std::string>& names, const std::vector<std::string>& units,
-    std::uint64_t rows);
+    const std::vector<Hdf5Type>& types, std::uint64_t rows);
 
 }  // namespace trackride

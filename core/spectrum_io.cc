@@ -299,7 +299,9 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
     }
   }
 
-  ArtefactRows data = ReadArtefactRows(j, json_path, names, units, bins);
+  std::vector<Hdf5Type> types(names.size(), Hdf5Type::kFloat64);
+  types[limits ? 5 : 3] = Hdf5Type::kUint8;  // masked
+  ArtefactRows data = ReadArtefactRows(j, json_path, names, units, types, bins);
   const std::string csv_file = data.path.string();
   const CsvColumns& cols = data.columns;
   if (cols.rows() != bins) {

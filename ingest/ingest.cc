@@ -335,11 +335,13 @@ void IngestOptions::Validate() const {
 }
 
 Json IngestOptions::ToJson() const {
-  return Json{{"resample", std::string(ResampleMethodName(resample))},
-              {"max_gap_samples", max_gap_samples},
-              {"min_points", min_points},
-              {"check_magnitudes", check_magnitudes},
-              {"data_format", std::string(DataFormatName(data_format))}};
+  Json j{{"resample", std::string(ResampleMethodName(resample))},
+         {"max_gap_samples", max_gap_samples},
+         {"min_points", min_points},
+         {"check_magnitudes", check_magnitudes}};
+  // Absent for CSV, so that a CSV form's JSON is the bytes it was before HDF5 was the default.
+  if (data_format != DataFormat::kCsv) j["data_format"] = std::string(DataFormatName(data_format));
+  return j;
 }
 
 Json ChannelReport::ToJson() const {

@@ -20,8 +20,9 @@ Json InversionOptions::ToJson() const {
   Json j{{"water_level", water_level},
          {"guard_bins", guard_bins},
          {"axle_correction", axle_correction.has_value()},
-         {"compensate_resampling", compensate_resampling},
-         {"data_format", std::string(DataFormatName(data_format))}};
+         {"compensate_resampling", compensate_resampling}};
+  // Absent for CSV, so that a CSV form's JSON is the bytes it was before HDF5 was the default.
+  if (data_format != DataFormat::kCsv) j["data_format"] = std::string(DataFormatName(data_format));
   if (axle_correction) j["axle_model"] = axle_correction->ToJson();
   return j;
 }

@@ -73,14 +73,14 @@ std::vector<InputFile> ArtefactFiles(const fs::path& dir, const StageIndex& inde
   // Without a write id it is no file of this write either.
   CheckSameWrite(index, j.contains("write_id") && j["write_id"].is_string() ? j["write_id"].get<std::string>() : "none",
                  file);
-  for (const char* format : {"hdf5", "csv"}) {
-    if (!j.contains(format) || !j[format].is_string()) continue;
-    const std::string data = j[format].get<std::string>();
-    const fs::path data_path = FileInFolder(dir, data, file, format);
-    const auto stated = j.find(std::string(format) + "_sha256");
+  // The data file the item's reader reads (DataFileOf: a JSON naming both fails here).
+  if (j.contains("hdf5") || j.contains("csv")) {
+    const DataFileName data = DataFileOf(j, file);
+    const fs::path data_path = FileInFolder(dir, data.name, file, data.name_field);
+    const auto stated = j.find(data.hash_field);
     const bool has_hash = stated != j.end() && stated->is_string();
-    if (fs::exists(data_path)) files.push_back({data, has_hash ? stated->get<std::string>() : ""});
-    break;
+    if (fs::exists(data_path))
+      files.push_back({data.name, has_hash ? stated->get<std::string>() : ""});
   }
   return files;
 }

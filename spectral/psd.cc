@@ -65,7 +65,8 @@ Json PsdOptions::ToJson() const {
   j["detrend"] = std::string(DetrendName(detrend));
   j["frequency"] = std::string(FrequencyAxisName(frequency));
   j["confidence_level"] = confidence_level;
-  j["data_format"] = std::string(DataFormatName(data_format));
+  // Absent for CSV, so that a CSV form's JSON is the bytes it was before HDF5 was the default.
+  if (data_format != DataFormat::kCsv) j["data_format"] = std::string(DataFormatName(data_format));
   return j;
 }
 

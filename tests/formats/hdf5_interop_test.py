@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Another tool reads trackride's HDF5 data files: h5py finds in every channel and spectrum file
-of a processed sample the numbers of the CSV form, bit for bit, with the units the JSON states.
+of a processed sample the numbers of the CSV form, bit for bit, with the units the JSON states
+and the types docs/formats.md gives; and a second process writes the same bytes.
 Usage: hdf5_interop_test.py TRACKRIDE SAMPLE_DIR WORK_DIR"""
 import csv
 import json
@@ -13,7 +14,8 @@ import h5py
 
 trackride, sample, work = sys.argv[1], sys.argv[2], sys.argv[3]
 h5_out, csv_out = os.path.join(work, "h5"), os.path.join(work, "csv")
-for out, more in ((h5_out, []), (csv_out, ["--csv"])):
+again = os.path.join(work, "h5-again")
+for out, more in ((h5_out, []), (csv_out, ["--csv"]), (again, [])):
     subprocess.run([trackride, "process", sample, "--out", out, "--quiet"] + more, check=True,
                    stdout=subprocess.DEVNULL)
 
@@ -43,6 +45,11 @@ for stage in ("1-ingest", "2-psd", "3-invert"):
             units = {"distance_m": "m", meta["channel"]["value_column"]: meta["channel"]["value_unit"], "segment": "1"}
         for name, values in text.items():
             assert same([float(v) for v in h5[name][:]], values), (item, name)
+            want = {"segment": "<u4", "masked": "|u1"}.get(name, "<f8")
+            assert h5[name].dtype.str == want, (item, name, h5[name].dtype.str)
             assert h5[name].attrs["unit"].decode() == units[name], (item, name, h5[name].attrs["unit"])
             checked += 1
+        with open(os.path.join(h5_out, stage, meta["hdf5"]), "rb") as a, \
+                open(os.path.join(again, stage, meta["hdf5"]), "rb") as b:
+            assert a.read() == b.read(), (item, "another process wrote other bytes")
 print(f"h5py read {checked} columns, each equal to its CSV form")
