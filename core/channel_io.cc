@@ -342,6 +342,7 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
                                          kMaxDistance_m, "a distance in m");
     }
     ReadChannelHdf5(j, json_path, data_name, samples, seg_samples, c);
+    a.data_file = {data_name.name, JsonMember<std::string>(j, data_name.hash_field.c_str(), file)};
     return a;
   }
   ArtefactRows data = ReadArtefactRows(j, json_path, {c.value_column(), "segment"},
@@ -384,6 +385,7 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
     }
   }
   data.CheckHash(file);
+  a.data_file = {data.data.name, data.written_sha256};
   return a;
 }
 
@@ -430,7 +432,6 @@ ArtefactRows ReadArtefactRows(const Json& j, const std::filesystem::path& json_p
   r.columns.names = names;
   r.columns.values = ReadHdf5Columns(r.path, r.path.string(), r.written_sha256, file,
                                      r.data.hash_field, names, units, types, rows);
-  r.columns.sha256 = r.written_sha256;
   return r;
 }
 

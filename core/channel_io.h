@@ -14,7 +14,8 @@
 namespace trackride {
 
 // The format_version of the channel artefact and of the stage index this trackride writes and
-// reads (2: every file carries the write id of its folder, every JSON the SHA-256 of its CSV).
+// reads (2: every file carries the write id of its folder, every JSON the SHA-256 of its data
+// file).
 inline constexpr int kChannelFormatVersion = 2;
 
 struct ChannelArtefact {
@@ -23,6 +24,8 @@ struct ChannelArtefact {
   Json report;        // stage-specific details (e.g. ingest's duplicate and gap counts)
   Json provenance;    // ToJson(Provenance)
   std::string write_id;  // the write of the folder it is in (OutputFolder::write_id)
+  // Read back: the data file (HDF5 or CSV) in the folder, with the SHA-256 checked against it.
+  InputFile data_file;
 };
 
 // Writes "<dir>/<stem>.h5" (or, `format` kCsv, "<stem>.csv") and "<dir>/<stem>.json" (into an
@@ -55,7 +58,6 @@ struct ArtefactRows {
   CsvColumns columns;          // values[c][r] (names too; from a CSV also its lines and fields)
   std::string written_sha256;  // the hash the JSON states
 
-  std::size_t rows() const { return columns.rows(); }
   // Where row `r` of column `c` is, for a message: the CSV's line and field (`with_field`:
   // also its index and name), or the HDF5 dataset's name and row index, "value[12]".
   InputLocation At(std::size_t c, std::size_t r, bool with_field = true) const;

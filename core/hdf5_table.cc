@@ -206,6 +206,7 @@ std::size_t Hdf5TableWriter::AddColumn(const std::string& name, const std::strin
     throw WriteError(path_, "unit of " + name, errno);
   h_->datasets.push_back(std::move(d));
   types_.push_back(type);
+  names_.push_back(name);
   return h_->datasets.size() - 1;
 }
 
@@ -220,7 +221,7 @@ void Hdf5TableWriter::Write(std::size_t column, std::uint64_t first,
     const double max = types_[column] == Hdf5Type::kUint8 ? 255.0 : 4294967295.0;
     for (double v : values) {
       if (!(v >= 0 && v <= max && v == std::floor(v))) {
-        throw std::logic_error("Hdf5TableWriter::Write: column " + std::to_string(column) +
+        throw std::logic_error("Hdf5TableWriter::Write: dataset " + names_[column] +
                                " takes whole numbers in range, got " + FormatDouble(v));
       }
     }
@@ -231,7 +232,7 @@ void Hdf5TableWriter::Write(std::size_t column, std::uint64_t first,
   const RowSelection rows = SelectRows(d, first, values.size());
   if (!rows.ok() || H5Dwrite(d, H5T_NATIVE_DOUBLE, rows.memory.get(), rows.file.get(), H5P_DEFAULT,
                              values.data()) < 0) {
-    throw WriteError(path_, "values", errno);
+    throw WriteError(path_, "values of dataset " + names_[column], errno);
   }
 }
 

@@ -56,6 +56,7 @@ class Hdf5TableWriter {
   std::uint64_t rows_;
   std::unique_ptr<Handles> h_;
   std::vector<Hdf5Type> types_;
+  std::vector<std::string> names_;
 };
 
 // Reads an HDF5 table a column and a block of rows at a time, for a record too large to hold

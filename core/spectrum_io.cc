@@ -364,6 +364,7 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
     a.extra_columns.push_back({names[col], units[col], cols.values[col]});
   }
   data.CheckHash(file);
+  a.data_file = {data.data.name, data.written_sha256};
   return a;
 }
 

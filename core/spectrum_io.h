@@ -34,9 +34,11 @@ struct SpectrumArtefact {
   // (an artefact read back); on reading, filled from the file.
   std::vector<std::size_t> segment_samples;
   std::string write_id;  // the write of the folder it is in (OutputFolder::write_id)
+  // Read back: the data file (HDF5 or CSV) in the folder, with the SHA-256 checked against it.
+  InputFile data_file;
 };
 
-// The format_version of the spectrum artefact (2: the write id, and the SHA-256 of its CSV).
+// The format_version of the spectrum artefact (2: the write id, and the SHA-256 of its data file).
 inline constexpr int kSpectrumFormatVersion = 2;
 
 // Unit text of a density, e.g. "rad2/cpm" for value_unit "rad" per cycles/m, "m2/s4/Hz" for

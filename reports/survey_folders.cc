@@ -15,12 +15,21 @@ constexpr char kSpeedsFile[] = "5-speeds/speeds.json";
 
 std::string SurveyText(const SurveyInfo& s) { return s.colliery + ", " + s.road + " on " + s.date; }
 
+bool Listed(const StageFolder& f, const std::string& name) {
+  for (const InputFile& have : f.files) {
+    if (have.path == name) return true;
+  }
+  return false;
+}
+
 void Hash(StageFolder& f, const std::string& name) {
   const fs::path p = f.dir / name;
-  for (const InputFile& have : f.files) {
-    if (have.path == name) return;
-  }
-  if (fs::is_regular_file(p)) f.files.push_back({name, Sha256File(p)});
+  if (!Listed(f, name) && fs::is_regular_file(p)) f.files.push_back({name, Sha256File(p)});
+}
+
+// An artefact's data file, with the hash its reader checked against the bytes.
+void AddDataFile(StageFolder& f, const InputFile& data) {
+  if (!Listed(f, data.path)) f.files.push_back(data);
 }
 
 StageFolder OpenStage(const fs::path& dir, const std::string& stage, const SurveyInfo* survey) {
@@ -196,9 +205,7 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
     p.channels.push_back(ReadChannelItem(in.ingest, p.stage.ingest.index, item));
     p.channel_items.push_back(item);
     Hash(p.stage.ingest, item);
-    // The per-row data file beside it, HDF5 or CSV (whichever the stage wrote).
-    Hash(p.stage.ingest, fs::path(item).replace_extension(".h5").string());
-    Hash(p.stage.ingest, fs::path(item).replace_extension(".csv").string());
+    AddDataFile(p.stage.ingest, p.channels.back().data_file);
   }
   const auto spectra = [](StageFolder& f, std::vector<SpectrumArtefact>& out,
                           std::vector<std::string>& items) {
@@ -206,9 +213,7 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
       out.push_back(ReadSpectrumItem(f.dir, f.index, item));
       items.push_back(item);
       Hash(f, item);
-      const std::string stem = item.substr(0, item.size() - std::string(".json").size());
-      Hash(f, stem + ".h5");
-      Hash(f, stem + ".csv");
+      AddDataFile(f, out.back().data_file);
     }
   };
   spectra(p.stage.psd, p.measured, p.measured_items);
