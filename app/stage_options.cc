@@ -79,7 +79,7 @@ void AddPsdOptions(po::options_description& d, const std::string& prefix) {
        "welch | periodogram")
       (n("segment-m").c_str(), po::value<double>(),
        ("Welch segment length [m of track] (default " + Text(spectral::kDefaultSegment_m) +
-        " m; a shorter record is one tapered segment)").c_str())
+        " m, rounded up to a fast FFT length; a shorter record is one tapered segment)").c_str())
       (n("segment-samples").c_str(), po::value<long long>(), "Welch segment length [samples], instead of --segment-m")
       (n("overlap").c_str(), po::value<double>()->default_value(o.overlap, Text(o.overlap)),
        "fraction of a segment overlapping the next, [0, 1)")

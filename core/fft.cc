@@ -72,6 +72,17 @@ void RealFft::Inverse(std::span<const std::complex<double>> in, std::span<double
   std::copy(real_, real_ + n_, out.begin());
 }
 
+std::size_t NextFastLength(std::size_t n) {
+  if (n == 0) throw std::invalid_argument("NextFastLength: n >= 1");
+  for (std::size_t m = n;; ++m) {
+    std::size_t r = m;
+    for (const std::size_t p : {2, 3, 5}) {
+      while (r % p == 0) r /= p;
+    }
+    if (r == 1) return m;
+  }
+}
+
 RealFft& RealFft::ForLength(std::size_t n) {
   thread_local std::map<std::size_t, std::unique_ptr<RealFft>> plans;
   auto& slot = plans[n];

@@ -49,4 +49,9 @@ class RealFft {
   void* inverse_;  // fftw_plan
 };
 
+// The smallest n' >= n whose only prime factors are 2, 3 and 5 (n >= 1): a length FFTW
+// transforms with its fast codelets. A length with a large prime factor takes its slow path
+// (2130 = 2·3·5·71 takes about six times as long as 2160 = 2^4·3^3·5).
+std::size_t NextFastLength(std::size_t n);
+
 }  // namespace trackride

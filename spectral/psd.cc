@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/fft.h"
 #include "core/spectrum_io.h"
 #include "core/units.h"
 
@@ -132,6 +133,9 @@ PsdResult EstimatePsd(const Channel& channel, const PsdOptions& options) {
   } else {
     n = static_cast<std::size_t>(std::llround(kDefaultSegment_m / channel.spacing_m));
     n = std::max(n, kMinSegmentSamples);
+    // Up to a length of fast FFTs (a few per cent longer: bins a little finer than 0.01
+    // cycles/m) unless that would no longer fit the record.
+    if (const std::size_t fast = NextFastLength(n); fast <= longest) n = fast;
     if (n > longest) {
       n = longest;
       r.single_segment = true;

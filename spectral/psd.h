@@ -38,9 +38,10 @@ inline constexpr std::size_t kMinSegmentSamples = 8;
 struct PsdOptions {
   Method method = Method::kWelch;
   // Welch segment length, in m of track (rounded to whole samples) or in samples; at most
-  // one is set. Unset: kDefaultSegment_m, and a record shorter than that is estimated as one
-  // tapered segment over its longest stretch (the output says so). Set explicitly: a
-  // segment longer than every stretch of the record is an error.
+  // one is set. Unset: kDefaultSegment_m, rounded up to a fast FFT length (NextFastLength)
+  // where the record has one that long, and a record shorter than kDefaultSegment_m is
+  // estimated as one tapered segment over its longest stretch (the output says so). Set
+  // explicitly: used as given, and a segment longer than every stretch is an error.
   std::optional<double> segment_m;
   std::optional<std::size_t> segment_samples;
   double overlap = 0.5;                  // fraction of a segment shared with the next, [0, 1)

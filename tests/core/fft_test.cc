@@ -3,6 +3,7 @@
 #include <cmath>
 #include <complex>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "core/fft.h"
@@ -50,6 +51,32 @@ TEST(RealFft, IsReproducibleAcrossPlans) {
   RealFft(1000).Forward(x, a);
   RealFft::ForLength(1000).Forward(x, b);
   for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k], b[k]);  // bitwise: FFTW_ESTIMATE
+}
+
+TEST(NextFastLength, IsTheSmallestLengthAtOrAboveWithFactorsTwoThreeAndFiveOnly) {
+  // The values worked by hand: 2130 = 2*3*5*71 -> 2160 = 2^4*3^3*5; 2161 -> 3^7 = 2187;
+  // 101 (prime) -> 108 = 2^2*3^3; 1, 8 and 2048 stay.
+  EXPECT_EQ(NextFastLength(2130), 2160u);
+  EXPECT_EQ(NextFastLength(2161), 2187u);
+  EXPECT_EQ(NextFastLength(101), 108u);
+  EXPECT_EQ(NextFastLength(1), 1u);
+  EXPECT_EQ(NextFastLength(8), 8u);
+  EXPECT_EQ(NextFastLength(2048), 2048u);
+  // Against the definition, by trial division, for every n up to 5000.
+  const auto smooth = [](std::size_t m) {  // every prime factor of m is at most 5
+    for (std::size_t p = 2; m > 1; ++p) {
+      for (; m % p == 0; m /= p) {
+        if (p > 5) return false;
+      }
+    }
+    return true;
+  };
+  std::size_t next = 1;
+  for (std::size_t n = 5000; n >= 1; --n) {
+    if (smooth(n)) next = n;
+    ASSERT_EQ(NextFastLength(n), next) << "n=" << n;
+  }
+  EXPECT_THROW(NextFastLength(0), std::invalid_argument);
 }
 
 }  // namespace

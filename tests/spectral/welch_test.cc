@@ -341,6 +341,20 @@ TEST(WelchPsd, DefaultsEstimateASteepProfileWithinTheirLimits) {
   EXPECT_GT(rect_top, 10.0);
 }
 
+TEST(WelchPsd, TheDefaultSegmentIsRoundedUpToAFastLengthWhereTheRecordAllows) {
+  // 100 m at 0.0469392 m (a 200 Hz logger at 21 mph) is 2130 samples = 2*3*5*71; the default
+  // takes 2160 = 2^4*3^3*5. A record of 2150 samples cannot hold 2160: 2130 it is. A segment
+  // asked for is used as given.
+  const double dx = 0.0469392;
+  EXPECT_EQ(EstimatePsd(MakeChannel({GaussianNoise(20000, 5)}, dx), PsdOptions{}).segment_samples,
+            2160u);
+  EXPECT_EQ(EstimatePsd(MakeChannel({GaussianNoise(2150, 5)}, dx), PsdOptions{}).segment_samples,
+            2130u);
+  PsdOptions asked;
+  asked.segment_m = 100.0;
+  EXPECT_EQ(EstimatePsd(MakeChannel({GaussianNoise(20000, 5)}, dx), asked).segment_samples, 2130u);
+}
+
 TEST(WelchPsd, AThesisSizedChartIsOneTaperedSegmentAndSaysSo) {
   // 256 points at 0.36 m (eq 3.34) = 92.16 m < the 100 m default segment.
   const PsdResult r = EstimatePsd(MakeChannel({GaussianNoise(256, 4)}, 0.36), PsdOptions{});
