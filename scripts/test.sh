@@ -38,7 +38,9 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 #                                 run, process and folder tests take whole
 #   Install                       cmake --install and a .deb, then the same commands again
 #   ReportInBrowser               Chromium, on a report the report tests write and check
-not_again='^(ChartNoise|ChartResampling|KilledWrite|Install|ReportInBrowser)\.|^RunArchive\.Killed'
+#   Samples.ProcessOutputs        every sample through process, as Process.EverySampleEndToEnd
+#                                 does, to compare the files with their stored hashes
+not_again='^(ChartNoise|ChartResampling|KilledWrite|Install|ReportInBrowser)\.|^RunArchive\.Killed|^Samples\.ProcessOutputs'
 ctest --test-dir "$san" --output-on-failure -j"$(nproc)" --timeout 900 -E "$not_again"
 FUZZ_BUILD_DIR=$san "$top/scripts/fuzz.sh" "${TRACKRIDE_FUZZ_SECONDS:-5}"
 echo "test: the sanitizer build, its suite and the fuzzers took $(( $(date +%s) - start )) s"

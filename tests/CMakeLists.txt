@@ -55,6 +55,14 @@ add_test(NAME Formats.H5pyReadsEachHdf5DataFileAsItsCsvForm
                  ${PROJECT_SOURCE_DIR}/samples/ellington-main-arterial ${CMAKE_CURRENT_BINARY_DIR}/formats-interop)
 set_tests_properties(Formats.H5pyReadsEachHdf5DataFileAsItsCsvForm PROPERTIES TIMEOUT 120)
 
+# Every file trackride process writes for each sample, against the hashes in
+# process/sample_outputs.sha256 of its form with the numbers rounded (the last bits depend on
+# the CPU); TRACKRIDE_EXACT_SAMPLE_OUTPUTS=1 compares the bytes too.
+add_test(NAME Samples.ProcessOutputsMatchTheirStoredHashes
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/process/sample_outputs_test.py $<TARGET_FILE:trackride>
+                 ${PROJECT_SOURCE_DIR}/samples ${CMAKE_CURRENT_BINARY_DIR}/sample-outputs)
+set_tests_properties(Samples.ProcessOutputsMatchTheirStoredHashes PROPERTIES TIMEOUT 60)
+
 # The installed tree, moved, runs the main job; the .deb declares its dependencies.
 add_test(NAME Install.MovedTreeRunsTheMainJobAndThePackageDeclaresItsDependencies
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
