@@ -4,13 +4,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <type_traits>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "core/enum_names.h"
 #include "core/error.h"
 
 namespace trackride {
@@ -68,6 +68,18 @@ double JsonNumber(const Json& j, const char* key, const std::string& file, const
 // Throws InputError naming the file and the field (`prefix` + key) otherwise.
 std::uint64_t JsonCount(const Json& j, const char* key, const std::string& file, const std::string& prefix = "",
                         std::uint64_t max = std::uint64_t{1} << 53);
+
+// A required member `key` of `j` that is one of the names of `names`, as its value. Throws
+// InputError naming the file and the field (`prefix` + key), "expected a | b", for another.
+template <typename E, std::size_t N>
+E JsonEnum(const Json& j, const char* key, const std::string& file, const std::string& prefix,
+           const EnumNames<E, N>& names) {
+  const auto value = names.Parse(JsonMember<std::string>(j, key, file, prefix));
+  if (!value) {
+    throw InputError({.file = file, .field = prefix + key}, "expected " + names.Alternatives());
+  }
+  return *value;
+}
 
 // A file that does not belong where it is read from: a name leading out of its artefact's
 // folder, a file of another write than the folder's index, or a CSV other than the one its

@@ -395,9 +395,9 @@ DataFileName DataFileOf(const Json& j, const std::string& file) {
                      "expected one data file, hdf5 or csv, not both");
   }
   // Without either, the message a JSON without its "csv" always had.
-  if (j.contains("hdf5"))
-    return {DataFormat::kHdf5, JsonMember<std::string>(j, "hdf5", file), "hdf5", "hdf5_sha256"};
-  return {DataFormat::kCsv, JsonMember<std::string>(j, "csv", file), "csv", "csv_sha256"};
+  const DataFormat format = j.contains("hdf5") ? DataFormat::kHdf5 : DataFormat::kCsv;
+  const std::string field(DataFormatName(format));
+  return {format, JsonMember<std::string>(j, field.c_str(), file), field, field + "_sha256"};
 }
 
 InputLocation ArtefactRows::At(std::size_t c, std::size_t r, bool with_field) const {

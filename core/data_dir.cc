@@ -34,23 +34,13 @@ bool IsDir(const fs::path& p) {
 
 }  // namespace
 
-std::string_view DataKindName(DataKind k) {
-  switch (k) {
-    case DataKind::kVehicles: return "vehicles";
-    case DataKind::kCriteria: return "criteria";
-    case DataKind::kClasses: return "classes";
-    case DataKind::kReferences: return "references";
-  }
-  return "?";
-}
-
 void SetDataDir(const fs::path& dir) {
   std::lock_guard<std::mutex> lock(OverrideMutex());
   Override() = dir;
 }
 
 fs::path DataPath(DataKind kind) {
-  const std::string sub(DataKindName(kind));
+  const std::string sub(kDataKindNames.Name(kind));
   fs::path chosen;
   {
     std::lock_guard<std::mutex> lock(OverrideMutex());

@@ -5,10 +5,17 @@
 #include <filesystem>
 #include <string_view>
 
+#include "core/enum_names.h"
+
 namespace trackride {
 
 enum class DataKind { kVehicles, kCriteria, kClasses, kReferences };
-std::string_view DataKindName(DataKind k);  // "vehicles" | "criteria" | "classes" | "references"
+// Each kind's folder name.
+inline constexpr auto kDataKindNames =
+    MakeEnumNames<DataKind>({{DataKind::kVehicles, "vehicles"},
+                             {DataKind::kCriteria, "criteria"},
+                             {DataKind::kClasses, "classes"},
+                             {DataKind::kReferences, "references"}});
 
 // Overrides the search (the commands' --data-dir). An empty path clears the override.
 void SetDataDir(const std::filesystem::path& dir);

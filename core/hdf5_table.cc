@@ -148,8 +148,6 @@ RowSelection SelectRows(hid_t d, std::uint64_t first, std::uint64_t count) {
 
 }  // namespace
 
-std::string_view DataFormatName(DataFormat f) { return f == DataFormat::kHdf5 ? "hdf5" : "csv"; }
-
 struct Hdf5TableWriter::Handles {
   Hdf5Id file;
   std::vector<Hdf5Id> datasets;

@@ -17,12 +17,17 @@
 #include <string_view>
 #include <vector>
 
+#include "core/enum_names.h"
+
 namespace trackride {
 
 // Where an artefact's per-row data is: a binary HDF5 file (the default) or a CSV file, the same
 // columns either way.
 enum class DataFormat { kHdf5, kCsv };
-std::string_view DataFormatName(DataFormat f);  // "hdf5" | "csv"
+// Also the artefact JSON's member that names the data file.
+inline constexpr auto kDataFormatNames =
+    MakeEnumNames<DataFormat>({{DataFormat::kHdf5, "hdf5"}, {DataFormat::kCsv, "csv"}});
+inline std::string_view DataFormatName(DataFormat f) { return kDataFormatNames.Name(f); }
 
 // The storage type of a dataset; values are handed over as doubles either way.
 enum class Hdf5Type { kFloat64, kUint32, kUint8 };

@@ -12,6 +12,7 @@
 
 #include "core/artefact.h"
 #include "core/channel.h"
+#include "core/enum_names.h"
 #include "core/track.h"
 
 namespace trackride {
@@ -21,7 +22,9 @@ namespace trackride {
 // Omega in cycles/m; S one-sided in m^2/(cycles/m); A in m^2 (cycles/m)^(n-1) (n = 2 for
 // kBroken: A is the coefficient of the low-frequency branch).
 enum class RoughnessLaw { kPower, kBroken };
-std::string_view RoughnessLawName(RoughnessLaw law);  // "power" | "broken"
+inline constexpr auto kRoughnessLawNames = MakeEnumNames<RoughnessLaw>(
+    {{RoughnessLaw::kPower, "power"}, {RoughnessLaw::kBroken, "broken"}});
+inline std::string_view RoughnessLawName(RoughnessLaw law) { return kRoughnessLawNames.Name(law); }
 
 // How the exponent n was obtained.
 enum class ExponentMode {
@@ -29,7 +32,11 @@ enum class ExponentMode {
   kFree,      // continuous maximum-likelihood estimate
   kSelected,  // the most likely of {2, 3, 4}; A and its interval are then conditional on n
 };
-std::string_view ExponentModeName(ExponentMode m);  // "fixed" | "free" | "selected"
+inline constexpr auto kExponentModeNames =
+    MakeEnumNames<ExponentMode>({{ExponentMode::kFixed, "fixed"},
+                                 {ExponentMode::kFree, "free"},
+                                 {ExponentMode::kSelected, "selected"}});
+inline std::string_view ExponentModeName(ExponentMode m) { return kExponentModeNames.Name(m); }
 
 // The fitted spectrum, relative to A: S(Omega) / A  [(cycles/m)^-n].
 double RoughnessShape(RoughnessLaw law, double n, double break_cpm, double omega_cpm);
@@ -131,8 +138,11 @@ struct ReferenceComparison {
 // kGood, the law describes the bins; kDoubtful, the statistics are unlikely under the law;
 // kRejected, the law does not describe the bins and A must not be used as if it were fine.
 enum class FitQuality { kGood, kDoubtful, kRejected };
-std::string_view FitQualityName(FitQuality q);  // "good" | "doubtful" | "rejected"
-std::optional<FitQuality> ParseFitQuality(std::string_view s);
+inline constexpr auto kFitQualityNames =
+    MakeEnumNames<FitQuality>({{FitQuality::kGood, "good"},
+                               {FitQuality::kDoubtful, "doubtful"},
+                               {FitQuality::kRejected, "rejected"}});
+inline std::string_view FitQualityName(FitQuality q) { return kFitQualityNames.Name(q); }
 
 struct RoughnessFit {
   Quantity quantity = Quantity::kCrossLevel;

@@ -82,40 +82,11 @@ void ReadResiduals(const std::filesystem::path& dir, const Json& j, const std::s
 
 }  // namespace
 
-std::string_view RoughnessLawName(RoughnessLaw law) {
-  return law == RoughnessLaw::kPower ? "power" : "broken";
-}
-
-std::string_view ExponentModeName(ExponentMode m) {
-  switch (m) {
-    case ExponentMode::kFixed: return "fixed";
-    case ExponentMode::kFree: return "free";
-    case ExponentMode::kSelected: return "selected";
-  }
-  return "?";
-}
-
 double RoughnessShape(RoughnessLaw law, double n, double break_cpm, double omega_cpm) {
   if (law == RoughnessLaw::kPower) return std::pow(omega_cpm, -n);
   // eq 3.33: continuous at Omega_c, slope -2 below and -4 above.
   return omega_cpm <= break_cpm ? 1.0 / (omega_cpm * omega_cpm)
                                 : break_cpm * break_cpm / std::pow(omega_cpm, 4);
-}
-
-std::string_view FitQualityName(FitQuality q) {
-  switch (q) {
-    case FitQuality::kGood: return "good";
-    case FitQuality::kDoubtful: return "doubtful";
-    case FitQuality::kRejected: return "rejected";
-  }
-  return "?";
-}
-
-std::optional<FitQuality> ParseFitQuality(std::string_view s) {
-  if (s == "good") return FitQuality::kGood;
-  if (s == "doubtful") return FitQuality::kDoubtful;
-  if (s == "rejected") return FitQuality::kRejected;
-  return std::nullopt;
 }
 
 std::string RoughnessFit::AUnit() const {
@@ -288,9 +259,7 @@ Json ToJson(const RoughnessFit& f) {
 RoughnessFit RoughnessFitFromJson(const Json& j, const std::string& file) {
   RoughnessFit f;
   const std::string w = "fits[].";
-  const auto q = ParseQuantity(JsonMember<std::string>(j, "quantity", file, w));
-  if (!q) throw InputError({.file = file, .field = w + "quantity"}, "expected " + AllQuantityNames());
-  f.quantity = *q;
+  f.quantity = JsonEnum(j, "quantity", file, w, kQuantityNames);
   f.channel = JsonMember<std::string>(j, "channel", file, w);
   f.source = JsonMember<std::string>(j, "source", file, w);
   f.estimated = JsonMember<bool>(j, "estimated", file, w);
@@ -298,17 +267,10 @@ RoughnessFit RoughnessFitFromJson(const Json& j, const std::string& file) {
     f.estimated_from = JsonMember<std::string>(j, "estimated_from", file, w);
     f.estimate_factor = JsonMember<double>(j, "estimate_factor", file, w);
   }
-  const std::string law = JsonMember<std::string>(j, "law", file, w);
-  if (law == "power") f.law = RoughnessLaw::kPower;
-  else if (law == "broken") f.law = RoughnessLaw::kBroken;
-  else throw InputError({.file = file, .field = w + "law"}, "expected power | broken");
+  f.law = JsonEnum(j, "law", file, w, kRoughnessLawNames);
   f.method = JsonMember<std::string>(j, "method", file, w);
   f.n = JsonMember<double>(j, "n", file, w);
-  const std::string mode = JsonMember<std::string>(j, "n_mode", file, w);
-  if (mode == "fixed") f.exponent_mode = ExponentMode::kFixed;
-  else if (mode == "free") f.exponent_mode = ExponentMode::kFree;
-  else if (mode == "selected") f.exponent_mode = ExponentMode::kSelected;
-  else throw InputError({.file = file, .field = w + "n_mode"}, "expected fixed | free | selected");
+  f.exponent_mode = JsonEnum(j, "n_mode", file, w, kExponentModeNames);
   f.n_ci95 = GetOptionalPair(j, "n_ci95", file, w);
   f.a = JsonMember<double>(j, "A", file, w);
   if (!(f.a > 0) || !std::isfinite(f.a)) {
@@ -386,9 +348,7 @@ RoughnessFit RoughnessFitFromJson(const Json& j, const std::string& file) {
   }
   {
     const Json jq = JsonMember<Json>(j, "quality", file, w);
-    const auto verdict = ParseFitQuality(JsonMember<std::string>(jq, "verdict", file, w + "quality."));
-    if (!verdict) throw InputError({.file = file, .field = w + "quality.verdict"}, "expected good | doubtful | rejected");
-    f.quality = *verdict;
+    f.quality = JsonEnum(jq, "verdict", file, w + "quality.", kFitQualityNames);
     f.quality_reasons = JsonMember<std::vector<std::string>>(jq, "reasons", file, w + "quality.");
     const Json jp = JsonMember<Json>(j, "plausibility", file, w);
     f.plausible = JsonMember<bool>(jp, "plausible", file, w + "plausibility.");

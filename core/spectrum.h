@@ -7,11 +7,14 @@
 #include <vector>
 
 #include "core/channel.h"
+#include "core/enum_names.h"
 #include "core/track.h"
 
 namespace trackride {
 
 enum class FrequencyUnit { kCyclesPerMetre, kHertz };
+inline constexpr auto kFrequencyUnitNames = MakeEnumNames<FrequencyUnit>(
+    {{FrequencyUnit::kCyclesPerMetre, "cycles/m"}, {FrequencyUnit::kHertz, "Hz"}});
 
 struct Spectrum {
   std::string name;  // channel name

@@ -115,9 +115,7 @@ std::string WriteSpectrumHdf5(const std::filesystem::path& path, const SpectrumA
 
 }  // namespace
 
-std::string FrequencyUnitName(FrequencyUnit f) {
-  return f == FrequencyUnit::kCyclesPerMetre ? "cycles/m" : "Hz";
-}
+std::string FrequencyUnitName(FrequencyUnit f) { return std::string(kFrequencyUnitNames.Name(f)); }
 
 std::string FrequencyColumnName(FrequencyUnit f) {
   return f == FrequencyUnit::kCyclesPerMetre ? "frequency_cpm" : "frequency_hz";
@@ -262,13 +260,12 @@ SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
   }
   s.value_unit = JsonMember<std::string>(sp, "value_unit", file, "spectrum.");
   const std::string fu = JsonMember<std::string>(sp, "frequency_unit", file, "spectrum.");
-  if (fu == "cycles/m") {
-    s.frequency_unit = FrequencyUnit::kCyclesPerMetre;
-  } else if (fu == "Hz") {
-    s.frequency_unit = FrequencyUnit::kHertz;
-  } else {
-    throw InputError({.file = file, .field = "spectrum.frequency_unit"}, "expected \"cycles/m\" or \"Hz\"");
+  const auto unit = kFrequencyUnitNames.Parse(fu);
+  if (!unit) {
+    throw InputError({.file = file, .field = "spectrum.frequency_unit"},
+                     "expected \"cycles/m\" or \"Hz\"");
   }
+  s.frequency_unit = *unit;
   s.bin_width = JsonNumber(sp, "bin_width", file, "spectrum.", 0, 1e6, "a bin width");
   if (!(s.bin_width > 0)) throw InputError({.file = file, .field = "spectrum.bin_width"}, "expected > 0");
   const std::uint64_t bins = JsonCount(sp, "bins", file, "spectrum.");

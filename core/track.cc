@@ -1,78 +1,6 @@
 #include "core/track.h"
 
-#include <array>
-#include <utility>
-
 namespace trackride {
-namespace {
-
-constexpr std::array<std::pair<Quantity, std::string_view>, 4> kQuantities{{
-    {Quantity::kCrossLevel, "cross_level"},
-    {Quantity::kVerticalProfile, "vertical_profile"},
-    {Quantity::kLateralAlignment, "lateral_alignment"},
-    {Quantity::kGauge, "gauge"},
-}};
-
-constexpr std::array<std::pair<Instrument, std::string_view>, 5> kInstruments{{
-    {Instrument::kTilt, "tilt"},
-    {Instrument::kGradient, "gradient"},
-    {Instrument::kMidChord, "mid_chord"},
-    {Instrument::kAxleAccelerometer, "axle_accelerometer"},
-    {Instrument::kDirect, "direct"},
-}};
-
-template <typename Table>
-std::string JoinNames(const Table& table) {
-  std::string out;
-  for (const auto& [value, name] : table) {
-    if (!out.empty()) out += " | ";
-    out += name;
-  }
-  return out;
-}
-
-}  // namespace
-
-std::string_view QuantityName(Quantity q) {
-  for (const auto& [value, name] : kQuantities) {
-    if (value == q) return name;
-  }
-  return "?";
-}
-
-std::string_view InstrumentName(Instrument i) {
-  for (const auto& [value, name] : kInstruments) {
-    if (value == i) return name;
-  }
-  return "?";
-}
-
-std::optional<Quantity> ParseQuantity(std::string_view s) {
-  for (const auto& [value, name] : kQuantities) {
-    if (name == s) return value;
-  }
-  return std::nullopt;
-}
-
-std::optional<Instrument> ParseInstrument(std::string_view s) {
-  for (const auto& [value, name] : kInstruments) {
-    if (name == s) return value;
-  }
-  return std::nullopt;
-}
-
-std::string AllQuantityNames() { return JoinNames(kQuantities); }
-std::string AllInstrumentNames() { return JoinNames(kInstruments); }
-std::vector<std::string> QuantityNames() {
-  std::vector<std::string> out;
-  for (const auto& [value, name] : kQuantities) out.emplace_back(name);
-  return out;
-}
-std::vector<std::string> InstrumentNames() {
-  std::vector<std::string> out;
-  for (const auto& [value, name] : kInstruments) out.emplace_back(name);
-  return out;
-}
 
 Dimension MeasuredDimension(Instrument i) {
   switch (i) {
@@ -99,7 +27,7 @@ bool InstrumentMeasures(Instrument i, Quantity q) {
 
 std::string QuantitiesMeasuredBy(Instrument i) {
   std::string out;
-  for (const auto& [q, name] : kQuantities) {
+  for (const auto& [q, name] : kQuantityNames) {
     if (!InstrumentMeasures(i, q)) continue;
     if (!out.empty()) out += " | ";
     out += name;

@@ -3,9 +3,10 @@
 
 #include <optional>
 #include <string>
-#include <vector>
 #include <string_view>
+#include <vector>
 
+#include "core/enum_names.h"
 #include "core/units.h"
 
 namespace trackride {
@@ -25,14 +26,29 @@ enum class Instrument {
   kDirect,             // the quantity itself, a length
 };
 
-std::string_view QuantityName(Quantity q);      // "cross_level", ...
-std::string_view InstrumentName(Instrument i);  // "tilt", ...
-std::optional<Quantity> ParseQuantity(std::string_view s);
-std::optional<Instrument> ParseInstrument(std::string_view s);
-std::string AllQuantityNames();    // "cross_level | vertical_profile | ..."
-std::string AllInstrumentNames();  // "tilt | gradient | ..."
-std::vector<std::string> QuantityNames();    // for "did you mean"
-std::vector<std::string> InstrumentNames();
+inline constexpr auto kQuantityNames =
+    MakeEnumNames<Quantity>({{Quantity::kCrossLevel, "cross_level"},
+                             {Quantity::kVerticalProfile, "vertical_profile"},
+                             {Quantity::kLateralAlignment, "lateral_alignment"},
+                             {Quantity::kGauge, "gauge"}});
+inline constexpr auto kInstrumentNames =
+    MakeEnumNames<Instrument>({{Instrument::kTilt, "tilt"},
+                               {Instrument::kGradient, "gradient"},
+                               {Instrument::kMidChord, "mid_chord"},
+                               {Instrument::kAxleAccelerometer, "axle_accelerometer"},
+                               {Instrument::kDirect, "direct"}});
+
+inline std::string_view QuantityName(Quantity q) { return kQuantityNames.Name(q); }
+inline std::string_view InstrumentName(Instrument i) { return kInstrumentNames.Name(i); }
+inline std::optional<Quantity> ParseQuantity(std::string_view s) { return kQuantityNames.Parse(s); }
+inline std::optional<Instrument> ParseInstrument(std::string_view s) {
+  return kInstrumentNames.Parse(s);
+}
+// "cross_level | vertical_profile | ...", and the names for "did you mean".
+inline std::string AllQuantityNames() { return kQuantityNames.Alternatives(); }
+inline std::string AllInstrumentNames() { return kInstrumentNames.Alternatives(); }
+inline std::vector<std::string> QuantityNames() { return kQuantityNames.Names(); }
+inline std::vector<std::string> InstrumentNames() { return kInstrumentNames.Names(); }
 
 // The dimension of what an instrument records: angle (tilt, gradient), acceleration
 // (axle accelerometer) or length (mid-chord, direct).

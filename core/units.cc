@@ -23,17 +23,6 @@ constexpr std::array<Unit, 13> kUnits{{
 
 }  // namespace
 
-std::string_view DimensionName(Dimension d) {
-  switch (d) {
-    case Dimension::kLength: return "length";
-    case Dimension::kAngle: return "angle";
-    case Dimension::kAcceleration: return "acceleration";
-    case Dimension::kTime: return "time";
-    case Dimension::kSpeed: return "speed";
-  }
-  return "?";
-}
-
 std::string_view SiUnitName(Dimension d) {
   switch (d) {
     case Dimension::kLength: return "m";

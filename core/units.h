@@ -6,12 +6,19 @@
 #include <string_view>
 #include <vector>
 
+#include "core/enum_names.h"
+
 namespace trackride {
 
 enum class Dimension { kLength, kAngle, kAcceleration, kTime, kSpeed };
-
-// Name of a dimension for messages ("length", "angle", ...).
-std::string_view DimensionName(Dimension d);
+// Names of the dimensions, for messages.
+inline constexpr auto kDimensionNames =
+    MakeEnumNames<Dimension>({{Dimension::kLength, "length"},
+                              {Dimension::kAngle, "angle"},
+                              {Dimension::kAcceleration, "acceleration"},
+                              {Dimension::kTime, "time"},
+                              {Dimension::kSpeed, "speed"}});
+inline std::string_view DimensionName(Dimension d) { return kDimensionNames.Name(d); }
 // The SI unit trackride stores a dimension in ("m", "rad", "m/s2", "s", "m/s").
 std::string_view SiUnitName(Dimension d);
 

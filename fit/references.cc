@@ -29,6 +29,15 @@ double RequireNumber(const toml::table& t, const std::string& file, const char* 
   return *v;
 }
 
+// A string naming one of `names`' values; throws "expected a | b" for another.
+template <typename E, std::size_t N>
+E RequireName(const toml::table& t, const std::string& file, const char* key,
+              const EnumNames<E, N>& names) {
+  const auto v = names.Parse(RequireString(t, file, key));
+  if (!v) throw InputError(At(file, t, key), "expected " + names.Alternatives());
+  return *v;
+}
+
 bool RequireBool(const toml::table& t, const std::string& file, const char* key) {
   const auto v = t[key].value<bool>();
   if (!v) throw InputError(At(file, t, key), "expected true or false");
@@ -88,20 +97,16 @@ ReferenceSet LoadReferences(const std::filesystem::path& dir) {
       r.citation = RequireString(*t, file, "citation");
       r.confirmed = RequireBool(*t, file, "confirmed");
       r.estimate = RequireBool(*t, file, "estimate");
-      const auto q = ParseQuantity(RequireString(*t, file, "quantity"));
-      if (!q) throw InputError(At(file, *t, "quantity"), "expected " + AllQuantityNames());
-      r.quantity = *q;
-      const std::string form = RequireString(*t, file, "form");
-      if (form == "power") {
-        r.form = ReferenceForm::kPower;
+      r.quantity = RequireName(*t, file, "quantity", kQuantityNames);
+      r.form = RequireName(*t, file, "form", kReferenceFormNames);
+      if (r.form == ReferenceForm::kPower) {
         r.n = RequireNumber(*t, file, "n");
         r.a = RequireNumber(*t, file, "a");
         // The unit is written out in the file so a reader sees it; it must agree with n.
         const std::string unit = RequireString(*t, file, "a_unit");
         const std::string expected = "m^2 (cycles/m)^" + FormatDouble(r.n - 1);
         if (unit != expected) throw InputError(At(file, *t, "a_unit"), "expected \"" + expected + "\" for n = " + FormatDouble(r.n));
-      } else if (form == "fra_profile") {
-        r.form = ReferenceForm::kFraProfile;
+      } else {
         r.fra_k = RequireNumber(*t, file, "k");
         r.fra_a = RequireNumber(*t, file, "a_source");
         r.fra_wc = RequireNumber(*t, file, "omega_c_source");
@@ -109,8 +114,6 @@ ReferenceSet LoadReferences(const std::filesystem::path& dir) {
             RequireString(*t, file, "omega_c_source_unit") != "rad/m") {
           throw InputError(At(file, *t, "a_source_unit"), "expected a_source_unit \"cm^2 rad/m\" and omega_c_source_unit \"rad/m\"");
         }
-      } else {
-        throw InputError(At(file, *t, "form"), "expected power | fra_profile");
       }
       set.spectra.push_back(std::move(r));
     }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/artefact.h"
+#include "core/enum_names.h"
 #include "core/roughness.h"
 
 namespace trackride::fit {
@@ -20,6 +21,8 @@ enum class ReferenceForm {
   //   S(Omega) = 2 pi * 1e-4 * S_rad(2 pi Omega)  [m^2/(cycles/m)], one-sided.
   kFraProfile,
 };
+inline constexpr auto kReferenceFormNames = MakeEnumNames<ReferenceForm>(
+    {{ReferenceForm::kPower, "power"}, {ReferenceForm::kFraProfile, "fra_profile"}});
 
 struct ReferenceSpectrum {
   std::string id;        // unique, e.g. "thesis-cross-level-newly-laid"

@@ -53,10 +53,7 @@ void StageOptions::Validate() const {
   if (!(comparison_spread > 1) || !std::isfinite(comparison_spread)) {
     throw OptionError("--comparison-spread", "expected a factor > 1; got " + FormatDouble(comparison_spread));
   }
-  for (Quantity q : {Quantity::kCrossLevel, Quantity::kVerticalProfile, Quantity::kLateralAlignment,
-                     Quantity::kGauge}) {
-    OptionsFor(q, *this).Validate();
-  }
+  for (const auto& q : kQuantityNames) OptionsFor(q.value, *this).Validate();
 }
 
 FitOptions OptionsFor(Quantity q, const StageOptions& o) {

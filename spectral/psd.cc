@@ -10,30 +10,6 @@
 
 namespace trackride::spectral {
 
-std::string_view MethodName(Method m) { return m == Method::kWelch ? "welch" : "periodogram"; }
-
-std::optional<Method> ParseMethod(std::string_view s) {
-  if (s == "welch") return Method::kWelch;
-  if (s == "periodogram") return Method::kPeriodogram;
-  return std::nullopt;
-}
-
-std::string_view FrequencyAxisName(FrequencyAxis a) {
-  switch (a) {
-    case FrequencyAxis::kAuto: return "auto";
-    case FrequencyAxis::kCyclesPerMetre: return "cpm";
-    case FrequencyAxis::kHertz: return "hz";
-  }
-  return "?";
-}
-
-std::optional<FrequencyAxis> ParseFrequencyAxis(std::string_view s) {
-  for (FrequencyAxis a : {FrequencyAxis::kAuto, FrequencyAxis::kCyclesPerMetre, FrequencyAxis::kHertz}) {
-    if (s == FrequencyAxisName(a)) return a;
-  }
-  return std::nullopt;
-}
-
 void PsdOptions::Validate() const {
   if (segment_m && segment_samples) {
     throw OptionError("--segment-m", "give the segment either in m or in samples (--segment-samples), not both");

@@ -10,6 +10,7 @@
 
 #include "core/artefact.h"
 #include "core/channel.h"
+#include "core/enum_names.h"
 #include "core/hdf5_table.h"
 #include "core/spectrum.h"
 #include "spectral/welch.h"
@@ -22,15 +23,23 @@ enum class Method {
   kPeriodogram,  // the thesis's single sample (eq 3.25-3.30, factor 2 restored): one segment
                  // spanning the longest stretch of the record, with an optional window
 };
-std::string_view MethodName(Method m);  // "welch" | "periodogram"
-std::optional<Method> ParseMethod(std::string_view s);
+inline constexpr auto kMethodNames =
+    MakeEnumNames<Method>({{Method::kWelch, "welch"}, {Method::kPeriodogram, "periodogram"}});
+inline std::string_view MethodName(Method m) { return kMethodNames.Name(m); }
+inline std::optional<Method> ParseMethod(std::string_view s) { return kMethodNames.Parse(s); }
 
 // Frequency axis of the output: cycles/m (a distance record), Hz (a record logged by time
 // at a constant speed: f = V Omega, dt = dx / V), or auto (Hz when the channel's source axis
 // is "time" and it carries speed_mps, cycles/m otherwise).
 enum class FrequencyAxis { kAuto, kCyclesPerMetre, kHertz };
-std::string_view FrequencyAxisName(FrequencyAxis a);  // "auto" | "cpm" | "hz"
-std::optional<FrequencyAxis> ParseFrequencyAxis(std::string_view s);
+inline constexpr auto kFrequencyAxisNames =
+    MakeEnumNames<FrequencyAxis>({{FrequencyAxis::kAuto, "auto"},
+                                  {FrequencyAxis::kCyclesPerMetre, "cpm"},
+                                  {FrequencyAxis::kHertz, "hz"}});
+inline std::string_view FrequencyAxisName(FrequencyAxis a) { return kFrequencyAxisNames.Name(a); }
+inline std::optional<FrequencyAxis> ParseFrequencyAxis(std::string_view s) {
+  return kFrequencyAxisNames.Parse(s);
+}
 
 inline constexpr double kDefaultSegment_m = 100.0;  // 0.01 cycles/m bins, as the thesis's 92 m
 inline constexpr std::size_t kMinSegmentSamples = 8;

@@ -9,24 +9,6 @@
 
 namespace trackride::spectral {
 
-std::string_view DetrendName(Detrend d) {
-  switch (d) {
-    case Detrend::kNone: return "none";
-    case Detrend::kMean: return "mean";
-    case Detrend::kLinear: return "linear";
-  }
-  return "?";
-}
-
-std::optional<Detrend> ParseDetrend(std::string_view s) {
-  for (Detrend d : {Detrend::kNone, Detrend::kMean, Detrend::kLinear}) {
-    if (s == DetrendName(d)) return d;
-  }
-  return std::nullopt;
-}
-
-std::string AllDetrendNames() { return "none | mean | linear"; }
-
 WelchAccumulator::WelchAccumulator(std::size_t n, std::size_t step, Window window, Detrend detrend)
     : n_(n), step_(step), detrend_(detrend), window_(MakeWindow(window, n)), t_(n),
       power_(n / 2 + 1, 0.0), fft_(nullptr) {

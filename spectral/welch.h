@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/enum_names.h"
 #include "spectral/window.h"
 
 namespace trackride {
@@ -20,9 +21,11 @@ class RealFft;
 namespace trackride::spectral {
 
 enum class Detrend { kNone, kMean, kLinear };
-std::string_view DetrendName(Detrend d);                 // "none" | "mean" | "linear"
-std::optional<Detrend> ParseDetrend(std::string_view s);
-std::string AllDetrendNames();
+inline constexpr auto kDetrendNames = MakeEnumNames<Detrend>(
+    {{Detrend::kNone, "none"}, {Detrend::kMean, "mean"}, {Detrend::kLinear, "linear"}});
+inline std::string_view DetrendName(Detrend d) { return kDetrendNames.Name(d); }
+inline std::optional<Detrend> ParseDetrend(std::string_view s) { return kDetrendNames.Parse(s); }
+inline std::string AllDetrendNames() { return kDetrendNames.Alternatives(); }
 
 // Accumulates |X_k|^2 of windowed, detrended segments of length n taken every `step`
 // samples from one or more records (stretches of a channel between gaps), then gives the

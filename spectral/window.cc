@@ -6,24 +6,6 @@
 
 namespace trackride::spectral {
 
-std::string_view WindowName(Window w) {
-  switch (w) {
-    case Window::kRectangular: return "rectangular";
-    case Window::kHann: return "hann";
-    case Window::kHamming: return "hamming";
-  }
-  return "?";
-}
-
-std::optional<Window> ParseWindow(std::string_view s) {
-  for (Window w : {Window::kRectangular, Window::kHann, Window::kHamming}) {
-    if (s == WindowName(w)) return w;
-  }
-  return std::nullopt;
-}
-
-std::string AllWindowNames() { return "rectangular | hann | hamming"; }
-
 std::vector<double> MakeWindow(Window w, std::size_t n) {
   std::vector<double> out(n, 1.0);
   if (w == Window::kRectangular) return out;

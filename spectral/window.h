@@ -7,13 +7,18 @@
 #include <string_view>
 #include <vector>
 
+#include "core/enum_names.h"
+
 namespace trackride::spectral {
 
 enum class Window { kRectangular, kHann, kHamming };
 
-std::string_view WindowName(Window w);                   // "rectangular" | "hann" | "hamming"
-std::optional<Window> ParseWindow(std::string_view s);   // inverse of WindowName
-std::string AllWindowNames();                            // "rectangular | hann | hamming"
+inline constexpr auto kWindowNames = MakeEnumNames<Window>({{Window::kRectangular, "rectangular"},
+                                                            {Window::kHann, "hann"},
+                                                            {Window::kHamming, "hamming"}});
+inline std::string_view WindowName(Window w) { return kWindowNames.Name(w); }
+inline std::optional<Window> ParseWindow(std::string_view s) { return kWindowNames.Parse(s); }
+inline std::string AllWindowNames() { return kWindowNames.Alternatives(); }
 
 // The periodic ("DFT-even") window of length n >= 1, w_j for j < n (as scipy.signal.get_window
 // with fftbins=True, the form Welch's method uses; Harris 1978):

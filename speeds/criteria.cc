@@ -110,8 +110,6 @@ KinematicCriteria ReadKinematic(const fs::path& path, const std::string& display
 
 }  // namespace
 
-std::string_view RideAxisName(RideAxis a) { return a == RideAxis::kZ ? "z" : "xy"; }
-
 Exposure ParseExposure(const std::string& text, const std::string& field) {
   const auto space = text.find(' ');
   double value = 0;

@@ -9,12 +9,14 @@
 #include <vector>
 
 #include "core/artefact.h"
+#include "core/enum_names.h"
 
 namespace trackride::speeds {
 
 // ISO 2631 axes: z (through buttocks and head, vertical in a seat) and the transverse xy plane.
 enum class RideAxis { kZ, kXY };
-std::string_view RideAxisName(RideAxis a);  // "z" | "xy"
+inline constexpr auto kRideAxisNames =
+    MakeEnumNames<RideAxis>({{RideAxis::kZ, "z"}, {RideAxis::kXY, "xy"}});
 
 // A daily exposure time the boundary tabulates, e.g. "1 h", "25 min".
 struct Exposure {

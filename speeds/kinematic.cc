@@ -59,8 +59,6 @@ void Scan(const Channel& c, double span, double limit, const std::function<doubl
 
 }  // namespace
 
-std::string_view KinematicKindName(KinematicKind k) { return k == KinematicKind::kTwist ? "twist" : "gradient_change"; }
-
 KinematicResult ScanTwist(const Channel& c, double gauge_m, double wheelbase_m, double limit) {
   KinematicResult r;
   r.kind = KinematicKind::kTwist;
@@ -141,8 +139,11 @@ Json KinematicResult::ToJson() const {
                   {"peak_rad_per_m", e.peak_rad_per_m}, {"peak_m_per_degree", MetresPerDegree(e.peak_rad_per_m)},
                   {"ratio_to_limit", e.ratio}});
   }
-  Json j{{"criterion", std::string(KinematicKindName(kind))}, {"channel", channel}, {"checked", checked},
-         {"base_m", base_m}, {"limit_rad_per_m", limit_rad_per_m},
+  Json j{{"criterion", std::string(kKinematicKindNames.Name(kind))},
+         {"channel", channel},
+         {"checked", checked},
+         {"base_m", base_m},
+         {"limit_rad_per_m", limit_rad_per_m},
          {"limit_m_per_degree", MetresPerDegree(limit_rad_per_m)}};
   if (checked) {
     j["max_rad_per_m"] = max_rad_per_m;

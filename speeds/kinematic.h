@@ -7,11 +7,13 @@
 
 #include "core/artefact.h"
 #include "core/channel.h"
+#include "core/enum_names.h"
 
 namespace trackride::speeds {
 
 enum class KinematicKind { kTwist, kGradientChange };
-std::string_view KinematicKindName(KinematicKind k);  // "twist" | "gradient_change"
+inline constexpr auto kKinematicKindNames = MakeEnumNames<KinematicKind>(
+    {{KinematicKind::kTwist, "twist"}, {KinematicKind::kGradientChange, "gradient_change"}});
 
 // A stretch of the record over the limit.
 struct Exceedance {

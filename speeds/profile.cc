@@ -80,9 +80,13 @@ ClassProfile BuildProfile(std::size_t k, const ClassResult& whole, const std::ve
   }
   for (const KinematicResult& kin : whole.kinematic) {
     for (const Exceedance& e : kin.exceedances) {
-      Restriction r{.kind = "kinematic", .from_m = e.from_m, .to_m = e.to_m, .speed_mph = std::nullopt,
-                    .governing = std::string(KinematicKindName(kin.kind)) + " on " + kin.channel + ", " +
-                                 HumanNumber(e.ratio) + " x the limit at " + HumanNumber(e.peak_at_m) + " m"};
+      Restriction r{.kind = "kinematic",
+                    .from_m = e.from_m,
+                    .to_m = e.to_m,
+                    .speed_mph = std::nullopt,
+                    .governing = std::string(kKinematicKindNames.Name(kin.kind)) + " on " +
+                                 kin.channel + ", " + HumanNumber(e.ratio) + " x the limit at " +
+                                 HumanNumber(e.peak_at_m) + " m"};
       for (const SectionSpeeds& s : sections) {
         if (s.section.from_m < e.to_m && e.from_m < s.section.to_m) r.sections.push_back(s.section.name);
       }

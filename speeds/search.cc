@@ -279,20 +279,13 @@ Json SearchOptions::ToJson() const {
           {"refine_mph", refine_mph}, {"amax_step_mph", amax_step_mph}};
 }
 
-std::string_view CriterionName(CriterionKind k) {
-  switch (k) {
-    case CriterionKind::kRide: return "ride";
-    case CriterionKind::kWheelClimb: return "wheel_climb";
-    case CriterionKind::kWheelLift: return "wheel_lift";
-  }
-  return "?";
-}
-
 std::vector<Check> BuildChecks(const VehicleClass& c, const ClassModels& m, const CriteriaSet& criteria) {
   const auto find = [&](ModelPlane plane, const std::string& output, int line, const std::string& key) {
     const ResponseModel* model = plane == ModelPlane::kVertical ? m.vertical : m.lateral;
     const InputLocation at{.file = c.file, .line = line, .field = key};
-    if (model == nullptr) throw InputError(at, "the class has no " + std::string(ModelPlaneName(plane)) + " model");
+    if (model == nullptr)
+      throw InputError(at,
+                       "the class has no " + std::string(kModelPlaneNames.Name(plane)) + " model");
     const auto& names = model->output_names();
     const auto it = std::find(names.begin(), names.end(), output);
     if (it == names.end()) {
@@ -443,8 +436,8 @@ ClassResult SearchClass(const VehicleClass& c, const ClassModels& m, const std::
     if (r.gap.empty()) r.gap = "the class has no check";
     r.permissible_mph.reset();
   } else if (r.below_min) {
-    r.gap = "fails " + std::string(CriterionName(r.checks[r.governing_check].check.kind)) + " at " +
-            FormatDouble(o.min_speed_mph) + " mph (walking pace)";
+    r.gap = "fails " + std::string(kCriterionNames.Name(r.checks[r.governing_check].check.kind)) +
+            " at " + FormatDouble(o.min_speed_mph) + " mph (walking pace)";
     r.permissible_mph.reset();
     r.flags.push_back("NOT PERMITTED");
   }

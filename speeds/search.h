@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/artefact.h"
+#include "core/enum_names.h"
 #include "core/roughness.h"
 #include "core/track.h"
 #include "speeds/criteria.h"
@@ -106,7 +107,10 @@ struct SearchOptions {
 
 // Which criterion a check applies and where.
 enum class CriterionKind { kRide, kWheelClimb, kWheelLift };
-std::string_view CriterionName(CriterionKind k);  // "ride" | "wheel_climb" | "wheel_lift"
+inline constexpr auto kCriterionNames =
+    MakeEnumNames<CriterionKind>({{CriterionKind::kRide, "ride"},
+                                  {CriterionKind::kWheelClimb, "wheel_climb"},
+                                  {CriterionKind::kWheelLift, "wheel_lift"}});
 
 struct Check {
   CriterionKind kind = CriterionKind::kRide;

@@ -59,7 +59,7 @@ Json LimitJson(const SpeedLimit& s, const Check& c, const std::vector<BandInfo>&
 
 std::string CriterionLabel(const Check& c) {
   if (c.kind == CriterionKind::kRide) {
-    return "ride " + std::string(RideAxisName(c.axis)) + " " + c.exposure.label;
+    return "ride " + std::string(kRideAxisNames.Name(c.axis)) + " " + c.exposure.label;
   }
   return c.kind == CriterionKind::kWheelClimb ? "wheel climb Q/P" : "wheel lift dP/P";
 }
@@ -231,12 +231,12 @@ std::string SpeedsJson(const SpeedsArtefact& a) {
     Json checks = Json::array();
     for (const CheckResult& k : c.checks) {
       Json jc{{"name", k.check.name},
-              {"criterion", std::string(CriterionName(k.check.kind))},
-              {"model", std::string(ModelPlaneName(k.check.model))},
+              {"criterion", std::string(kCriterionNames.Name(k.check.kind))},
+              {"model", std::string(kModelPlaneNames.Name(k.check.model))},
               {"output", k.check.output}};
       if (k.check.kind == CriterionKind::kRide) {
-        jc["role"] = std::string(RoleName(k.check.role));
-        jc["axis"] = std::string(RideAxisName(k.check.axis));
+        jc["role"] = std::string(kRoleNames.Name(k.check.role));
+        jc["axis"] = std::string(kRideAxisNames.Name(k.check.axis));
         jc["exposure"] = k.check.exposure.label;
       } else {
         jc["force_mass_kg"] = k.check.force_mass_kg;
@@ -325,18 +325,21 @@ std::string SpeedsCsv(const SpeedsArtefact& a) {
         }
         note += (note.empty() ? "" : "; ") + std::string("passes again at ") + w + " mph (not offered)";
       }
-      out += CsvField(colliery) + "," + CsvField(road) + "," + date + "," + CsvField(c.vehicle_class.name) + "," +
-             CsvField(k.check.name) + "," + CsvField(k.check.output) + "," + std::string(CriterionName(k.check.kind)) +
-             "," + (ride ? std::string(RideAxisName(k.check.axis)) : "") + "," + (ride ? k.check.exposure.label : "") +
-             "," + CsvNumber(p) + "," + CsvNumber(p ? std::optional<double>(Kmh(*p)) : std::nullopt) + "," +
-             CsvNumber(f) + "," + CsvNumber(f ? std::optional<double>(Kmh(*f)) : std::nullopt) + "," +
+      out += CsvField(colliery) + "," + CsvField(road) + "," + date + "," +
+             CsvField(c.vehicle_class.name) + "," + CsvField(k.check.name) + "," +
+             CsvField(k.check.output) + "," + std::string(kCriterionNames.Name(k.check.kind)) +
+             "," + (ride ? std::string(kRideAxisNames.Name(k.check.axis)) : "") + "," +
+             (ride ? k.check.exposure.label : "") + "," + CsvNumber(p) + "," +
+             CsvNumber(p ? std::optional<double>(Kmh(*p)) : std::nullopt) + "," + CsvNumber(f) +
+             "," + CsvNumber(f ? std::optional<double>(Kmh(*f)) : std::nullopt) + "," +
              CsvField(p ? Where(k) : "") + "," +
              CsvNumber(p && std::isfinite(k.conservative.at_limit.margin)
                            ? std::optional<double>(k.conservative.at_limit.margin)
                            : std::nullopt) +
-             "," + CsvNumber(cls) + "," + CsvNumber(cls ? std::optional<double>(Kmh(*cls)) : std::nullopt) + "," +
-             (i == c.governing_check && c.gap.empty() ? "yes" : "no") + "," + CsvField(Join(RowFlags(c, k), ";")) +
-             "," + CsvField(note) + whole_road;
+             "," + CsvNumber(cls) + "," +
+             CsvNumber(cls ? std::optional<double>(Kmh(*cls)) : std::nullopt) + "," +
+             (i == c.governing_check && c.gap.empty() ? "yes" : "no") + "," +
+             CsvField(Join(RowFlags(c, k), ";")) + "," + CsvField(note) + whole_road;
     }
   }
   for (const SectionSpeeds& sec : a.sections) {
@@ -363,13 +366,17 @@ std::string SpeedsCsv(const SpeedsArtefact& a) {
       const bool ride = k.check.kind == CriterionKind::kRide;
       const std::optional<double> f = c.at_fitted_mph;
       out += head + CsvField(k.check.name) + "," + CsvField(k.check.output) + "," +
-             std::string(CriterionName(k.check.kind)) + "," + (ride ? std::string(RideAxisName(k.check.axis)) : "") +
-             "," + (ride ? k.check.exposure.label : "") + "," + CsvNumber(v) + "," +
-             CsvNumber(v ? std::optional<double>(Kmh(*v)) : std::nullopt) + "," + CsvNumber(f) + "," +
-             CsvNumber(f ? std::optional<double>(Kmh(*f)) : std::nullopt) + "," + CsvField(Where(k)) + "," +
-             CsvNumber(std::isfinite(k.conservative.at_limit.margin) ? std::optional<double>(k.conservative.at_limit.margin)
-                                                                      : std::nullopt) +
-             "," + CsvNumber(v) + "," + CsvNumber(v ? std::optional<double>(Kmh(*v)) : std::nullopt) + ",yes," +
+             std::string(kCriterionNames.Name(k.check.kind)) + "," +
+             (ride ? std::string(kRideAxisNames.Name(k.check.axis)) : "") + "," +
+             (ride ? k.check.exposure.label : "") + "," + CsvNumber(v) + "," +
+             CsvNumber(v ? std::optional<double>(Kmh(*v)) : std::nullopt) + "," + CsvNumber(f) +
+             "," + CsvNumber(f ? std::optional<double>(Kmh(*f)) : std::nullopt) + "," +
+             CsvField(Where(k)) + "," +
+             CsvNumber(std::isfinite(k.conservative.at_limit.margin)
+                           ? std::optional<double>(k.conservative.at_limit.margin)
+                           : std::nullopt) +
+             "," + CsvNumber(v) + "," +
+             CsvNumber(v ? std::optional<double>(Kmh(*v)) : std::nullopt) + ",yes," +
              CsvField(Join(RowFlags(c, k), ";")) + "," + where + (restricted ? "yes" : "no") + "\n";
     }
   }
@@ -381,11 +388,12 @@ std::string AmaxCsv(const SpeedsArtefact& a) {
   for (const ClassResult& c : a.classes) {
     for (const CheckResult& k : c.checks) {
       for (const auto& r : k.amax) {
-        out += CsvField(c.vehicle_class.name) + "," + CsvField(k.check.name) + "," + CsvField(k.check.output) + "," +
-               std::string(RideAxisName(k.check.axis)) + "," + k.check.exposure.label + "," +
-               FormatDouble(k.amax_n) +
-               "," + FormatDouble(r.speed_mph) + "," + FormatDouble(Kmh(r.speed_mph)) + "," + FormatDouble(r.a_max) +
-               "," + CsvField(k.amax_unit) + "," + FormatDouble(r.band_hz) + "\n";
+        out += CsvField(c.vehicle_class.name) + "," + CsvField(k.check.name) + "," +
+               CsvField(k.check.output) + "," + std::string(kRideAxisNames.Name(k.check.axis)) +
+               "," + k.check.exposure.label + "," + FormatDouble(k.amax_n) + "," +
+               FormatDouble(r.speed_mph) + "," + FormatDouble(Kmh(r.speed_mph)) + "," +
+               FormatDouble(r.a_max) + "," + CsvField(k.amax_unit) + "," + FormatDouble(r.band_hz) +
+               "\n";
       }
     }
   }

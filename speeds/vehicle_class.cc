@@ -9,25 +9,26 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The value the string at `key` names; throws "expected a | b, got \"...\"" for another.
+template <typename E, std::size_t N>
+E ReadChoice(const TomlTable& t, const std::string& key, const EnumNames<E, N>& names) {
+  const std::string word = t.String(key);
+  if (const auto value = names.Parse(word)) return *value;
+  throw t.Error(key, "expected " + names.Alternatives() + ", got \"" + word + "\"");
+}
+
 ModelPlane ReadPlane(const TomlTable& t, const VehicleClass& c) {
-  const std::string m = t.String("model");
-  if (m == "vertical" && !c.vertical_model.empty()) return ModelPlane::kVertical;
-  if (m == "lateral" && !c.lateral_model.empty()) return ModelPlane::kLateral;
-  if (m == "vertical" || m == "lateral") {
+  const ModelPlane p = ReadChoice(t, "model", kModelPlaneNames);
+  if ((p == ModelPlane::kVertical ? c.vertical_model : c.lateral_model).empty()) {
+    const std::string m(kModelPlaneNames.Name(p));
     throw t.Error("model", "the class names no " + m + " model ([class] " + m + " = \"...\")");
   }
-  throw t.Error("model", "expected vertical | lateral, got \"" + m + "\"");
+  return p;
 }
 
 int Line(const toml::table& t) { return static_cast<int>(t.source().begin.line); }
 
 }  // namespace
-
-std::string_view ModelPlaneName(ModelPlane p) { return p == ModelPlane::kVertical ? "vertical" : "lateral"; }
-std::string_view RoleName(Role r) { return r == Role::kPassenger ? "passenger" : "driver"; }
-std::string_view WheelCriterionName(WheelCriterion c) {
-  return c == WheelCriterion::kWheelClimb ? "wheel_climb" : "wheel_lift";
-}
 
 VehicleClass LoadClassFile(const fs::path& path, const std::string& display, const RideCriteria& ride) {
   const toml::table doc = ParseTomlFile(path, display);
@@ -71,16 +72,9 @@ VehicleClass LoadClassFile(const fs::path& path, const std::string& display, con
     p.name = t.Name("name");
     p.model = ReadPlane(t, c);
     p.output = t.Name("output");
-    const std::string role = t.String("role");
-    if (role == "passenger") p.role = Role::kPassenger;
-    else if (role == "driver") p.role = Role::kDriver;
-    else throw t.Error("role", "expected passenger | driver, got \"" + role + "\"");
+    p.role = ReadChoice(t, "role", kRoleNames);
     p.axis = p.model == ModelPlane::kVertical ? RideAxis::kZ : RideAxis::kXY;
-    if (const auto axis = t.OptionalString("axis")) {
-      if (*axis == "z") p.axis = RideAxis::kZ;
-      else if (*axis == "xy") p.axis = RideAxis::kXY;
-      else throw t.Error("axis", "expected z | xy, got \"" + *axis + "\"");
-    }
+    if (t.Has("axis")) p.axis = ReadChoice(t, "axis", kRideAxisNames);
     // Thesis §4.2.3: a face worker's daily exposure is taken as 1 h, a driver's as 4 h.
     const std::string exposure = t.OptionalString("exposure").value_or(p.role == Role::kPassenger ? "1 h" : "4 h");
     try {
@@ -100,10 +94,7 @@ VehicleClass LoadClassFile(const fs::path& path, const std::string& display, con
     x.name = t.Name("name");
     x.model = ReadPlane(t, c);
     x.output = t.Name("output");
-    const std::string crit = t.String("criterion");
-    if (crit == "wheel_climb") x.criterion = WheelCriterion::kWheelClimb;
-    else if (crit == "wheel_lift") x.criterion = WheelCriterion::kWheelLift;
-    else throw t.Error("criterion", "expected wheel_climb | wheel_lift, got \"" + crit + "\"");
+    x.criterion = ReadChoice(t, "criterion", kWheelCriterionNames);
     if ((x.criterion == WheelCriterion::kWheelClimb) != (x.model == ModelPlane::kLateral)) {
       throw t.Error("criterion", x.criterion == WheelCriterion::kWheelClimb
                                      ? "wheel climb is judged on a lateral acceleration: expected model = \"lateral\""
@@ -149,14 +140,20 @@ VehicleClass LoadClass(const std::string& s, const fs::path& dir, const RideCrit
 Json VehicleClass::ToJson() const {
   Json occ = Json::array();
   for (const Occupant& o : occupants) {
-    occ.push_back({{"name", o.name}, {"model", std::string(ModelPlaneName(o.model))}, {"output", o.output},
-                   {"role", std::string(RoleName(o.role))}, {"axis", std::string(RideAxisName(o.axis))},
+    occ.push_back({{"name", o.name},
+                   {"model", std::string(kModelPlaneNames.Name(o.model))},
+                   {"output", o.output},
+                   {"role", std::string(kRoleNames.Name(o.role))},
+                   {"axis", std::string(kRideAxisNames.Name(o.axis))},
                    {"exposure", o.exposure.label}});
   }
   Json wh = Json::array();
   for (const WheelCheck& w : wheels) {
-    wh.push_back({{"name", w.name}, {"model", std::string(ModelPlaneName(w.model))}, {"output", w.output},
-                  {"criterion", std::string(WheelCriterionName(w.criterion))}, {"force_mass_kg", w.force_mass_kg},
+    wh.push_back({{"name", w.name},
+                  {"model", std::string(kModelPlaneNames.Name(w.model))},
+                  {"output", w.output},
+                  {"criterion", std::string(kWheelCriterionNames.Name(w.criterion))},
+                  {"force_mass_kg", w.force_mass_kg},
                   {"wheel_load_n", w.wheel_load_n}});
   }
   const auto opt = [](const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); };

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/artefact.h"
+#include "core/enum_names.h"
 #include "speeds/criteria.h"
 
 namespace trackride::speeds {
@@ -17,10 +18,12 @@ namespace trackride::speeds {
 // Which of a class's models a check reads: the vertical-plane model (driven by the vertical
 // profile) or the lateral one (driven by lateral alignment).
 enum class ModelPlane { kVertical, kLateral };
-std::string_view ModelPlaneName(ModelPlane p);  // "vertical" | "lateral"
+inline constexpr auto kModelPlaneNames = MakeEnumNames<ModelPlane>(
+    {{ModelPlane::kVertical, "vertical"}, {ModelPlane::kLateral, "lateral"}});
 
 enum class Role { kPassenger, kDriver };
-std::string_view RoleName(Role r);  // "passenger" | "driver"
+inline constexpr auto kRoleNames =
+    MakeEnumNames<Role>({{Role::kPassenger, "passenger"}, {Role::kDriver, "driver"}});
 
 // Where a person rides, judged against the ride boundary (thesis §4.2.3).
 struct Occupant {
@@ -34,7 +37,8 @@ struct Occupant {
 };
 
 enum class WheelCriterion { kWheelClimb, kWheelLift };
-std::string_view WheelCriterionName(WheelCriterion c);  // "wheel_climb" | "wheel_lift"
+inline constexpr auto kWheelCriterionNames = MakeEnumNames<WheelCriterion>(
+    {{WheelCriterion::kWheelClimb, "wheel_climb"}, {WheelCriterion::kWheelLift, "wheel_lift"}});
 
 // A wheel judged for derailment: Q/P = sqrt(2) m a_rms / P with the lateral acceleration of the
 // output (eq 4.24-4.25), or Delta P / P = sqrt(2) m_e a_rms / P with its vertical one (eq 4.29).
