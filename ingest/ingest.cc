@@ -9,39 +9,13 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/huge_pages.h"
+#include "core/physical_ranges.h"
 #include "ingest/resample.h"
 
 namespace trackride::ingest {
 namespace {
 
 namespace fs = std::filesystem;
-
-// The largest magnitude a reading can have on any track, by instrument (docs/formats.md
-// "Plausibility limits"). A value beyond it is a unit or digitising mistake.
-struct Limit {
-  double max_abs_si;
-  const char* what;
-};
-
-Limit MagnitudeLimit(Instrument i, Quantity q, double gauge_m) {
-  constexpr double kMaxRoll_rad = 10.0 * kPi / 180.0;
-  switch (i) {
-    case Instrument::kTilt: return {kMaxRoll_rad, "a roll angle within 10 deg"};
-    case Instrument::kGradient: return {std::atan(1.0 / 3.0), "a gradient no steeper than 1 in 3"};
-    case Instrument::kMidChord: return {0.1, "a versine within 0.1 m"};
-    case Instrument::kAxleAccelerometer:
-      return {100 * kStandardGravity_mps2, "an axle acceleration within 100 g"};
-    case Instrument::kDirect:
-      switch (q) {
-        case Quantity::kCrossLevel:
-          return {gauge_m * std::tan(kMaxRoll_rad), "a cross-level within gauge x tan(10 deg)"};
-        case Quantity::kGauge: return {0.1, "a gauge deviation within 0.1 m"};
-        case Quantity::kVerticalProfile:
-        case Quantity::kLateralAlignment: return {0.5, "an irregularity within 0.5 m"};
-      }
-  }
-  return {INFINITY, ""};
-}
 
 // The rows of a channel file, in SI: x as distance in m, y in the instrument's SI unit.
 struct Rows {
@@ -65,7 +39,8 @@ Rows ReadRows(const Survey& survey, const ChannelSpec& spec, const IngestOptions
   const double x_scale = spec.x.unit.dimension == Dimension::kTime
                              ? spec.x.unit.to_si * MphToMps(*spec.speed_mph)
                              : spec.x.unit.to_si;
-  const Limit limit = MagnitudeLimit(spec.instrument, spec.quantity, survey.info.gauge_m);
+  const PlausibilityLimit limit =
+      PlausibilityLimitOf(spec.instrument, spec.quantity, survey.info.gauge_m);
   const bool chart = spec.format == "chart";
   for (std::size_t r = 0; r < rows.x_m.size(); ++r) {
     auto where = [&](int slot) {

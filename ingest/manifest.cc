@@ -9,20 +9,13 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/physical_ranges.h"
 #include "core/toml_reader.h"
 
 namespace trackride::ingest {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Where a manifest's numbers must lie: physical bounds (docs/formats.md, "survey.toml"; the
-// spacing's in core/channel.h), so that nothing absurd reaches the arithmetic of ingest (a
-// speed of 1e17 mph, a spacing of 5e-324 m).
-constexpr double kMinHalfBase_m = 1e-3;
-constexpr double kMaxHalfBase_m = 20.0;
-constexpr double kMinSpeed_mph = 0.01;
-constexpr double kMaxSpeed_mph = 100.0;
 
 std::string FormatDate(const toml::date& d) {
   char buf[16];
@@ -170,7 +163,7 @@ Survey ReadManifest(const fs::path& path) {
       throw s.Error("date", "expected a TOML date such as 1983-10-04");
     }
   }
-  info.gauge_m = s.Number("gauge_m", 0.3, 2.0, "a track gauge 2a in m");
+  info.gauge_m = s.Number("gauge_m", kTrackGauge_m.min, kTrackGauge_m.max, "a track gauge 2a in m");
   info.bed = s.OptionalName("bed").value_or("");
   if (!info.bed.empty() && info.bed != "concrete" && info.bed != "ballast" && info.bed != "floor") {
     throw s.Error("bed", "expected concrete | ballast | floor, got \"" + info.bed + "\"" +
@@ -236,7 +229,10 @@ Survey ReadManifest(const fs::path& path) {
     spec.file_display = (survey.dir / file_as_written).lexically_normal().string();
     spec.x = ReadColumn(c, "x", true, Dimension::kLength);
     spec.y = ReadColumn(c, "y", false, MeasuredDimension(spec.instrument));
-    spec.half_base_m = c.OptionalNumber("half_base_m", kMinHalfBase_m, kMaxHalfBase_m,
+    // Where a manifest's numbers must lie: physical bounds (core/physical_ranges.h; the
+    // spacing's in core/channel.h), so that nothing absurd reaches the arithmetic of ingest (a
+    // speed of 1e17 mph, a spacing of 5e-324 m).
+    spec.half_base_m = c.OptionalNumber("half_base_m", kHalfBase_m.min, kHalfBase_m.max,
                                         "a half base b of the measuring vehicle in m");
     if (NeedsHalfBase(spec.instrument) && !spec.half_base_m) {
       throw c.Error("half_base_m", "expected this key: a " + instrument +
@@ -246,7 +242,8 @@ Survey ReadManifest(const fs::path& path) {
     if (spec.spacing_m && spec.format != "chart") {
       throw c.Error("spacing_m", "applies to charts only; a logged record keeps its own sample step");
     }
-    spec.speed_mph = c.OptionalNumber("speed_mph", kMinSpeed_mph, kMaxSpeed_mph, "a manriding speed in mph");
+    spec.speed_mph = c.OptionalNumber("speed_mph", kSurveySpeed_mph.min, kSurveySpeed_mph.max,
+                                      "a manriding speed in mph");
     if (spec.x.unit.dimension == Dimension::kTime && !spec.speed_mph) {
       throw c.Error("speed_mph", "expected this key: a record against time (x in s) needs the "
                                  "constant speed to turn time into distance");

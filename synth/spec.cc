@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include "core/error.h"
+#include "core/physical_ranges.h"
 #include "core/toml_reader.h"
 #include "core/units.h"
 #include "synth/checks.h"
@@ -51,18 +52,22 @@ void ChannelSpec::Validate(const SurveyInfo& survey, std::size_t i) const {
   }
   if (format != "chart" && format != "logged") throw OptionError(Key(i, "format"), "expected chart | logged");
   if (!PositiveFinite(length_m)) throw OptionError(Key(i, "length_m"), "expected a surveyed length > 0 [m]");
-  if (NeedsHalfBase(instrument) && (!PositiveFinite(half_base_m) || half_base_m > 20)) {
-    throw OptionError(Key(i, "half_base_m"), "expected the measuring vehicle's half base b in (0, 20] m for " +
+  // The ranges survey.toml allows (core/physical_ranges.h): ingest reads what synth writes.
+  if (NeedsHalfBase(instrument) && !kHalfBase_m.Contains(half_base_m)) {
+    throw OptionError(Key(i, "half_base_m"), "expected the measuring vehicle's half base b in " +
+                                                 kHalfBase_m.Text() + " m for " +
                                                  std::string(InstrumentName(instrument)));
   }
-  if (!NonNegativeFinite(speed_mph) || speed_mph > 100) {
-    throw OptionError(Key(i, "speed_mph"), "expected a speed in [0, 100] mph");
+  if (!(speed_mph == 0 || kSurveySpeed_mph.Contains(speed_mph))) {
+    throw OptionError(Key(i, "speed_mph"),
+                      "expected a speed in " + kSurveySpeed_mph.Text() + " mph, or 0 for none");
   }
   if (instrument == Instrument::kAxleAccelerometer && speed_mph <= 0) {
     throw OptionError(Key(i, "speed_mph"), "expected the vehicle speed > 0 [mph] for axle_accelerometer");
   }
-  if (instrument == Instrument::kTilt && !PositiveFinite(survey.gauge_m)) {
-    throw OptionError("survey.gauge_m", "expected the gauge 2a > 0 [m] for a tilt channel");
+  if (instrument == Instrument::kTilt && !kTrackGauge_m.Contains(survey.gauge_m)) {
+    throw OptionError("survey.gauge_m", "expected a track gauge 2a in " + kTrackGauge_m.Text() +
+                                            " m for a tilt channel");
   }
   double step_m = 0;
   if (format == "chart") {
@@ -152,8 +157,9 @@ void SurveySpec::Validate() const {
   if (survey.colliery.empty()) throw OptionError("survey.colliery", "expected a non-empty colliery name");
   if (survey.road.empty()) throw OptionError("survey.road", "expected a non-empty road name");
   if (survey.date.empty()) throw OptionError("survey.date", "expected a date YYYY-MM-DD");
-  if (!std::isfinite(survey.gauge_m) || survey.gauge_m < 0.3 || survey.gauge_m > 2) {
-    throw OptionError("survey.gauge_m", "expected a track gauge 2a in [0.3, 2] m");
+  if (!kTrackGauge_m.Contains(survey.gauge_m)) {
+    throw OptionError("survey.gauge_m",
+                      "expected a track gauge 2a in " + kTrackGauge_m.Text() + " m");
   }
   if (!survey.bed.empty() && survey.bed != "concrete" && survey.bed != "ballast" && survey.bed != "floor") {
     throw OptionError("survey.bed", "expected concrete | ballast | floor");

@@ -9,6 +9,7 @@
 #include "core/artefact.h"
 #include "core/channel_io.h"
 #include "core/error.h"
+#include "core/physical_ranges.h"
 #include "core/units.h"
 #include "synth/random.h"
 #include "synth/synth.h"
@@ -54,22 +55,6 @@ std::string TomlFloat(double v) {
 
 std::string AUnits(double n) {
   return "m^2 (cycles/m)^" + FormatDouble(n - 1);
-}
-
-// The largest magnitude a reading may have before ingest rejects it as impossible for a track
-// (docs/formats.md, "Plausibility limits").
-double PlausibleLimitSi(Instrument i, Quantity q, double gauge_m) {
-  switch (i) {
-    case Instrument::kTilt: return 10.0 * kPi / 180.0;         // roll over 10 deg
-    case Instrument::kGradient: return std::atan(1.0 / 3.0);   // steeper than 1 in 3
-    case Instrument::kMidChord: return 0.1;                    // versine over 0.1 m
-    case Instrument::kAxleAccelerometer: return 100 * kStandardGravity_mps2;
-    case Instrument::kDirect:
-      if (q == Quantity::kCrossLevel) return gauge_m * std::tan(10.0 * kPi / 180.0);
-      if (q == Quantity::kGauge) return 0.1;
-      return 0.5;  // vertical profile, lateral alignment about the design line
-  }
-  return 0.5;
 }
 
 // Picks `count` non-overlapping runs of `length` consecutive indices in [lo, hi), each kept at
@@ -257,7 +242,9 @@ ChannelOutput MakeChannel(const SurveySpec& spec, std::size_t index) {
   }
 
   const Summary reading_summary = Summarise(values);
-  const double limit = PlausibleLimitSi(c.instrument, c.quantity, spec.survey.gauge_m);
+  // What ingest would refuse as impossible for a track is not written.
+  const double limit =
+      PlausibilityLimitOf(c.instrument, c.quantity, spec.survey.gauge_m).max_abs_si;
   if (reading_summary.max_abs > limit) {
     throw OptionError("channel[" + std::to_string(index + 1) + "].a",
                       "the reading reaches " + FormatDouble(reading_summary.max_abs) + " " +
