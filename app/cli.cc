@@ -118,10 +118,15 @@ std::optional<double> SpeedMphFrom(const po::variables_map& v, const std::string
   const double speed_mph = in_kmh ? given / kKilometresPerMile : given;
   if (!(speed_mph > 0 && speed_mph <= max_mph)) {
     const std::string top = std::isfinite(max_mph) ? RoundForPeople(in_kmh ? max_mph * kKilometresPerMile : max_mph) : "inf";
-    throw OptionError("--" + (in_kmh ? kmh : mph), "expected a speed in (0, " + top + "] " + (in_kmh ? "km/h" : "mph") +
-                                                      ", got " + FormatDouble(given));
+    throw OptionError(SpeedOptionFrom(v, name), "expected a speed in (0, " + top + "] " +
+                                                    (in_kmh ? "km/h" : "mph") + ", got " +
+                                                    FormatDouble(given));
   }
   return speed_mph;
+}
+
+std::string SpeedOptionFrom(const po::variables_map& v, const std::string& name) {
+  return "--" + name + (v.count(name + "-kmh") ? "-kmh" : "-mph");
 }
 
 std::array<double, 2> ParseNumberPair(const std::string& option, const std::string& text) {

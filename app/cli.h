@@ -75,6 +75,8 @@ void AddSpeedOption(po::options_description& d, const std::string& name, const s
 std::optional<double> SpeedMphFrom(const po::variables_map& v, const std::string& name,
                                    double max_mph = std::numeric_limits<double>::infinity());
 inline constexpr double kKilometresPerMile = 1.609344;  // exact
+// The option a speed was given as, --NAME-kmh, else --NAME-mph: what an error about it names.
+std::string SpeedOptionFrom(const po::variables_map& v, const std::string& name);
 
 // "LOW,HIGH" -> {LOW, HIGH}; OptionError naming `option` otherwise.
 std::array<double, 2> ParseNumberPair(const std::string& option, const std::string& text);

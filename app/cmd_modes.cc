@@ -3,16 +3,15 @@
 #include <iostream>
 
 #include "app/cli.h"
-#include "pipeline/validation.h"
 #include "core/artefact.h"
+#include "core/physical_ranges.h"
 #include "core/units.h"
+#include "pipeline/validation.h"
 #include "vehicle_response/catalogue.h"
 #include "vehicle_response/report.h"
 
 namespace trackride::app {
 namespace {
-
-constexpr double kScanTopMph = 300;  // above any speed a mine vehicle reaches
 
 int RunModes(const std::vector<std::string>& args) {
   return RunGuarded("modes", [&] {
@@ -22,7 +21,8 @@ int RunModes(const std::vector<std::string>& args) {
     cl.options.add_options()("vehicle", po::value<std::string>(), "catalogue name or vehicle TOML file");
     AddSpeedOption(cl.options, "speed", "speed for models with creep (lateral wheelsets)");
     cl.options.add_options()("critical-speed", po::bool_switch(), "also find the critical (hunting) speed of a creep model");
-    AddSpeedOption(cl.options, "v-max", "upper end of the critical-speed scan", kScanTopMph);
+    AddSpeedOption(cl.options, "v-max", "upper end of the critical-speed scan",
+                   kCriticalSpeedScanTop_mph);
     cl.options.add_options()
         ("json", po::bool_switch(), "print JSON (full precision)")
         ("validation", po::bool_switch(), "write docs/validation.md (the thesis's tables beside the models)")
@@ -41,9 +41,9 @@ int RunModes(const std::vector<std::string>& args) {
     if (!cl.values.count("vehicle")) throw UsageError("VEHICLE is missing (or --validation)");
     const auto v = vehicle_response::LoadVehicle(cl.values["vehicle"].as<std::string>());
     const auto s = vehicle_response::Assemble(v);
-    const std::optional<double> mph = SpeedMphFrom(cl.values, "speed", 224);
+    const std::optional<double> mph = SpeedMphFrom(cl.values, "speed", kModelSpeed_mph.max);
     const std::optional<double> speed = mph ? std::optional(MphToMps(*mph)) : std::nullopt;
-    const double v_max_mph = SpeedMphFrom(cl.values, "v-max").value_or(kScanTopMph);
+    const double v_max_mph = SpeedMphFrom(cl.values, "v-max").value_or(kCriticalSpeedScanTop_mph);
     if (s.SpeedDependent() && !speed) throw OptionError("--speed-mph", "vehicle \"" + v.name + "\" has creep terms (1/V): give a speed, --speed-mph or --speed-kmh");
     const auto modes = vehicle_response::ComputeModes(s, speed);
     std::optional<vehicle_response::CriticalSpeedResult> crit;
@@ -51,7 +51,8 @@ int RunModes(const std::vector<std::string>& args) {
       if (!s.SpeedDependent()) throw OptionError("--critical-speed", "vehicle \"" + v.name + "\" has no creep terms: its modes do not depend on speed");
       vehicle_response::CriticalSpeedOptions co;
       co.v_max_mps = MphToMps(v_max_mph);
-      crit = vehicle_response::CriticalSpeed(s, co);
+      crit = WithOptionNames({{"v_max_mps", SpeedOptionFrom(cl.values, "v-max")}},
+                             [&] { return vehicle_response::CriticalSpeed(s, co); });
     }
     if (cl.values["json"].as<bool>()) {
       Json j = vehicle_response::ToJson(s, modes, crit);

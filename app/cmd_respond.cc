@@ -37,19 +37,23 @@ int RunRespond(const std::vector<std::string>& args) {
       std::cout << (cl.values["json"].as<bool>() ? j.dump(2) + "\n" : text);
       return 0;
     };
-    switch (r.kind) {
-      case RespondRequest::Kind::kStep: {
-        const vr::StepTable t = vr::StepResponseTable(v, s, r.step);
-        return print(ToJson(t), FormatText(t));
+    return WithOptionNames(r.option_names, [&] {
+      switch (r.kind) {
+        case RespondRequest::Kind::kStep: {
+          const vr::StepTable t = vr::StepResponseTable(v, s, r.step);
+          return print(ToJson(t), FormatText(t));
+        }
+        case RespondRequest::Kind::kTransfer: {
+          const vr::TransferTable t =
+              vr::Transfer(s, r.grid, MphToMps(r.speed_mph), r.input ? &*r.input : nullptr);
+          return print(ToJson(t), FormatText(t));
+        }
+        case RespondRequest::Kind::kBands:
+          break;
       }
-      case RespondRequest::Kind::kTransfer: {
-        const vr::TransferTable t = vr::Transfer(s, r.grid, MphToMps(r.speed_mph), r.input ? &*r.input : nullptr);
-        return print(ToJson(t), FormatText(t));
-      }
-      case RespondRequest::Kind::kBands: break;
-    }
-    const vr::RespondResult result = vr::Respond(v, s, *r.input, r.bands);
-    return print(ToJson(result), FormatText(result));
+      const vr::RespondResult result = vr::Respond(v, s, *r.input, r.bands);
+      return print(ToJson(result), FormatText(result));
+    });
   });
 }
 

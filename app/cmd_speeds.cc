@@ -60,7 +60,10 @@ int RunSpeeds(const std::vector<std::string>& args) {
     } else {
       Json options = o.ToJson();
       options["design_inputs"] = v["input"].as<std::vector<std::string>>();
-      a = pipeline::SpeedsDesignStage(design, o, options, out ? &*out : nullptr);
+      // A design study's only roughness is --input: the response library names it "input".
+      a = WithOptionNames({{"input", "--input"}}, [&] {
+        return pipeline::SpeedsDesignStage(design, o, options, out ? &*out : nullptr);
+      });
     }
     if (out) out->Commit();
     if (v["json"].as<bool>()) {

@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "core/data_dir.h"
+#include "core/physical_ranges.h"
 #include "core/spectrum_io.h"
 #include "core/track.h"
 #include "core/units.h"
@@ -277,7 +278,8 @@ pipeline::SpeedsStageOptions SpeedsOptionsFrom(const po::variables_map& v, const
   o.search.step_mph = v[n("step-mph")].as<double>();
   o.search.refine_mph = v[n("refine-mph")].as<double>();
   o.search.amax_step_mph = v[n("amax-step-mph")].as<double>();
-  if (const auto s = SpeedMphFrom(v, n("max-speed"))) o.search.max_speed_mph = *s;
+  if (const auto s = SpeedMphFrom(v, n("max-speed"), kMaxMineVehicleSpeed_mph))
+    o.search.max_speed_mph = *s;
   if (const auto s = SpeedMphFrom(v, n("min-speed"))) {
     // The scan starts on its grid: a walking pace in km/h goes to the nearest refinement.
     o.search.min_speed_mph = v.count(n("min-speed-kmh")) ? std::round(*s / o.search.refine_mph) * o.search.refine_mph : *s;
@@ -288,7 +290,15 @@ pipeline::SpeedsStageOptions SpeedsOptionsFrom(const po::variables_map& v, const
     o.band_hi_hz = pair[1];
   }
   if (v.count(n("class"))) o.classes = v[n("class")].as<std::vector<std::string>>();
-  WithOptionPrefix(prefix, [&] { o.Validate(); });
+  WithOptionPrefix(prefix, [&] {
+    o.Validate();
+    // The bands hold a third-octave centre: refused here, before any survey run, by the check of
+    // the library that builds them.
+    WithOptionNames({{"lo_hz", "--bands-hz"}, {"hi_hz", "--bands-hz"}}, [&] {
+      vehicle_response::MakeBandGrid(
+          {.lo_hz = o.band_lo_hz, .hi_hz = o.band_hi_hz, .points_per_band = o.points_per_band});
+    });
+  });
   return o;
 }
 
@@ -460,7 +470,7 @@ void AddRespondOptions(po::options_description& d) {
 
 RespondRequest RespondRequestFrom(const po::variables_map& v) {
   RespondRequest r;
-  const std::optional<double> mph = SpeedMphFrom(v, "speed", 224);
+  const std::optional<double> mph = SpeedMphFrom(v, "speed", kModelSpeed_mph.max);
   if (!mph) throw UsageError("the speed is missing: give --speed-mph or --speed-kmh");
   r.speed_mph = *mph;
   const auto number = [&](const char* key) { return v[key].as<double>(); };
@@ -502,6 +512,19 @@ RespondRequest RespondRequestFrom(const po::variables_map& v) {
     r.bands.linear_only = linear;
     r.provenance_options.update({{"bands", bands}, {"points_per_band", r.bands.bands.points_per_band}, {"linear", linear}});
   }
+  // The step's height_m is half --step-rail-mm in m, checked as typed first (StepTableOptions);
+  // the describing function's settings have no option.
+  const bool tabulated = r.kind == RespondRequest::Kind::kBands && v.count("spectrum");
+  r.option_names = {{"speed_mps", SpeedOptionFrom(v, "speed")},
+                    {"input", tabulated ? "--spectrum" : "--input"},
+                    {"lo_hz", "--bands"},
+                    {"hi_hz", "--bands"},
+                    {"points_per_band", "--points-per-band"},
+                    {"f_min_hz", "--f-min-hz"},
+                    {"f_max_hz", "--f-max-hz"},
+                    {"step_hz", "--step-hz"},
+                    {"duration_s", "--duration-s"},
+                    {"dt_s", "--dt-s"}};
   return r;
 }
 

@@ -74,6 +74,8 @@ struct RespondRequest {
   vehicle_response::StepTableOptions step;
   Json provenance_options;
   std::vector<InputFile> inputs;  // --spectrum's file
+  // The options the library's quantities were read from, for its errors (WithOptionNames).
+  std::vector<OptionName> option_names;
 };
 void AddRespondOptions(po::options_description& d);
 RespondRequest RespondRequestFrom(const po::variables_map& v);

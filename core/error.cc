@@ -56,4 +56,8 @@ InputError OptionError(const std::string& option, const std::string& problem) {
   return InputError(InputLocation{.field = option}, problem);
 }
 
+InputError ValueError(const std::string& quantity, const std::string& problem) {
+  return InputError(InputLocation{.field = quantity}, problem);
+}
+
 }  // namespace trackride

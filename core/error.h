@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace trackride {
 
@@ -42,8 +43,22 @@ class InputError : public std::runtime_error {
   std::string problem_;
 };
 
-// Shorthand for an error about an option or setting that has no file: field only.
+// Shorthand for an error about an option or setting that has no file: field only. The command
+// layer names the option as typed ("--speed-kmh"); a library names the quantity (ValueError).
 InputError OptionError(const std::string& option, const std::string& problem);
+
+// A value a library cannot take, named as the library knows it: the field of its options
+// struct or the argument ("f_min_hz"), never a command-line option. `problem` says what was
+// expected and gives the value, in the quantity's unit ("expected a frequency > 0 Hz, got 0").
+// A command that read the value from an option names that option instead (WithOptionNames).
+InputError ValueError(const std::string& quantity, const std::string& problem);
+
+// A quantity a library names in its errors and the option a command read it from, as the user
+// typed it: {"v_max_mps", "--v-max-kmh"}.
+struct OptionName {
+  std::string quantity;
+  std::string option;
+};
 
 // Formats a location as "file:line:column: field: " (parts that are unknown are omitted).
 std::string FormatLocation(const InputLocation& where);
@@ -70,6 +85,25 @@ auto WithOptionPrefix(const std::string& prefix, F f) -> decltype(f()) {
     InputLocation where = e.where();
     where.field = "--" + prefix + where.field.substr(2);
     throw InputError(where, e.problem());
+  }
+}
+
+// Runs `f`; an InputError with no file whose field is the quantity of one of `names` is
+// rethrown naming that option instead. Other errors pass unchanged: a quantity no option sets
+// keeps the library's name. Inside WithOptionPrefix, the options are given without the prefix.
+template <typename F>
+auto WithOptionNames(const std::vector<OptionName>& names, F f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    if (!e.where().file.empty()) throw;
+    for (const OptionName& n : names) {
+      if (n.quantity != e.where().field) continue;
+      InputLocation where = e.where();
+      where.field = n.option;
+      throw InputError(where, e.problem());
+    }
+    throw;
   }
 }
 

@@ -8,6 +8,7 @@
 #include <Eigen/LU>
 
 #include "core/error.h"
+#include "core/physical_ranges.h"
 #include "core/units.h"
 #include "vehicle_response/catalogue.h"
 
@@ -37,7 +38,7 @@ Json Num(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 }  // namespace
 
 void RespondOptions::Validate() const {
-  if (!(speed_mps > 0 && speed_mps <= 100)) throw OptionError("--speed-mph", "must give a speed in (0, 224] mph");
+  CheckModelSpeed("speed_mps", speed_mps);
   bands.Validate();
   flange.Validate();
 }
@@ -46,16 +47,18 @@ RespondResult Respond(const Vehicle& v, const LinearSystem& s, const InputSpectr
                       const RespondOptions& o) {
   o.Validate();
   if (input.quantity() != v.input_quantity) {
-    throw OptionError("--input", "vehicle \"" + v.name + "\" is driven by " + v.input_quantity +
-                                     ", not " + input.quantity());
+    throw ValueError("input", "vehicle \"" + v.name + "\" is driven by " + v.input_quantity +
+                                  ", not " + input.quantity());
   }
   RespondResult r;
   r.vehicle = v.name;
   r.input = input.Describe();
   const ModesResult modes = ComputeModes(s, s.SpeedDependent() ? std::optional<double>(o.speed_mps) : std::nullopt);
   if (const auto f = GrowingModeHz(modes)) {
-    throw OptionError("--speed-mph", "vehicle \"" + v.name + "\" is unstable at this speed (a mode at " + Fixed(*f, 2) +
-                                         " Hz grows: hunting, thesis §5.4): it has no steady response");
+    throw ValueError("speed_mps",
+                     "vehicle \"" + v.name + "\" is unstable at " + FormatDouble(o.speed_mps) +
+                         " m/s (a mode at " + Fixed(*f, 2) +
+                         " Hz grows: hunting, thesis §5.4): it has no steady response");
   }
   const BandGrid grid = MakeResolvingBandGrid(s, o.bands, o.speed_mps, modes);
   Eigen::MatrixXcd h;
@@ -155,7 +158,7 @@ std::string FormatText(const RespondResult& r) {
 TransferTable Transfer(const LinearSystem& s, const FrequencyGridOptions& grid, double v,
                        const InputSpectrum* alignment, const FlangeSolveOptions& o) {
   grid.Validate();
-  if (!(v > 0 && v <= 100)) throw OptionError("--speed-mph", "must give a speed in (0, 224] mph");
+  CheckModelSpeed("speed_mps", v);
   TransferTable t;
   t.vehicle = s.vehicle;
   t.speed_mps = v;
@@ -508,9 +511,7 @@ std::string ValidationMarkdown() {
             << (sway ? Fixed(100 * (sway->damped_hz - klingel) / klingel, 2) + " %" : "-") << " |\n";
       }
     }
-    CriticalSpeedOptions co;
-    co.v_max_mps = MphToMps(300);
-    const CriticalSpeedResult c = CriticalSpeed(s, co);
+    const CriticalSpeedResult c = CriticalSpeed(s);  // the scan of `trackride modes`
     out << "\nWith eq 7.5's creep the mode is the kinematic one within a few per cent, lightly damped: the\n"
            "\"sharp peak at a very low frequency\" of §7.5.4, which the thesis attributes to the stiff primary\n"
            "suspension inhibiting steering. The thesis gives no number to compare it with.\n\n"
@@ -518,7 +519,7 @@ std::string ValidationMarkdown() {
            "--speed-mph 7 --critical-speed`): "
         << (c.found ? Fixed(MpsToMph(c.speed_mps), 2) + " mph (" + Fixed(c.speed_mps, 3) + " m/s), hunting at " +
                           Fixed(c.freq_hz, 2) + " Hz"
-                    : "none below 300 mph")
+                    : "none below " + FormatDouble(kCriticalSpeedScanTop_mph) + " mph")
         << ".\nThe thesis does not discuss it. It depends on parts the reconstruction had to decide (the\n"
            "secondary spring's terms of erratum 23 and the car-body's reference of erratum 24) and the model has no\n"
            "flange contact, which §7.5.4 says guides the real train; treat it as the linear model's limit, not the\n"

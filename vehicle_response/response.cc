@@ -14,6 +14,7 @@
 
 #include "core/artefact.h"
 #include "core/error.h"
+#include "core/physical_ranges.h"
 #include "core/units.h"
 
 namespace trackride::vehicle_response {
@@ -56,11 +57,28 @@ void OutputMatrices(const LinearSystem& s, Eigen::MatrixXd& g, Eigen::MatrixXd& 
 
 }  // namespace
 
+void CheckModelSpeed(const std::string& quantity, double speed_mps) {
+  if (!(speed_mps > 0 && speed_mps <= kMaxModelSpeed_mps)) {
+    throw ValueError(quantity, "expected a speed in (0, " + RoundForPeople(kMaxModelSpeed_mps, 6) +
+                                   "] m/s (" + kModelSpeed_mph.Text() + " mph), got " +
+                                   FormatDouble(speed_mps) + " m/s");
+  }
+}
+
 void FrequencyGridOptions::Validate() const {
-  if (!(f_min_hz > 0)) throw OptionError("--f-min-hz", "must be > 0 Hz");
-  if (!(f_max_hz > f_min_hz) || f_max_hz > 1000) throw OptionError("--f-max-hz", "must be in (f_min, 1000] Hz");
-  if (!(step_hz > 0)) throw OptionError("--step-hz", "must be > 0 Hz");
-  if ((f_max_hz - f_min_hz) / step_hz > 1e6) throw OptionError("--step-hz", "gives more than 1e6 frequencies");
+  if (!(f_min_hz > 0))
+    throw ValueError("f_min_hz", "expected a frequency > 0 Hz, got " + FormatDouble(f_min_hz));
+  if (!(f_max_hz > f_min_hz) || f_max_hz > 1000) {
+    throw ValueError("f_max_hz", "expected a frequency above the first (" + FormatDouble(f_min_hz) +
+                                     " Hz) and at most 1000 Hz, got " + FormatDouble(f_max_hz));
+  }
+  if (!(step_hz > 0))
+    throw ValueError("step_hz", "expected a step > 0 Hz, got " + FormatDouble(step_hz));
+  if ((f_max_hz - f_min_hz) / step_hz > 1e6) {
+    throw ValueError("step_hz", "expected at most 1e6 frequencies from " + FormatDouble(f_min_hz) +
+                                    " to " + FormatDouble(f_max_hz) + " Hz, got a step of " +
+                                    FormatDouble(step_hz) + " Hz");
+  }
 }
 
 std::vector<double> FrequencyGridOptions::Frequencies() const {
@@ -189,11 +207,16 @@ Eigen::VectorXcd SolveDirect(const LinearSystem& s, double f, double v) {
 }
 
 void BandOptions::Validate() const {
-  if (!(lo_hz > 0) || !(hi_hz >= lo_hz) || hi_hz > 1000) {
-    throw OptionError("--bands", "band centres must satisfy 0 < lo <= hi <= 1000 Hz");
+  if (!(lo_hz > 0 && lo_hz <= 1000)) {
+    throw ValueError("lo_hz", "expected a band centre in (0, 1000] Hz, got " + FormatDouble(lo_hz));
+  }
+  if (!(hi_hz >= lo_hz && hi_hz <= 1000)) {
+    throw ValueError("hi_hz", "expected a band centre from the first (" + FormatDouble(lo_hz) +
+                                  " Hz) to 1000 Hz, got " + FormatDouble(hi_hz));
   }
   if (points_per_band < 8 || points_per_band % 2 != 0 || points_per_band > 4096) {
-    throw OptionError("--points-per-band", "must be even and in [8, 4096]");
+    throw ValueError("points_per_band", "expected an even number in [8, 4096], got " +
+                                            std::to_string(points_per_band));
   }
 }
 
@@ -215,7 +238,11 @@ BandGrid GridWith(std::vector<Band> bands, const std::vector<int>& intervals) {
 BandGrid MakeBandGrid(const BandOptions& o) {
   o.Validate();
   std::vector<Band> bands = ThirdOctaveBands(o.lo_hz, o.hi_hz);
-  if (bands.empty()) throw OptionError("--bands", "no third-octave band has its nominal centre in the range");
+  if (bands.empty()) {
+    throw ValueError("hi_hz",
+                     "expected a range holding the nominal centre of a third-octave band, got " +
+                         FormatDouble(o.lo_hz) + " to " + FormatDouble(o.hi_hz) + " Hz");
+  }
   const std::vector<int> intervals(bands.size(), o.points_per_band);
   return GridWith(std::move(bands), intervals);
 }
@@ -347,8 +374,14 @@ double DescribingFunction(double b, double kgt, double kgf, double delta) {
 }
 
 void FlangeSolveOptions::Validate() const {
-  if (max_iterations < 10 || max_iterations > 10000) throw OptionError("--df-max-iterations", "must be in [10, 10000]");
-  if (!(tolerance > 0 && tolerance < 1e-3)) throw OptionError("--df-tolerance", "must be in (0, 1e-3)");
+  if (max_iterations < 10 || max_iterations > 10000) {
+    throw ValueError("max_iterations",
+                     "expected [10, 10000] iterations, got " + std::to_string(max_iterations));
+  }
+  if (!(tolerance > 0 && tolerance < 1e-3)) {
+    throw ValueError("tolerance",
+                     "expected a relative tolerance in (0, 1e-3), got " + FormatDouble(tolerance));
+  }
 }
 
 std::size_t FlangeFactors::bytes() const {
@@ -474,9 +507,10 @@ double SolveFlangeNode(const LinearSystem& s, const FlangeContact& fc, const Fla
     ++grow;
   }
   if (fhi <= 0) {
-    throw InputError(InputLocation{.field = "--input"},
-                     "flange contact at " + std::to_string(f) +
-                         " Hz: no amplitude B satisfies B = |1 - h(B)| B_a (could not bracket the root)");
+    throw ValueError(
+        "input",
+        "flange contact at " + std::to_string(f) +
+            " Hz: no amplitude B satisfies B = |1 - h(B)| B_a (could not bracket the root)");
   }
   // Newton's method on the residual, kept inside the bracket [max(lo, clearance), hi] (the
   // residual is negative at the clearance: b_tread lies above it), from b_tread. Above the
@@ -502,13 +536,13 @@ double SolveFlangeNode(const LinearSystem& s, const FlangeContact& fc, const Fla
     b = boost::math::tools::newton_raphson_iterate(residual_and_slope, std::clamp(ba * rel0_abs, from, hi), from, hi,
                                                    digits, iters);
   } catch (const boost::math::evaluation_error& e) {  // the bracket lost its change of sign
-    throw InputError(InputLocation{.field = "--input"},
-                     "flange contact at " + std::to_string(f) + " Hz: the describing-function solve failed (" + e.what() + ")");
+    throw ValueError("input", "flange contact at " + std::to_string(f) +
+                                  " Hz: the describing-function solve failed (" + e.what() + ")");
   }
   if (static_cast<int>(iters) >= o.max_iterations) {
-    throw InputError(InputLocation{.field = "--input"},
-                     "flange contact at " + std::to_string(f) + " Hz: the describing-function solve did not converge in " +
-                         std::to_string(o.max_iterations) + " iterations");
+    throw ValueError("input", "flange contact at " + std::to_string(f) +
+                                  " Hz: the describing-function solve did not converge in " +
+                                  std::to_string(o.max_iterations) + " iterations");
   }
   const double n = describing(b).n;
   pt.iterations = static_cast<int>(iters) + grow;
@@ -542,9 +576,8 @@ FlangeResponse SolveFlangeContact(const LinearSystem& s, const FlangeFactors& fa
         dn * fa.rel0[k] / (1.0 + dn * fa.gy[k]);  // q(dn) = x0 + c y (Sherman-Morrison)
     pt.contact = pt.amplitude_m > fc.clearance_m;
     if (!(pt.residual_m <= 1e-6 * std::max(pt.input_amplitude_m, 1e-12))) {
-      throw InputError(InputLocation{.field = "--input"},
-                       "flange contact at " + std::to_string(f) + " Hz: residual " + std::to_string(pt.residual_m) +
-                           " m is above the tolerance");
+      throw ValueError("input", "flange contact at " + std::to_string(f) + " Hz: residual " +
+                                    std::to_string(pt.residual_m) + " m is above the tolerance");
     }
     r.dofs.col(col) = fa.x0.col(col) + c * fa.y.col(col);
     r.outputs.col(col) = fa.out0.col(col) + c * fa.out_y.col(col);
@@ -664,9 +697,20 @@ ModesResult ComputeModes(const LinearSystem& s, std::optional<double> v) {
 }
 
 void CriticalSpeedOptions::Validate() const {
-  if (!(v_min_mps > 0) || !(v_max_mps > v_min_mps)) throw OptionError("--v-max-mps", "need 0 < v_min < v_max");
-  if (scan_points < 10) throw OptionError("--scan-points", "must be >= 10");
-  if (!(tolerance_mps > 0)) throw OptionError("--tolerance-mps", "must be > 0");
+  if (!(v_min_mps > 0))
+    throw ValueError("v_min_mps", "expected a speed > 0 m/s, got " + FormatDouble(v_min_mps));
+  if (!(v_max_mps > v_min_mps)) {
+    throw ValueError("v_max_mps", "expected a speed above the start of the scan (" +
+                                      FormatDouble(v_min_mps) + " m/s), got " +
+                                      FormatDouble(v_max_mps) + " m/s");
+  }
+  if (scan_points < 10)
+    throw ValueError("scan_points",
+                     "expected at least 10 points, got " + std::to_string(scan_points));
+  if (!(tolerance_mps > 0)) {
+    throw ValueError("tolerance_mps",
+                     "expected a tolerance > 0 m/s, got " + FormatDouble(tolerance_mps));
+  }
 }
 
 CriticalSpeedResult CriticalSpeed(const LinearSystem& s, const CriticalSpeedOptions& o) {
@@ -713,13 +757,20 @@ CriticalSpeedResult CriticalSpeed(const LinearSystem& s, const CriticalSpeedOpti
 }
 
 void StepOptions::Validate() const {
-  // Named as the command line spells them: a step of H mm in one rail is height_m = H/2 mm.
+  // A step of 1000 mm in one rail is a vertical-profile step of 0.5 m (eq 2.1).
   if (!(std::abs(height_m) > 0) || std::abs(height_m) > 0.5) {
-    throw OptionError("--step-rail-mm", "must be a step up (> 0) or down (< 0) of at most 1000 mm");
+    throw ValueError("height_m", "expected a step up (> 0) or down (< 0) of at most 0.5 m, got " +
+                                     FormatDouble(height_m) + " m");
   }
-  if (!(speed_mps > 0) || speed_mps > 100) throw OptionError("--speed-mph", "must give a speed in (0, 224] mph");
-  if (!(duration_s > 0) || duration_s > 600) throw OptionError("--duration-s", "must be in (0, 600] s");
-  if (!(dt_s > 0) || duration_s / dt_s > 1e7) throw OptionError("--dt-s", "must be > 0 with at most 1e7 steps");
+  CheckModelSpeed("speed_mps", speed_mps);
+  if (!(duration_s > 0) || duration_s > 600) {
+    throw ValueError("duration_s",
+                     "expected a duration in (0, 600] s, got " + FormatDouble(duration_s));
+  }
+  if (!(dt_s > 0) || duration_s / dt_s > 1e7) {
+    throw ValueError("dt_s", "expected a step > 0 s with at most 1e7 steps in " +
+                                 FormatDouble(duration_s) + " s, got " + FormatDouble(dt_s));
+  }
 }
 
 StepResponse ComputeStepResponse(const LinearSystem& s, const StepOptions& o) {

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "core/physical_ranges.h"
 #include "vehicle_response/spectra.h"
 #include "vehicle_response/vehicle.h"
 
@@ -16,12 +17,19 @@ namespace trackride::vehicle_response {
 
 using Complex = std::complex<double>;
 
+// Errors of this library name the quantity, as the field or argument it was given in
+// ("speed_mps", "f_max_hz"; the track input spectrum as "input"), and the value (ValueError);
+// a command names its own options instead (WithOptionNames).
+
+// ValueError naming `quantity` unless `speed_mps` is in the models' speed range (kModelSpeed_mph).
+void CheckModelSpeed(const std::string& quantity, double speed_mps);
+
 // The frequency grid of transfer functions and spectra: f_min, f_min + step, ... <= f_max [Hz].
 struct FrequencyGridOptions {
   double f_min_hz = 0.1;
   double f_max_hz = 20.0;
   double step_hz = 0.1;
-  void Validate() const;  // 0 < f_min < f_max <= 1000, 0 < step, at most 1e6 points
+  void Validate() const;  // 0 < f_min < f_max <= 1000, 0 < step, at most 1e6 points; ValueError
   std::vector<double> Frequencies() const;
 };
 
@@ -179,7 +187,7 @@ FlangeFactors FactorFlangeContact(const LinearSystem& s, const std::vector<doubl
 // with exactly one flange-contact wheelset: where the tread-only amplitude stays within the
 // clearance it is the root, exactly; otherwise the root above the clearance is bracketed and
 // refined by Newton's method inside the bracket.
-// Throws InputError (field "--input") if a root cannot be bracketed or met within tolerance.
+// Throws InputError (field "input") if a root cannot be bracketed or met within tolerance.
 FlangeResponse SolveFlangeContact(const LinearSystem& s, const std::vector<double>& freq_hz,
                                   double speed_mps, const InputSpectrum& alignment,
                                   const FlangeSolveOptions& o = {});
@@ -212,7 +220,7 @@ std::optional<double> GrowingModeHz(const ModesResult& m);
 
 struct CriticalSpeedOptions {
   double v_min_mps = 0.5;
-  double v_max_mps = 200.0;
+  double v_max_mps = MphToMps(kCriticalSpeedScanTop_mph);
   int scan_points = 400;       // geometric scan before bisection
   double tolerance_mps = 1e-6;
   void Validate() const;
