@@ -144,12 +144,8 @@ Endpoint ReadEndpoint(const Reader& r, const toml::table& t, const std::string& 
   return e;
 }
 
-Vehicle Parse(const toml::table& root, const std::string& file) {
-  Reader r(file);
-  r.CheckKeys(root, "", {"vehicle", "body", "input", "element", "wheelset", "output",
-                         "thesis_resonance"});
-  Vehicle v;
-  v.file = file;
+// The [vehicle] table: name, texts, plane and the track quantity the inputs follow.
+void ReadHead(const Reader& r, const toml::table& root, Vehicle& v) {
   const toml::table* head = root.get_as<toml::table>("vehicle");
   if (head == nullptr) r.Fail(&root, "vehicle", "missing [vehicle] table (name, plane)");
   r.CheckKeys(*head, "vehicle", {"name", "description", "source", "plane", "input_quantity"});
@@ -171,210 +167,251 @@ Vehicle Parse(const toml::table& root, const std::string& file) {
     r.Fail(head->get("input_quantity"), "vehicle.input_quantity",
            "expected vertical_profile | lateral_alignment | cross_level");
   }
+}
 
-  std::set<std::string> names{"ground"};
-  auto claim = [&](const toml::table& t, const std::string& where, const std::string& name) {
-    if (name.empty()) r.Fail(&t, where + ".name", "expected a non-empty name");
-    if (!names.insert(name).second) {
-      r.Fail(t.get("name"), where + ".name",
-             "\"" + name + "\" is already used (body, input and element names must be unique; "
-             "\"ground\" is reserved)");
-    }
-  };
+// Bodies, inputs, elements and wheelsets share one namespace, with "ground" reserved.
+class PartNames {
+ public:
+  explicit PartNames(const Reader& r) : r_(r) {}
 
-  if (const auto* arr = r.Array(root, "body", true)) {
-    for (const auto& node : *arr) {
-      const auto& t = *node.as_table();
-      const std::string w = "body";
-      r.CheckKeys(t, w, {"name", "mass_kg", "pitch_inertia_kgm2", "yaw_inertia_kgm2",
-                         "roll_inertia_kgm2", "centre_on_input", "source"});
-      Body b;
-      b.name = r.String(t, w, "name");
-      claim(t, w, b.name);
-      const std::string wb = "body " + b.name;
-      b.centre_input = r.String(t, wb, "centre_on_input", "");
-      if (b.centre_input.empty()) {
-        b.mass_kg = r.Number(t, wb, "mass_kg", std::nullopt, kMass);
-      } else if (t.get("mass_kg") != nullptr) {
-        // Its translation is prescribed by the track: the mass would enter nothing.
-        r.Fail(t.get("mass_kg"), wb + ".mass_kg",
-               "a body whose centre follows an input (centre_on_input) has no bounce or sway degree "
-               "of freedom, so its mass enters nothing; expected no mass_kg");
-      }
-      b.pitch_inertia_kgm2 = r.Number(t, wb, "pitch_inertia_kgm2", 0.0, kInertia);
-      b.yaw_inertia_kgm2 = r.Number(t, wb, "yaw_inertia_kgm2", 0.0, kInertia);
-      b.roll_inertia_kgm2 = r.Number(t, wb, "roll_inertia_kgm2", 0.0, kInertia);
-      if (!b.centre_input.empty() &&
-          b.pitch_inertia_kgm2 + b.yaw_inertia_kgm2 + b.roll_inertia_kgm2 == 0) {
-        r.Fail(&t, wb + ".centre_on_input",
-               "a body whose centre follows an input keeps only its rotations; expected a pitch, "
-               "yaw or roll inertia > 0");
-      }
-      if (v.plane == Plane::kVertical && (b.yaw_inertia_kgm2 > 0 || b.roll_inertia_kgm2 > 0)) {
-        r.Fail(&t, wb, "yaw and roll inertias belong to a lateral vehicle (plane = \"lateral\")");
-      }
-      if (v.plane == Plane::kLateral && b.pitch_inertia_kgm2 > 0) {
-        r.Fail(&t, wb, "a pitch inertia belongs to a vertical vehicle (plane = \"vertical\")");
-      }
-      b.line = r.Line(t);
-      v.bodies.push_back(b);
+  void Claim(const toml::table& t, const std::string& where, const std::string& name) {
+    if (name.empty()) r_.Fail(&t, where + ".name", "expected a non-empty name");
+    if (!names_.insert(name).second) {
+      r_.Fail(t.get("name"), where + ".name",
+              "\"" + name +
+                  "\" is already used (body, input and element names must be unique; "
+                  "\"ground\" is reserved)");
     }
   }
-  if (const auto* arr = r.Array(root, "input", true)) {
-    for (const auto& node : *arr) {
-      const auto& t = *node.as_table();
-      r.CheckKeys(t, "input", {"name", "distance_m", "track_stiffness_n_per_m", "source"});
-      WheelInput in;
-      in.name = r.String(t, "input", "name");
-      claim(t, "input", in.name);
-      in.distance_m = r.Number(t, "input " + in.name, "distance_m", std::nullopt, kDistance);
-      in.track_stiffness_n_per_m =
-          r.Number(t, "input " + in.name, "track_stiffness_n_per_m", 0.0, kStiffness);
-      in.line = r.Line(t);
-      v.inputs.push_back(in);
-    }
+
+ private:
+  const Reader& r_;
+  std::set<std::string> names_{"ground"};
+};
+
+Body ReadBody(const Reader& r, const toml::table& t, Plane plane, PartNames& names) {
+  const std::string w = "body";
+  r.CheckKeys(t, w,
+              {"name", "mass_kg", "pitch_inertia_kgm2", "yaw_inertia_kgm2", "roll_inertia_kgm2",
+               "centre_on_input", "source"});
+  Body b;
+  b.name = r.String(t, w, "name");
+  names.Claim(t, w, b.name);
+  const std::string wb = "body " + b.name;
+  b.centre_input = r.String(t, wb, "centre_on_input", "");
+  if (b.centre_input.empty()) {
+    b.mass_kg = r.Number(t, wb, "mass_kg", std::nullopt, kMass);
+  } else if (t.get("mass_kg") != nullptr) {
+    // Its translation is prescribed by the track: the mass would enter nothing.
+    r.Fail(t.get("mass_kg"), wb + ".mass_kg",
+           "a body whose centre follows an input (centre_on_input) has no bounce or sway degree "
+           "of freedom, so its mass enters nothing; expected no mass_kg");
   }
-  if (const auto* arr = r.Array(root, "element", false)) {
-    for (const auto& node : *arr) {
-      const auto& t = *node.as_table();
-      r.CheckKeys(t, "element", {"name", "from", "from_x_m", "from_h_m", "to", "to_x_m", "to_h_m",
-                                 "direction", "stiffness", "damping", "inertance", "source"});
-      Element e;
-      e.name = r.String(t, "element", "name");
-      claim(t, "element", e.name);
-      const std::string w = "element " + e.name;
-      e.from = ReadEndpoint(r, t, w, "from");
-      e.to = ReadEndpoint(r, t, w, "to");
-      const std::string dir = r.String(t, w, "direction", "translational");
-      if (dir == "translational") {
-        e.direction = Direction::kTranslational;
-      } else if (dir == "pitch" && v.plane == Plane::kVertical) {
-        e.direction = Direction::kPitch;
-      } else if (dir == "yaw" && v.plane == Plane::kLateral) {
-        e.direction = Direction::kYaw;
-      } else if (dir == "roll" && v.plane == Plane::kLateral) {
-        e.direction = Direction::kRoll;
-      } else {
-        r.Fail(t.get("direction"), w + ".direction",
-               v.plane == Plane::kVertical ? "expected translational | pitch"
-                                           : "expected translational | yaw | roll");
-      }
-      e.stiffness = r.Number(t, w, "stiffness", 0.0, kStiffness);
-      e.damping = r.Number(t, w, "damping", 0.0, kDamping);
-      e.inertance = r.Number(t, w, "inertance", 0.0, kInertance);
-      if (e.stiffness == 0 && e.damping == 0 && e.inertance == 0) {
-        r.Fail(&t, w, "expected stiffness > 0, damping > 0 or inertance > 0 (an element that does nothing)");
-      }
-      e.line = r.Line(t);
-      v.elements.push_back(e);
-    }
+  b.pitch_inertia_kgm2 = r.Number(t, wb, "pitch_inertia_kgm2", 0.0, kInertia);
+  b.yaw_inertia_kgm2 = r.Number(t, wb, "yaw_inertia_kgm2", 0.0, kInertia);
+  b.roll_inertia_kgm2 = r.Number(t, wb, "roll_inertia_kgm2", 0.0, kInertia);
+  if (!b.centre_input.empty() &&
+      b.pitch_inertia_kgm2 + b.yaw_inertia_kgm2 + b.roll_inertia_kgm2 == 0) {
+    r.Fail(&t, wb + ".centre_on_input",
+           "a body whose centre follows an input keeps only its rotations; expected a pitch, "
+           "yaw or roll inertia > 0");
   }
-  if (const auto* arr = r.Array(root, "wheelset", false)) {
-    if (v.plane != Plane::kLateral) {
-      r.Fail(arr, "wheelset", "wheelsets belong to a lateral vehicle (plane = \"lateral\")");
-    }
-    for (const auto& node : *arr) {
-      const auto& t = *node.as_table();
-      r.CheckKeys(t, "wheelset", {"name", "body", "x_m", "input", "axle_load_n", "f11_n", "f22_n",
-                                  "creep_rule_factor", "independent_wheels", "conicity",
-                                  "rolling_radius_m", "semi_gauge_m", "kg_tread_n_per_m",
-                                  "kg_flange_n_per_m", "flange_clearance_m", "source"});
-      Wheelset ws;
-      ws.name = r.String(t, "wheelset", "name");
-      claim(t, "wheelset", ws.name);
-      const std::string w = "wheelset " + ws.name;
-      ws.body = r.String(t, w, "body");
-      ws.x_m = r.Number(t, w, "x_m", 0.0, kOffset);
-      ws.input = r.String(t, w, "input");
-      ws.axle_load_n = r.Number(t, w, "axle_load_n", std::nullopt, kLoad);
-      // Creep: explicit f11/f22, or the thesis's rule f = factor * 2000 W^(2/3) N (eq 5.19, 7.5).
-      const bool rule = t.get("creep_rule_factor") != nullptr;
-      if (rule && (t.get("f11_n") || t.get("f22_n"))) {
-        r.Fail(&t, w, "give either creep_rule_factor or f11_n/f22_n, not both");
-      }
-      if (rule) {
-        const double factor = r.Number(t, w, "creep_rule_factor", std::nullopt, kCreepFactor);
-        ws.f22_n = factor * 2000.0 * std::pow(ws.axle_load_n, 2.0 / 3.0);
-        ws.f11_n = ws.f22_n;
-      } else {
-        ws.f11_n = r.Number(t, w, "f11_n", std::nullopt, kCreepCoefficient);
-        ws.f22_n = r.Number(t, w, "f22_n", std::nullopt, kCreepCoefficient);
-        if (!(ws.f22_n > 0)) r.Fail(t.get("f22_n"), w + ".f22_n", "expected a lateral creep coefficient > 0 N");
-      }
-      if (const auto* ind = t.get("independent_wheels")) {
-        if (!ind->is_boolean()) r.Fail(ind, w + ".independent_wheels", "expected true | false");
-        if (ind->as_boolean()->get()) ws.f11_n = 0;  // no steering couple (§2.3.4, eq 5.2)
-      }
-      ws.conicity = r.Number(t, w, "conicity", 0.0, kConicity);
-      ws.rolling_radius_m = r.Number(t, w, "rolling_radius_m", std::nullopt, kRadius);
-      ws.semi_gauge_m = r.Number(t, w, "semi_gauge_m", std::nullopt, kRadius);
-      ws.kg_tread_n_per_m = r.Number(t, w, "kg_tread_n_per_m", std::nullopt, kStiffness);
-      ws.kg_flange_n_per_m = r.Number(t, w, "kg_flange_n_per_m", 0.0, kStiffness);
-      ws.flange_clearance_m = r.Number(t, w, "flange_clearance_m", 0.0, kClearance);
-      if ((ws.kg_flange_n_per_m > 0) != (ws.flange_clearance_m > 0)) {
-        r.Fail(&t, w, "flange contact needs both kg_flange_n_per_m > 0 and flange_clearance_m > 0");
-      }
-      if (ws.kg_flange_n_per_m > 0 && ws.kg_flange_n_per_m < ws.kg_tread_n_per_m) {
-        r.Fail(t.get("kg_flange_n_per_m"), w + ".kg_flange_n_per_m",
-               "expected >= kg_tread_n_per_m (the flange is the stiffer contact)");
-      }
-      ws.line = r.Line(t);
-      v.wheelsets.push_back(ws);
-    }
+  if (plane == Plane::kVertical && (b.yaw_inertia_kgm2 > 0 || b.roll_inertia_kgm2 > 0)) {
+    r.Fail(&t, wb, "yaw and roll inertias belong to a lateral vehicle (plane = \"lateral\")");
   }
-  if (const auto* arr = r.Array(root, "output", true)) {
-    std::set<std::string> out_names;
-    for (const auto& node : *arr) {
-      const auto& t = *node.as_table();
-      r.CheckKeys(t, "output", {"name", "body", "input", "x_m", "h_m", "direction",
-                                "force_mass_kg", "wheel_load_n", "source"});
-      OutputPoint o;
-      o.name = r.String(t, "output", "name");
-      if (!out_names.insert(o.name).second) r.Fail(t.get("name"), "output.name", "duplicate output");
-      const std::string w = "output " + o.name;
-      o.body = r.String(t, w, "body", "");
-      o.input = r.String(t, w, "input", "");
-      if (o.body.empty() == o.input.empty()) {
-        r.Fail(&t, w, "expected exactly one of body = \"...\" or input = \"...\"");
-      }
-      o.x_m = r.Number(t, w, "x_m", 0.0, kOffset);
-      o.h_m = r.Number(t, w, "h_m", 0.0, kOffset);
-      const std::string dir = r.String(t, w, "direction",
-                                       v.plane == Plane::kVertical ? "vertical" : "lateral");
-      if (v.plane == Plane::kVertical && dir == "vertical") {
-        o.direction = OutputDirection::kVertical;
-      } else if (v.plane == Plane::kVertical && dir == "pitch") {
-        o.direction = OutputDirection::kPitch;
-      } else if (v.plane == Plane::kLateral && dir == "lateral") {
-        o.direction = OutputDirection::kLateral;
-      } else if (v.plane == Plane::kLateral && dir == "yaw") {
-        o.direction = OutputDirection::kYaw;
-      } else if (v.plane == Plane::kLateral && dir == "roll") {
-        o.direction = OutputDirection::kRoll;
-      } else {
-        r.Fail(t.get("direction"), w + ".direction",
-               v.plane == Plane::kVertical ? "expected vertical | pitch"
-                                           : "expected lateral | yaw | roll");
-      }
-      o.force_mass_kg = r.Number(t, w, "force_mass_kg", 0.0, kForceMass);
-      o.wheel_load_n = r.Number(t, w, "wheel_load_n", 0.0, kWheelLoad);
-      o.line = r.Line(t);
-      v.outputs.push_back(o);
-    }
+  if (plane == Plane::kLateral && b.pitch_inertia_kgm2 > 0) {
+    r.Fail(&t, wb, "a pitch inertia belongs to a vertical vehicle (plane = \"vertical\")");
   }
-  if (const auto* arr = r.Array(root, "thesis_resonance", false)) {
-    for (const auto& node : *arr) {
-      const auto& t = *node.as_table();
-      r.CheckKeys(t, "thesis_resonance", {"table", "label", "dof", "freq_hz", "note"});
-      ThesisResonance tr;
-      tr.table = r.String(t, "thesis_resonance", "table");
-      tr.label = r.String(t, "thesis_resonance", "label");
-      tr.dof = r.String(t, "thesis_resonance", "dof");
-      if (t.get("freq_hz")) tr.freq_hz = r.Number(t, "thesis_resonance", "freq_hz", std::nullopt, kFrequency);
-      tr.note = r.String(t, "thesis_resonance", "note", "");
-      v.thesis_resonances.push_back(tr);
-    }
+  b.line = r.Line(t);
+  return b;
+}
+
+WheelInput ReadInput(const Reader& r, const toml::table& t, PartNames& names) {
+  r.CheckKeys(t, "input", {"name", "distance_m", "track_stiffness_n_per_m", "source"});
+  WheelInput in;
+  in.name = r.String(t, "input", "name");
+  names.Claim(t, "input", in.name);
+  in.distance_m = r.Number(t, "input " + in.name, "distance_m", std::nullopt, kDistance);
+  in.track_stiffness_n_per_m =
+      r.Number(t, "input " + in.name, "track_stiffness_n_per_m", 0.0, kStiffness);
+  in.line = r.Line(t);
+  return in;
+}
+
+// The directions an element may act in depend on the plane.
+Direction ReadElementDirection(const Reader& r, const toml::table& t, const std::string& w,
+                               Plane plane) {
+  const std::string dir = r.String(t, w, "direction", "translational");
+  if (dir == "translational") return Direction::kTranslational;
+  if (dir == "pitch" && plane == Plane::kVertical) return Direction::kPitch;
+  if (dir == "yaw" && plane == Plane::kLateral) return Direction::kYaw;
+  if (dir == "roll" && plane == Plane::kLateral) return Direction::kRoll;
+  r.Fail(t.get("direction"), w + ".direction",
+         plane == Plane::kVertical ? "expected translational | pitch"
+                                   : "expected translational | yaw | roll");
+}
+
+Element ReadElement(const Reader& r, const toml::table& t, Plane plane, PartNames& names) {
+  r.CheckKeys(t, "element",
+              {"name", "from", "from_x_m", "from_h_m", "to", "to_x_m", "to_h_m", "direction",
+               "stiffness", "damping", "inertance", "source"});
+  Element e;
+  e.name = r.String(t, "element", "name");
+  names.Claim(t, "element", e.name);
+  const std::string w = "element " + e.name;
+  e.from = ReadEndpoint(r, t, w, "from");
+  e.to = ReadEndpoint(r, t, w, "to");
+  e.direction = ReadElementDirection(r, t, w, plane);
+  e.stiffness = r.Number(t, w, "stiffness", 0.0, kStiffness);
+  e.damping = r.Number(t, w, "damping", 0.0, kDamping);
+  e.inertance = r.Number(t, w, "inertance", 0.0, kInertance);
+  if (e.stiffness == 0 && e.damping == 0 && e.inertance == 0) {
+    r.Fail(&t, w,
+           "expected stiffness > 0, damping > 0 or inertance > 0 (an element that does nothing)");
   }
+  e.line = r.Line(t);
+  return e;
+}
+
+// Creep: explicit f11/f22, or the thesis's rule f = factor * 2000 W^(2/3) N (eq 5.19, 7.5).
+void ReadCreep(const Reader& r, const toml::table& t, const std::string& w, Wheelset& ws) {
+  const bool rule = t.get("creep_rule_factor") != nullptr;
+  if (rule && (t.get("f11_n") || t.get("f22_n"))) {
+    r.Fail(&t, w, "give either creep_rule_factor or f11_n/f22_n, not both");
+  }
+  if (rule) {
+    const double factor = r.Number(t, w, "creep_rule_factor", std::nullopt, kCreepFactor);
+    ws.f22_n = factor * 2000.0 * std::pow(ws.axle_load_n, 2.0 / 3.0);
+    ws.f11_n = ws.f22_n;
+  } else {
+    ws.f11_n = r.Number(t, w, "f11_n", std::nullopt, kCreepCoefficient);
+    ws.f22_n = r.Number(t, w, "f22_n", std::nullopt, kCreepCoefficient);
+    if (!(ws.f22_n > 0))
+      r.Fail(t.get("f22_n"), w + ".f22_n", "expected a lateral creep coefficient > 0 N");
+  }
+  if (const auto* ind = t.get("independent_wheels")) {
+    if (!ind->is_boolean()) r.Fail(ind, w + ".independent_wheels", "expected true | false");
+    if (ind->as_boolean()->get()) ws.f11_n = 0;  // no steering couple (§2.3.4, eq 5.2)
+  }
+}
+
+// Wheel-rail geometry and the tread and flange contact stiffnesses.
+void ReadContact(const Reader& r, const toml::table& t, const std::string& w, Wheelset& ws) {
+  ws.conicity = r.Number(t, w, "conicity", 0.0, kConicity);
+  ws.rolling_radius_m = r.Number(t, w, "rolling_radius_m", std::nullopt, kRadius);
+  ws.semi_gauge_m = r.Number(t, w, "semi_gauge_m", std::nullopt, kRadius);
+  ws.kg_tread_n_per_m = r.Number(t, w, "kg_tread_n_per_m", std::nullopt, kStiffness);
+  ws.kg_flange_n_per_m = r.Number(t, w, "kg_flange_n_per_m", 0.0, kStiffness);
+  ws.flange_clearance_m = r.Number(t, w, "flange_clearance_m", 0.0, kClearance);
+  if ((ws.kg_flange_n_per_m > 0) != (ws.flange_clearance_m > 0)) {
+    r.Fail(&t, w, "flange contact needs both kg_flange_n_per_m > 0 and flange_clearance_m > 0");
+  }
+  if (ws.kg_flange_n_per_m > 0 && ws.kg_flange_n_per_m < ws.kg_tread_n_per_m) {
+    r.Fail(t.get("kg_flange_n_per_m"), w + ".kg_flange_n_per_m",
+           "expected >= kg_tread_n_per_m (the flange is the stiffer contact)");
+  }
+}
+
+Wheelset ReadWheelset(const Reader& r, const toml::table& t, PartNames& names) {
+  r.CheckKeys(t, "wheelset",
+              {"name", "body", "x_m", "input", "axle_load_n", "f11_n", "f22_n", "creep_rule_factor",
+               "independent_wheels", "conicity", "rolling_radius_m", "semi_gauge_m",
+               "kg_tread_n_per_m", "kg_flange_n_per_m", "flange_clearance_m", "source"});
+  Wheelset ws;
+  ws.name = r.String(t, "wheelset", "name");
+  names.Claim(t, "wheelset", ws.name);
+  const std::string w = "wheelset " + ws.name;
+  ws.body = r.String(t, w, "body");
+  ws.x_m = r.Number(t, w, "x_m", 0.0, kOffset);
+  ws.input = r.String(t, w, "input");
+  ws.axle_load_n = r.Number(t, w, "axle_load_n", std::nullopt, kLoad);
+  ReadCreep(r, t, w, ws);
+  ReadContact(r, t, w, ws);
+  ws.line = r.Line(t);
+  return ws;
+}
+
+// The directions an output may be read in depend on the plane.
+OutputDirection ReadOutputDirection(const Reader& r, const toml::table& t, const std::string& w,
+                                    Plane plane) {
+  const std::string dir =
+      r.String(t, w, "direction", plane == Plane::kVertical ? "vertical" : "lateral");
+  if (plane == Plane::kVertical && dir == "vertical") return OutputDirection::kVertical;
+  if (plane == Plane::kVertical && dir == "pitch") return OutputDirection::kPitch;
+  if (plane == Plane::kLateral && dir == "lateral") return OutputDirection::kLateral;
+  if (plane == Plane::kLateral && dir == "yaw") return OutputDirection::kYaw;
+  if (plane == Plane::kLateral && dir == "roll") return OutputDirection::kRoll;
+  r.Fail(t.get("direction"), w + ".direction",
+         plane == Plane::kVertical ? "expected vertical | pitch" : "expected lateral | yaw | roll");
+}
+
+OutputPoint ReadOutput(const Reader& r, const toml::table& t, Plane plane,
+                       std::set<std::string>& out_names) {
+  r.CheckKeys(t, "output",
+              {"name", "body", "input", "x_m", "h_m", "direction", "force_mass_kg", "wheel_load_n",
+               "source"});
+  OutputPoint o;
+  o.name = r.String(t, "output", "name");
+  if (!out_names.insert(o.name).second) r.Fail(t.get("name"), "output.name", "duplicate output");
+  const std::string w = "output " + o.name;
+  o.body = r.String(t, w, "body", "");
+  o.input = r.String(t, w, "input", "");
+  if (o.body.empty() == o.input.empty()) {
+    r.Fail(&t, w, "expected exactly one of body = \"...\" or input = \"...\"");
+  }
+  o.x_m = r.Number(t, w, "x_m", 0.0, kOffset);
+  o.h_m = r.Number(t, w, "h_m", 0.0, kOffset);
+  o.direction = ReadOutputDirection(r, t, w, plane);
+  o.force_mass_kg = r.Number(t, w, "force_mass_kg", 0.0, kForceMass);
+  o.wheel_load_n = r.Number(t, w, "wheel_load_n", 0.0, kWheelLoad);
+  o.line = r.Line(t);
+  return o;
+}
+
+ThesisResonance ReadThesisResonance(const Reader& r, const toml::table& t) {
+  r.CheckKeys(t, "thesis_resonance", {"table", "label", "dof", "freq_hz", "note"});
+  ThesisResonance tr;
+  tr.table = r.String(t, "thesis_resonance", "table");
+  tr.label = r.String(t, "thesis_resonance", "label");
+  tr.dof = r.String(t, "thesis_resonance", "dof");
+  if (t.get("freq_hz"))
+    tr.freq_hz = r.Number(t, "thesis_resonance", "freq_hz", std::nullopt, kFrequency);
+  tr.note = r.String(t, "thesis_resonance", "note", "");
+  return tr;
+}
+
+// Reads each table of `arr` (none when it is absent) with `read` and appends it to `out`.
+template <typename T, typename ReadOne>
+void ReadEach(const toml::array* arr, std::vector<T>& out, ReadOne read) {
+  if (arr == nullptr) return;
+  for (const auto& node : *arr) out.push_back(read(*node.as_table()));
+}
+
+Vehicle Parse(const toml::table& root, const std::string& file) {
+  Reader r(file);
+  r.CheckKeys(root, "",
+              {"vehicle", "body", "input", "element", "wheelset", "output", "thesis_resonance"});
+  Vehicle v;
+  v.file = file;
+  ReadHead(r, root, v);
+  const Plane plane = v.plane;
+  PartNames names(r);
+  ReadEach(r.Array(root, "body", true), v.bodies,
+           [&](const toml::table& t) { return ReadBody(r, t, plane, names); });
+  ReadEach(r.Array(root, "input", true), v.inputs,
+           [&](const toml::table& t) { return ReadInput(r, t, names); });
+  ReadEach(r.Array(root, "element", false), v.elements,
+           [&](const toml::table& t) { return ReadElement(r, t, plane, names); });
+  const toml::array* wheelsets = r.Array(root, "wheelset", false);
+  if (wheelsets != nullptr && plane != Plane::kLateral) {
+    r.Fail(wheelsets, "wheelset", "wheelsets belong to a lateral vehicle (plane = \"lateral\")");
+  }
+  ReadEach(wheelsets, v.wheelsets, [&](const toml::table& t) { return ReadWheelset(r, t, names); });
+  std::set<std::string> out_names;
+  ReadEach(r.Array(root, "output", true), v.outputs,
+           [&](const toml::table& t) { return ReadOutput(r, t, plane, out_names); });
+  ReadEach(r.Array(root, "thesis_resonance", false), v.thesis_resonances,
+           [&](const toml::table& t) { return ReadThesisResonance(r, t); });
   return v;
 }
 
