@@ -256,6 +256,112 @@ Json ToJson(const RoughnessFit& f) {
   return j;
 }
 
+namespace {
+
+// The fit's noise-floor test, where it made one.
+std::optional<NoiseFloorTest> NoiseFloorFromJson(const Json& j, const std::string& file,
+                                                 const std::string& w) {
+  if (!j.contains("noise_floor") || j.at("noise_floor").is_null()) return std::nullopt;
+  const Json nf = j.at("noise_floor");
+  const std::string wn = w + "noise_floor.";
+  NoiseFloorTest t;
+  t.used = JsonMember<bool>(nf, "used", file, wn);
+  t.rule = JsonMember<std::string>(nf, "rule", file, wn).rfind("on", 0) == 0 ? "on" : "auto";
+  t.density = JsonMember<double>(nf, "density", file, wn);
+  t.unit = JsonMember<std::string>(nf, "unit", file, wn);
+  t.share_top = JsonMember<double>(nf, "share_at_top_bin", file, wn);
+  t.likelihood_ratio = JsonMember<double>(nf, "likelihood_ratio", file, wn);
+  t.threshold = JsonMember<double>(nf, "threshold", file, wn);
+  const Json with = JsonMember<Json>(nf, "with_floor", file, wn);
+  const Json without = JsonMember<Json>(nf, "without_floor", file, wn);
+  t.n_with = JsonMember<double>(with, "n", file, wn + "with_floor.");
+  t.a_with = JsonMember<double>(with, "A", file, wn + "with_floor.");
+  t.a_ci95_with = GetPair(with, "A_ci95", file, wn + "with_floor.");
+  t.n_without = JsonMember<double>(without, "n", file, wn + "without_floor.");
+  t.a_without = JsonMember<double>(without, "A", file, wn + "without_floor.");
+  t.a_ci95_without = GetPair(without, "A_ci95", file, wn + "without_floor.");
+  return t;
+}
+
+// Where the fit's band was cut at the top of the record's content, if it was tested.
+std::optional<ContentEdge> ContentEdgeFromJson(const Json& j, const std::string& file,
+                                               const std::string& w) {
+  if (!j.contains("content_edge") || j.at("content_edge").is_null()) return std::nullopt;
+  const Json ce = j.at("content_edge");
+  const std::string we = w + "content_edge.";
+  return ContentEdge{.applied = JsonMember<bool>(ce, "applied", file, we),
+                     .top_cpm = JsonMember<double>(ce, "top_cpm", file, we),
+                     .next_cpm = JsonMember<double>(ce, "next_cpm", file, we),
+                     .tail_ratio = JsonMember<double>(ce, "tail_ratio", file, we),
+                     .p_value = JsonMember<double>(ce, "p_value", file, we)};
+}
+
+GoodnessOfFit GoodnessFromJson(const Json& j, const std::string& file, const std::string& w) {
+  GoodnessOfFit goodness;
+  const Json g = JsonMember<Json>(j, "goodness_of_fit", file, w);
+  const std::string wg = w + "goodness_of_fit.";
+  goodness.dispersion_index = JsonMember<double>(g, "dispersion_index", file, wg);
+  goodness.ks_statistic = JsonMember<double>(g, "ks_statistic", file, wg);
+  goodness.ks_p_value = JsonMember<double>(g, "ks_p_value", file, wg);
+  goodness.residual_lag1_correlation = JsonMember<double>(g, "residual_lag1_correlation", file, wg);
+  goodness.fraction_outside_90 = JsonMember<double>(g, "fraction_outside_90", file, wg);
+  // The verdict's statistics (absent from fits written before the verdict existed).
+  if (g.contains("verdict_p_value")) {
+    goodness.normal_score_dispersion = JsonMember<double>(g, "normal_score_dispersion", file, wg);
+    goodness.dispersion_correlation_factor =
+        JsonMember<double>(g, "dispersion_correlation_factor", file, wg);
+    goodness.dispersion_p_above = JsonMember<double>(g, "dispersion_p_above", file, wg);
+    goodness.dispersion_p_below = JsonMember<double>(g, "dispersion_p_below", file, wg);
+    goodness.shape_test = JsonMember<std::string>(g, "shape_test", file, wg);
+    goodness.shape_score = JsonMember<double>(g, "shape_score", file, wg);
+    goodness.shape_p_value = JsonMember<double>(g, "shape_p_value", file, wg);
+    goodness.largest_departure_cpm = JsonMember<double>(g, "largest_departure_cpm", file, wg);
+    goodness.largest_departure_ratio = JsonMember<double>(g, "largest_departure_ratio", file, wg);
+    goodness.verdict_p_value = JsonMember<double>(g, "verdict_p_value", file, wg);
+  }
+  return goodness;
+}
+
+// The quality verdict with its reasons, and the plausibility against the reference tracks.
+void ReadVerdicts(const Json& j, const std::string& file, const std::string& w, RoughnessFit& f) {
+  const Json jq = JsonMember<Json>(j, "quality", file, w);
+  f.quality = JsonEnum(jq, "verdict", file, w + "quality.", kFitQualityNames);
+  f.quality_reasons = JsonMember<std::vector<std::string>>(jq, "reasons", file, w + "quality.");
+  const Json jp = JsonMember<Json>(j, "plausibility", file, w);
+  f.plausible = JsonMember<bool>(jp, "plausible", file, w + "plausibility.");
+  f.plausibility_note = JsonMember<std::string>(jp, "note", file, w + "plausibility.");
+  if (jp.contains("factor")) {
+    f.plausibility_factor = JsonMember<double>(jp, "factor", file, w + "plausibility.");
+    for (const Json& r : JsonMember<Json>(jp, "band_ratios", file, w + "plausibility.")) {
+      f.reference_band_ratios.emplace_back(
+          JsonMember<std::string>(r, "id", file, w + "plausibility.band_ratios[]."),
+          JsonMember<double>(r, "ratio", file, w + "plausibility.band_ratios[]."));
+    }
+  }
+}
+
+ReferenceComparison ComparisonFromJson(const Json& c, const std::string& file,
+                                       const std::string& wc) {
+  ReferenceComparison rc;
+  rc.id = JsonMember<std::string>(c, "id", file, wc);
+  rc.label = JsonMember<std::string>(c, "label", file, wc);
+  rc.citation = JsonMember<std::string>(c, "citation", file, wc);
+  rc.file = JsonMember<std::string>(c, "file", file, wc);
+  rc.confirmed = JsonMember<bool>(c, "confirmed", file, wc);
+  rc.estimate = JsonMember<bool>(c, "reference_is_estimate", file, wc);
+  rc.comparable = JsonMember<bool>(c, "comparable", file, wc);
+  rc.shape_spread = JsonMember<double>(c, "shape_spread", file, wc);
+  if (rc.comparable) {
+    rc.a_reference = JsonMember<double>(c, "A_reference", file, wc);
+    rc.ratio = JsonMember<double>(c, "ratio", file, wc);
+  } else {
+    rc.reason = JsonMember<std::string>(c, "reason", file, wc);
+  }
+  return rc;
+}
+
+}  // namespace
+
 RoughnessFit RoughnessFitFromJson(const Json& j, const std::string& file) {
   RoughnessFit f;
   const std::string w = "fits[].";
@@ -292,93 +398,17 @@ RoughnessFit RoughnessFitFromJson(const Json& j, const std::string& file) {
   f.dof = JsonMember<double>(j, "dof", file, w);
   f.bin_variance_inflation = JsonMember<double>(j, "bin_variance_inflation", file, w);
   f.log_likelihood = JsonMember<double>(j, "log_likelihood", file, w);
-  if (j.contains("noise_floor") && !j.at("noise_floor").is_null()) {
-    const Json nf = j.at("noise_floor");
-    const std::string wn = w + "noise_floor.";
-    NoiseFloorTest t;
-    t.used = JsonMember<bool>(nf, "used", file, wn);
-    t.rule = JsonMember<std::string>(nf, "rule", file, wn).rfind("on", 0) == 0 ? "on" : "auto";
-    t.density = JsonMember<double>(nf, "density", file, wn);
-    t.unit = JsonMember<std::string>(nf, "unit", file, wn);
-    t.share_top = JsonMember<double>(nf, "share_at_top_bin", file, wn);
-    t.likelihood_ratio = JsonMember<double>(nf, "likelihood_ratio", file, wn);
-    t.threshold = JsonMember<double>(nf, "threshold", file, wn);
-    const Json with = JsonMember<Json>(nf, "with_floor", file, wn);
-    const Json without = JsonMember<Json>(nf, "without_floor", file, wn);
-    t.n_with = JsonMember<double>(with, "n", file, wn + "with_floor.");
-    t.a_with = JsonMember<double>(with, "A", file, wn + "with_floor.");
-    t.a_ci95_with = GetPair(with, "A_ci95", file, wn + "with_floor.");
-    t.n_without = JsonMember<double>(without, "n", file, wn + "without_floor.");
-    t.a_without = JsonMember<double>(without, "A", file, wn + "without_floor.");
-    t.a_ci95_without = GetPair(without, "A_ci95", file, wn + "without_floor.");
-    f.noise_floor = t;
-  }
-  if (j.contains("content_edge") && !j.at("content_edge").is_null()) {
-    const Json ce = j.at("content_edge");
-    const std::string we = w + "content_edge.";
-    f.content_edge = ContentEdge{.applied = JsonMember<bool>(ce, "applied", file, we),
-                                 .top_cpm = JsonMember<double>(ce, "top_cpm", file, we),
-                                 .next_cpm = JsonMember<double>(ce, "next_cpm", file, we),
-                                 .tail_ratio = JsonMember<double>(ce, "tail_ratio", file, we),
-                                 .p_value = JsonMember<double>(ce, "p_value", file, we)};
-  }
+  f.noise_floor = NoiseFloorFromJson(j, file, w);
+  f.content_edge = ContentEdgeFromJson(j, file, w);
   const Json candidates = JsonMember<Json>(j, "candidate_log_likelihood", file, w);
   for (const auto& [key, value] : candidates.items()) {
     f.candidate_log_likelihood.emplace_back(std::stoi(key), value.get<double>());
   }
-  const Json g = JsonMember<Json>(j, "goodness_of_fit", file, w);
-  const std::string wg = w + "goodness_of_fit.";
-  f.goodness.dispersion_index = JsonMember<double>(g, "dispersion_index", file, wg);
-  f.goodness.ks_statistic = JsonMember<double>(g, "ks_statistic", file, wg);
-  f.goodness.ks_p_value = JsonMember<double>(g, "ks_p_value", file, wg);
-  f.goodness.residual_lag1_correlation = JsonMember<double>(g, "residual_lag1_correlation", file, wg);
-  f.goodness.fraction_outside_90 = JsonMember<double>(g, "fraction_outside_90", file, wg);
-  // The verdict's statistics (absent from fits written before the verdict existed).
-  if (g.contains("verdict_p_value")) {
-    f.goodness.normal_score_dispersion = JsonMember<double>(g, "normal_score_dispersion", file, wg);
-    f.goodness.dispersion_correlation_factor = JsonMember<double>(g, "dispersion_correlation_factor", file, wg);
-    f.goodness.dispersion_p_above = JsonMember<double>(g, "dispersion_p_above", file, wg);
-    f.goodness.dispersion_p_below = JsonMember<double>(g, "dispersion_p_below", file, wg);
-    f.goodness.shape_test = JsonMember<std::string>(g, "shape_test", file, wg);
-    f.goodness.shape_score = JsonMember<double>(g, "shape_score", file, wg);
-    f.goodness.shape_p_value = JsonMember<double>(g, "shape_p_value", file, wg);
-    f.goodness.largest_departure_cpm = JsonMember<double>(g, "largest_departure_cpm", file, wg);
-    f.goodness.largest_departure_ratio = JsonMember<double>(g, "largest_departure_ratio", file, wg);
-    f.goodness.verdict_p_value = JsonMember<double>(g, "verdict_p_value", file, wg);
-  }
-  {
-    const Json jq = JsonMember<Json>(j, "quality", file, w);
-    f.quality = JsonEnum(jq, "verdict", file, w + "quality.", kFitQualityNames);
-    f.quality_reasons = JsonMember<std::vector<std::string>>(jq, "reasons", file, w + "quality.");
-    const Json jp = JsonMember<Json>(j, "plausibility", file, w);
-    f.plausible = JsonMember<bool>(jp, "plausible", file, w + "plausibility.");
-    f.plausibility_note = JsonMember<std::string>(jp, "note", file, w + "plausibility.");
-    if (jp.contains("factor")) {
-      f.plausibility_factor = JsonMember<double>(jp, "factor", file, w + "plausibility.");
-      for (const Json& r : JsonMember<Json>(jp, "band_ratios", file, w + "plausibility.")) {
-        f.reference_band_ratios.emplace_back(JsonMember<std::string>(r, "id", file, w + "plausibility.band_ratios[]."),
-                                             JsonMember<double>(r, "ratio", file, w + "plausibility.band_ratios[]."));
-      }
-    }
-  }
+  f.goodness = GoodnessFromJson(j, file, w);
+  ReadVerdicts(j, file, w, f);
   const std::string wc = w + "comparisons[].";
   for (const Json& c : JsonMember<Json>(j, "comparisons", file, w)) {
-    ReferenceComparison rc;
-    rc.id = JsonMember<std::string>(c, "id", file, wc);
-    rc.label = JsonMember<std::string>(c, "label", file, wc);
-    rc.citation = JsonMember<std::string>(c, "citation", file, wc);
-    rc.file = JsonMember<std::string>(c, "file", file, wc);
-    rc.confirmed = JsonMember<bool>(c, "confirmed", file, wc);
-    rc.estimate = JsonMember<bool>(c, "reference_is_estimate", file, wc);
-    rc.comparable = JsonMember<bool>(c, "comparable", file, wc);
-    rc.shape_spread = JsonMember<double>(c, "shape_spread", file, wc);
-    if (rc.comparable) {
-      rc.a_reference = JsonMember<double>(c, "A_reference", file, wc);
-      rc.ratio = JsonMember<double>(c, "ratio", file, wc);
-    } else {
-      rc.reason = JsonMember<std::string>(c, "reason", file, wc);
-    }
-    f.comparisons.push_back(std::move(rc));
+    f.comparisons.push_back(ComparisonFromJson(c, file, wc));
   }
   f.notes = JsonMember<std::vector<std::string>>(j, "notes", file, w);
   return f;
