@@ -161,6 +161,264 @@ Json LimitForecast(const Json& cls, const Json& source, const std::map<std::stri
   return f;
 }
 
+// The roads of the state, each with its good and failed runs; the good ones by result date.
+std::map<std::pair<std::string, std::string>, Road> GroupByRoad(const Json& runs) {
+  std::map<std::pair<std::string, std::string>, Road> roads;
+  for (const Json& e : runs) {
+    const Json& s = e.at("survey").is_object()   ? e.at("survey")
+                    : e.at("result").is_object() ? e.at("result").at("survey")
+                                                 : Json();
+    if (!s.is_object()) continue;  // a run whose road is not known: summary.json only
+    Road& r = roads[{s.at("colliery").get<std::string>(), s.at("road").get<std::string>()}];
+    r.colliery = s.at("colliery").get<std::string>();
+    r.road = s.at("road").get<std::string>();
+    (e.at("status") == "ok" ? r.ok : r.failed).push_back(&e);
+  }
+  return roads;
+}
+
+bool EarlierResult(const Json* a, const Json* b) {
+  return std::make_pair(ResultDate(*a), a->at("id").get<std::string>()) <
+         std::make_pair(ResultDate(*b), b->at("id").get<std::string>());
+}
+
+// The runs a road's rows are read from.
+struct RoadSources {
+  const Json* source = nullptr;    // the result the rows show
+  const Json* previous = nullptr;  // the good survey before it, for the change
+  bool stale = false;
+  std::string reason;  // why stale: the failed runs since the latest good survey
+};
+
+// The row's source: the latest survey; if the latest (by its survey date) failed, the latest
+// good result there is (the failed run's own last one, or an earlier survey's), STALE.
+RoadSources ChooseSources(const Road& road) {
+  RoadSources s;
+  s.source = road.ok.empty() ? nullptr : road.ok.back();
+  std::vector<std::string> reasons;
+  for (const Json* f : road.failed) {
+    const auto fkey = std::make_pair(SurveyDate(*f), f->at("id").get<std::string>());
+    if (s.source != nullptr &&
+        fkey < std::make_pair(ResultDate(*s.source), s.source->at("id").get<std::string>()))
+      continue;
+    reasons.push_back(f->at("path").get<std::string>() + " (survey of " + SurveyDate(*f) +
+                      ") failed: " + f->at("error").at("text").get<std::string>());
+  }
+  s.stale = !reasons.empty();
+  if (s.stale) {
+    for (const Json* f : road.failed) {
+      if (f->at("result").is_object() && (s.source == nullptr || EarlierResult(s.source, f)))
+        s.source = f;
+    }
+  }
+  s.reason = Joined(Json(reasons), "; ");
+  for (const Json* e : road.ok) {
+    if (s.source != nullptr && e != s.source && EarlierResult(e, s.source)) s.previous = e;
+  }
+  return s;
+}
+
+// The trend of each quantity the latest good survey fitted, by quantity and in its order.
+struct RoadTrends {
+  std::map<std::string, Json> by_quantity;
+  Json list = Json::array();
+};
+
+RoadTrends TrendsOf(const Road& road) {
+  RoadTrends trends;
+  if (road.ok.empty()) return trends;
+  std::vector<std::string> quantities;
+  for (const Json& f : road.ok.back()->at("result").at("fits"))
+    quantities.push_back(f.at("quantity").get<std::string>());
+  for (const std::string& q : quantities) {
+    if (trends.by_quantity.count(q) != 0) continue;
+    const Json& trend = trends.by_quantity[q] = QuantityTrend(q, road.ok);
+    if (!trend.is_null()) trends.list.push_back(trend);
+  }
+  return trends;
+}
+
+// Every good survey of the road: its fits and each class's permissible speed.
+Json SurveyHistory(const Road& road) {
+  Json surveys = Json::array();
+  for (const Json* e : road.ok) {
+    Json speeds = Json::array();
+    for (const Json& c : e->at("result").at("classes"))
+      speeds.push_back({{"class", c.at("class")}, {"permissible_mph", c.at("permissible_mph")}});
+    surveys.push_back({{"run", e->at("id")},
+                       {"path", e->at("path")},
+                       {"date", ResultDate(*e)},
+                       {"fits", e->at("result").at("fits")},
+                       {"classes", speeds}});
+  }
+  return surveys;
+}
+
+Json PreviousMph(const Json* previous, const std::string& cls) {
+  if (previous == nullptr) return Json();
+  for (const Json& c : previous->at("result").at("classes")) {
+    if (c.at("class") == cls) return c.at("permissible_mph");
+  }
+  return Json();
+}
+
+// One class's row: its speed from the source, the change since the previous survey, the trend
+// of its governing roughness and when it would fall below its posted limit.
+Json ClassRow(const Json& c, const RoadSources& s, const RoadTrends& trends,
+              const std::vector<double>& posted) {
+  Json flags = c.at("flags");
+  if (s.stale) flags.insert(flags.begin(), "STALE");
+  const Json prev = PreviousMph(s.previous, c.at("class").get<std::string>());
+  const Json mph = c.at("permissible_mph");
+  const auto governing_trend = trends.by_quantity.find(c.value("governing_quantity", ""));
+  const Json trend = governing_trend != trends.by_quantity.end() ? governing_trend->second : Json();
+  return Json{
+      {"class", c.at("class")},
+      {"permissible_mph", mph},
+      {"permissible_kmh", mph.is_number() ? Json(mph.get<double>() * kMphToKmh) : Json()},
+      {"at_scan_max", c.at("at_max_speed")},
+      {"governing", c.at("governing")},
+      {"gap", c.at("gap")},
+      {"survey_date", ResultDate(*s.source)},
+      {"run", s.source->at("id")},
+      {"path", s.source->at("path")},
+      {"flags", flags},
+      {"stale_reason", s.stale ? Json(s.reason) : Json()},
+      {"previous_survey_date", s.previous != nullptr ? Json(ResultDate(*s.previous)) : Json()},
+      {"previous_permissible_mph", prev},
+      {"change_mph",
+       mph.is_number() && prev.is_number() ? Json(mph.get<double>() - prev.get<double>()) : Json()},
+      {"governing_quantity", c.value("governing_quantity", "")},
+      {"trend_ln_A_per_year", NumberOrNull(trend, "rate_ln_A_per_year")},
+      {"trend_ci95_per_year", trend.is_object() && trend.contains("rate_ci95_per_year")
+                                  ? trend["rate_ci95_per_year"]
+                                  : Json()},
+      {"forecast", LimitForecast(c, *s.source, trends.by_quantity, posted)}};
+}
+
+// A row per class of the source; a single STALE row without a class when the road has no result.
+Json ClassRows(const RoadSources& s, const RoadTrends& trends, const std::vector<double>& posted) {
+  Json rows = Json::array();
+  if (s.source == nullptr) {
+    rows.push_back({{"class", nullptr},
+                    {"permissible_mph", nullptr},
+                    {"flags", {"STALE"}},
+                    {"stale_reason", s.reason}});
+    return rows;
+  }
+  for (const Json& c : s.source->at("result").at("classes"))
+    rows.push_back(ClassRow(c, s, trends, posted));
+  return rows;
+}
+
+constexpr const char* kCsvHeader =
+    "colliery,road,class,permissible_mph,permissible_kmh,at_scan_max,governing,survey_date,run,"
+    "flags,stale_reason,"
+    "previous_survey_date,previous_permissible_mph,change_mph,governing_quantity,trend_ln_A_per_"
+    "year,"
+    "trend_ci95_low,trend_ci95_high,posted_limit_mph,next_limit_mph,below_limit_from\n";
+
+constexpr const char* kMarkdownHead =
+    "# Permissible speeds by road\n\nFrom the latest survey of each road (trackride run). Speeds "
+    "at the conservative "
+    "end of the roughness interval; change since the road's previous survey; trend of the "
+    "governing roughness "
+    "(ln A per year, 95 % interval) and the date the speed would fall below its posted limit at "
+    "that rate.\n\n"
+    "| colliery | road | class | permissible | governs | survey | flags | change | trend ln A / yr "
+    "| below limit from |\n"
+    "|---|---|---|---|---|---|---|---|---|---|\n";
+
+std::string CsvLine(const Road& road, const Json& r) {
+  const Json& fc = r.value("forecast", Json());
+  const Json ci = r.value("trend_ci95_per_year", Json());
+  return Quoted(road.colliery) + "," + Quoted(road.road) + "," +
+         Quoted(r.at("class").is_string() ? r.at("class").get<std::string>() : "") + "," +
+         Num(r.at("permissible_mph")) + "," + Num(r.value("permissible_kmh", Json())) + "," +
+         (r.value("at_scan_max", false) ? "yes" : "no") + "," +
+         Quoted(r.at("permissible_mph").is_number() ? r.value("governing", "")
+                                                    : r.value("gap", "")) +
+         "," + r.value("survey_date", "") + "," + Quoted(r.value("path", "")) + "," +
+         Quoted(Joined(r.at("flags"), ";")) + "," +
+         Quoted(r.at("stale_reason").is_string() ? r.at("stale_reason").get<std::string>() : "") +
+         "," +
+         (r.value("previous_survey_date", Json()).is_string()
+              ? r.at("previous_survey_date").get<std::string>()
+              : "") +
+         "," + Num(r.value("previous_permissible_mph", Json())) + "," +
+         Num(r.value("change_mph", Json())) + "," + r.value("governing_quantity", "") + "," +
+         Num(r.value("trend_ln_A_per_year", Json())) + "," +
+         (ci.is_array() ? Num(ci[0]) + "," + Num(ci[1]) : std::string(",")) + "," +
+         (fc.is_object()
+              ? Num(fc.at("limit_mph")) + "," + Num(fc.at("next_limit_mph")) + "," +
+                    (fc.at("drops_on").is_string() ? fc.at("drops_on").get<std::string>() : "")
+              : std::string(",,")) +
+         "\n";
+}
+
+// The change cell: the change since the previous survey, or why there is none.
+std::string ChangeText(const Json& r) {
+  const auto mph = [](const Json& v) {
+    return v.is_number() ? FormatDouble(std::round(v.get<double>() * 100) / 100) + " mph"
+                         : std::string("none");
+  };
+  return r.value("change_mph", Json()).is_number()
+             ? (r.at("change_mph").get<double>() >= 0 ? "+" : "") + mph(r.at("change_mph")) +
+                   " since " + r.at("previous_survey_date").get<std::string>()
+         : r.value("previous_survey_date", Json()).is_string()
+             ? "none before (" + r.at("previous_survey_date").get<std::string>() + ")"
+             : std::string("first survey");
+}
+
+std::string TrendText(const Json& r) {
+  const Json ci = r.value("trend_ci95_per_year", Json());
+  if (!ci.is_array()) return "";
+  std::ostringstream s;
+  s.precision(3);
+  s << r.at("trend_ln_A_per_year").get<double>() << " [" << ci[0].get<double>() << ", "
+    << ci[1].get<double>() << "]";
+  return s.str();
+}
+
+std::string MarkdownLine(const Road& road, const Json& r) {
+  const Json& fc = r.value("forecast", Json());
+  const std::string change = ChangeText(r);
+  const std::string trend = TrendText(r);
+  std::string below = fc.is_object() && fc.at("drops_on").is_string()
+                          ? fc.at("drops_on").get<std::string>() + " (" +
+                                FormatDouble(fc.at("limit_mph").get<double>()) + " mph)"
+                          : "";
+  std::string flags = Joined(r.at("flags"), ", ");
+  if (r.at("stale_reason").is_string())
+    flags += (flags.empty() ? "" : ": ") + r.at("stale_reason").get<std::string>();
+  return "| " + Cell(road.colliery) + " | " + Cell(road.road) + " | " +
+         Cell(r.at("class").is_string() ? r.at("class").get<std::string>() : "(no result)") +
+         " | " +
+         (r.value("at_scan_max", false) && r.at("permissible_mph").is_number() ? "&ge; " : "") +
+         (r.at("permissible_mph").is_number()
+              ? speeds::HumanSpeed(r.at("permissible_mph").get<double>())
+              : "none") +
+         " | " +
+         Cell(r.at("permissible_mph").is_number() ? r.value("governing", "") : r.value("gap", "")) +
+         " | " + r.value("survey_date", "") + " | " + Cell(flags) + " | " + change + " | " + trend +
+         " | " + below + " |\n";
+}
+
+Json RoadsDocument(const std::vector<double>& posted, Json list) {
+  return Json{
+      {"artefact", "trackride.roads"},
+      {"format_version", 1},
+      {"trackride_version", std::string(TrackrideVersion())},
+      {"conventions",
+       {{"speed", "mph (km/h beside), at the conservative end of the roughness interval"},
+        {"trend", "weighted least squares of ln A against the survey date in years; 95 % interval"},
+        {"below_limit_from",
+         "the date the permissible speed would fall below the posted limit it holds, "
+         "at the trend's rate from the latest survey's conservative A"}}},
+      {"posted_limits_mph", posted},
+      {"roads", std::move(list)}};
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -285,176 +543,30 @@ std::string DateOfDecimalYear(double year) {
 }
 
 RoadTables BuildRoadTables(const Json& runs, const std::vector<double>& posted) {
-  std::map<std::pair<std::string, std::string>, Road> roads;
-  for (const Json& e : runs) {
-    const Json& s = e.at("survey").is_object() ? e.at("survey")
-                    : e.at("result").is_object() ? e.at("result").at("survey")
-                                                 : Json();
-    if (!s.is_object()) continue;  // a run whose road is not known: summary.json only
-    Road& r = roads[{s.at("colliery").get<std::string>(), s.at("road").get<std::string>()}];
-    r.colliery = s.at("colliery").get<std::string>();
-    r.road = s.at("road").get<std::string>();
-    (e.at("status") == "ok" ? r.ok : r.failed).push_back(&e);
-  }
-  const auto by_result = [](const Json* a, const Json* b) {
-    return std::make_pair(ResultDate(*a), a->at("id").get<std::string>()) <
-           std::make_pair(ResultDate(*b), b->at("id").get<std::string>());
-  };
-
+  std::map<std::pair<std::string, std::string>, Road> roads = GroupByRoad(runs);
   RoadTables t;
   Json list = Json::array();
-  std::string csv =
-      "colliery,road,class,permissible_mph,permissible_kmh,at_scan_max,governing,survey_date,run,flags,stale_reason,"
-      "previous_survey_date,previous_permissible_mph,change_mph,governing_quantity,trend_ln_A_per_year,"
-      "trend_ci95_low,trend_ci95_high,posted_limit_mph,next_limit_mph,below_limit_from\n";
-  std::string md =
-      "# Permissible speeds by road\n\nFrom the latest survey of each road (trackride run). Speeds at the conservative "
-      "end of the roughness interval; change since the road's previous survey; trend of the governing roughness "
-      "(ln A per year, 95 % interval) and the date the speed would fall below its posted limit at that rate.\n\n"
-      "| colliery | road | class | permissible | governs | survey | flags | change | trend ln A / yr | below limit from |\n"
-      "|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string csv = kCsvHeader;
+  std::string md = kMarkdownHead;
   for (auto& [key, road] : roads) {
-    std::sort(road.ok.begin(), road.ok.end(), by_result);
-    // The row's source: the latest survey; if the latest (by its survey date) failed, the latest
-    // good result there is (the failed run's own last one, or an earlier survey's), STALE.
-    const Json* source = road.ok.empty() ? nullptr : road.ok.back();
-    std::vector<std::string> reasons;
-    for (const Json* f : road.failed) {
-      const auto fkey = std::make_pair(SurveyDate(*f), f->at("id").get<std::string>());
-      if (source != nullptr && fkey < std::make_pair(ResultDate(*source), source->at("id").get<std::string>())) continue;
-      reasons.push_back(f->at("path").get<std::string>() + " (survey of " + SurveyDate(*f) +
-                        ") failed: " + f->at("error").at("text").get<std::string>());
-    }
-    bool stale = !reasons.empty();
-    if (stale) {
-      for (const Json* f : road.failed) {
-        if (f->at("result").is_object() && (source == nullptr || by_result(source, f))) source = f;
-      }
-    }
-    const std::string reason = Joined(Json(reasons), "; ");
-    // The previous good survey before the source.
-    const Json* previous = nullptr;
-    for (const Json* e : road.ok) {
-      if (source != nullptr && e != source && by_result(e, source)) previous = e;
-    }
-    std::map<std::string, Json> trends;
-    Json trend_list = Json::array();
-    if (!road.ok.empty()) {
-      std::vector<std::string> quantities;
-      for (const Json& f : road.ok.back()->at("result").at("fits")) quantities.push_back(f.at("quantity").get<std::string>());
-      for (const std::string& q : quantities) {
-        if (trends.count(q) != 0) continue;
-        trends[q] = QuantityTrend(q, road.ok);
-        if (!trends[q].is_null()) trend_list.push_back(trends[q]);
-      }
-    }
-    Json surveys = Json::array();
-    for (const Json* e : road.ok) {
-      Json speeds = Json::array();
-      for (const Json& c : e->at("result").at("classes")) speeds.push_back({{"class", c.at("class")}, {"permissible_mph", c.at("permissible_mph")}});
-      surveys.push_back({{"run", e->at("id")}, {"path", e->at("path")}, {"date", ResultDate(*e)}, {"fits", e->at("result").at("fits")}, {"classes", speeds}});
-    }
-    Json rows = Json::array();
-    const auto previous_mph = [&](const std::string& cls) {
-      if (previous == nullptr) return Json();
-      for (const Json& c : previous->at("result").at("classes")) {
-        if (c.at("class") == cls) return c.at("permissible_mph");
-      }
-      return Json();
-    };
-    if (source == nullptr) {
-      rows.push_back({{"class", nullptr}, {"permissible_mph", nullptr}, {"flags", {"STALE"}}, {"stale_reason", reason}});
-    } else {
-      for (const Json& c : source->at("result").at("classes")) {
-        Json flags = c.at("flags");
-        if (stale) flags.insert(flags.begin(), "STALE");
-        const Json prev = previous_mph(c.at("class").get<std::string>());
-        const Json mph = c.at("permissible_mph");
-        const Json trend = trends.count(c.value("governing_quantity", "")) ? trends[c.value("governing_quantity", "")] : Json();
-        Json row{{"class", c.at("class")},
-                 {"permissible_mph", mph},
-                 {"permissible_kmh", mph.is_number() ? Json(mph.get<double>() * kMphToKmh) : Json()},
-                 {"at_scan_max", c.at("at_max_speed")},
-                 {"governing", c.at("governing")},
-                 {"gap", c.at("gap")},
-                 {"survey_date", ResultDate(*source)},
-                 {"run", source->at("id")},
-                 {"path", source->at("path")},
-                 {"flags", flags},
-                 {"stale_reason", stale ? Json(reason) : Json()},
-                 {"previous_survey_date", previous != nullptr ? Json(ResultDate(*previous)) : Json()},
-                 {"previous_permissible_mph", prev},
-                 {"change_mph", mph.is_number() && prev.is_number() ? Json(mph.get<double>() - prev.get<double>()) : Json()},
-                 {"governing_quantity", c.value("governing_quantity", "")},
-                 {"trend_ln_A_per_year", NumberOrNull(trend, "rate_ln_A_per_year")},
-                 {"trend_ci95_per_year", trend.is_object() && trend.contains("rate_ci95_per_year") ? trend["rate_ci95_per_year"] : Json()},
-                 {"forecast", LimitForecast(c, *source, trends, posted)}};
-        rows.push_back(std::move(row));
-      }
-    }
+    std::sort(road.ok.begin(), road.ok.end(), EarlierResult);
+    const RoadSources sources = ChooseSources(road);
+    const RoadTrends trends = TrendsOf(road);
+    const Json surveys = SurveyHistory(road);
+    const Json rows = ClassRows(sources, trends, posted);
     for (const Json& r : rows) {
-      const Json& fc = r.value("forecast", Json());
-      const Json ci = r.value("trend_ci95_per_year", Json());
-      csv += Quoted(road.colliery) + "," + Quoted(road.road) + "," + Quoted(r.at("class").is_string() ? r.at("class").get<std::string>() : "") +
-             "," + Num(r.at("permissible_mph")) + "," + Num(r.value("permissible_kmh", Json())) + "," +
-             (r.value("at_scan_max", false) ? "yes" : "no") + "," +
-             Quoted(r.at("permissible_mph").is_number() ? r.value("governing", "") : r.value("gap", "")) + "," +
-             r.value("survey_date", "") + "," + Quoted(r.value("path", "")) + "," + Quoted(Joined(r.at("flags"), ";")) + "," +
-             Quoted(r.at("stale_reason").is_string() ? r.at("stale_reason").get<std::string>() : "") + "," +
-             (r.value("previous_survey_date", Json()).is_string() ? r.at("previous_survey_date").get<std::string>() : "") + "," +
-             Num(r.value("previous_permissible_mph", Json())) + "," + Num(r.value("change_mph", Json())) + "," +
-             r.value("governing_quantity", "") + "," + Num(r.value("trend_ln_A_per_year", Json())) + "," +
-             (ci.is_array() ? Num(ci[0]) + "," + Num(ci[1]) : std::string(",")) + "," +
-             (fc.is_object() ? Num(fc.at("limit_mph")) + "," + Num(fc.at("next_limit_mph")) + "," +
-                                   (fc.at("drops_on").is_string() ? fc.at("drops_on").get<std::string>() : "")
-                             : std::string(",,")) +
-             "\n";
-      const auto mph = [](const Json& v) {
-        return v.is_number() ? FormatDouble(std::round(v.get<double>() * 100) / 100) + " mph" : std::string("none");
-      };
-      std::string change = r.value("change_mph", Json()).is_number()
-                               ? (r.at("change_mph").get<double>() >= 0 ? "+" : "") + mph(r.at("change_mph")) + " since " +
-                                     r.at("previous_survey_date").get<std::string>()
-                               : r.value("previous_survey_date", Json()).is_string()
-                                   ? "none before (" + r.at("previous_survey_date").get<std::string>() + ")"
-                                   : std::string("first survey");
-      std::string trend = "";
-      if (ci.is_array()) {
-        std::ostringstream s;
-        s.precision(3);
-        s << r.at("trend_ln_A_per_year").get<double>() << " [" << ci[0].get<double>() << ", " << ci[1].get<double>() << "]";
-        trend = s.str();
-      }
-      std::string below = fc.is_object() && fc.at("drops_on").is_string()
-                              ? fc.at("drops_on").get<std::string>() + " (" + FormatDouble(fc.at("limit_mph").get<double>()) + " mph)"
-                              : "";
-      std::string flags = Joined(r.at("flags"), ", ");
-      if (r.at("stale_reason").is_string()) flags += (flags.empty() ? "" : ": ") + r.at("stale_reason").get<std::string>();
-      md += "| " + Cell(road.colliery) + " | " + Cell(road.road) + " | " +
-            Cell(r.at("class").is_string() ? r.at("class").get<std::string>() : "(no result)") + " | " +
-            (r.value("at_scan_max", false) && r.at("permissible_mph").is_number() ? "&ge; " : "") +
-            (r.at("permissible_mph").is_number() ? speeds::HumanSpeed(r.at("permissible_mph").get<double>()) : "none") +
-            " | " + Cell(r.at("permissible_mph").is_number() ? r.value("governing", "") : r.value("gap", "")) +
-            " | " + r.value("survey_date", "") + " | " + Cell(flags) + " | " + change + " | " + trend + " | " + below + " |\n";
+      csv += CsvLine(road, r);
+      md += MarkdownLine(road, r);
     }
     list.push_back({{"colliery", road.colliery},
                     {"road", road.road},
-                    {"stale", stale},
-                    {"stale_reason", stale ? Json(reason) : Json()},
+                    {"stale", sources.stale},
+                    {"stale_reason", sources.stale ? Json(sources.reason) : Json()},
                     {"rows", rows},
                     {"surveys", surveys},
-                    {"trends", trend_list}});
+                    {"trends", trends.list}});
   }
-  t.roads = Json{{"artefact", "trackride.roads"},
-                 {"format_version", 1},
-                 {"trackride_version", std::string(TrackrideVersion())},
-                 {"conventions",
-                  {{"speed", "mph (km/h beside), at the conservative end of the roughness interval"},
-                   {"trend", "weighted least squares of ln A against the survey date in years; 95 % interval"},
-                   {"below_limit_from", "the date the permissible speed would fall below the posted limit it holds, "
-                                        "at the trend's rate from the latest survey's conservative A"}}},
-                 {"posted_limits_mph", posted},
-                 {"roads", list}};
+  t.roads = RoadsDocument(posted, std::move(list));
   t.csv = csv;
   t.md = md;
   t.json = t.roads.dump(2) + "\n";
