@@ -348,166 +348,207 @@ void ProvenanceSection(const ProcessedSurvey& p, Page& page) {
       "A.</p></section>\n";
 }
 
-void SpeedSection(const ProcessedSurvey& p, Page& page) {
-  const Json& search = p.speeds["search"];
-  page.html += "<section id=\"speeds\"><h2>3 Permissible speeds</h2>\n";
-  const std::string rule =
-      "<p class=\"small\">The permissible speed of a class is the highest at which every criterion "
-      "of every occupant and "
-      "wheel holds at every speed from " +
-      Num(Number(search, "min_speed_mph")) +
-      " mph up, at the conservative (rough) end of the fitted roughness's 95 % interval; the speed "
-      "at the "
-      "fitted roughness is shown beside it. Speeds scanned to " +
-      Num(Number(search, "max_speed_mph")) + " mph in steps of " + Num(Number(search, "step_mph")) +
-      " mph, the first failure refined to " + Num(Number(search, "refine_mph")) + " mph.</p>\n";
+// How the permissible speed is searched for, stated under the table.
+std::string SearchRule(const Json& search) {
+  return "<p class=\"small\">The permissible speed of a class is the highest at which every "
+         "criterion "
+         "of every occupant and "
+         "wheel holds at every speed from " +
+         Num(Number(search, "min_speed_mph")) +
+         " mph up, at the conservative (rough) end of the fitted roughness's 95 % interval; the "
+         "speed "
+         "at the "
+         "fitted roughness is shown beside it. Speeds scanned to " +
+         Num(Number(search, "max_speed_mph")) + " mph in steps of " +
+         Num(Number(search, "step_mph")) + " mph, the first failure refined to " +
+         Num(Number(search, "refine_mph")) + " mph.</p>\n";
+}
 
+// A class's row of the speed table: its permissible speed, the speed at the fitted A, what
+// governs it and its flags.
+std::string ClassSpeedRow(const Json& c) {
+  const Json& info = c["class"];
+  const bool none = !c["permissible"].is_object();
+  std::string speed =
+      none ? "NO SPEED" : SpeedHtml(c["permissible"], c.value("at_max_speed", false));
+  if (!none) {
+    const std::size_t cut = speed.find(" (");
+    speed = speed.substr(0, cut) + "<br><span class=\"small\">" +
+            speed.substr(cut + 2, speed.size() - cut - 3) + "</span>";
+  }
+  const std::string governed = none ? "<span class=\"verdict-rejected\">" +
+                                          Esc(c.value("gap", std::string("no speed"))) + "</span>"
+                                    : Esc(c.value("governing", std::string("")));
+  std::string fitted = "\u2013";
+  if (c["at_fitted_A"].is_object()) {
+    fitted = Fixed(Number(c["at_fitted_A"], "mph"), 2) + " mph<br><span class=\"small\">" +
+             Fixed(Number(c["at_fitted_A"], "km_per_h"), 2) + " km/h</span>";
+  }
+  return std::string("<tr") + (none ? " class=\"no-speed\"" : "") + "><td><b>" +
+         Esc(info.value("name", "")) + "</b></td><td class=\"speed\">" + speed +
+         "</td><td class=\"num\">" + fitted + "</td><td class=\"governed\">" + governed +
+         "</td><td>" +
+         (c["flags"].empty() ? std::string("<span class=\"small\">none</span>")
+                             : FlagBadges(c["flags"])) +
+         "</td></tr>\n";
+}
+
+// The meaning of each flag the classes or their checks raise: the known ones in kFlags order,
+// then any this report does not describe.
+void FlagLegend(const std::set<std::string>& seen_flags, Page& page) {
+  if (seen_flags.empty()) return;
+  page.html += "<table class=\"compact\"><tr><th>Flag</th><th>Meaning</th></tr>";
+  for (const FlagInfo& f : kFlags) {
+    if (seen_flags.count(f.flag))
+      page.html += "<tr><td>" + FlagBadge(f.flag) + "</td><td>" + Esc(f.meaning) + "</td></tr>";
+  }
+  for (const std::string& f : seen_flags) {
+    if (!FindFlag(f))
+      page.html += "<tr><td>" + FlagBadge(f) + "</td><td>(not described by this report)</td></tr>";
+  }
+  page.html += "</table>\n";
+}
+
+void SpeedTable(const ProcessedSurvey& p, Page& page) {
   page.html +=
       "<table class=\"speeds\"><tr><th>Vehicle class</th><th>Permissible speed</th><th>At the "
       "fitted A</th>"
       "<th>Governed by</th><th>Flags</th></tr>\n";
   std::set<std::string> seen_flags;
   for (const Json& c : p.speeds["classes"]) {
-    const Json& info = c["class"];
-    const bool none = !c["permissible"].is_object();
-    std::string speed =
-        none ? "NO SPEED" : SpeedHtml(c["permissible"], c.value("at_max_speed", false));
-    if (!none) {
-      const std::size_t cut = speed.find(" (");
-      speed = speed.substr(0, cut) + "<br><span class=\"small\">" +
-              speed.substr(cut + 2, speed.size() - cut - 3) + "</span>";
-    }
-    const std::string governed = none ? "<span class=\"verdict-rejected\">" +
-                                            Esc(c.value("gap", std::string("no speed"))) + "</span>"
-                                      : Esc(c.value("governing", std::string("")));
-    std::string fitted = "\u2013";
-    if (c["at_fitted_A"].is_object()) {
-      fitted = Fixed(Number(c["at_fitted_A"], "mph"), 2) + " mph<br><span class=\"small\">" +
-               Fixed(Number(c["at_fitted_A"], "km_per_h"), 2) + " km/h</span>";
-    }
-    page.html += std::string("<tr") + (none ? " class=\"no-speed\"" : "") + "><td><b>" +
-                 Esc(info.value("name", "")) + "</b></td><td class=\"speed\">" + speed +
-                 "</td><td class=\"num\">" + fitted + "</td><td class=\"governed\">" + governed +
-                 "</td><td>" +
-                 (c["flags"].empty() ? std::string("<span class=\"small\">none</span>")
-                                     : FlagBadges(c["flags"])) +
-                 "</td></tr>\n";
+    page.html += ClassSpeedRow(c);
     for (const Json& f : c["flags"]) seen_flags.insert(Text(f));
     for (const Json& k : c["checks"]) {
       for (const Json& f : k["flags"]) seen_flags.insert(Text(f));
     }
   }
-  page.html += "</table>\n" + rule;
-  if (!seen_flags.empty()) {
-    page.html += "<table class=\"compact\"><tr><th>Flag</th><th>Meaning</th></tr>";
-    for (const FlagInfo& f : kFlags) {
-      if (seen_flags.count(f.flag))
-        page.html += "<tr><td>" + FlagBadge(f.flag) + "</td><td>" + Esc(f.meaning) + "</td></tr>";
-    }
-    for (const std::string& f : seen_flags) {
-      if (!FindFlag(f))
-        page.html +=
-            "<tr><td>" + FlagBadge(f) + "</td><td>(not described by this report)</td></tr>";
-    }
-    page.html += "</table>\n";
-  }
+  page.html += "</table>\n" + SearchRule(p.speeds["search"]);
+  FlagLegend(seen_flags, page);
+}
 
-  // The roughness each check was run with.
+// The roughness each check was run with: one row per input of the speeds stage.
+std::string RoughnessUsedRow(const ProcessedSurvey& p, const Json& in) {
+  const std::string q = in.value("quantity", "");
+  const RoughnessFit* f = FitOf(p, q, Number(in, "A"));
+  std::string fit = "<span class=\"verdict-" + Esc(in.value("fit_quality", "")) + "\">" +
+                    Esc(in.value("fit_quality", "")) + "</span>";
+  if (in.value("estimated", false)) fit += " " + FlagBadge("ESTIMATED");
+  if (!in.value("plausible", true)) fit += " " + FlagBadge("IMPLAUSIBLE");
+  std::string upper;
+  for (const Json& u : in.value("conservative_inputs", Json::array())) {
+    upper += (upper.empty() ? "" : "<br>") + SciHtml(Number(u, "A")) +
+             (Number(u, "n") != Number(in, "n") ? ", n = " + Num(Number(u, "n")) : "");
+  }
+  return "<tr><td>" + Esc(QuantityText(q)) + "</td><td>" + (f ? Esc(f->channel) : "?") +
+         "</td><td>" +
+         (in.value("law", "") == "broken"
+              ? "broken, Ω<sub>c</sub> = " + Num(Number(in, "break_cpm")) + " cycles/m"
+              : "A/Ω<sup>n</sup>, n = " + Num(Number(in, "n"))) +
+         "</td><td class=\"num\">" + SciHtml(Number(in, "A")) + " " +
+         UnitHtml(in.value("A_unit", "")) + "</td><td class=\"num\">" + upper + "</td><td>" + fit +
+         "</td></tr>";
+}
+
+void RoughnessUsedTable(const ProcessedSurvey& p, Page& page) {
   page.html +=
       "<h3>3.1 Roughness used</h3><table "
       "class=\"compact\"><tr><th>Quantity</th><th>Channel</th><th>Law</th>"
       "<th class=\"num\">A fitted</th><th class=\"num\">A used (95 % upper)</th><th>Fit</th></tr>";
-  for (const Json& in : p.speeds["inputs"]) {
-    const std::string q = in.value("quantity", "");
-    const RoughnessFit* f = FitOf(p, q, Number(in, "A"));
-    std::string fit = "<span class=\"verdict-" + Esc(in.value("fit_quality", "")) + "\">" +
-                      Esc(in.value("fit_quality", "")) + "</span>";
-    if (in.value("estimated", false)) fit += " " + FlagBadge("ESTIMATED");
-    if (!in.value("plausible", true)) fit += " " + FlagBadge("IMPLAUSIBLE");
-    std::string upper;
-    for (const Json& u : in.value("conservative_inputs", Json::array())) {
-      upper += (upper.empty() ? "" : "<br>") + SciHtml(Number(u, "A")) +
-               (Number(u, "n") != Number(in, "n") ? ", n = " + Num(Number(u, "n")) : "");
+  for (const Json& in : p.speeds["inputs"]) page.html += RoughnessUsedRow(p, in);
+  page.html += "</table>\n";
+}
+
+// The governing check: the lowest conservative limit, the first of equals (speeds/search.h);
+// checks.size() when there is none.
+std::size_t GoverningCheck(const Json& checks) {
+  std::size_t governing = checks.size();
+  double lowest = INFINITY;
+  for (std::size_t i = 0; i < checks.size(); ++i) {
+    const Json& s = checks[i]["permissible"]["speed"];
+    const double v = s.is_object() ? Number(s, "mph") : -1;
+    if (v < lowest) lowest = v, governing = i;
+  }
+  return governing;
+}
+
+// Where a check is judged: the ride band or the wheel's dominant frequency, or its instability.
+std::string CheckWhere(const std::string& crit, const Json& lim) {
+  const Json& at = lim["at_first_failure"].is_object() ? lim["at_first_failure"] : lim["at_limit"];
+  std::string where = crit == "ride" ? (std::isfinite(Number(at, "band_hz"))
+                                            ? "band " + Num(Number(at, "band_hz")) + " Hz"
+                                            : "")
+                                     : "dominant " + Num(Number(at, "dominant_hz")) + " Hz";
+  if (!UnstableText(at).empty()) where = UnstableText(at);
+  return where;
+}
+
+std::string CheckRow(const Json& k, bool governs) {
+  const Json& lim = k["permissible"];
+  const std::string crit = k.value("criterion", "");
+  std::string criterion = crit == "ride"
+                              ? "ride " + k.value("axis", "") + ", " + k.value("exposure", "")
+                          : crit == "wheel_climb" ? "wheel climb Q/P"
+                                                  : "wheel lift \u0394P/P";
+  const auto cell = [](const Json& l) {
+    if (l.value("below_min_speed", false)) return std::string("none");
+    return (l.value("at_max_speed", false) ? "\u2265 " : "") + Fixed(Number(l["speed"], "mph"), 2) +
+           " mph";
+  };
+  return std::string("<tr") + (governs ? " class=\"governs\"" : "") + "><td>" +
+         Esc(k.value("name", "")) + "</td><td>" + Esc(criterion) + "</td><td>" +
+         Esc(k.value("output", "")) + "</td><td class=\"num\">" + cell(lim) +
+         "</td><td class=\"num\">" + cell(k["at_fitted_A"]) + "</td><td>" +
+         Esc(CheckWhere(crit, lim)) + "</td><td class=\"num\">" +
+         MarginText(Number(lim["at_limit"], "margin")) + "</td><td>" + FlagBadges(k["flags"]) +
+         "</td></tr>";
+}
+
+// Faster speeds at which a check passes again, above a failing one: reported, not offered.
+void FasterWindows(const Json& checks, Page& page) {
+  for (const Json& k : checks) {
+    for (const Json& w : k["permissible"].value("faster_passing_windows_mph", Json::array())) {
+      page.html += "<p class=\"small\">" + Esc(k.value("name", "")) + ": passes again from " +
+                   Fixed(AsNumber(w[0]), 2) + " to " + Fixed(AsNumber(w[1]), 2) +
+                   " mph, above a failing speed; not offered as a limit.</p>\n";
     }
-    page.html += "<tr><td>" + Esc(QuantityText(q)) + "</td><td>" + (f ? Esc(f->channel) : "?") +
-                 "</td><td>" +
-                 (in.value("law", "") == "broken"
-                      ? "broken, Ω<sub>c</sub> = " + Num(Number(in, "break_cpm")) + " cycles/m"
-                      : "A/Ω<sup>n</sup>, n = " + Num(Number(in, "n"))) +
-                 "</td><td class=\"num\">" + SciHtml(Number(in, "A")) + " " +
-                 UnitHtml(in.value("A_unit", "")) + "</td><td class=\"num\">" + upper +
-                 "</td><td>" + fit + "</td></tr>";
+  }
+}
+
+void ClassChecks(const Json& c, Page& page) {
+  const Json& info = c["class"];
+  page.html += "<h4>" + Esc(info.value("name", "")) + " <span class=\"small\">" +
+               Esc(info.value("description", "")) + " (" + Esc(info.value("file", "")) +
+               ")</span></h4>\n";
+  const bool gap = c["gap"].is_string();
+  if (gap) {
+    page.html +=
+        "<p class=\"verdict-rejected\">No speed: " + Esc(c["gap"].get<std::string>()) + "</p>\n";
+  }
+  const Json& checks = c["checks"];
+  if (checks.empty()) return;
+  const std::size_t governing = GoverningCheck(checks);
+  page.html +=
+      "<table class=\"compact\"><tr><th>Check</th><th>Criterion</th><th>Output</th>"
+      "<th class=\"num\">Permissible</th><th class=\"num\">At fitted A</th><th>Governing</th>"
+      "<th class=\"num\">Margin</th><th>Flags</th></tr>";
+  for (std::size_t i = 0; i < checks.size(); ++i) {
+    page.html += CheckRow(checks[i], i == governing && !gap);
   }
   page.html += "</table>\n";
+  FasterWindows(checks, page);
+}
 
+void SpeedSection(const ProcessedSurvey& p, Page& page) {
+  page.html += "<section id=\"speeds\"><h2>3 Permissible speeds</h2>\n";
+  SpeedTable(p, page);
+  RoughnessUsedTable(p, page);
   page.html +=
       "<h3>3.2 Checks of each class</h3>\n<p class=\"small\">Each row is an occupant (ride, ISO "
       "2631) or a "
       "wheel (derailment). The margin is limit / value at the permissible speed (\u2265 1 passes). "
       "The row "
       "that sets the class's speed is shaded.</p>\n";
-  for (const Json& c : p.speeds["classes"]) {
-    const Json& info = c["class"];
-    page.html += "<h4>" + Esc(info.value("name", "")) + " <span class=\"small\">" +
-                 Esc(info.value("description", "")) + " (" + Esc(info.value("file", "")) +
-                 ")</span></h4>\n";
-    if (c["gap"].is_string()) {
-      page.html +=
-          "<p class=\"verdict-rejected\">No speed: " + Esc(c["gap"].get<std::string>()) + "</p>\n";
-    }
-    const Json& checks = c["checks"];
-    // The governing check: the lowest conservative limit, the first of equals (speeds/search.h).
-    std::size_t governing = checks.size();
-    double lowest = INFINITY;
-    for (std::size_t i = 0; i < checks.size(); ++i) {
-      const Json& s = checks[i]["permissible"]["speed"];
-      const double v = s.is_object() ? Number(s, "mph") : -1;
-      if (v < lowest) lowest = v, governing = i;
-    }
-    if (!checks.empty()) {
-      page.html +=
-          "<table class=\"compact\"><tr><th>Check</th><th>Criterion</th><th>Output</th>"
-          "<th class=\"num\">Permissible</th><th class=\"num\">At fitted A</th><th>Governing</th>"
-          "<th class=\"num\">Margin</th><th>Flags</th></tr>";
-      for (std::size_t i = 0; i < checks.size(); ++i) {
-        const Json& k = checks[i];
-        const Json& lim = k["permissible"];
-        const std::string crit = k.value("criterion", "");
-        std::string criterion = crit == "ride"
-                                    ? "ride " + k.value("axis", "") + ", " + k.value("exposure", "")
-                                : crit == "wheel_climb" ? "wheel climb Q/P"
-                                                        : "wheel lift \u0394P/P";
-        const Json& at =
-            lim["at_first_failure"].is_object() ? lim["at_first_failure"] : lim["at_limit"];
-        std::string where = crit == "ride" ? (std::isfinite(Number(at, "band_hz"))
-                                                  ? "band " + Num(Number(at, "band_hz")) + " Hz"
-                                                  : "")
-                                           : "dominant " + Num(Number(at, "dominant_hz")) + " Hz";
-        if (!UnstableText(at).empty()) where = UnstableText(at);
-        const auto cell = [](const Json& l) {
-          if (l.value("below_min_speed", false)) return std::string("none");
-          return (l.value("at_max_speed", false) ? "\u2265 " : "") +
-                 Fixed(Number(l["speed"], "mph"), 2) + " mph";
-        };
-        const bool gap = c["gap"].is_string();
-        page.html += std::string("<tr") + (i == governing && !gap ? " class=\"governs\"" : "") +
-                     "><td>" + Esc(k.value("name", "")) + "</td><td>" + Esc(criterion) +
-                     "</td><td>" + Esc(k.value("output", "")) + "</td><td class=\"num\">" +
-                     cell(lim) + "</td><td class=\"num\">" + cell(k["at_fitted_A"]) + "</td><td>" +
-                     Esc(where) + "</td><td class=\"num\">" +
-                     MarginText(Number(lim["at_limit"], "margin")) + "</td><td>" +
-                     FlagBadges(k["flags"]) + "</td></tr>";
-      }
-      page.html += "</table>\n";
-      for (const Json& k : checks) {
-        for (const Json& w : k["permissible"].value("faster_passing_windows_mph", Json::array())) {
-          page.html += "<p class=\"small\">" + Esc(k.value("name", "")) + ": passes again from " +
-                       Fixed(AsNumber(w[0]), 2) + " to " + Fixed(AsNumber(w[1]), 2) +
-                       " mph, above a failing speed; not offered as a limit.</p>\n";
-        }
-      }
-    }
-  }
+  for (const Json& c : p.speeds["classes"]) ClassChecks(c, page);
   page.html += "</section>\n";
 }
 
