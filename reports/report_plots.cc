@@ -550,6 +550,163 @@ void TrackSpectraSection(const ProcessedSurvey& p, Page& page) {
   page.html += "</section>\n";
 }
 
+namespace {
+
+// The limit of each axis and exposure the occupants are judged on: the limit the criterion
+// applied, at each band's nominal centre (speeds.json), or the boundary's shape where the
+// artefact does not list the bands. The first solid, the others dashed.
+Json BoundarySeries(const std::vector<const Json*>& rides, const Json& ride,
+                    const std::array<double, 2>& bands) {
+  Json series = Json::array();
+  std::set<std::pair<std::string, std::string>> boundaries;
+  for (const Json* k : rides) boundaries.insert({k->value("axis", ""), k->value("exposure", "")});
+  int dash = 0;
+  for (const auto& [axis, exposure] : boundaries) {
+    Json line = Json::array();
+    for (const Json* k : rides) {
+      if (!line.empty() || k->value("axis", "") != axis || k->value("exposure", "") != exposure)
+        continue;
+      for (const Json& b : (*k)["permissible"].value("bands_at_limit", Json::array())) {
+        line.push_back(PlotPoint(Number(b, "nominal_hz"), Number(b, "limit_mps2")));
+      }
+    }
+    if (line.empty()) {
+      for (double fr : LogGrid(bands[0], bands[1], 60))
+        line.push_back(PlotPoint(fr, BoundaryLimit(ride, axis, exposure, fr)));
+    }
+    series.push_back(Line("limit " + axis + ", " + exposure, "#000000", line, 1.8,
+                          dash++ == 0 ? std::vector<int>{} : std::vector<int>{6, 3}));
+  }
+  return series;
+}
+
+// An occupant's rms in every band at its permissible speed, its governing band, and that band
+// at the first failing speed.
+void AppendOccupantSeries(const Json& k, const std::string& colour, Json& series) {
+  const Json& lim = k["permissible"];
+  const Json& at = lim["at_limit"];
+  Json rms = Json::array();
+  for (const Json& b : lim.value("bands_at_limit", Json::array())) {
+    rms.push_back(PlotPoint(Number(b, "nominal_hz"), Number(b, "rms_mps2")));
+  }
+  if (!rms.empty()) {
+    Json line = Line(k.value("name", "") + " at " + SpeedOf(lim), colour, rms, 1.4);
+    line["points"] = 2.5;
+    series.push_back(std::move(line));
+  }
+  if (std::isfinite(Number(at, "band_hz")) && !lim.value("below_min_speed", false)) {
+    series.push_back(Points(rms.empty() ? k.value("name", "") + " at " + SpeedOf(lim) : "", colour,
+                            Json::array({PlotPoint(Number(at, "band_hz"), Number(at, "rms_mps2"))}),
+                            "circle", false, 4.5));
+  }
+  const Json& ff = lim["at_first_failure"];
+  if (std::isfinite(Number(ff, "band_hz"))) {
+    series.push_back(Points("", colour,
+                            Json::array({PlotPoint(Number(ff, "band_hz"), Number(ff, "rms_mps2"))}),
+                            "rectRot", true, 5));
+  }
+}
+
+Json RideSpec(const std::vector<const Json*>& rides, const Json& ride,
+              const std::array<double, 2>& bands) {
+  Json series = BoundarySeries(rides, ride, bands);
+  std::size_t i = 0;
+  for (const Json* k : rides) AppendOccupantSeries(*k, Colour(i++), series);
+  return Json{
+      {"x", Axis("one-third-octave band centre f [Hz]", true, bands[0] * 0.9, bands[1] * 1.1)},
+      {"y", Axis("rms acceleration a [m/s\u00b2]", true)},
+      {"series", series}};
+}
+
+std::string RideRow(const Json& k) {
+  const Json& lim = k["permissible"];
+  const Json& at = lim["at_limit"];
+  const Json& ff = lim["at_first_failure"];
+  const auto num = [](const Json& j, const char* key, int digits) {
+    const double v = Number(j, key);
+    return std::isfinite(v) ? Num(v, digits) : std::string("\u2013");
+  };
+  return "<tr><td>" + Esc(k.value("name", "")) + "</td><td>" +
+         Esc(k.value("axis", "") + ", " + k.value("exposure", "")) + "</td><td class=\"num\">" +
+         SpeedOf(lim) + "</td><td class=\"num\">" + num(at, "band_hz", 3) +
+         " Hz</td><td class=\"num\">" + num(at, "rms_mps2", 4) +
+         " m/s\u00b2</td><td class=\"num\">" + num(at, "limit_mps2", 4) +
+         " m/s\u00b2</td><td class=\"num\">" + MarginText(Number(at, "margin")) +
+         "</td><td class=\"num\">" +
+         (!UnstableText(ff).empty() ? Esc(UnstableText(ff))
+          : ff.is_object()          ? num(ff, "rms_mps2", 5) + " / " + num(ff, "limit_mps2", 5) +
+                                 " m/s\u00b2 (margin " + MarginText(Number(ff, "margin")) + ")"
+                           : std::string("none up to the scan's end")) +
+         "</td></tr>";
+}
+
+// A table of checks under the header cells `head`, a row each.
+std::string ChecksTable(const std::string& head, const std::vector<const Json*>& checks,
+                        std::string (*row)(const Json&)) {
+  std::string html = "<table class=\"compact\"><tr>" + head + "</tr>";
+  for (const Json* k : checks) html += row(*k);
+  return html + "</table>\n";
+}
+
+std::string WheelRow(const Json& k) {
+  const Json& lim = k["permissible"];
+  const Json& at = lim["at_limit"];
+  const Json& ff = lim["at_first_failure"];
+  const bool climb = k.value("criterion", "") == "wheel_climb";
+  const char* key = climb ? "q_over_p" : "delta_p_over_p";
+  const std::string failure = !UnstableText(ff).empty() ? Esc(UnstableText(ff))
+                              : ff.is_object()          ? Num(Number(ff, key), 4) + " against " +
+                                                     Num(Number(ff, "limit"), 4) + " (margin " +
+                                                     MarginText(Number(ff, "margin")) + ")"
+                                               : std::string("none up to the scan's end");
+  return "<tr><td>" + Esc(k.value("name", "")) + "</td><td>" +
+         (climb ? "wheel climb Q/P" : "wheel lift \u0394P/P") + "</td><td class=\"num\">" +
+         SpeedOf(lim) + "</td><td class=\"num\">" + Num(Number(at, "dominant_hz"), 3) +
+         " Hz</td><td class=\"num\">" + Num(Number(at, key), 4) + "</td><td class=\"num\">" +
+         Num(Number(at, "limit"), 4) + "</td><td class=\"num\">" +
+         MarginText(Number(at, "margin")) + "</td><td>" + failure + "</td></tr>";
+}
+
+// A class's occupants (ride plot and table) and wheels (table).
+void ClassRideAndWheels(const Json& c, const Json& ride, const std::array<double, 2>& bands,
+                        Page& page) {
+  const std::string name = c["class"].value("name", "");
+  page.html +=
+      "<h3>" + Esc(name) + " <span class=\"small\">(" + ClassSpeedLine(c) + ")</span></h3>\n";
+  std::vector<const Json*> rides, wheels;
+  for (const Json& k : c["checks"])
+    (k.value("criterion", "") == "ride" ? rides : wheels).push_back(&k);
+  if (c["gap"].is_string() && !(rides.empty() && wheels.empty())) {
+    page.html += "<p class=\"verdict-rejected\">The class has no speed (" +
+                 Esc(c["gap"].get<std::string>()) +
+                 "); below are the limits its checks alone would give.</p>\n";
+  }
+  if (rides.empty() && wheels.empty()) {
+    page.html += "<p>No check was evaluated" +
+                 (c["gap"].is_string() ? ": " + Esc(c["gap"].get<std::string>()) : std::string()) +
+                 ".</p>\n";
+    return;
+  }
+  if (!rides.empty()) {
+    page.Figure("<b>Ride of the occupants of " + Esc(name) + " against the ISO 2631 boundary</b>",
+                "ride of " + name, RideSpec(rides, ride, bands));
+    page.html += ChecksTable(
+        "<th>Occupant</th><th>Axis, exposure</th><th class=\"num\">Permissible</th>"
+        "<th class=\"num\">Band</th><th class=\"num\">rms</th><th class=\"num\">Limit</th>"
+        "<th class=\"num\">Margin</th><th class=\"num\">First failure: rms / limit</th>",
+        rides, RideRow);
+  }
+  if (!wheels.empty()) {
+    page.html += ChecksTable(
+        "<th>Wheel</th><th>Criterion</th><th class=\"num\">Permissible</th>"
+        "<th class=\"num\">Dominant frequency</th><th class=\"num\">Value</th>"
+        "<th class=\"num\">Limit</th><th class=\"num\">Margin</th><th>At the first failure</th>",
+        wheels, WheelRow);
+  }
+}
+
+}  // namespace
+
 void RideSection(const ProcessedSurvey& p, Page& page) {
   const Json& ride = p.speeds["criteria"]["ride"];
   const auto bands = Bands(p);
@@ -566,141 +723,7 @@ void RideSection(const ProcessedSurvey& p, Page& page) {
       "the conservative roughness), against the limit of each band (black); the large dot is "
       "the governing band, the hollow diamond the same band at the first failing speed, " +
       Num(refine) + " mph faster.</p>\n";
-  for (const Json& c : p.speeds["classes"]) {
-    const std::string name = c["class"].value("name", "");
-    page.html +=
-        "<h3>" + Esc(name) + " <span class=\"small\">(" + ClassSpeedLine(c) + ")</span></h3>\n";
-    std::vector<const Json*> rides, wheels;
-    for (const Json& k : c["checks"])
-      (k.value("criterion", "") == "ride" ? rides : wheels).push_back(&k);
-    if (c["gap"].is_string() && !(rides.empty() && wheels.empty())) {
-      page.html += "<p class=\"verdict-rejected\">The class has no speed (" +
-                   Esc(c["gap"].get<std::string>()) +
-                   "); below are the limits its checks alone would give.</p>\n";
-    }
-    if (rides.empty() && wheels.empty()) {
-      page.html +=
-          "<p>No check was evaluated" +
-          (c["gap"].is_string() ? ": " + Esc(c["gap"].get<std::string>()) : std::string()) +
-          ".</p>\n";
-      continue;
-    }
-    if (!rides.empty()) {
-      Json series = Json::array();
-      std::set<std::pair<std::string, std::string>> boundaries;
-      for (const Json* k : rides)
-        boundaries.insert({k->value("axis", ""), k->value("exposure", "")});
-      int dash = 0;
-      for (const auto& [axis, exposure] : boundaries) {
-        // The limit the criterion applied, at each band's nominal centre (speeds.json), or the
-        // boundary's shape where the artefact does not list the bands.
-        Json line = Json::array();
-        for (const Json* k : rides) {
-          if (!line.empty() || k->value("axis", "") != axis || k->value("exposure", "") != exposure)
-            continue;
-          for (const Json& b : (*k)["permissible"].value("bands_at_limit", Json::array())) {
-            line.push_back(PlotPoint(Number(b, "nominal_hz"), Number(b, "limit_mps2")));
-          }
-        }
-        if (line.empty()) {
-          for (double fr : LogGrid(bands[0], bands[1], 60))
-            line.push_back(PlotPoint(fr, BoundaryLimit(ride, axis, exposure, fr)));
-        }
-        series.push_back(Line("limit " + axis + ", " + exposure, "#000000", line, 1.8,
-                              dash++ == 0 ? std::vector<int>{} : std::vector<int>{6, 3}));
-      }
-      std::size_t i = 0;
-      for (const Json* k : rides) {
-        const Json& lim = (*k)["permissible"];
-        const std::string colour = Colour(i++);
-        const Json& at = lim["at_limit"];
-        Json rms = Json::array();
-        for (const Json& b : lim.value("bands_at_limit", Json::array())) {
-          rms.push_back(PlotPoint(Number(b, "nominal_hz"), Number(b, "rms_mps2")));
-        }
-        if (!rms.empty()) {
-          Json line = Line(k->value("name", "") + " at " + SpeedOf(lim), colour, rms, 1.4);
-          line["points"] = 2.5;
-          series.push_back(std::move(line));
-        }
-        if (std::isfinite(Number(at, "band_hz")) && !lim.value("below_min_speed", false)) {
-          series.push_back(
-              Points(rms.empty() ? k->value("name", "") + " at " + SpeedOf(lim) : "", colour,
-                     Json::array({PlotPoint(Number(at, "band_hz"), Number(at, "rms_mps2"))}),
-                     "circle", false, 4.5));
-        }
-        const Json& ff = lim["at_first_failure"];
-        if (std::isfinite(Number(ff, "band_hz"))) {
-          series.push_back(Points(
-              "", colour, Json::array({PlotPoint(Number(ff, "band_hz"), Number(ff, "rms_mps2"))}),
-              "rectRot", true, 5));
-        }
-      }
-      page.Figure("<b>Ride of the occupants of " + Esc(name) + " against the ISO 2631 boundary</b>",
-                  "ride of " + name,
-                  Json{{"x", Axis("one-third-octave band centre f [Hz]", true, bands[0] * 0.9,
-                                  bands[1] * 1.1)},
-                       {"y", Axis("rms acceleration a [m/s\u00b2]", true)},
-                       {"series", series}});
-      page.html +=
-          "<table class=\"compact\"><tr><th>Occupant</th><th>Axis, exposure</th><th "
-          "class=\"num\">Permissible</th>"
-          "<th class=\"num\">Band</th><th class=\"num\">rms</th><th class=\"num\">Limit</th><th "
-          "class=\"num\">Margin</th>"
-          "<th class=\"num\">First failure: rms / limit</th></tr>";
-      for (const Json* k : rides) {
-        const Json& lim = (*k)["permissible"];
-        const Json& at = lim["at_limit"];
-        const Json& ff = lim["at_first_failure"];
-        const auto num = [](const Json& j, const char* key, int digits) {
-          const double v = Number(j, key);
-          return std::isfinite(v) ? Num(v, digits) : std::string("\u2013");
-        };
-        page.html +=
-            "<tr><td>" + Esc(k->value("name", "")) + "</td><td>" +
-            Esc(k->value("axis", "") + ", " + k->value("exposure", "")) +
-            "</td><td class=\"num\">" + SpeedOf(lim) + "</td><td class=\"num\">" +
-            num(at, "band_hz", 3) + " Hz</td><td class=\"num\">" + num(at, "rms_mps2", 4) +
-            " m/s\u00b2</td><td class=\"num\">" + num(at, "limit_mps2", 4) +
-            " m/s\u00b2</td><td class=\"num\">" + MarginText(Number(at, "margin")) +
-            "</td><td class=\"num\">" +
-            (!UnstableText(ff).empty() ? Esc(UnstableText(ff))
-             : ff.is_object()          ? num(ff, "rms_mps2", 5) + " / " + num(ff, "limit_mps2", 5) +
-                                    " m/s\u00b2 (margin " + MarginText(Number(ff, "margin")) + ")"
-                              : std::string("none up to the scan's end")) +
-            "</td></tr>";
-      }
-      page.html += "</table>\n";
-    }
-    if (!wheels.empty()) {
-      page.html +=
-          "<table class=\"compact\"><tr><th>Wheel</th><th>Criterion</th><th "
-          "class=\"num\">Permissible</th>"
-          "<th class=\"num\">Dominant frequency</th><th class=\"num\">Value</th><th "
-          "class=\"num\">Limit</th>"
-          "<th class=\"num\">Margin</th><th>At the first failure</th></tr>";
-      for (const Json* k : wheels) {
-        const Json& lim = (*k)["permissible"];
-        const Json& at = lim["at_limit"];
-        const Json& ff = lim["at_first_failure"];
-        const bool climb = k->value("criterion", "") == "wheel_climb";
-        const char* key = climb ? "q_over_p" : "delta_p_over_p";
-        const std::string failure =
-            !UnstableText(ff).empty() ? Esc(UnstableText(ff))
-            : ff.is_object() ? Num(Number(ff, key), 4) + " against " + Num(Number(ff, "limit"), 4) +
-                                   " (margin " + MarginText(Number(ff, "margin")) + ")"
-                             : std::string("none up to the scan's end");
-        page.html += "<tr><td>" + Esc(k->value("name", "")) + "</td><td>" +
-                     (climb ? "wheel climb Q/P" : "wheel lift \u0394P/P") +
-                     "</td><td class=\"num\">" + SpeedOf(lim) + "</td><td class=\"num\">" +
-                     Num(Number(at, "dominant_hz"), 3) + " Hz</td><td class=\"num\">" +
-                     Num(Number(at, key), 4) + "</td><td class=\"num\">" +
-                     Num(Number(at, "limit"), 4) + "</td><td class=\"num\">" +
-                     MarginText(Number(at, "margin")) + "</td><td>" + failure + "</td></tr>";
-      }
-      page.html += "</table>\n";
-    }
-  }
+  for (const Json& c : p.speeds["classes"]) ClassRideAndWheels(c, ride, bands, page);
   page.html += "</section>\n";
 }
 
