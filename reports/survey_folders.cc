@@ -192,45 +192,48 @@ const Json& Member(const Json& j, const std::string& key, const std::string& pat
   return j.at(key);
 }
 
-ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
-  ProcessedSurvey p;
-  p.stage.ingest = OpenStage(in.ingest, "ingest", nullptr);
-  p.survey = p.stage.ingest.index.survey;
-  p.stage.psd = OpenStage(in.psd, "psd", &p.survey);
-  p.stage.invert = OpenStage(in.invert, "invert", &p.survey);
-  p.stage.fit = OpenStage(in.fit, "fit", &p.survey);
-  p.stage.speeds = OpenStage(in.speeds, "speeds", &p.survey);
+namespace {
 
+// Each item a psd or invert folder lists, read and hashed.
+void ReadSpectra(StageFolder& f, std::vector<SpectrumArtefact>& out,
+                 std::vector<std::string>& items) {
+  for (const std::string& item : f.index.items) {
+    out.push_back(ReadSpectrumItem(f.dir, f.index, item));
+    items.push_back(item);
+    Hash(f, item);
+    AddDataFile(f, out.back().data_file);
+  }
+}
+
+void ReadChannelsAndSpectra(const ReportInput& in, ProcessedSurvey& p) {
   for (const std::string& item : p.stage.ingest.index.items) {
     p.channels.push_back(ReadChannelItem(in.ingest, p.stage.ingest.index, item));
     p.channel_items.push_back(item);
     Hash(p.stage.ingest, item);
     AddDataFile(p.stage.ingest, p.channels.back().data_file);
   }
-  const auto spectra = [](StageFolder& f, std::vector<SpectrumArtefact>& out,
-                          std::vector<std::string>& items) {
-    for (const std::string& item : f.index.items) {
-      out.push_back(ReadSpectrumItem(f.dir, f.index, item));
-      items.push_back(item);
-      Hash(f, item);
-      AddDataFile(f, out.back().data_file);
-    }
-  };
-  spectra(p.stage.psd, p.measured, p.measured_items);
-  spectra(p.stage.invert, p.track, p.track_items);
+  ReadSpectra(p.stage.psd, p.measured, p.measured_items);
+  ReadSpectra(p.stage.invert, p.track, p.track_items);
+}
 
+// The fit folder's one fits.json, of the same write as its index.
+void ReadFits(const fs::path& dir, ProcessedSurvey& p) {
   if (p.stage.fit.index.items.size() != 1) {
-    throw InputError({.file = (in.fit / "index.json").string(), .field = "items"},
+    throw InputError({.file = (dir / "index.json").string(), .field = "items"},
                      "expected one fits.json");
   }
   const std::string fits_item = p.stage.fit.index.items.front();
-  const fs::path fits = FileInFolder(in.fit, fits_item, (in.fit / "index.json").string(), "items");
+  const fs::path fits = FileInFolder(dir, fits_item, (dir / "index.json").string(), "items");
   p.fits = ReadFitsArtefact(fits);
   CheckSameWrite(p.stage.fit.index, p.fits.write_id, fits.string());
   Hash(p.stage.fit, fits_item);
   Hash(p.stage.fit, kResidualsFileName);
+}
 
-  const fs::path speeds_json = in.speeds / "speeds.json";
+// speeds.json: trackride's, of the same write as its index, of the ingest folder's survey, and
+// laid out as the report reads it.
+void ReadSpeeds(const fs::path& dir, ProcessedSurvey& p) {
+  const fs::path speeds_json = dir / "speeds.json";
   p.speeds = ReadJsonFile(speeds_json);
   Hash(p.stage.speeds, "speeds.json");
   Hash(p.stage.speeds, "speeds.csv");
@@ -257,8 +260,10 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
                          SurveyText(p.survey) + ")");
   }
   CheckSpeedsLayout(p.speeds);
+}
 
-  // Each stage against the files now beside it.
+// Each stage against the files now beside it, and what the speeds stage could not check.
+void CheckStagesAgree(ProcessedSurvey& p) {
   CheckInputs(p.stage.psd.index.provenance, "psd", "", p.stage.ingest, p.findings);
   CheckInputs(p.stage.invert.index.provenance, "invert", "", p.stage.psd, p.findings);
   CheckInputs(p.fits.provenance, "fit", "", p.stage.invert, p.findings);
@@ -284,8 +289,10 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
            "channel " + c.channel.name + " has no track spectrum (psd or invert did not take it)"});
     }
   }
+}
 
-  // The reference spectra the fit compared with, as the data folder holds them now.
+// The reference spectra the fit compared with, as the data folder holds them now.
+void LoadFitReferences(ProcessedSurvey& p) {
   std::vector<std::pair<std::string, std::string>> wanted;
   std::set<std::string> seen;
   for (const RoughnessFit& f : p.fits.fits) {
@@ -314,11 +321,14 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
                     "values now, the ratios in the tables are the fit's"});
     }
   }
+}
 
-  // One trackride made every stage, and the report is of the same version.
+// One trackride made every stage, and the report is of the same version.
+void CheckOneVersion(ProcessedSurvey& p) {
   std::set<std::string> versions{
       Version(p.stage.ingest.index.provenance), Version(p.stage.psd.index.provenance),
-      Version(p.stage.invert.index.provenance), Version(p.fits.provenance), Version(speeds_prov)};
+      Version(p.stage.invert.index.provenance), Version(p.fits.provenance),
+      Version(Member(p.speeds, "provenance", ""))};
   versions.insert(std::string(TrackrideVersion()));
   versions.erase("");
   if (versions.size() > 1) {
@@ -328,6 +338,24 @@ ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
         {Finding::Level::kCaution, "report",
          "the stages and this report were made by different trackride versions (" + list + ")"});
   }
+}
+
+}  // namespace
+
+ProcessedSurvey ReadProcessedSurvey(const ReportInput& in) {
+  ProcessedSurvey p;
+  p.stage.ingest = OpenStage(in.ingest, "ingest", nullptr);
+  p.survey = p.stage.ingest.index.survey;
+  p.stage.psd = OpenStage(in.psd, "psd", &p.survey);
+  p.stage.invert = OpenStage(in.invert, "invert", &p.survey);
+  p.stage.fit = OpenStage(in.fit, "fit", &p.survey);
+  p.stage.speeds = OpenStage(in.speeds, "speeds", &p.survey);
+  ReadChannelsAndSpectra(in, p);
+  ReadFits(in.fit, p);
+  ReadSpeeds(in.speeds, p);
+  CheckStagesAgree(p);
+  LoadFitReferences(p);
+  CheckOneVersion(p);
   return p;
 }
 
