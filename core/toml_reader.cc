@@ -30,9 +30,21 @@ std::size_t EditDistance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-std::string Range(double lo, double hi) { return "[" + FormatDouble(lo) + ", " + FormatDouble(hi) + "]"; }
-
 }  // namespace
+
+std::string OutOfRangeProblem(const std::string& what, double lo, double hi,
+                              const std::string& got) {
+  return "expected " + what + " in [" + FormatDouble(lo) + ", " + FormatDouble(hi) + "], got " +
+         got;
+}
+
+std::optional<std::string> NameProblem(const std::string& v) {
+  if (v.empty()) return "expected a non-empty string";
+  if (HasControl(v)) {
+    return "expected a name without control characters (newline, tab, escape), got \"" + v + "\"";
+  }
+  return std::nullopt;
+}
 
 std::optional<std::string> ClosestWord(const std::string& word, const std::vector<std::string>& allowed) {
   std::optional<std::string> best;
@@ -65,6 +77,11 @@ toml::table ParseTomlFile(const std::filesystem::path& path, const std::string& 
 
 TomlTable::TomlTable(const toml::table& table, std::string file, std::string prefix,
                      std::initializer_list<const char*> allowed)
+    : TomlTable(table, std::move(file), std::move(prefix),
+                std::span<const char* const>(allowed.begin(), allowed.size())) {}
+
+TomlTable::TomlTable(const toml::table& table, std::string file, std::string prefix,
+                     std::span<const char* const> allowed)
     : table_(table), file_(std::move(file)), prefix_(std::move(prefix)) {
   const std::vector<std::string> names(allowed.begin(), allowed.end());
   for (const auto& [key, node] : table_) {
@@ -102,8 +119,8 @@ std::string TomlTable::String(const std::string& key) const {
 
 std::optional<std::string> TomlTable::OptionalName(const std::string& key) const {
   auto v = OptionalString(key);
-  if (v && HasControl(*v)) {
-    throw Error(key, "expected a name without control characters (newline, tab, escape), got \"" + *v + "\"");
+  if (v) {
+    if (const auto problem = NameProblem(*v)) throw Error(key, *problem);
   }
   return v;
 }
@@ -136,7 +153,7 @@ std::optional<double> TomlTable::OptionalNumber(const std::string& key, double l
     // Integers beyond 2^53 have no exact double; none is a plausible value of any key here.
     const std::int64_t x = i->get();
     if (x > (std::int64_t{1} << 53) || x < -(std::int64_t{1} << 53)) {
-      throw Error(key, "expected " + what + " in " + Range(lo, hi) + ", got " + std::to_string(x));
+      throw Error(key, OutOfRangeProblem(what, lo, hi, std::to_string(x)));
     }
     v = static_cast<double>(x);
   } else if (const auto* f = node->as_floating_point()) {
@@ -145,7 +162,7 @@ std::optional<double> TomlTable::OptionalNumber(const std::string& key, double l
     throw Error(key, "expected a number (" + what + ")");
   }
   if (!std::isfinite(v) || v < lo || v > hi) {
-    throw Error(key, "expected " + what + " in " + Range(lo, hi) + ", got " + FormatDouble(v));
+    throw Error(key, OutOfRangeProblem(what, lo, hi, FormatDouble(v)));
   }
   return v;
 }
@@ -182,7 +199,7 @@ std::vector<double> TomlTable::NumberList(const std::string& key, double lo, dou
     else throw InputError(At(file_, e.source(), prefix_ + key), "expected numbers (" + what + ")");
     if (!std::isfinite(v) || v < lo || v > hi) {
       throw InputError(At(file_, e.source(), prefix_ + key),
-                       "expected " + what + " in " + Range(lo, hi) + ", got " + FormatDouble(v));
+                       OutOfRangeProblem(what, lo, hi, FormatDouble(v)));
     }
     out.push_back(v);
   }

@@ -4,14 +4,15 @@
 // key is reported.
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <initializer_list>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "core/error.h"
 
@@ -27,6 +28,8 @@ class TomlTable {
   // Throws for the first key of `table` not in `allowed`.
   TomlTable(const toml::table& table, std::string file, std::string prefix,
             std::initializer_list<const char*> allowed);
+  TomlTable(const toml::table& table, std::string file, std::string prefix,
+            std::span<const char* const> allowed);
 
   InputError Error(const std::string& key, const std::string& problem) const;
   const toml::node* Get(const std::string& key) const { return table_.get(key); }
@@ -68,5 +71,11 @@ std::optional<std::string> ClosestWord(const std::string& word, const std::vecto
 // "; did you mean \"x\"?" for the ClosestWord x of `word`, or "" if none is close.
 std::string DidYouMean(const std::string& word, const std::vector<std::string>& allowed);
 
+// What is wrong with `v` as a name (TomlTable::Name): empty, or holding a control character;
+// nullopt if nothing is.
+std::optional<std::string> NameProblem(const std::string& v);
+// "expected WHAT in [LO, HI], got GOT": the message of a number outside its range.
+std::string OutOfRangeProblem(const std::string& what, double lo, double hi,
+                              const std::string& got);
 
 }  // namespace trackride

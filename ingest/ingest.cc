@@ -28,9 +28,10 @@ Rows ReadRows(const Survey& survey, const ChannelSpec& spec, const IngestOptions
   CsvReadOptions csv_options;
   csv_options.delimiter = spec.delimiter;
   std::vector<std::string> columns{spec.x.column, spec.y.column};
-  if (spec.x.column == spec.y.column) {
-    throw InputError({.file = survey.manifest_display, .line = spec.manifest_line, .field = "channel.y.column"},
-                     "expected x and y to name different columns");
+  if (const auto problem = ColumnsProblem(spec)) {
+    throw InputError(
+        {.file = survey.manifest_display, .line = spec.manifest_line, .field = "channel.y.column"},
+        *problem);
   }
   Rows rows;
   rows.csv = ReadCsvColumns(spec.file, file, columns, csv_options);
@@ -388,13 +389,10 @@ std::vector<std::string> WriteIngestOutput(const IngestResult& result, const Ing
   // Channel names map to file stems; two names with the same stem would overwrite each other.
   std::vector<std::string> stems;
   for (const IngestedChannel& ch : result.channels) {
-    const std::string stem = SafeFileStem(ch.channel.name);
-    if (std::find(stems.begin(), stems.end(), stem) != stems.end() || stem == "index") {
-      throw InputError({.file = result.survey.manifest_display, .field = "channel.name"},
-                       "expected channel names that give distinct file names; \"" + ch.channel.name +
-                           "\" gives \"" + stem + "\" like another (or the reserved \"index\")");
+    if (const auto problem = FileStemProblem(ch.channel.name, stems)) {
+      throw InputError({.file = result.survey.manifest_display, .field = "channel.name"}, *problem);
     }
-    stems.push_back(stem);
+    stems.push_back(SafeFileStem(ch.channel.name));
   }
   const InputFile manifest{"survey.toml", result.manifest_sha256};
   std::vector<std::string> items;

@@ -1,14 +1,16 @@
 // The synthesis spec: validation, defaults (PlanChannel) and the TOML reader.
+#include <toml++/toml.h>
+
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <set>
 #include <string>
 
-#include <toml++/toml.h>
-
 #include "core/error.h"
 #include "core/physical_ranges.h"
+#include "core/survey_manifest.h"
 #include "core/toml_reader.h"
 #include "core/units.h"
 #include "synth/checks.h"
@@ -18,8 +20,19 @@
 namespace trackride::synth {
 namespace {
 
-std::string Key(std::size_t index, const char* key) {
+std::string Key(std::size_t index, const std::string& key) {
   return "channel[" + std::to_string(index + 1) + "]." + key;
+}
+
+// The spec's key for a key of survey.toml (core/survey_manifest.h) that a channel states. An
+// instrument that cannot measure the quantity is reported on the spec's quantity (docs/synth.md),
+// where survey.toml reports it on the instrument.
+std::string SpecKey(const std::string& manifest_key) {
+  static const std::map<std::string, std::string> kSpecKeys{
+      {"instrument", "quantity"}, {"spacing_m", "grid_spacing_m"}, {"x.column", "x_column"},
+      {"y.column", "y_column"},   {"x.units", "x_units"},          {"y.units", "y_units"}};
+  const auto it = kSpecKeys.find(manifest_key);
+  return it == kSpecKeys.end() ? manifest_key : it->second;
 }
 
 std::string DefaultYColumn(Instrument i, Quantity q) {
@@ -33,151 +46,201 @@ std::string DefaultYColumn(Instrument i, Quantity q) {
   return "value";
 }
 
+// The names and units a channel is written with, its defaults resolved.
+std::string FileOf(const ChannelSpec& c) {
+  return c.file.empty() ? SafeFileStem(c.name) + ".csv" : c.file;
+}
+std::string XColumnOf(const ChannelSpec& c) {
+  return !c.x_column.empty() ? c.x_column : (c.by_time ? "time" : "distance");
+}
+std::string YColumnOf(const ChannelSpec& c) {
+  return !c.y_column.empty() ? c.y_column : DefaultYColumn(c.instrument, c.quantity);
+}
+std::string YUnitsOf(const ChannelSpec& c) {
+  return !c.y_units.empty() ? c.y_units : std::string(SiUnitName(MeasuredDimension(c.instrument)));
+}
+
 // The band top a record can carry: its grid's Nyquist frequency [cycles/m].
 double DefaultOmegaMax(const ChannelSpec& c, double step_m) {
   return c.format == "chart" ? 0.5 / c.grid_spacing_m : 0.5 / step_m;
 }
 
-}  // namespace
-
-void ChannelSpec::Validate(const SurveyInfo& survey, std::size_t i) const {
-  if (name.empty()) throw OptionError(Key(i, "name"), "expected a non-empty channel name");
-  if (!InstrumentMeasures(instrument, quantity)) {
-    throw OptionError(Key(i, "quantity"), "expected a quantity " + std::string(InstrumentName(instrument)) +
-                                              " measures: " + QuantitiesMeasuredBy(instrument));
-  }
-  if (!PositiveFinite(law.a)) throw OptionError(Key(i, "a"), "expected A > 0 [m^2 (cycles/m)^(n-1)]");
-  if (!std::isfinite(law.n) || law.n <= 0 || law.n > 8) {
+void CheckLaw(const ChannelSpec& c, std::size_t i) {
+  if (!PositiveFinite(c.law.a))
+    throw OptionError(Key(i, "a"), "expected A > 0 [m^2 (cycles/m)^(n-1)]");
+  if (!std::isfinite(c.law.n) || c.law.n <= 0 || c.law.n > 8) {
     throw OptionError(Key(i, "n"), "expected an exponent 0 < n <= 8");
   }
-  if (format != "chart" && format != "logged") throw OptionError(Key(i, "format"), "expected chart | logged");
-  if (!PositiveFinite(length_m)) throw OptionError(Key(i, "length_m"), "expected a surveyed length > 0 [m]");
-  // The ranges survey.toml allows (core/physical_ranges.h): ingest reads what synth writes.
-  if (NeedsHalfBase(instrument) && !kHalfBase_m.Contains(half_base_m)) {
-    throw OptionError(Key(i, "half_base_m"), "expected the measuring vehicle's half base b in " +
-                                                 kHalfBase_m.Text() + " m for " +
-                                                 std::string(InstrumentName(instrument)));
+}
+
+// The digitised points of a chart; its step is 0 (it has none).
+double CheckChart(const ChannelSpec& c, std::size_t i) {
+  if (c.by_time)
+    throw OptionError(Key(i, "by_time"), "expected false for a chart (charts are by distance)");
+  if (!PositiveFinite(c.point_spacing_m)) {
+    throw OptionError(Key(i, "point_spacing_m"), "expected a mean point spacing > 0 [m]");
   }
-  if (!(speed_mph == 0 || kSurveySpeed_mph.Contains(speed_mph))) {
+  if (!std::isfinite(c.jitter) || c.jitter < 0 || c.jitter >= 1) {
+    throw OptionError(Key(i, "jitter"), "expected a relative jitter in [0, 1)");
+  }
+  if (!PositiveFinite(c.grid_spacing_m))
+    throw OptionError(Key(i, "grid_spacing_m"), "expected a grid spacing > 0 [m]");
+  const double points = c.length_m / c.point_spacing_m;
+  if (points < 16)
+    throw OptionError(Key(i, "point_spacing_m"), "expected at least 16 points over length_m");
+  // Sizes are bounded before anything is allocated for them.
+  if (points > 5e6)
+    throw OptionError(Key(i, "point_spacing_m"), "expected at most 5e6 points over length_m");
+  if (c.length_m / c.grid_spacing_m > 5e6) {
+    throw OptionError(Key(i, "grid_spacing_m"), "expected at most 5e6 grid samples over length_m");
+  }
+  if (c.duplicates < 0) throw OptionError(Key(i, "duplicates"), "expected a count >= 0");
+  if (c.shuffled_runs < 0) throw OptionError(Key(i, "shuffled_runs"), "expected a count >= 0");
+  if (c.shuffled_run_points < 2)
+    throw OptionError(Key(i, "shuffled_run_points"), "expected at least 2");
+  if (c.duplicates + c.shuffled_runs * (c.shuffled_run_points + 2) > points / 4) {
+    throw OptionError(Key(i, "duplicates"),
+                      "expected duplicates and shuffled runs to touch at most a "
+                      "quarter of the points");
+  }
+  return 0;
+}
+
+// The samples of a logged record; returns the distance between them [m].
+double CheckLogged(const ChannelSpec& c, std::size_t i) {
+  if (!PositiveFinite(c.sample_step)) {
+    throw OptionError(Key(i, "sample_step"), c.by_time ? "expected a sample interval > 0 [s]"
+                                                       : "expected a sample spacing > 0 [m]");
+  }
+  if (c.by_time && c.speed_mph <= 0) {
     throw OptionError(Key(i, "speed_mph"),
-                      "expected a speed in " + kSurveySpeed_mph.Text() + " mph, or 0 for none");
+                      "expected a speed > 0 [mph] for a record logged by time");
   }
-  if (instrument == Instrument::kAxleAccelerometer && speed_mph <= 0) {
-    throw OptionError(Key(i, "speed_mph"), "expected the vehicle speed > 0 [mph] for axle_accelerometer");
+  const auto unit = FindUnit(c.x_units);
+  const double to_m = (unit && unit->dimension == Dimension::kLength) ? unit->to_si : 1.0;
+  const double step_m = c.by_time ? c.sample_step * MphToMps(c.speed_mph) : c.sample_step * to_m;
+  const double samples = std::round(c.length_m / step_m);
+  if (samples < 16)
+    throw OptionError(Key(i, "sample_step"), "expected at least 16 samples over length_m");
+  if (samples > 5e6) throw OptionError(Key(i, "sample_step"), "expected at most 5e6 samples");
+  if (c.missing_runs < 0) throw OptionError(Key(i, "missing_runs"), "expected a count >= 0");
+  if (c.missing_run_samples < 1)
+    throw OptionError(Key(i, "missing_run_samples"), "expected at least 1");
+  if (static_cast<double>(c.missing_runs) * (c.missing_run_samples + 2) > samples / 4) {
+    throw OptionError(Key(i, "missing_runs"),
+                      "expected the missing runs to cover at most a quarter "
+                      "of the samples");
   }
-  if (instrument == Instrument::kTilt && !kTrackGauge_m.Contains(survey.gauge_m)) {
-    throw OptionError("survey.gauge_m", "expected a track gauge 2a in " + kTrackGauge_m.Text() +
-                                            " m for a tilt channel");
-  }
-  double step_m = 0;
-  if (format == "chart") {
-    if (by_time) throw OptionError(Key(i, "by_time"), "expected false for a chart (charts are by distance)");
-    if (!PositiveFinite(point_spacing_m)) {
-      throw OptionError(Key(i, "point_spacing_m"), "expected a mean point spacing > 0 [m]");
-    }
-    if (!std::isfinite(jitter) || jitter < 0 || jitter >= 1) {
-      throw OptionError(Key(i, "jitter"), "expected a relative jitter in [0, 1)");
-    }
-    if (!PositiveFinite(grid_spacing_m)) throw OptionError(Key(i, "grid_spacing_m"), "expected a grid spacing > 0 [m]");
-    const double points = length_m / point_spacing_m;
-    if (points < 16) throw OptionError(Key(i, "point_spacing_m"), "expected at least 16 points over length_m");
-    // Sizes are bounded before anything is allocated for them.
-    if (points > 5e6) throw OptionError(Key(i, "point_spacing_m"), "expected at most 5e6 points over length_m");
-    if (length_m / grid_spacing_m > 5e6) {
-      throw OptionError(Key(i, "grid_spacing_m"), "expected at most 5e6 grid samples over length_m");
-    }
-    if (duplicates < 0) throw OptionError(Key(i, "duplicates"), "expected a count >= 0");
-    if (shuffled_runs < 0) throw OptionError(Key(i, "shuffled_runs"), "expected a count >= 0");
-    if (shuffled_run_points < 2) throw OptionError(Key(i, "shuffled_run_points"), "expected at least 2");
-    if (duplicates + shuffled_runs * (shuffled_run_points + 2) > points / 4) {
-      throw OptionError(Key(i, "duplicates"), "expected duplicates and shuffled runs to touch at most a "
-                                              "quarter of the points");
-    }
-  } else {
-    if (!PositiveFinite(sample_step)) {
-      throw OptionError(Key(i, "sample_step"), by_time ? "expected a sample interval > 0 [s]"
-                                                        : "expected a sample spacing > 0 [m]");
-    }
-    if (by_time && speed_mph <= 0) {
-      throw OptionError(Key(i, "speed_mph"), "expected a speed > 0 [mph] for a record logged by time");
-    }
-    const auto unit = FindUnit(x_units);
-    const double to_m = (unit && unit->dimension == Dimension::kLength) ? unit->to_si : 1.0;
-    step_m = by_time ? sample_step * MphToMps(speed_mph) : sample_step * to_m;
-    const double samples = std::round(length_m / step_m);
-    if (samples < 16) throw OptionError(Key(i, "sample_step"), "expected at least 16 samples over length_m");
-    if (samples > 5e6) throw OptionError(Key(i, "sample_step"), "expected at most 5e6 samples");
-    if (missing_runs < 0) throw OptionError(Key(i, "missing_runs"), "expected a count >= 0");
-    if (missing_run_samples < 1) throw OptionError(Key(i, "missing_run_samples"), "expected at least 1");
-    if (static_cast<double>(missing_runs) * (missing_run_samples + 2) > samples / 4) {
-      throw OptionError(Key(i, "missing_runs"), "expected the missing runs to cover at most a quarter "
-                                                "of the samples");
-    }
-  }
-  const auto xu = FindUnit(x_units);
-  const Dimension x_dim = by_time ? Dimension::kTime : Dimension::kLength;
+  return step_m;
+}
+
+// x in a time unit if by_time, else in a distance unit; y in a unit of what the instrument reads.
+void CheckUnits(const ChannelSpec& c, std::size_t i) {
+  const auto xu = FindUnit(c.x_units);
+  const Dimension x_dim = c.by_time ? Dimension::kTime : Dimension::kLength;
   if (!xu || xu->dimension != x_dim) {
     throw OptionError(Key(i, "x_units"), "expected a " + std::string(DimensionName(x_dim)) +
                                              " unit: " + UnitNamesOf(x_dim));
   }
-  if (!y_units.empty()) {
-    const auto yu = FindUnit(y_units);
-    const Dimension y_dim = MeasuredDimension(instrument);
-    if (!yu || yu->dimension != y_dim) {
-      throw OptionError(Key(i, "y_units"), "expected an " + std::string(DimensionName(y_dim)) +
-                                               " unit for " + std::string(InstrumentName(instrument)) +
-                                               ": " + UnitNamesOf(y_dim));
+  if (!c.y_units.empty()) {
+    if (const auto problem = UnitProblem(c.y_units, false, MeasuredDimension(c.instrument))) {
+      throw OptionError(Key(i, "y_units"), *problem);
     }
   }
-  if (!NonNegativeFinite(reading_noise)) throw OptionError(Key(i, "reading_noise"), "expected >= 0 [y_units]");
-  if (!NonNegativeFinite(x_resolution)) throw OptionError(Key(i, "x_resolution"), "expected >= 0 [x_units]");
-  if (!NonNegativeFinite(y_resolution)) throw OptionError(Key(i, "y_resolution"), "expected >= 0 [y_units]");
-  if (!NonNegativeFinite(omega_min_cpm)) throw OptionError(Key(i, "omega_min_cpm"), "expected >= 0 [cycles/m]");
-  if (!NonNegativeFinite(omega_max_cpm)) throw OptionError(Key(i, "omega_max_cpm"), "expected >= 0 [cycles/m]");
-  if (!NonNegativeFinite(period_m) || (period_m > 0 && period_m < length_m)) {
+}
+
+// Noise, rounding and the band of the cosines, which must fit the record's grid.
+void CheckBand(const ChannelSpec& c, std::size_t i, double step_m) {
+  if (!NonNegativeFinite(c.reading_noise))
+    throw OptionError(Key(i, "reading_noise"), "expected >= 0 [y_units]");
+  if (!NonNegativeFinite(c.x_resolution))
+    throw OptionError(Key(i, "x_resolution"), "expected >= 0 [x_units]");
+  if (!NonNegativeFinite(c.y_resolution))
+    throw OptionError(Key(i, "y_resolution"), "expected >= 0 [y_units]");
+  if (!NonNegativeFinite(c.omega_min_cpm))
+    throw OptionError(Key(i, "omega_min_cpm"), "expected >= 0 [cycles/m]");
+  if (!NonNegativeFinite(c.omega_max_cpm))
+    throw OptionError(Key(i, "omega_max_cpm"), "expected >= 0 [cycles/m]");
+  if (!NonNegativeFinite(c.period_m) || (c.period_m > 0 && c.period_m < c.length_m)) {
     throw OptionError(Key(i, "period_m"), "expected a period >= length_m [m] (or 0 for 2 * length_m)");
   }
-  const double top = omega_max_cpm > 0 ? omega_max_cpm : DefaultOmegaMax(*this, step_m);
-  const double bottom = omega_min_cpm > 0 ? omega_min_cpm : 1.0 / length_m;
+  const double top = c.omega_max_cpm > 0 ? c.omega_max_cpm : DefaultOmegaMax(c, step_m);
+  const double bottom = c.omega_min_cpm > 0 ? c.omega_min_cpm : 1.0 / c.length_m;
   if (top < bottom) throw OptionError(Key(i, "omega_max_cpm"), "expected omega_max_cpm >= omega_min_cpm");
   // One harmonic k / period per 1/period of the band: bounded before they are allocated.
-  const double period = period_m > 0 ? period_m : 2 * length_m;
+  const double period = c.period_m > 0 ? c.period_m : 2 * c.length_m;
   if ((top - bottom) * period > 2e7) {
-    throw OptionError(Key(i, period_m > 0 ? "period_m" : "length_m"),
-                      "expected at most 2e7 harmonics (omega_max_cpm - omega_min_cpm) x period, got " +
-                          FormatDouble((top - bottom) * period));
+    throw OptionError(
+        Key(i, c.period_m > 0 ? "period_m" : "length_m"),
+        "expected at most 2e7 harmonics (omega_max_cpm - omega_min_cpm) x period, got " +
+            FormatDouble((top - bottom) * period));
   }
-  if (format == "logged" && top > 0.5 / step_m * (1 + 1e-12)) {
+  if (c.format == "logged" && top > 0.5 / step_m * (1 + 1e-12)) {
     throw OptionError(Key(i, "omega_max_cpm"), "expected at most the record's Nyquist frequency 1/(2 step) = " +
                                                    FormatDouble(0.5 / step_m) + " cycles/m");
   }
 }
 
+}  // namespace
+
+trackride::ChannelSpec ManifestChannel(const ChannelSpec& c) {
+  trackride::ChannelSpec m;
+  m.name = c.name;
+  m.file_relative = FileOf(c);
+  m.quantity = c.quantity;
+  m.instrument = c.instrument;
+  m.format = c.format;
+  m.x = {XColumnOf(c), FindUnit(c.x_units).value_or(Unit{})};
+  m.y = {YColumnOf(c), FindUnit(YUnitsOf(c)).value_or(Unit{})};
+  // 0 is "not given" in the spec.
+  if (NeedsHalfBase(c.instrument) && c.half_base_m != 0) m.half_base_m = c.half_base_m;
+  if (c.format == "chart") m.spacing_m = c.grid_spacing_m;
+  if ((c.by_time || c.instrument == Instrument::kAxleAccelerometer) && c.speed_mph != 0)
+    m.speed_mph = c.speed_mph;
+  return m;
+}
+
+void ChannelSpec::Validate(const SurveyInfo& survey, std::size_t i) const {
+  CheckLaw(*this, i);
+  // The record's checks depend on its format.
+  if (const auto problem = FormatProblem(format)) throw OptionError(Key(i, "format"), *problem);
+  if (!PositiveFinite(length_m))
+    throw OptionError(Key(i, "length_m"), "expected a surveyed length > 0 [m]");
+  if (!(speed_mph == 0 || kSurveySpeed_mph.Contains(speed_mph))) {
+    throw OptionError(Key(i, "speed_mph"),
+                      "expected a speed in " + kSurveySpeed_mph.Text() + " mph, or 0 for none");
+  }
+  if (instrument == Instrument::kTilt && !kTrackGauge_m.Contains(survey.gauge_m)) {
+    throw OptionError("survey.gauge_m", "expected a track gauge 2a in " + kTrackGauge_m.Text() +
+                                            " m for a tilt channel");
+  }
+  const double step_m = format == "chart" ? CheckChart(*this, i) : CheckLogged(*this, i);
+  CheckUnits(*this, i);
+  CheckBand(*this, i, step_m);
+  // What ingest would refuse of survey.toml is not written.
+  if (const auto p = ChannelProblem(ManifestChannel(*this)))
+    throw OptionError(Key(i, SpecKey(p->key)), p->problem);
+}
+
 void SurveySpec::Validate() const {
-  if (survey.colliery.empty()) throw OptionError("survey.colliery", "expected a non-empty colliery name");
-  if (survey.road.empty()) throw OptionError("survey.road", "expected a non-empty road name");
-  if (survey.date.empty()) throw OptionError("survey.date", "expected a date YYYY-MM-DD");
-  if (!kTrackGauge_m.Contains(survey.gauge_m)) {
-    throw OptionError("survey.gauge_m",
-                      "expected a track gauge 2a in " + kTrackGauge_m.Text() + " m");
-  }
-  if (!survey.bed.empty() && survey.bed != "concrete" && survey.bed != "ballast" && survey.bed != "floor") {
-    throw OptionError("survey.bed", "expected concrete | ballast | floor");
-  }
+  if (const auto p = SurveyProblem(survey)) throw OptionError("survey." + p->key, p->problem);
   if (channels.empty()) throw OptionError("channel", "expected at least one [[channel]]");
   std::set<std::string> names, files;
+  std::vector<std::string> stems;
   for (std::size_t i = 0; i < channels.size(); ++i) {
-    channels[i].Validate(survey, i);
-    if (!names.insert(channels[i].name).second) {
-      throw OptionError(Key(i, "name"), "expected a name unique in the survey; \"" + channels[i].name +
-                                            "\" is repeated");
-    }
-    const std::string file = PlanChannel(*this, i).file;
+    const ChannelSpec& c = channels[i];
+    c.Validate(survey, i);
+    if (!names.insert(c.name).second)
+      throw OptionError(Key(i, "name"), RepeatedNameProblem(c.name));
+    const std::string file = FileOf(c);
     if (file == "survey.toml" || file == "truth.json" || file == "synth.toml" ||
         !files.insert(file).second) {
       throw OptionError(Key(i, "file"), "expected a file name unique in the survey; \"" + file +
                                             "\" is taken");
     }
+    if (const auto problem = FileStemProblem(c.name, stems))
+      throw OptionError(Key(i, "name"), *problem);
+    stems.push_back(SafeFileStem(c.name));
   }
 }
 
@@ -206,11 +269,11 @@ ChannelPlan PlanChannel(const SurveySpec& spec, std::size_t index) {
   }
   p.irregularity.omega_min_cpm = c.omega_min_cpm > 0 ? c.omega_min_cpm : 1.0 / c.length_m;
   p.irregularity.omega_max_cpm = c.omega_max_cpm > 0 ? c.omega_max_cpm : DefaultOmegaMax(c, p.step_m);
-  p.file = c.file.empty() ? SafeFileStem(c.name) + ".csv" : c.file;
-  p.x_column = !c.x_column.empty() ? c.x_column : (c.by_time ? "time" : "distance");
-  p.y_column = !c.y_column.empty() ? c.y_column : DefaultYColumn(c.instrument, c.quantity);
+  p.file = FileOf(c);
+  p.x_column = XColumnOf(c);
+  p.y_column = YColumnOf(c);
   p.x_units = c.x_units;
-  p.y_units = !c.y_units.empty() ? c.y_units : std::string(SiUnitName(MeasuredDimension(c.instrument)));
+  p.y_units = YUnitsOf(c);
   return p;
 }
 
@@ -320,124 +383,128 @@ class SpecReader {
   std::map<std::string, std::int64_t> lines_;
 };
 
-}  // namespace
+// The keys of a spec's [[channel]] table (docs/synth.md); name, quantity, instrument and format
+// are those of survey.toml.
+// clang-format off
+constexpr std::array<const char*, 31> kSpecChannelKeys{
+    "name", "quantity", "instrument", "a", "n", "format", "length_m", "half_base_m", "speed_mph",
+    "point_spacing_m", "jitter", "grid_spacing_m", "duplicates", "shuffled_runs",
+    "shuffled_run_points", "by_time", "sample_step", "missing_runs", "missing_run_samples",
+    "x_units", "y_units", "reading_noise", "omega_max_cpm", "omega_min_cpm", "period_m", "file",
+    "x_column", "y_column", "x_resolution", "y_resolution", "random_amplitudes"};
+// clang-format on
 
-SurveySpec ReadSurveySpec(const std::filesystem::path& toml_path) {
-  SpecReader r(toml_path.string());
-  toml::table root;
+toml::table ParseSpec(const std::filesystem::path& toml_path) {
   try {
-    root = toml::parse_file(toml_path.string());
+    return toml::parse_file(toml_path.string());
   } catch (const toml::parse_error& e) {
     InputLocation where{.file = toml_path.string(),
                         .line = e.source().begin.line,
                         .column = static_cast<int>(e.source().begin.column)};
     throw InputError(where, "not valid TOML: " + std::string(e.description()));
   }
-  SurveySpec spec;
-  r.CheckKeys(root, "", {"seed", "survey", "channel"});
-  if (const auto seed = r.Integer(root, "", "seed")) {
-    if (*seed < 0) r.Fail(root.get("seed"), "seed", "expected an integer >= 0");
-    spec.seed = static_cast<std::uint64_t>(*seed);
-  }
+}
+
+std::uint64_t ReadSeed(SpecReader& r, const toml::table& root, std::uint64_t fallback) {
+  const auto seed = r.Integer(root, "", "seed");
+  if (!seed) return fallback;
+  if (*seed < 0) r.Fail(root.get("seed"), "seed", "expected an integer >= 0");
+  return static_cast<std::uint64_t>(*seed);
+}
+
+// [survey]: the table of survey.toml, whose date may also be a string "YYYY-MM-DD".
+SurveyInfo ReadSpecSurvey(SpecReader& r, const toml::table& root) {
   const toml::table* survey = root["survey"].as_table();
   if (survey == nullptr) r.Fail(root.get("survey"), "survey", "missing; expected a [survey] table");
   r.NoteLine("survey", survey->source().begin.line);
-  r.CheckKeys(*survey, "survey.", {"colliery", "road", "date", "gauge_m", "bed"});
-  spec.survey.colliery = *r.String(*survey, "survey.", "colliery", true);
-  spec.survey.road = *r.String(*survey, "survey.", "road", true);
-  const toml::node* date = survey->get("date");
-  if (date == nullptr) r.Fail(survey, "survey.date", "missing; expected a date 1983-10-04");
-  if (const auto* d = date->as_date()) {
-    char text[16];
-    std::snprintf(text, sizeof text, "%04u-%02u-%02u", static_cast<unsigned>(d->get().year),
-                  static_cast<unsigned>(d->get().month), static_cast<unsigned>(d->get().day));
-    spec.survey.date = text;
-  } else if (date->is_string()) {
-    spec.survey.date = std::string(*date->value<std::string_view>());
-    const std::string& s = spec.survey.date;
-    const bool shaped = s.size() == 10 && s[4] == '-' && s[7] == '-';
-    if (!shaped) r.Fail(date, "survey.date", "expected a date YYYY-MM-DD");
-  } else {
-    r.Fail(date, "survey.date", "expected a date 1983-10-04");
-  }
-  spec.survey.gauge_m = *r.Number(*survey, "survey.", "gauge_m", true);
-  spec.survey.bed = r.String(*survey, "survey.", "bed", false).value_or("");
+  return ReadSurvey(*survey, r.file(), DateForm::kTomlDateOrText);
+}
 
+// The surveyed length and what the record is made of: a chart's points or a log's samples.
+void ReadRecordKeys(SpecReader& r, const toml::table& t, const std::string& prefix,
+                    ChannelSpec& c) {
+  c.length_m = r.Number(t, prefix, "length_m", false).value_or(c.length_m);
+  c.half_base_m = r.Number(t, prefix, "half_base_m", false).value_or(c.half_base_m);
+  c.speed_mph = r.Number(t, prefix, "speed_mph", false).value_or(c.speed_mph);
+  c.point_spacing_m = r.Number(t, prefix, "point_spacing_m", false).value_or(c.point_spacing_m);
+  c.jitter = r.Number(t, prefix, "jitter", false).value_or(c.jitter);
+  c.grid_spacing_m = r.Number(t, prefix, "grid_spacing_m", false).value_or(c.grid_spacing_m);
+  c.duplicates = r.Count(t, prefix, "duplicates", c.duplicates);
+  c.shuffled_runs = r.Count(t, prefix, "shuffled_runs", c.shuffled_runs);
+  c.shuffled_run_points = r.Count(t, prefix, "shuffled_run_points", c.shuffled_run_points);
+  c.by_time = r.Bool(t, prefix, "by_time").value_or(c.by_time);
+  c.sample_step = r.Number(t, prefix, "sample_step", false).value_or(c.sample_step);
+  c.missing_runs = r.Count(t, prefix, "missing_runs", c.missing_runs);
+  c.missing_run_samples = r.Count(t, prefix, "missing_run_samples", c.missing_run_samples);
+}
+
+// How the file is written (units, noise, names, rounding) and the band of the cosines.
+void ReadFileKeys(SpecReader& r, const toml::table& t, const std::string& prefix, ChannelSpec& c) {
+  c.x_units = r.String(t, prefix, "x_units", false).value_or(c.by_time ? "s" : "m");
+  c.y_units = r.String(t, prefix, "y_units", false).value_or("");
+  c.reading_noise = r.Number(t, prefix, "reading_noise", false).value_or(c.reading_noise);
+  c.omega_max_cpm = r.Number(t, prefix, "omega_max_cpm", false).value_or(c.omega_max_cpm);
+  c.omega_min_cpm = r.Number(t, prefix, "omega_min_cpm", false).value_or(c.omega_min_cpm);
+  c.period_m = r.Number(t, prefix, "period_m", false).value_or(c.period_m);
+  c.file = r.String(t, prefix, "file", false).value_or("");
+  if (!c.file.empty() &&
+      (c.file.find('/') != std::string::npos || c.file.find('\\') != std::string::npos ||
+       c.file.front() == '.' || HasControl(c.file) || c.file.size() > 255)) {
+    r.Fail(t.get("file"), prefix + "file",
+           "expected a plain file name inside the survey folder (at most 255 bytes, no control "
+           "characters)");
+  }
+  c.x_column = r.String(t, prefix, "x_column", false).value_or("");
+  c.y_column = r.String(t, prefix, "y_column", false).value_or("");
+  c.x_resolution = r.Number(t, prefix, "x_resolution", false).value_or(c.x_resolution);
+  c.y_resolution = r.Number(t, prefix, "y_resolution", false).value_or(c.y_resolution);
+  c.random_amplitudes = r.Bool(t, prefix, "random_amplitudes").value_or(false);
+}
+
+ChannelSpec ReadSpecChannel(SpecReader& r, const toml::table& t, std::size_t index) {
+  const std::string prefix = "channel[" + std::to_string(index + 1) + "].";
+  r.NoteLine("channel[" + std::to_string(index + 1) + "]", t.source().begin.line);
+  r.CheckKeys(t, prefix, {kSpecChannelKeys.begin(), kSpecChannelKeys.end()});
+  const TomlTable stated(t, r.file(), prefix, kSpecChannelKeys);
+  ChannelSpec c;
+  c.name = stated.Name("name");
+  c.quantity = ReadQuantity(stated);
+  c.instrument = ReadInstrument(stated);
+  c.law.a = *r.Number(t, prefix, "a", true);
+  c.law.n = *r.Number(t, prefix, "n", true);
+  if (stated.Has("format")) c.format = ReadFormat(stated);
+  ReadRecordKeys(r, t, prefix, c);
+  ReadFileKeys(r, t, prefix, c);
+  return c;
+}
+
+std::vector<ChannelSpec> ReadSpecChannels(SpecReader& r, const toml::table& root) {
   const toml::node* channels_node = root.get("channel");
   if (channels_node == nullptr) r.Fail(&root, "channel", "missing; expected at least one [[channel]]");
   const toml::array* channels = channels_node->as_array();
   if (channels == nullptr || !channels->is_array_of_tables()) {
     r.Fail(channels_node, "channel", "expected an array of tables [[channel]]");
   }
-  std::size_t index = 0;
-  for (const toml::node& node : *channels) {
-    const toml::table& t = *node.as_table();
-    const std::string prefix = "channel[" + std::to_string(index + 1) + "].";
-    r.NoteLine("channel[" + std::to_string(index + 1) + "]", t.source().begin.line);
-    r.CheckKeys(t, prefix,
-                {"name", "quantity", "instrument", "a", "n", "format", "length_m", "half_base_m",
-                 "speed_mph", "point_spacing_m", "jitter", "grid_spacing_m", "duplicates",
-                 "shuffled_runs", "shuffled_run_points", "by_time", "sample_step", "missing_runs",
-                 "missing_run_samples", "x_units", "y_units", "reading_noise", "omega_max_cpm",
-                 "omega_min_cpm", "period_m", "file", "x_column", "y_column", "x_resolution",
-                 "y_resolution", "random_amplitudes"});
-    ChannelSpec c;
-    c.name = *r.String(t, prefix, "name", true);
-    const std::string quantity = *r.String(t, prefix, "quantity", true);
-    const auto q = ParseQuantity(quantity);
-    if (!q) {
-      r.Fail(t.get("quantity"), prefix + "quantity",
-             "unknown quantity \"" + quantity + "\"" + DidYouMean(quantity, QuantityNames()) +
-                 "; expected one of: " + AllQuantityNames());
-    }
-    c.quantity = *q;
-    const std::string instrument = *r.String(t, prefix, "instrument", true);
-    const auto ins = ParseInstrument(instrument);
-    if (!ins) {
-      r.Fail(t.get("instrument"), prefix + "instrument",
-             "unknown instrument \"" + instrument + "\"" + DidYouMean(instrument, InstrumentNames()) +
-                 "; expected one of: " + AllInstrumentNames());
-    }
-    c.instrument = *ins;
-    c.law.a = *r.Number(t, prefix, "a", true);
-    c.law.n = *r.Number(t, prefix, "n", true);
-    c.format = r.String(t, prefix, "format", false).value_or(c.format);
-    c.length_m = r.Number(t, prefix, "length_m", false).value_or(c.length_m);
-    c.half_base_m = r.Number(t, prefix, "half_base_m", false).value_or(c.half_base_m);
-    c.speed_mph = r.Number(t, prefix, "speed_mph", false).value_or(c.speed_mph);
-    c.point_spacing_m = r.Number(t, prefix, "point_spacing_m", false).value_or(c.point_spacing_m);
-    c.jitter = r.Number(t, prefix, "jitter", false).value_or(c.jitter);
-    c.grid_spacing_m = r.Number(t, prefix, "grid_spacing_m", false).value_or(c.grid_spacing_m);
-    c.duplicates = r.Count(t, prefix, "duplicates", c.duplicates);
-    c.shuffled_runs = r.Count(t, prefix, "shuffled_runs", c.shuffled_runs);
-    c.shuffled_run_points = r.Count(t, prefix, "shuffled_run_points", c.shuffled_run_points);
-    c.by_time = r.Bool(t, prefix, "by_time").value_or(c.by_time);
-    c.sample_step = r.Number(t, prefix, "sample_step", false).value_or(c.sample_step);
-    c.missing_runs = r.Count(t, prefix, "missing_runs", c.missing_runs);
-    c.missing_run_samples = r.Count(t, prefix, "missing_run_samples", c.missing_run_samples);
-    c.x_units = r.String(t, prefix, "x_units", false).value_or(c.by_time ? "s" : "m");
-    c.y_units = r.String(t, prefix, "y_units", false).value_or("");
-    c.reading_noise = r.Number(t, prefix, "reading_noise", false).value_or(c.reading_noise);
-    c.omega_max_cpm = r.Number(t, prefix, "omega_max_cpm", false).value_or(c.omega_max_cpm);
-    c.omega_min_cpm = r.Number(t, prefix, "omega_min_cpm", false).value_or(c.omega_min_cpm);
-    c.period_m = r.Number(t, prefix, "period_m", false).value_or(c.period_m);
-    c.file = r.String(t, prefix, "file", false).value_or("");
-    if (!c.file.empty() && (c.file.find('/') != std::string::npos || c.file.find('\\') != std::string::npos ||
-                            c.file.front() == '.' || HasControl(c.file) || c.file.size() > 255)) {
-      r.Fail(t.get("file"), prefix + "file",
-             "expected a plain file name inside the survey folder (at most 255 bytes, no control characters)");
-    }
-    c.x_column = r.String(t, prefix, "x_column", false).value_or("");
-    c.y_column = r.String(t, prefix, "y_column", false).value_or("");
-    c.x_resolution = r.Number(t, prefix, "x_resolution", false).value_or(c.x_resolution);
-    c.y_resolution = r.Number(t, prefix, "y_resolution", false).value_or(c.y_resolution);
-    c.random_amplitudes = r.Bool(t, prefix, "random_amplitudes").value_or(false);
-    spec.channels.push_back(std::move(c));
-    ++index;
-  }
+  std::vector<ChannelSpec> out;
+  for (const toml::node& node : *channels)
+    out.push_back(ReadSpecChannel(r, *node.as_table(), out.size()));
+  return out;
+}
+
+}  // namespace
+
+SurveySpec ReadSurveySpec(const std::filesystem::path& toml_path) {
+  SpecReader r(toml_path.string());
+  const toml::table root = ParseSpec(toml_path);
+  SurveySpec spec;
+  r.CheckKeys(root, "", {"seed", "survey", "channel"});
+  spec.seed = ReadSeed(r, root, spec.seed);
+  spec.survey = ReadSpecSurvey(r, root);
+  spec.channels = ReadSpecChannels(r, root);
   try {
     spec.Validate();
   } catch (const InputError& e) {
+    // At the key's line, or at its table's for a key left at its default.
     const std::string& field = e.where().field;
     throw InputError(InputLocation{.file = r.file(), .line = r.LineOf(field), .field = field}, e.problem());
   }

@@ -28,31 +28,6 @@ double RoundTo(double v, double step) {
   return std::round(v / step) * step;
 }
 
-std::string TomlString(const std::string& s) {
-  std::string out = "\"";
-  for (char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (ch == '"' || ch == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (c < 0x20 || c == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += ch;
-    }
-  }
-  return out + "\"";
-}
-
-// A TOML float: FormatDouble's shortest text, with ".0" added where it would read as an integer.
-std::string TomlFloat(double v) {
-  std::string s = FormatDouble(v);
-  if (s.find_first_of(".eEni") == std::string::npos) s += ".0";
-  return s;
-}
-
 std::string AUnits(double n) {
   return "m^2 (cycles/m)^" + FormatDouble(n - 1);
 }
@@ -118,141 +93,165 @@ std::string CsvHeader(const SurveySpec& spec, const ChannelSpec& c, const Channe
   return out;
 }
 
-ChannelOutput MakeChannel(const SurveySpec& spec, std::size_t index) {
-  const ChannelSpec& c = spec.channels[index];
-  const ChannelPlan p = PlanChannel(spec, index);
-  const Irregularity irregularity(p.irregularity);
-  const double x_to_si = FindUnit(p.x_units)->to_si;
-  const double y_to_si = FindUnit(p.y_units)->to_si;
-  const bool chart = c.format == "chart";
-  std::mt19937_64 engine(p.record_seed);
+// A channel's CSV text, row by row, and the values written: each reading in y_units, with its
+// noise drawn from the record's engine, rounded.
+class RowWriter {
+ public:
+  RowWriter(std::string header, const ChannelSpec& c, double y_to_si, std::mt19937_64& engine)
+      : csv_(std::move(header)), c_(c), y_to_si_(y_to_si), engine_(engine) {}
 
-  ChannelOutput out;
-  out.csv = CsvHeader(spec, c, p, chart);
-  const std::int64_t first_data_line = kCommentLines + 2;
-  std::int64_t line = first_data_line;
-
-  auto reading = [&](double si) {  // the value written: in y_units, with noise, rounded
-    double y = si / y_to_si;
-    if (c.reading_noise > 0) y += c.reading_noise * StandardNormal(engine);
-    return RoundTo(y, c.y_resolution);
-  };
-  auto append_row = [&](double x_file, const double* y_file) {
-    AppendDouble(out.csv, x_file);
-    out.csv += ',';
-    if (y_file != nullptr) AppendDouble(out.csv, *y_file);
-    out.csv += '\n';
-    ++line;
-  };
-
-  std::vector<double> x_m, values, track;
-  Json record = Json::object();
-  if (chart) {
-    // Digitised points: mean spacing point_spacing_m, each step jittered uniformly by
-    // +-jitter of it, from 0 to length_m.
-    for (double x = 0; x <= c.length_m;) {
-      x_m.push_back(x);
-      x += c.point_spacing_m * (1 + c.jitter * (2 * UniformHalfOpen(engine) - 1));
-    }
-    for (double& x : x_m) x = RoundTo(x / x_to_si, c.x_resolution) * x_to_si;
-    values = irregularity.Measure(p.geometry, x_m);
-    track = irregularity.Value(x_m);
-    const std::size_t n = x_m.size();
-    const auto run_length = static_cast<std::size_t>(c.shuffled_run_points);
-    const std::vector<std::size_t> runs = PickRuns(engine, 2, n - 2, c.shuffled_runs, run_length, {});
-    std::set<std::size_t> in_runs;
-    for (std::size_t s : runs) {
-      for (std::size_t k = s; k < s + run_length; ++k) in_runs.insert(k);
-    }
-    const std::vector<std::size_t> dup_list = PickRuns(engine, 2, n - 2, c.duplicates, 1, in_runs);
-    const std::set<std::size_t> dups(dup_list.begin(), dup_list.end());
-    Json dup_json = Json::array(), run_json = Json::array();
-    auto emit = [&](std::size_t k) {
-      const double x_file = x_m[k] / x_to_si;
-      const double y = reading(values[k]);
-      const std::int64_t first = line;
-      append_row(x_file, &y);
-      if (dups.contains(k)) {  // the digitiser clicked the point twice: same x, a second reading
-        const double y2 = reading(values[k]);
-        dup_json.push_back(Json{{"x", x_file}, {"lines", Json::array({first, line})}});
-        append_row(x_file, &y2);
-      }
-    };
-    std::size_t next_run = 0;
-    for (std::size_t k = 0; k < n;) {
-      if (next_run < runs.size() && runs[next_run] == k) {  // a short run written backwards
-        const std::int64_t first = line;
-        for (std::size_t j = k + run_length; j-- > k;) emit(j);
-        run_json.push_back(Json{{"x_min", x_m[k] / x_to_si},
-                                {"x_max", x_m[k + run_length - 1] / x_to_si},
-                                {"lines", Json::array({first, line - 1})}});
-        k += run_length;
-        ++next_run;
-      } else {
-        emit(k);
-        ++k;
-      }
-    }
-    record["points"] = n;
-    record["rows"] = line - first_data_line;
-    record["point_spacing_m"] = c.point_spacing_m;
-    record["jitter"] = c.jitter;
-    record["grid_spacing_m"] = c.grid_spacing_m;
-    record["duplicated_points"] = dup_json;
-    record["reversed_runs"] = run_json;
-  } else {
-    const std::size_t n = p.samples;
-    const auto period_samples =
-        static_cast<std::size_t>(std::llround(p.irregularity.period_m / p.step_m));
-    values = irregularity.MeasureOnGrid(p.geometry, p.step_m, period_samples);
-    values.resize(n);
-    InstrumentGeometry direct;
-    track = irregularity.MeasureOnGrid(direct, p.step_m, period_samples);
-    track.resize(n);
-    const auto run_length = static_cast<std::size_t>(c.missing_run_samples);
-    const std::vector<std::size_t> runs = PickRuns(engine, 2, n - 2, c.missing_runs, run_length, {});
-    std::set<std::size_t> missing;
-    Json run_json = Json::array();
-    for (std::size_t s : runs) {
-      for (std::size_t k = s; k < s + run_length; ++k) missing.insert(k);
-      const auto first = first_data_line + static_cast<std::int64_t>(s);
-      run_json.push_back(Json{{"x_start", static_cast<double>(s) * c.sample_step},
-                              {"x_end", static_cast<double>(s + run_length - 1) * c.sample_step},
-                              {"distance_start_m", static_cast<double>(s) * p.step_m},
-                              {"distance_end_m", static_cast<double>(s + run_length - 1) * p.step_m},
-                              {"samples", run_length},
-                              {"lines", Json::array({first, first + static_cast<std::int64_t>(run_length) - 1})}});
-    }
-    for (std::size_t k = 0; k < n; ++k) {
-      x_m.push_back(static_cast<double>(k) * p.step_m);
-      const double x_file = static_cast<double>(k) * c.sample_step;
-      if (missing.contains(k)) {
-        append_row(x_file, nullptr);
-      } else {
-        const double y = reading(values[k]);
-        append_row(x_file, &y);
-      }
-    }
-    record["samples"] = n;
-    record["rows"] = n;
-    record["sample_step"] = c.sample_step;
-    record["sample_step_units"] = p.x_units;
-    record["step_m"] = p.step_m;
-    record["missing_runs"] = run_json;
+  double Reading(double si) {
+    double y = si / y_to_si_;
+    if (c_.reading_noise > 0) y += c_.reading_noise * StandardNormal(engine_);
+    return RoundTo(y, c_.y_resolution);
   }
+  // A row x,y; y null: an empty field (a missing value).
+  void Row(double x_file, const double* y_file) {
+    AppendDouble(csv_, x_file);
+    csv_ += ',';
+    if (y_file != nullptr) AppendDouble(csv_, *y_file);
+    csv_ += '\n';
+    ++line_;
+  }
+  // The line the next row goes on.
+  std::int64_t line() const { return line_; }
+  std::string& csv() { return csv_; }
 
-  const Summary reading_summary = Summarise(values);
-  // What ingest would refuse as impossible for a track is not written.
+  static constexpr std::int64_t kFirstDataLine = kCommentLines + 2;
+
+ private:
+  std::string csv_;
+  const ChannelSpec& c_;
+  double y_to_si_;
+  std::mt19937_64& engine_;
+  std::int64_t line_ = kFirstDataLine;
+};
+
+// Where a record's points lie [m], the reading and the track there (SI).
+struct Record {
+  std::vector<double> x_m, values, track;
+  Json json = Json::object();
+};
+
+// Digitised points: mean spacing point_spacing_m, each step jittered uniformly by +-jitter of
+// it, from 0 to length_m; a few written twice, a few short runs written backwards.
+Record WriteChart(const ChannelSpec& c, const ChannelPlan& p, const Irregularity& irregularity,
+                  std::mt19937_64& engine, RowWriter& rows) {
+  const double x_to_si = FindUnit(p.x_units)->to_si;
+  Record r;
+  for (double x = 0; x <= c.length_m;) {
+    r.x_m.push_back(x);
+    x += c.point_spacing_m * (1 + c.jitter * (2 * UniformHalfOpen(engine) - 1));
+  }
+  for (double& x : r.x_m) x = RoundTo(x / x_to_si, c.x_resolution) * x_to_si;
+  r.values = irregularity.Measure(p.geometry, r.x_m);
+  r.track = irregularity.Value(r.x_m);
+  const std::size_t n = r.x_m.size();
+  const auto run_length = static_cast<std::size_t>(c.shuffled_run_points);
+  const std::vector<std::size_t> runs = PickRuns(engine, 2, n - 2, c.shuffled_runs, run_length, {});
+  std::set<std::size_t> in_runs;
+  for (std::size_t s : runs) {
+    for (std::size_t k = s; k < s + run_length; ++k) in_runs.insert(k);
+  }
+  const std::vector<std::size_t> dup_list = PickRuns(engine, 2, n - 2, c.duplicates, 1, in_runs);
+  const std::set<std::size_t> dups(dup_list.begin(), dup_list.end());
+  Json dup_json = Json::array(), run_json = Json::array();
+  auto emit = [&](std::size_t k) {
+    const double x_file = r.x_m[k] / x_to_si;
+    const double y = rows.Reading(r.values[k]);
+    const std::int64_t first = rows.line();
+    rows.Row(x_file, &y);
+    if (dups.contains(k)) {  // the digitiser clicked the point twice: same x, a second reading
+      const double y2 = rows.Reading(r.values[k]);
+      dup_json.push_back(Json{{"x", x_file}, {"lines", Json::array({first, rows.line()})}});
+      rows.Row(x_file, &y2);
+    }
+  };
+  std::size_t next_run = 0;
+  for (std::size_t k = 0; k < n;) {
+    if (next_run < runs.size() && runs[next_run] == k) {  // a short run written backwards
+      const std::int64_t first = rows.line();
+      for (std::size_t j = k + run_length; j-- > k;) emit(j);
+      run_json.push_back(Json{{"x_min", r.x_m[k] / x_to_si},
+                              {"x_max", r.x_m[k + run_length - 1] / x_to_si},
+                              {"lines", Json::array({first, rows.line() - 1})}});
+      k += run_length;
+      ++next_run;
+    } else {
+      emit(k);
+      ++k;
+    }
+  }
+  r.json["points"] = n;
+  r.json["rows"] = rows.line() - RowWriter::kFirstDataLine;
+  r.json["point_spacing_m"] = c.point_spacing_m;
+  r.json["jitter"] = c.jitter;
+  r.json["grid_spacing_m"] = c.grid_spacing_m;
+  r.json["duplicated_points"] = dup_json;
+  r.json["reversed_runs"] = run_json;
+  return r;
+}
+
+// Uniform samples every step_m, a few runs of them missing (empty fields).
+Record WriteLogged(const ChannelSpec& c, const ChannelPlan& p, const Irregularity& irregularity,
+                   std::mt19937_64& engine, RowWriter& rows) {
+  Record r;
+  const std::size_t n = p.samples;
+  const auto period_samples =
+      static_cast<std::size_t>(std::llround(p.irregularity.period_m / p.step_m));
+  r.values = irregularity.MeasureOnGrid(p.geometry, p.step_m, period_samples);
+  r.values.resize(n);
+  r.track = irregularity.MeasureOnGrid(InstrumentGeometry{}, p.step_m, period_samples);
+  r.track.resize(n);
+  const auto run_length = static_cast<std::size_t>(c.missing_run_samples);
+  const std::vector<std::size_t> runs = PickRuns(engine, 2, n - 2, c.missing_runs, run_length, {});
+  std::set<std::size_t> missing;
+  Json run_json = Json::array();
+  for (std::size_t s : runs) {
+    for (std::size_t k = s; k < s + run_length; ++k) missing.insert(k);
+    const auto first = RowWriter::kFirstDataLine + static_cast<std::int64_t>(s);
+    run_json.push_back(
+        Json{{"x_start", static_cast<double>(s) * c.sample_step},
+             {"x_end", static_cast<double>(s + run_length - 1) * c.sample_step},
+             {"distance_start_m", static_cast<double>(s) * p.step_m},
+             {"distance_end_m", static_cast<double>(s + run_length - 1) * p.step_m},
+             {"samples", run_length},
+             {"lines", Json::array({first, first + static_cast<std::int64_t>(run_length) - 1})}});
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    r.x_m.push_back(static_cast<double>(k) * p.step_m);
+    const double x_file = static_cast<double>(k) * c.sample_step;
+    if (missing.contains(k)) {
+      rows.Row(x_file, nullptr);
+    } else {
+      const double y = rows.Reading(r.values[k]);
+      rows.Row(x_file, &y);
+    }
+  }
+  r.json["samples"] = n;
+  r.json["rows"] = n;
+  r.json["sample_step"] = c.sample_step;
+  r.json["sample_step_units"] = p.x_units;
+  r.json["step_m"] = p.step_m;
+  r.json["missing_runs"] = run_json;
+  return r;
+}
+
+// What ingest would refuse as impossible for a track is not written.
+void RefuseImplausible(const SurveySpec& spec, std::size_t index, const Summary& reading) {
+  const ChannelSpec& c = spec.channels[index];
   const double limit =
       PlausibilityLimitOf(c.instrument, c.quantity, spec.survey.gauge_m).max_abs_si;
-  if (reading_summary.max_abs > limit) {
+  if (reading.max_abs > limit) {
     throw OptionError("channel[" + std::to_string(index + 1) + "].a",
-                      "the reading reaches " + FormatDouble(reading_summary.max_abs) + " " +
+                      "the reading reaches " + FormatDouble(reading.max_abs) + " " +
                           std::string(SiUnitName(MeasuredDimension(c.instrument))) +
                           ", beyond what a track can show (" + FormatDouble(limit) +
                           "); expected a smaller A or a narrower band");
   }
-  const std::string si_unit(SiUnitName(MeasuredDimension(c.instrument)));
+}
+
+Json GeometryJson(const ChannelSpec& c, const ChannelPlan& p) {
   Json geometry = Json::object();
   if (NeedsHalfBase(c.instrument)) geometry["half_base_m"] = p.geometry.half_base_m;
   if (c.instrument == Instrument::kTilt) geometry["gauge_m"] = p.geometry.gauge_m;
@@ -261,8 +260,15 @@ ChannelOutput MakeChannel(const SurveySpec& spec, std::size_t index) {
     geometry["axle_follows_rail"] = true;  // z''(t) = V^2 u''(x): no resilience or suspension
   }
   if (c.speed_mph > 0) geometry["speed_mph"] = c.speed_mph;
-  const auto& omega = irregularity.frequencies_cpm();
+  return geometry;
+}
 
+// truth.json's entry for the channel: its law and band, seeds, geometry, exact variances, the
+// record as written and its noise.
+Json ChannelTruth(const ChannelSpec& c, const ChannelPlan& p, const Irregularity& irregularity,
+                  Record& record, const Summary& reading_summary) {
+  const std::string si_unit(SiUnitName(MeasuredDimension(c.instrument)));
+  const auto& omega = irregularity.frequencies_cpm();
   Json t;
   t["name"] = c.name;
   t["file"] = p.file;
@@ -281,60 +287,51 @@ ChannelOutput MakeChannel(const SurveySpec& spec, std::size_t index) {
   t["amplitudes"] = c.random_amplitudes ? "rayleigh" : "exact";
   t["irregularity_seed"] = p.irregularity.seed;
   t["record_seed"] = p.record_seed;
-  t["geometry"] = geometry;
+  t["geometry"] = GeometryJson(c, p);
   t["track_variance_m2"] = irregularity.Variance();
   t["reading_variance"] = irregularity.MeasuredVariance(p.geometry);
   t["reading_units"] = si_unit;
   t["reading_variance_units"] = si_unit + "^2";
-  const Summary track_summary = Summarise(track);
-  record["x_column"] = p.x_column;
-  record["x_units"] = p.x_units;
-  record["y_column"] = p.y_column;
-  record["y_units"] = p.y_units;
-  record["length_m"] = x_m.empty() ? 0.0 : x_m.back() - x_m.front();
-  record["track_rms_m"] = track_summary.rms;
-  record["reading_rms"] = reading_summary.rms;
-  record["reading_max_abs"] = reading_summary.max_abs;
-  record["first_data_line"] = first_data_line;
-  t["record"] = record;
+  const Summary track_summary = Summarise(record.track);
+  Json& r = record.json;
+  r["x_column"] = p.x_column;
+  r["x_units"] = p.x_units;
+  r["y_column"] = p.y_column;
+  r["y_units"] = p.y_units;
+  r["length_m"] = record.x_m.empty() ? 0.0 : record.x_m.back() - record.x_m.front();
+  r["track_rms_m"] = track_summary.rms;
+  r["reading_rms"] = reading_summary.rms;
+  r["reading_max_abs"] = reading_summary.max_abs;
+  r["first_data_line"] = RowWriter::kFirstDataLine;
+  t["record"] = std::move(r);
+  const double y_to_si = FindUnit(p.y_units)->to_si;
   t["noise"] = Json{{"sigma", c.reading_noise},
                     {"units", p.y_units},
                     {"sigma_si", c.reading_noise * y_to_si},
                     {"distribution", "gaussian, independent per written value"},
                     {"x_resolution", c.x_resolution},
                     {"y_resolution", c.y_resolution}};
-  out.truth = std::move(t);
-  return out;
+  return t;
+}
+
+ChannelOutput MakeChannel(const SurveySpec& spec, std::size_t index) {
+  const ChannelSpec& c = spec.channels[index];
+  const ChannelPlan p = PlanChannel(spec, index);
+  const Irregularity irregularity(p.irregularity);
+  std::mt19937_64 engine(p.record_seed);
+  RowWriter rows(CsvHeader(spec, c, p, c.format == "chart"), c, FindUnit(p.y_units)->to_si, engine);
+  Record record = c.format == "chart" ? WriteChart(c, p, irregularity, engine, rows)
+                                      : WriteLogged(c, p, irregularity, engine, rows);
+  const Summary reading_summary = Summarise(record.values);
+  RefuseImplausible(spec, index, reading_summary);
+  return {std::move(rows.csv()), ChannelTruth(c, p, irregularity, record, reading_summary)};
 }
 
 std::string SurveyToml(const SurveySpec& spec) {
-  const SurveyInfo& s = spec.survey;
-  std::string out = "# Survey run written by trackride synth (seed " + std::to_string(spec.seed) +
-                    "); truth.json holds the spectra behind it.\n";
-  out += "[survey]\n";
-  out += "colliery = " + TomlString(s.colliery) + "\n";
-  out += "road = " + TomlString(s.road) + "\n";
-  out += "date = " + s.date + "\n";
-  out += "gauge_m = " + TomlFloat(s.gauge_m) + "\n";
-  if (!s.bed.empty()) out += "bed = " + TomlString(s.bed) + "\n";
-  for (std::size_t i = 0; i < spec.channels.size(); ++i) {
-    const ChannelSpec& c = spec.channels[i];
-    const ChannelPlan p = PlanChannel(spec, i);
-    out += "\n[[channel]]\n";
-    out += "name = " + TomlString(c.name) + "\n";
-    out += "file = " + TomlString(p.file) + "\n";
-    out += "quantity = " + TomlString(std::string(QuantityName(c.quantity))) + "\n";
-    out += "instrument = " + TomlString(std::string(InstrumentName(c.instrument))) + "\n";
-    out += "format = " + TomlString(c.format) + "\n";
-    out += "x = { column = " + TomlString(p.x_column) + ", units = " + TomlString(p.x_units) + " }\n";
-    out += "y = { column = " + TomlString(p.y_column) + ", units = " + TomlString(p.y_units) + " }\n";
-    if (NeedsHalfBase(c.instrument)) out += "half_base_m = " + TomlFloat(c.half_base_m) + "\n";
-    if (c.format == "chart") out += "spacing_m = " + TomlFloat(c.grid_spacing_m) + "\n";
-    if (c.by_time || c.instrument == Instrument::kAxleAccelerometer) {
-      out += "speed_mph = " + TomlFloat(c.speed_mph) + "\n";
-    }
-  }
-  return out;
+  std::vector<trackride::ChannelSpec> channels;
+  for (const ChannelSpec& c : spec.channels) channels.push_back(ManifestChannel(c));
+  return "# Survey run written by trackride synth (seed " + std::to_string(spec.seed) +
+         "); truth.json holds the spectra behind it.\n" + ManifestText(spec.survey, channels);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 
 #include "core/artefact.h"
 #include "core/channel.h"
+#include "core/survey_manifest.h"
 #include "core/track.h"
 
 namespace trackride::synth {
@@ -101,7 +102,8 @@ class Irregularity {
   std::vector<std::int64_t> harmonic_;
 };
 
-// One channel of a synthetic survey run. Keys of the spec file: docs/synth.md.
+// One channel of a synthetic survey run. Keys of the spec file: docs/synth.md. What survey.toml
+// states of it is ManifestChannel's trackride::ChannelSpec.
 struct ChannelSpec {
   std::string name;
   Quantity quantity = Quantity::kCrossLevel;
@@ -140,16 +142,25 @@ struct ChannelSpec {
   double y_resolution = 0;       // y written rounded to this step, in y_units (0: exact)
   bool random_amplitudes = false;  // Rayleigh amplitudes (a Gaussian process) instead of exact
 
-  // Throws OptionError naming the key (e.g. "channel[2].half_base_m") and the allowed values.
+  // Throws OptionError naming the key (e.g. "channel[2].half_base_m") and the allowed values:
+  // the synthesis's own checks, then those of survey.toml (core/survey_manifest.h) of what the
+  // channel states there.
   void Validate(const SurveyInfo& survey, std::size_t index) const;
 };
+
+// What survey.toml states of channel `c`, its defaults resolved: name, file, quantity,
+// instrument, format, the x and y columns and units, half_base_m (tilt, gradient, mid_chord),
+// spacing_m = grid_spacing_m (charts) and speed_mph (records by time and the axle
+// accelerometer). A unit name that is not known leaves its column's unit empty.
+trackride::ChannelSpec ManifestChannel(const ChannelSpec& c);
 
 struct SurveySpec {
   SurveyInfo survey;
   std::uint64_t seed = 1;
   std::vector<ChannelSpec> channels;
 
-  void Validate() const;  // survey fields, unique names and files, each channel
+  // The survey as survey.toml states it, each channel, unique names and files.
+  void Validate() const;
 };
 
 // What the generator does for channel `index` of `spec`, with every default resolved: the
