@@ -1,7 +1,6 @@
 #include "core/survey_manifest.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <span>
 #include <sstream>

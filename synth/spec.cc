@@ -3,10 +3,10 @@
 
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "core/physical_ranges.h"
