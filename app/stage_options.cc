@@ -524,7 +524,9 @@ RespondRequest RespondRequestFrom(const po::variables_map& v) {
                     {"f_max_hz", "--f-max-hz"},
                     {"step_hz", "--step-hz"},
                     {"duration_s", "--duration-s"},
-                    {"dt_s", "--dt-s"}};
+                    {"dt_s", "--dt-s"},
+                    {"rail_step_mm", "--step-rail-mm"},
+                    {"sample_s", "--sample-s"}};
   return r;
 }
 

@@ -15,7 +15,7 @@ struct RespondOptions {
   BandOptions bands;
   FlangeSolveOptions flange;
   bool linear_only = false;  // ignore flange contact (tread stiffness only)
-  void Validate() const;     // speed in (0, 100] m/s, and the nested options
+  void Validate() const;     // speed in kModelSpeed_mph (CheckModelSpeed), and the nested options
 };
 
 struct RespondResult {
@@ -32,7 +32,9 @@ struct RespondResult {
 
 // Band rms of every output at one speed (eq 2.62-2.63, 4.1), wheel-rail forces (eq 4.24-4.29),
 // with the describing-function solve for a lateral model with flange contact (eq 5.24-5.27).
-// Throws OptionError if the spectrum's quantity is not the vehicle's input quantity.
+// Throws ValueError naming "input" if the spectrum's quantity is not the vehicle's input
+// quantity (or, for flange contact, is not a power law with n > 1), "speed_mps" if the vehicle
+// is unstable at the speed.
 RespondResult Respond(const Vehicle& v, const LinearSystem& s, const InputSpectrum& input,
                       const RespondOptions& o);
 

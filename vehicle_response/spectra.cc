@@ -67,7 +67,8 @@ std::optional<double> InputSpectrum::Temporal(double f, double v) const {
 
 double InputSpectrum::TailVariance(double omega) const {
   if (!is_power_law() || !(n_ > 1)) {
-    throw OptionError("--input", "the describing-function amplitude (eq 5.22) needs a power law with n > 1");
+    throw ValueError("input",
+                     "the describing-function amplitude (eq 5.22) needs a power law with n > 1");
   }
   if (is_broken()) {
     // Integral of eq 3.33 from omega: A (1/omega - 1/Omega_c) below the break, and the -4 branch

@@ -26,7 +26,8 @@ class InputSpectrum {
   std::optional<double> Spatial(double omega_cpm) const;
   // S_u(f) = S(Omega = f/V) / V [m^2/Hz] (eq 3.37, 3.38).
   std::optional<double> Temporal(double freq_hz, double speed_mps) const;
-  // Integral of S from Omega to infinity [m^2]; power law with n > 1 only (eq 5.22).
+  // Integral of S from Omega to infinity [m^2]; power law with n > 1 only (eq 5.22), else
+  // ValueError ("input").
   double TailVariance(double omega_cpm) const;
 
   // An analytic law (power or broken), not a table.

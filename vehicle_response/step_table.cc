@@ -10,9 +10,9 @@ namespace trackride::vehicle_response {
 
 void StepTableOptions::Validate() const {
   if (!(rail_step_mm != 0 && std::abs(rail_step_mm) <= 1000)) {
-    throw OptionError("--step-rail-mm", "must be a step up (> 0) or down (< 0) of at most 1000 mm");
+    throw ValueError("rail_step_mm", "must be a step up (> 0) or down (< 0) of at most 1000 mm");
   }
-  if (!(sample_s > 0)) throw OptionError("--sample-s", "must be > 0 s");
+  if (!(sample_s > 0)) throw ValueError("sample_s", "must be > 0 s");
 }
 
 std::string StepTable::Input() const {
@@ -26,7 +26,7 @@ std::string StepTable::Method() const {
 
 StepTable StepResponseTable(const Vehicle& v, const LinearSystem& s, const StepTableOptions& o) {
   o.Validate();
-  if (v.plane != Plane::kVertical) throw OptionError("--step-rail-mm", "needs a vertical model");
+  if (v.plane != Plane::kVertical) throw ValueError("rail_step_mm", "needs a vertical model");
   StepOptions so;
   so.height_m = 0.5e-3 * o.rail_step_mm;  // (z_l + z_r)/2 (eq 2.1)
   so.speed_mps = o.speed_mps;

@@ -20,7 +20,7 @@ struct StepTableOptions {
   double duration_s = 3.0;    // simulated time [s]
   double dt_s = 1e-4;         // RK4 step [s]
   double sample_s = 0.005;    // printing interval [s]
-  void Validate() const;      // OptionError naming --step-rail-mm, --sample-s (and StepOptions')
+  void Validate() const;      // ValueError naming rail_step_mm, sample_s (and StepOptions')
 };
 
 struct StepTable {
@@ -38,7 +38,7 @@ struct StepTable {
 };
 
 // Integrates the step (ComputeStepResponse) and keeps the first sample at or after each
-// multiple of sample_s. OptionError (--step-rail-mm) unless `v` is a vertical model.
+// multiple of sample_s. ValueError (rail_step_mm) unless `v` is a vertical model.
 StepTable StepResponseTable(const Vehicle& v, const LinearSystem& s, const StepTableOptions& o);
 
 // Full precision: vehicle, speed (m/s, mph, km/h), input, method, time_s, outputs, quality.
