@@ -290,11 +290,23 @@ pipeline::SpeedsStageOptions SpeedsOptionsFrom(const po::variables_map& v, const
     o.band_hi_hz = pair[1];
   }
   if (v.count(n("class"))) o.classes = v[n("class")].as<std::vector<std::string>>();
+  // The libraries' quantities as the options give them, without the prefix (WithOptionPrefix adds
+  // it). The walking pace's checks are stated in mph (0.5 mph, a multiple of the refinement), so
+  // they name its mph option whichever unit was typed.
+  const std::vector<OptionName> names = {
+      {"min_speed_mph", "--min-speed-mph"},
+      {"max_speed_mph",
+       std::string("--max-speed-") + (v.count(n("max-speed-kmh")) ? "kmh" : "mph")},
+      {"step_mph", "--step-mph"},
+      {"refine_mph", "--refine-mph"},
+      {"amax_step_mph", "--amax-step-mph"},
+      {"lo_hz", "--bands-hz"},
+      {"hi_hz", "--bands-hz"}};
   WithOptionPrefix(prefix, [&] {
-    o.Validate();
-    // The bands hold a third-octave centre: refused here, before any survey run, by the check of
-    // the library that builds them.
-    WithOptionNames({{"lo_hz", "--bands-hz"}, {"hi_hz", "--bands-hz"}}, [&] {
+    WithOptionNames(names, [&] {
+      o.Validate();
+      // The bands hold a third-octave centre: refused here, before any survey run, by the check
+      // of the library that builds them.
       vehicle_response::MakeBandGrid(
           {.lo_hz = o.band_lo_hz, .hi_hz = o.band_hi_hz, .points_per_band = o.points_per_band});
     });

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "core/error.h"
 #include "core/toml_reader.h"
 #include "core/units.h"
 
@@ -118,7 +119,8 @@ Exposure ParseExposure(const std::string& text, const std::string& field) {
   const std::string unit = space == std::string::npos ? "" : text.substr(space + 1);
   if (ec != std::errc() || end != number.data() + number.size() || !(value > 0) || !std::isfinite(value) ||
       (unit != "h" && unit != "min")) {
-    throw OptionError(field, "expected an exposure such as \"1 h\" or \"25 min\", got \"" + text + "\"");
+    throw ValueError(field,
+                     "expected an exposure such as \"1 h\" or \"25 min\", got \"" + text + "\"");
   }
   return {.label = text, .minutes = unit == "h" ? 60 * value : value};
 }
@@ -129,7 +131,8 @@ std::size_t RideCriteria::ExposureIndex(const Exposure& e, const std::string& fi
     if (std::abs(exposures[i].minutes - e.minutes) < 1e-9) return i;
     list += (list.empty() ? "" : ", ") + exposures[i].label;
   }
-  throw OptionError(field, "exposure \"" + e.label + "\" is not tabulated in " + file + "; expected one of " + list);
+  throw ValueError(field, "exposure \"" + e.label + "\" is not tabulated in " + file +
+                              "; expected one of " + list);
 }
 
 double RideCriteria::Limit(RideAxis axis, const Exposure& exposure, double f, const std::string& field) const {
@@ -138,9 +141,9 @@ double RideCriteria::Limit(RideAxis axis, const Exposure& exposure, double f, co
   for (const ShapePiece& s : b.shape) {
     if (f >= s.from_hz && f <= s.to_hz) return ref * std::pow(f / s.reference_hz, s.exponent);
   }
-  throw OptionError(field, "band " + FormatDouble(f) + " Hz lies outside the boundary of " + file + " (" +
-                               FormatDouble(b.shape.front().from_hz) + " to " + FormatDouble(b.shape.back().to_hz) +
-                               " Hz)");
+  throw ValueError(field, "band " + FormatDouble(f) + " Hz lies outside the boundary of " + file +
+                              " (" + FormatDouble(b.shape.front().from_hz) + " to " +
+                              FormatDouble(b.shape.back().to_hz) + " Hz)");
 }
 
 double NadalRatio(double d, double mu) { return (std::tan(d) - mu) / (1 + mu * std::tan(d)); }

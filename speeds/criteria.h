@@ -23,7 +23,7 @@ struct Exposure {
   std::string label;  // as written: "1 h"
   double minutes = 0;
 };
-// Parses "<number> h" or "<number> min". Throws OptionError naming `field`.
+// Parses "<number> h" or "<number> min". Throws ValueError naming `field`.
 Exposure ParseExposure(const std::string& text, const std::string& field);
 
 // One piece of a boundary's shape: between from_hz and to_hz the limit is

@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include "core/error.h"
+#include "core/physical_ranges.h"
 #include "core/units.h"
 
 namespace trackride::speeds {
@@ -253,24 +255,32 @@ Roughness RoughnessFromDesign(const TrackInput& t) {
 
 void SearchOptions::Validate() const {
   if (!(min_speed_mph >= 0.5 && min_speed_mph < max_speed_mph)) {
-    throw OptionError("--min-speed-mph", "must be at least 0.5 mph and below the maximum speed");
+    throw ValueError("min_speed_mph", "must be at least 0.5 mph and below the maximum speed");
   }
-  if (!(max_speed_mph <= 100)) throw OptionError("--max-speed-mph", "must be at most 100 mph (161 km/h)");
+  if (!(max_speed_mph <= kMaxMineVehicleSpeed_mph)) {
+    throw ValueError("max_speed_mph",
+                     "must be at most " + FormatDouble(kMaxMineVehicleSpeed_mph) + " mph (" +
+                         FormatFixed(MpsToKmh(MphToMps(kMaxMineVehicleSpeed_mph)), 0) + " km/h)");
+  }
   if (!(refine_mph >= 0.001 && refine_mph <= step_mph) ||
       std::abs(1 / refine_mph - std::round(1 / refine_mph)) > 1e-6) {
-    throw OptionError("--refine-mph", "must divide 1 mph into a whole number of steps (0.01, 0.005, ...) and be at most the step");
+    throw ValueError("refine_mph",
+                     "must divide 1 mph into a whole number of steps (0.01, 0.005, ...) and be at "
+                     "most the step");
   }
-  if (!(step_mph > 0 && step_mph <= 1)) throw OptionError("--step-mph", "must be in (0, 1] mph");
+  if (!(step_mph > 0 && step_mph <= 1)) throw ValueError("step_mph", "must be in (0, 1] mph");
   const double ratio = step_mph / refine_mph;
   if (std::abs(ratio - std::round(ratio)) > 1e-6) {
-    throw OptionError("--step-mph", "must be a whole multiple of the refinement " + FormatDouble(refine_mph) + " mph");
+    throw ValueError("step_mph", "must be a whole multiple of the refinement " +
+                                     FormatDouble(refine_mph) + " mph");
   }
   const double mins = min_speed_mph / refine_mph;
   if (std::abs(mins - std::round(mins)) > 1e-6) {
-    throw OptionError("--min-speed-mph", "must be a whole multiple of the refinement " + FormatDouble(refine_mph) + " mph");
+    throw ValueError("min_speed_mph", "must be a whole multiple of the refinement " +
+                                          FormatDouble(refine_mph) + " mph");
   }
   if (!(amax_step_mph >= step_mph && amax_step_mph <= 10)) {
-    throw OptionError("--amax-step-mph", "must be in [step, 10] mph");
+    throw ValueError("amax_step_mph", "must be in [step, 10] mph");
   }
 }
 

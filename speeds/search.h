@@ -101,7 +101,9 @@ struct SearchOptions {
   double step_mph = 0.25;        // grid
   double refine_mph = 0.01;      // resolution of the first failure
   double amax_step_mph = 1;      // A_max(V) table
-  void Validate() const;         // 0.5 <= min < max <= 100, 0 < refine <= step <= 1, step a multiple of refine
+  // 0.5 <= min < max <= kMaxMineVehicleSpeed_mph, 0 < refine <= step <= 1, step and min multiples
+  // of refine, step <= amax_step <= 10; ValueError naming the field ("refine_mph").
+  void Validate() const;
   Json ToJson() const;
 };
 

@@ -6,5 +6,6 @@ trackride_add_test_binary(speeds_tests
   kinematic_test.cc
   classes_test.cc
   model_store_test.cc
-  command_test.cc)
+  command_test.cc
+  search_option_errors_test.cc)
 target_link_libraries(speeds_tests PRIVATE trackride_speeds trackride_pipeline)
