@@ -27,16 +27,6 @@ void CheckFormatVersion(const Json& j, const std::string& file) {
 
 }  // namespace
 
-void ReadChannelGeometry(const Json& ch, const std::string& file, const std::string& prefix, Channel& c) {
-  c.spacing_m = JsonNumber(ch, "spacing_m", file, prefix, kMinSpacing_m, kMaxSpacing_m, "a grid spacing in m");
-  if (ch.contains("half_base_m")) {
-    c.half_base_m = JsonNumber(ch, "half_base_m", file, prefix, 1e-3, 20, "a half base in m");
-  }
-  if (ch.contains("speed_mps")) {
-    c.speed_mps = JsonNumber(ch, "speed_mps", file, prefix, 1e-3, kMaxSpeed_mps, "a speed in m/s");
-  }
-}
-
 double ResamplingResponse::PowerGainAt(double f_cpm) const {
   const std::size_t n = frequency_cpm.size();
   if (n < 2 || power_gain.size() != n) return 1.0;
@@ -53,59 +43,6 @@ double ResamplingResponse::PowerGainAt(double f_cpm) const {
   const std::size_t i = std::min(static_cast<std::size_t>(u), n - 2);
   const double w = u - static_cast<double>(i);
   return (1 - w) * power_gain[i] + w * power_gain[i + 1];
-}
-
-Json ToJson(const ResamplingResponse& r) {
-  Json j{{"method", r.method},
-         {"median_point_spacing_m", r.median_point_spacing_m},
-         {"compensate", r.compensate},
-         {"power_gain_rule",
-          "mean over grid samples of (1-t)^2 + t^2 + 2t(1-t)cos(2 pi f L): t the sample's position in "
-          "the gap L between the digitised points around it (linear interpolation, random phase)"},
-         {"frequency_cpm", r.frequency_cpm},
-         {"power_gain", r.power_gain}};
-  if (!r.note.empty()) j["note"] = r.note;
-  return j;
-}
-
-ResamplingResponse ResamplingFromJson(const Json& j, const std::string& file, const std::string& prefix,
-                                      double spacing_m) {
-  ResamplingResponse r;
-  r.method = JsonMember<std::string>(j, "method", file, prefix);
-  r.median_point_spacing_m =
-      JsonNumber(j, "median_point_spacing_m", file, prefix, 0, kMaxDistance_m, "a point spacing in m");
-  r.compensate = JsonMember<bool>(j, "compensate", file, prefix);
-  r.frequency_cpm = JsonMember<std::vector<double>>(j, "frequency_cpm", file, prefix);
-  r.power_gain = JsonMember<std::vector<double>>(j, "power_gain", file, prefix);
-  if (j.contains("note")) r.note = JsonMember<std::string>(j, "note", file, prefix);
-  if (r.method != "linear" && r.method != "pchip") {
-    throw InputError({.file = file, .field = prefix + "method"}, "expected linear | pchip");
-  }
-  if (!(r.median_point_spacing_m > 0)) {
-    throw InputError({.file = file, .field = prefix + "median_point_spacing_m"}, "expected a spacing > 0 m");
-  }
-  if (r.power_gain.size() != r.frequency_cpm.size() || (r.compensate && r.power_gain.size() < 2)) {
-    throw InputError({.file = file, .field = prefix + "power_gain"},
-                     "expected one gain per frequency_cpm value (at least 2 to compensate)");
-  }
-  // PowerGainAt interpolates in a uniform table from 0 to the grid's Nyquist frequency.
-  const std::size_t n = r.frequency_cpm.size();
-  if (n >= 2) {
-    const double nyquist = 0.5 / spacing_m, step = nyquist / static_cast<double>(n - 1);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!(std::abs(r.frequency_cpm[i] - step * static_cast<double>(i)) <= 1e-9 * nyquist)) {
-        throw InputError({.file = file, .field = prefix + "frequency_cpm"},
-                         "expected a uniform table from 0 to the grid's Nyquist frequency " + FormatDouble(nyquist) +
-                             " cycles/m");
-      }
-    }
-  }
-  for (double g : r.power_gain) {
-    if (!(g > 0 && g <= 1 + 1e-12)) {
-      throw InputError({.file = file, .field = prefix + "power_gain"}, "expected gains in (0, 1]");
-    }
-  }
-  return r;
 }
 
 std::size_t Channel::total_samples() const {
@@ -261,18 +198,6 @@ std::string WriteChannelArtefact(const std::filesystem::path& dir, const Channel
                     {"samples", g.samples},
                     {"interpolated", g.interpolated}});
   }
-  Json channel{{"name", c.name},
-               {"quantity", std::string(QuantityName(c.quantity))},
-               {"instrument", std::string(InstrumentName(c.instrument))},
-               {"format", c.format},
-               {"source_axis", c.source_axis},
-               {"value_column", c.value_column()},
-               {"value_unit", std::string(SiUnitName(c.value_dimension()))},
-               {"distance_unit", "m"},
-               {"spacing_m", c.spacing_m}};
-  if (c.half_base_m) channel["half_base_m"] = *c.half_base_m;
-  if (c.speed_mps) channel["speed_mps"] = *c.speed_mps;
-  if (c.resampling) channel["resampling"] = ToJson(*c.resampling);
   const std::string data_sha256 =
       hdf5 ? WriteChannelHdf5(dir / data_name, c) : WriteChannelCsv(dir / data_name, c);
   const std::string name_field(DataFormatName(format));
@@ -280,7 +205,7 @@ std::string WriteChannelArtefact(const std::filesystem::path& dir, const Channel
          {"format_version", kChannelFormatVersion},
          {"write_id", a.write_id},
          {"survey", ToJson(a.survey)},
-         {"channel", channel},
+         {"channel", ChannelBlockToJson(c, ChannelBlockIn::kChannelArtefact)},
          {name_field, data_name},
          {name_field + "_sha256", data_sha256},
          {"samples", c.total_samples()},
@@ -303,21 +228,9 @@ ChannelArtefact ReadChannelArtefact(const std::filesystem::path& json_path) {
   ChannelArtefact a;
   a.write_id = JsonMember<std::string>(j, "write_id", file);
   a.survey = SurveyInfoFromJson(JsonMember<Json>(j, "survey", file), file);
-  const Json ch = JsonMember<Json>(j, "channel", file);
+  a.channel = ChannelBlockFromJson(JsonMember<Json>(j, "channel", file), file,
+                                   ChannelBlockIn::kChannelArtefact);
   Channel& c = a.channel;
-  c.name = JsonMember<std::string>(ch, "name", file);
-  const auto q = ParseQuantity(JsonMember<std::string>(ch, "quantity", file));
-  const auto ins = ParseInstrument(JsonMember<std::string>(ch, "instrument", file));
-  if (!q) throw InputError({.file = file, .field = "channel.quantity"}, "expected " + AllQuantityNames());
-  if (!ins) throw InputError({.file = file, .field = "channel.instrument"}, "expected " + AllInstrumentNames());
-  c.quantity = *q;
-  c.instrument = *ins;
-  c.format = JsonMember<std::string>(ch, "format", file);
-  c.source_axis = JsonMember<std::string>(ch, "source_axis", file);
-  ReadChannelGeometry(ch, file, "channel.", c);
-  if (ch.contains("resampling")) {
-    c.resampling = ResamplingFromJson(ch.at("resampling"), file, "channel.resampling.", c.spacing_m);
-  }
   for (const Json& g : JsonMember<Json>(j, "gaps", file)) {
     c.gaps.push_back({JsonNumber(g, "start_m", file, "gaps.", -kMaxDistance_m, kMaxDistance_m, "a distance in m"),
                       JsonNumber(g, "end_m", file, "gaps.", -kMaxDistance_m, kMaxDistance_m, "a distance in m"),

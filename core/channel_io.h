@@ -8,6 +8,7 @@
 
 #include "core/artefact.h"
 #include "core/channel.h"
+#include "core/channel_block.h"
 #include "core/csv.h"
 #include "core/hdf5_table.h"
 
@@ -103,14 +104,6 @@ void CheckCsvHash(const std::string& read_sha256, const std::string& written_sha
 ChannelArtefact ReadChannelItem(const std::filesystem::path& dir, const StageIndex& index, const std::string& item);
 
 Json ToJson(const SurveyInfo& s);
-// A chart's resampling response, as the "resampling" member of a channel (both artefacts).
-Json ToJson(const ResamplingResponse& r);
-// Checks the table: uniform from 0 to the grid's Nyquist frequency 0.5 / spacing_m.
-ResamplingResponse ResamplingFromJson(const Json& j, const std::string& file, const std::string& prefix,
-                                      double spacing_m);
 SurveyInfo SurveyInfoFromJson(const Json& j, const std::string& file);
-// Reads spacing_m, half_base_m and speed_mps of the channel object `ch` (fields `prefix` + key)
-// into `c`, each within the bounds of core/channel.h. Throws InputError otherwise.
-void ReadChannelGeometry(const Json& ch, const std::string& file, const std::string& prefix, Channel& c);
 
 }  // namespace trackride

@@ -113,6 +113,176 @@ std::string WriteSpectrumHdf5(const std::filesystem::path& path, const SpectrumA
   return h5.Finish();
 }
 
+// Checks that `j`, read from `file`, is a spectrum artefact of this trackride's format_version.
+void CheckSpectrumHeader(const Json& j, const std::string& file) {
+  if (!j.is_object() || j.value("artefact", "") != kSpectrumArtefact) {
+    throw InputError({.file = file, .field = "artefact"},
+                     std::string("expected \"") + kSpectrumArtefact +
+                         "\" (is this an output of trackride psd or invert?)");
+  }
+  if (JsonCount(j, "format_version", file) != static_cast<std::uint64_t>(kSpectrumFormatVersion)) {
+    throw InputError({.file = file, .field = "format_version"},
+                     "expected " + std::to_string(kSpectrumFormatVersion) +
+                         " (a folder written by another trackride version: run its stage again)");
+  }
+}
+
+// The segments the channel block `ch` lists, where it lists them: each one's start_m into
+// a.channel (without values), its samples into a.segment_samples.
+void ReadSpectrumSegments(const Json& ch, const std::string& file, SpectrumArtefact& a) {
+  if (!ch.contains("segments")) return;
+  for (const Json& seg : ch.at("segments")) {
+    a.channel.segments.push_back({JsonNumber(seg, "start_m", file, "channel.segments.",
+                                             -kMaxDistance_m, kMaxDistance_m, "a distance in m"),
+                                  {}});
+    a.segment_samples.push_back(JsonCount(seg, "samples", file, "channel.segments."));
+  }
+}
+
+// The spectrum block `sp` into `s`, all but the per-bin values (the data file's); returns the
+// number of bins it states.
+std::uint64_t SpectrumFromJson(const Json& sp, const std::string& file, Spectrum& s) {
+  s.name = JsonMember<std::string>(sp, "name", file, "spectrum.");
+  const auto q = ParseQuantity(JsonMember<std::string>(sp, "quantity", file, "spectrum."));
+  const auto ins = ParseInstrument(JsonMember<std::string>(sp, "instrument", file, "spectrum."));
+  if (!q) {
+    throw InputError({.file = file, .field = "spectrum.quantity"},
+                     "expected " + AllQuantityNames());
+  }
+  if (!ins) {
+    throw InputError({.file = file, .field = "spectrum.instrument"},
+                     "expected " + AllInstrumentNames());
+  }
+  s.quantity = *q;
+  s.instrument = *ins;
+  s.domain = JsonMember<std::string>(sp, "domain", file, "spectrum.");
+  if (s.domain != "measured" && s.domain != "track") {
+    throw InputError({.file = file, .field = "spectrum.domain"},
+                     "expected \"measured\" or \"track\"");
+  }
+  s.value_unit = JsonMember<std::string>(sp, "value_unit", file, "spectrum.");
+  const std::string fu = JsonMember<std::string>(sp, "frequency_unit", file, "spectrum.");
+  const auto unit = kFrequencyUnitNames.Parse(fu);
+  if (!unit) {
+    throw InputError({.file = file, .field = "spectrum.frequency_unit"},
+                     "expected \"cycles/m\" or \"Hz\"");
+  }
+  s.frequency_unit = *unit;
+  s.bin_width = JsonNumber(sp, "bin_width", file, "spectrum.", 0, 1e6, "a bin width");
+  if (!(s.bin_width > 0)) {
+    throw InputError({.file = file, .field = "spectrum.bin_width"}, "expected > 0");
+  }
+  const std::uint64_t bins = JsonCount(sp, "bins", file, "spectrum.");
+  if (sp.contains("confidence_level")) {
+    s.confidence_level =
+        JsonNumber(sp, "confidence_level", file, "spectrum.", 0, 1, "a probability");
+    if (!(s.confidence_level > 0 && s.confidence_level < 1)) {
+      throw InputError({.file = file, .field = "spectrum.confidence_level"},
+                       "expected a probability strictly between 0 and 1, got " +
+                           FormatDouble(s.confidence_level));
+    }
+  }
+  return bins;
+}
+
+// The columns an artefact's JSON lists, standard ones first (StandardColumns), then the extra
+// ones.
+struct ColumnList {
+  std::vector<std::string> names;
+  std::vector<std::string> units;
+  bool limits = false;  // with lower and upper
+
+  std::size_t mask_column() const { return limits ? 5 : 3; }
+  std::vector<Hdf5Type> Types() const {
+    std::vector<Hdf5Type> types(names.size(), Hdf5Type::kFloat64);
+    types[mask_column()] = Hdf5Type::kUint8;
+    return types;
+  }
+};
+
+// The "columns" of `j`; throws InputError unless the standard columns of `s` come first.
+ColumnList ReadColumnList(const Json& j, const std::string& file, const Spectrum& s) {
+  ColumnList list;
+  for (const Json& col : JsonMember<Json>(j, "columns", file)) {
+    list.names.push_back(JsonMember<std::string>(col, "name", file, "columns."));
+    list.units.push_back(JsonMember<std::string>(col, "unit", file, "columns."));
+  }
+  const std::vector<std::string>& names = list.names;
+  list.limits = names.size() >= 5 && names[3] == "lower" && names[4] == "upper";
+  const std::vector<std::string> standard = StandardColumns(s, list.limits);
+  for (std::size_t i = 0; i < standard.size(); ++i) {
+    if (i >= names.size() || names[i] != standard[i]) {
+      throw InputError({.file = file, .field = "columns"},
+                       "expected the standard columns first: " + standard[i] + " at position " +
+                           std::to_string(i + 1));
+    }
+  }
+  return list;
+}
+
+// Frequency, dof and mask are always present; the other columns may be empty only at a masked
+// bin (a value that could not be computed there). Throws InputError at the first empty cell
+// that may not be, column by column.
+void CheckEmptyCells(const ArtefactRows& data, const ColumnList& list) {
+  const CsvColumns& cols = data.columns;
+  const std::size_t mask_col = list.mask_column();
+  for (std::size_t col = 0; col < list.names.size(); ++col) {
+    for (std::size_t r = 0; r < cols.rows(); ++r) {
+      if (!IsMissing(cols.values[col][r])) continue;
+      const bool may_be_empty =
+          col != 0 && col != 2 && col != mask_col && cols.values[mask_col][r] == 1;
+      if (!may_be_empty) {
+        throw InputError(data.At(col, r),
+                         "expected a number (only a masked bin may leave it empty)");
+      }
+    }
+  }
+}
+
+// The standard columns of `data` into `s`, each bin checked in turn: a mask of 0 or 1,
+// frequencies ascending from 0, densities a power, degrees of freedom > 0.
+void TakeBins(const ArtefactRows& data, const ColumnList& list, Spectrum& s) {
+  const CsvColumns& cols = data.columns;
+  const std::size_t bins = cols.rows();
+  s.frequency = cols.values[0];
+  s.density = cols.values[1];
+  s.dof = cols.values[2];
+  if (list.limits) {
+    s.lower = cols.values[3];
+    s.upper = cols.values[4];
+  }
+  const std::size_t mask_col = list.mask_column();
+  const std::vector<double>& m = cols.values[mask_col];
+  s.masked.resize(bins);
+  for (std::size_t r = 0; r < bins; ++r) {
+    if (m[r] != 0 && m[r] != 1) {
+      throw InputError(data.At(mask_col, r), "expected 0 or 1");
+    }
+    s.masked[r] = m[r] == 1 ? 1 : 0;
+    if (r > 0 && !(s.frequency[r] > s.frequency[r - 1])) {
+      throw InputError(data.At(0, r), "expected frequencies in ascending order");
+    }
+    // A spectral density is a mean power: never negative, and a bin that is used has power
+    // (a zero would be divided into, or its logarithm taken).
+    const bool used = s.masked[r] == 0;
+    constexpr std::size_t kDensityColumns[] = {1, 3, 4};  // density, lower, upper
+    for (std::size_t d = 0; d < (list.limits ? 3u : 1u); ++d) {
+      const std::size_t col = kDensityColumns[d];
+      const double v = cols.values[col][r];
+      if (IsMissing(v) || (v > 0 && v < 1e100) || (v == 0 && !used)) continue;
+      throw InputError(data.At(col, r), std::string("expected a density > 0") +
+                                            (used ? "" : " (or 0 at a masked bin)") +
+                                            " and below 1e100, got " + FormatDouble(v));
+    }
+    if (!(s.frequency[r] >= 0)) {
+      throw InputError(data.At(0, r), "expected a frequency >= 0");
+    }
+    if (!(s.dof[r] > 0)) {
+      throw InputError(data.At(2, r), "expected degrees of freedom > 0");
+    }
+  }
+}
+
 }  // namespace
 
 std::string FrequencyUnitName(FrequencyUnit f) { return std::string(kFrequencyUnitNames.Name(f)); }
@@ -165,15 +335,7 @@ std::string WriteSpectrumArtefact(const std::filesystem::path& dir, const Spectr
                                     : a.segment_samples[i];
     segments.push_back({{"start_m", seg.start_m}, {"samples", samples}});
   }
-  Json channel{{"name", c.name},
-               {"quantity", std::string(QuantityName(c.quantity))},
-               {"instrument", std::string(InstrumentName(c.instrument))},
-               {"format", c.format},
-               {"source_axis", c.source_axis},
-               {"spacing_m", c.spacing_m}};
-  if (c.half_base_m) channel["half_base_m"] = *c.half_base_m;
-  if (c.speed_mps) channel["speed_mps"] = *c.speed_mps;
-  if (c.resampling) channel["resampling"] = ToJson(*c.resampling);
+  Json channel = ChannelBlockToJson(c, ChannelBlockIn::kSpectrumArtefact);
   channel["segments"] = segments;
 
   Json spectrum{{"name", s.name},
@@ -207,158 +369,29 @@ std::string WriteSpectrumArtefact(const std::filesystem::path& dir, const Spectr
 SpectrumArtefact ReadSpectrumArtefact(const std::filesystem::path& json_path) {
   const std::string file = json_path.string();
   const Json j = ReadJsonFile(json_path);
-  if (!j.is_object() || j.value("artefact", "") != kSpectrumArtefact) {
-    throw InputError({.file = file, .field = "artefact"},
-                     std::string("expected \"") + kSpectrumArtefact +
-                         "\" (is this an output of trackride psd or invert?)");
-  }
-  if (JsonCount(j, "format_version", file) != static_cast<std::uint64_t>(kSpectrumFormatVersion)) {
-    throw InputError({.file = file, .field = "format_version"},
-                     "expected " + std::to_string(kSpectrumFormatVersion) +
-                         " (a folder written by another trackride version: run its stage again)");
-  }
+  CheckSpectrumHeader(j, file);
   SpectrumArtefact a;
   a.write_id = JsonMember<std::string>(j, "write_id", file);
   a.survey = SurveyInfoFromJson(JsonMember<Json>(j, "survey", file), file);
-
   const Json ch = JsonMember<Json>(j, "channel", file);
-  Channel& c = a.channel;
-  c.name = JsonMember<std::string>(ch, "name", file, "channel.");
-  const auto cq = ParseQuantity(JsonMember<std::string>(ch, "quantity", file, "channel."));
-  const auto ci = ParseInstrument(JsonMember<std::string>(ch, "instrument", file, "channel."));
-  if (!cq) throw InputError({.file = file, .field = "channel.quantity"}, "expected " + AllQuantityNames());
-  if (!ci) throw InputError({.file = file, .field = "channel.instrument"}, "expected " + AllInstrumentNames());
-  c.quantity = *cq;
-  c.instrument = *ci;
-  c.format = JsonMember<std::string>(ch, "format", file, "channel.");
-  c.source_axis = JsonMember<std::string>(ch, "source_axis", file, "channel.");
-  ReadChannelGeometry(ch, file, "channel.", c);
-  if (ch.contains("resampling")) {
-    c.resampling = ResamplingFromJson(ch.at("resampling"), file, "channel.resampling.", c.spacing_m);
-  }
-  if (ch.contains("segments")) {
-    for (const Json& seg : ch.at("segments")) {
-      c.segments.push_back(
-          {JsonNumber(seg, "start_m", file, "channel.segments.", -kMaxDistance_m, kMaxDistance_m, "a distance in m"),
-           {}});
-      a.segment_samples.push_back(JsonCount(seg, "samples", file, "channel.segments."));
-    }
-  }
-
-  const Json sp = JsonMember<Json>(j, "spectrum", file);
-  Spectrum& s = a.spectrum;
-  s.name = JsonMember<std::string>(sp, "name", file, "spectrum.");
-  const auto q = ParseQuantity(JsonMember<std::string>(sp, "quantity", file, "spectrum."));
-  const auto ins = ParseInstrument(JsonMember<std::string>(sp, "instrument", file, "spectrum."));
-  if (!q) throw InputError({.file = file, .field = "spectrum.quantity"}, "expected " + AllQuantityNames());
-  if (!ins) throw InputError({.file = file, .field = "spectrum.instrument"}, "expected " + AllInstrumentNames());
-  s.quantity = *q;
-  s.instrument = *ins;
-  s.domain = JsonMember<std::string>(sp, "domain", file, "spectrum.");
-  if (s.domain != "measured" && s.domain != "track") {
-    throw InputError({.file = file, .field = "spectrum.domain"}, "expected \"measured\" or \"track\"");
-  }
-  s.value_unit = JsonMember<std::string>(sp, "value_unit", file, "spectrum.");
-  const std::string fu = JsonMember<std::string>(sp, "frequency_unit", file, "spectrum.");
-  const auto unit = kFrequencyUnitNames.Parse(fu);
-  if (!unit) {
-    throw InputError({.file = file, .field = "spectrum.frequency_unit"},
-                     "expected \"cycles/m\" or \"Hz\"");
-  }
-  s.frequency_unit = *unit;
-  s.bin_width = JsonNumber(sp, "bin_width", file, "spectrum.", 0, 1e6, "a bin width");
-  if (!(s.bin_width > 0)) throw InputError({.file = file, .field = "spectrum.bin_width"}, "expected > 0");
-  const std::uint64_t bins = JsonCount(sp, "bins", file, "spectrum.");
-  if (sp.contains("confidence_level")) {
-    s.confidence_level = JsonNumber(sp, "confidence_level", file, "spectrum.", 0, 1, "a probability");
-    if (!(s.confidence_level > 0 && s.confidence_level < 1)) {
-      throw InputError({.file = file, .field = "spectrum.confidence_level"},
-                       "expected a probability strictly between 0 and 1, got " + FormatDouble(s.confidence_level));
-    }
-  }
+  a.channel = ChannelBlockFromJson(ch, file, ChannelBlockIn::kSpectrumArtefact);
+  ReadSpectrumSegments(ch, file, a);
+  const std::uint64_t bins =
+      SpectrumFromJson(JsonMember<Json>(j, "spectrum", file), file, a.spectrum);
   a.estimation = j.value("estimation", Json::object());
   a.provenance = j.value("provenance", Json::object());
 
-  // The columns the JSON lists, standard ones first; extra ones become extra_columns.
-  std::vector<std::string> names;
-  std::vector<std::string> units;
-  for (const Json& col : JsonMember<Json>(j, "columns", file)) {
-    names.push_back(JsonMember<std::string>(col, "name", file, "columns."));
-    units.push_back(JsonMember<std::string>(col, "unit", file, "columns."));
+  const ColumnList list = ReadColumnList(j, file, a.spectrum);
+  ArtefactRows data = ReadArtefactRows(j, json_path, list.names, list.units, list.Types(), bins);
+  if (const std::size_t rows = data.columns.rows(); rows != bins) {
+    throw InputError({.file = data.path.string()}, "expected " + std::to_string(bins) +
+                                                       " rows as " + file + " lists, found " +
+                                                       std::to_string(rows));
   }
-  const bool limits = names.size() >= 5 && names[3] == "lower" && names[4] == "upper";
-  const std::vector<std::string> standard = StandardColumns(s, limits);
-  for (std::size_t i = 0; i < standard.size(); ++i) {
-    if (i >= names.size() || names[i] != standard[i]) {
-      throw InputError({.file = file, .field = "columns"},
-                       "expected the standard columns first: " + standard[i] + " at position " +
-                           std::to_string(i + 1));
-    }
-  }
-
-  std::vector<Hdf5Type> types(names.size(), Hdf5Type::kFloat64);
-  types[limits ? 5 : 3] = Hdf5Type::kUint8;  // masked
-  ArtefactRows data = ReadArtefactRows(j, json_path, names, units, types, bins);
-  const std::string csv_file = data.path.string();
-  const CsvColumns& cols = data.columns;
-  if (cols.rows() != bins) {
-    throw InputError({.file = csv_file}, "expected " + std::to_string(bins) + " rows as " + file +
-                                             " lists, found " + std::to_string(cols.rows()));
-  }
-  // Frequency, dof and mask are always present; the other columns may be empty only at a
-  // masked bin (a value that could not be computed there).
-  const std::size_t mask_col = limits ? 5 : 3;
-  for (std::size_t col = 0; col < names.size(); ++col) {
-    for (std::size_t r = 0; r < bins; ++r) {
-      if (!IsMissing(cols.values[col][r])) continue;
-      const bool may_be_empty = col != 0 && col != 2 && col != mask_col &&
-                                cols.values[mask_col][r] == 1;
-      if (!may_be_empty) {
-        throw InputError(data.At(col, r),
-                         "expected a number (only a masked bin may leave it empty)");
-      }
-    }
-  }
-  s.frequency = cols.values[0];
-  s.density = cols.values[1];
-  s.dof = cols.values[2];
-  std::size_t next = 3;
-  if (limits) {
-    s.lower = cols.values[3];
-    s.upper = cols.values[4];
-    next = 5;
-  }
-  const std::vector<double>& m = cols.values[next];
-  s.masked.resize(bins);
-  for (std::size_t r = 0; r < bins; ++r) {
-    if (m[r] != 0 && m[r] != 1) {
-      throw InputError(data.At(next, r), "expected 0 or 1");
-    }
-    s.masked[r] = m[r] == 1 ? 1 : 0;
-    if (r > 0 && !(s.frequency[r] > s.frequency[r - 1])) {
-      throw InputError(data.At(0, r), "expected frequencies in ascending order");
-    }
-    // A spectral density is a mean power: never negative, and a bin that is used has power
-    // (a zero would be divided into, or its logarithm taken).
-    const bool used = s.masked[r] == 0;
-    constexpr std::size_t kDensityColumns[] = {1, 3, 4};  // density, lower, upper
-    for (std::size_t d = 0; d < (limits ? 3u : 1u); ++d) {
-      const std::size_t col = kDensityColumns[d];
-      const double v = cols.values[col][r];
-      if (IsMissing(v) || (v > 0 && v < 1e100) || (v == 0 && !used)) continue;
-      throw InputError(data.At(col, r), std::string("expected a density > 0") +
-                                            (used ? "" : " (or 0 at a masked bin)") +
-                                            " and below 1e100, got " + FormatDouble(v));
-    }
-    if (!(s.frequency[r] >= 0)) {
-      throw InputError(data.At(0, r), "expected a frequency >= 0");
-    }
-    if (!(s.dof[r] > 0)) {
-      throw InputError(data.At(2, r), "expected degrees of freedom > 0");
-    }
-  }
-  for (std::size_t col = next + 1; col < names.size(); ++col) {
-    a.extra_columns.push_back({names[col], units[col], cols.values[col]});
+  CheckEmptyCells(data, list);
+  TakeBins(data, list, a.spectrum);
+  for (std::size_t col = list.mask_column() + 1; col < list.names.size(); ++col) {
+    a.extra_columns.push_back({list.names[col], list.units[col], data.columns.values[col]});
   }
   data.CheckHash(file);
   a.data_file = {data.data.name, data.written_sha256};

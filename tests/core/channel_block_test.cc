@@ -1,0 +1,123 @@
+// The channel block both artefacts carry (core/channel_block): each artefact's members and
+// messages.
+#include "core/channel_block.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "files.h"
+
+namespace trackride {
+namespace {
+
+// A tilt chart's channel with every optional member of the block.
+Channel BlockSample() {
+  Channel c = testing::TwoSegmentChart(10, 1).channel;
+  c.speed_mps = 4.0;
+  const double nyquist = 0.5 / c.spacing_m;
+  c.resampling = ResamplingResponse{.method = "linear",
+                                    .median_point_spacing_m = 0.8,
+                                    .frequency_cpm = {0, nyquist / 2, nyquist},
+                                    .power_gain = {1, 0.9, 0.7},
+                                    .compensate = true};
+  return c;
+}
+
+std::vector<std::string> KeysOf(const Json& j) {
+  std::vector<std::string> keys;
+  for (const auto& item : j.items()) keys.push_back(item.key());
+  return keys;
+}
+
+// The field an InputError names for the block `j`, read as in the artefact `in`; "" for none.
+std::string FieldRefused(const Json& j, ChannelBlockIn in) {
+  try {
+    ChannelBlockFromJson(j, "a.json", in);
+  } catch (const InputError& e) {
+    return e.where().field + ": " + e.problem();
+  }
+  return "";
+}
+
+TEST(ChannelBlock, WritesEachArtefactsMembersInItsOrder) {
+  const Channel c = BlockSample();
+  EXPECT_EQ(KeysOf(ChannelBlockToJson(c, ChannelBlockIn::kChannelArtefact)),
+            (std::vector<std::string>{"name", "quantity", "instrument", "format", "source_axis",
+                                      "value_column", "value_unit", "distance_unit", "spacing_m",
+                                      "half_base_m", "speed_mps", "resampling"}));
+  EXPECT_EQ(KeysOf(ChannelBlockToJson(c, ChannelBlockIn::kSpectrumArtefact)),
+            (std::vector<std::string>{"name", "quantity", "instrument", "format", "source_axis",
+                                      "spacing_m", "half_base_m", "speed_mps", "resampling"}));
+  Channel logged = c;
+  logged.half_base_m.reset();
+  logged.speed_mps.reset();
+  logged.resampling.reset();
+  EXPECT_EQ(KeysOf(ChannelBlockToJson(logged, ChannelBlockIn::kSpectrumArtefact)),
+            (std::vector<std::string>{"name", "quantity", "instrument", "format", "source_axis",
+                                      "spacing_m"}));
+}
+
+TEST(ChannelBlock, ReadsBackWhatItWrote) {
+  const Channel c = BlockSample();
+  for (const ChannelBlockIn in :
+       {ChannelBlockIn::kChannelArtefact, ChannelBlockIn::kSpectrumArtefact}) {
+    const Channel b = ChannelBlockFromJson(ChannelBlockToJson(c, in), "a.json", in);
+    EXPECT_EQ(b.name, c.name);
+    EXPECT_EQ(b.quantity, c.quantity);
+    EXPECT_EQ(b.instrument, c.instrument);
+    EXPECT_EQ(b.format, c.format);
+    EXPECT_EQ(b.source_axis, c.source_axis);
+    EXPECT_EQ(b.spacing_m, c.spacing_m);
+    EXPECT_EQ(b.half_base_m, c.half_base_m);
+    EXPECT_EQ(b.speed_mps, c.speed_mps);
+    ASSERT_TRUE(b.resampling.has_value());
+    EXPECT_EQ(b.resampling->power_gain, c.resampling->power_gain);
+    EXPECT_TRUE(b.segments.empty());
+  }
+}
+
+TEST(ChannelBlock, NamesAnAbsentMemberAsEachArtefactAlwaysHas) {
+  const Json j = ChannelBlockToJson(BlockSample(), ChannelBlockIn::kSpectrumArtefact);
+  for (const char* key : {"name", "quantity", "instrument", "format", "source_axis"}) {
+    Json spoilt = j;
+    spoilt.erase(key);
+    EXPECT_EQ(FieldRefused(spoilt, ChannelBlockIn::kChannelArtefact),
+              std::string(key) + ": expected this member");
+    EXPECT_EQ(FieldRefused(spoilt, ChannelBlockIn::kSpectrumArtefact),
+              "channel." + std::string(key) + ": expected this member");
+  }
+  Json spoilt = j;
+  spoilt.erase("spacing_m");
+  for (const ChannelBlockIn in :
+       {ChannelBlockIn::kChannelArtefact, ChannelBlockIn::kSpectrumArtefact}) {
+    EXPECT_EQ(FieldRefused(spoilt, in), "channel.spacing_m: expected this member");
+  }
+}
+
+TEST(ChannelBlock, RefusesANameNoTableHas) {
+  const Json j = ChannelBlockToJson(BlockSample(), ChannelBlockIn::kSpectrumArtefact);
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"quantity", "channel.quantity: expected " + AllQuantityNames()},
+      {"instrument", "channel.instrument: expected " + AllInstrumentNames()},
+  };
+  for (const auto& [key, message] : cases) {
+    Json spoilt = j;
+    spoilt[key] = "Chart";
+    for (const ChannelBlockIn in :
+         {ChannelBlockIn::kChannelArtefact, ChannelBlockIn::kSpectrumArtefact}) {
+      EXPECT_EQ(FieldRefused(spoilt, in), message);
+    }
+  }
+  // The names are checked once both members are read.
+  Json spoilt = j;
+  spoilt["quantity"] = "twist";
+  spoilt.erase("instrument");
+  EXPECT_EQ(FieldRefused(spoilt, ChannelBlockIn::kSpectrumArtefact),
+            "channel.instrument: expected this member");
+}
+
+}  // namespace
+}  // namespace trackride
