@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/artefact.h"
+#include "core/enum_names.h"
 #include "core/track.h"
 
 namespace trackride {
@@ -79,18 +80,33 @@ struct ResamplingResponse {
   double PowerGainAt(double f_cpm) const;
 };
 
+// How a record was taken: digitised points of a paper chart, or samples logged on a uniform
+// axis.
+enum class ChannelFormat { kChart, kLogged };
+inline constexpr auto kChannelFormatNames = MakeEnumNames<ChannelFormat>(
+    {{ChannelFormat::kChart, "chart"}, {ChannelFormat::kLogged, "logged"}});
+
+// What the record's x column was: a distance, or a time converted to distance by the speed.
+enum class SourceAxis { kDistance, kTime };
+inline constexpr auto kSourceAxisNames =
+    MakeEnumNames<SourceAxis>({{SourceAxis::kDistance, "distance"}, {SourceAxis::kTime, "time"}});
+
 struct Channel {
   std::string name;  // unique within a survey
   Quantity quantity = Quantity::kCrossLevel;
   Instrument instrument = Instrument::kDirect;
-  std::string format;                // "chart" | "logged"
-  std::string source_axis;           // "distance" | "time" (converted to distance by speed)
+  std::string format;                // a name of kChannelFormatNames: "chart" | "logged"
+  std::string source_axis;           // a name of kSourceAxisNames: "distance" | "time"
   double spacing_m = 0;              // grid step
   std::optional<double> half_base_m;  // b of the measuring vehicle, where the geometry needs it
   std::optional<double> speed_mps;    // speed of a record logged by time
   std::vector<Segment> segments;      // at least one
   std::vector<Gap> gaps;
   std::optional<ResamplingResponse> resampling;  // charts only
+
+  // format and source_axis as their enums; nullopt for a string that names none.
+  std::optional<ChannelFormat> format_kind() const { return kChannelFormatNames.Parse(format); }
+  std::optional<SourceAxis> source_axis_kind() const { return kSourceAxisNames.Parse(source_axis); }
 
   Dimension value_dimension() const { return MeasuredDimension(instrument); }
   std::string value_column() const { return MeasuredColumnName(instrument, quantity); }

@@ -51,6 +51,9 @@ Channel ChannelBlockFromJson(const Json& ch, const std::string& file, ChannelBlo
   c.instrument = ChannelBlockName(instrument, "instrument", file, kInstrumentNames);
   c.format = JsonMember<std::string>(ch, "format", file, member_prefix);
   c.source_axis = JsonMember<std::string>(ch, "source_axis", file, member_prefix);
+  // Checked; the members stay the strings the stages compare.
+  ChannelBlockName(c.format, "format", file, kChannelFormatNames);
+  ChannelBlockName(c.source_axis, "source_axis", file, kSourceAxisNames);
   ReadChannelGeometry(ch, file, "channel.", c);
   if (ch.contains("resampling")) {
     c.resampling =

@@ -26,9 +26,9 @@ enum class ChannelBlockIn {
 Json ChannelBlockToJson(const Channel& c, ChannelBlockIn in);
 
 // Reads the block `ch` of `file` back, without segments or gaps (the artefact's to read). The
-// quantity and instrument are checked against their tables, the numbers against the bounds of
-// core/channel.h, a resampling response as ResamplingFromJson does. Throws InputError naming
-// the field ("channel.spacing_m") otherwise.
+// names are checked against their tables (format and source_axis too), the numbers against the
+// bounds of core/channel.h, a resampling response as ResamplingFromJson does. Throws InputError
+// naming the field ("channel.spacing_m") otherwise.
 Channel ChannelBlockFromJson(const Json& ch, const std::string& file, ChannelBlockIn in);
 
 // A chart's resampling response, as the "resampling" member of a channel (both artefacts).

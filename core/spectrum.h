@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,12 +17,18 @@ enum class FrequencyUnit { kCyclesPerMetre, kHertz };
 inline constexpr auto kFrequencyUnitNames = MakeEnumNames<FrequencyUnit>(
     {{FrequencyUnit::kCyclesPerMetre, "cycles/m"}, {FrequencyUnit::kHertz, "Hz"}});
 
+// What a density is of: the instrument's signal as measured, or the track quantity after
+// inversion.
+enum class SpectrumDomain { kMeasured, kTrack };
+inline constexpr auto kSpectrumDomainNames = MakeEnumNames<SpectrumDomain>(
+    {{SpectrumDomain::kMeasured, "measured"}, {SpectrumDomain::kTrack, "track"}});
+
 struct Spectrum {
   std::string name;  // channel name
   Quantity quantity = Quantity::kCrossLevel;
   Instrument instrument = Instrument::kDirect;
-  // What the density is of: "measured" (the instrument's signal, in value_unit) or "track"
-  // (the track quantity after inversion, in m).
+  // What the density is of, a name of kSpectrumDomainNames: "measured" (the instrument's
+  // signal, in value_unit) or "track" (the track quantity after inversion, in m).
   std::string domain = "measured";
   std::string value_unit;  // SI unit of the signal: "rad", "m", "m/s2"
   FrequencyUnit frequency_unit = FrequencyUnit::kCyclesPerMetre;
@@ -37,6 +44,9 @@ struct Spectrum {
   double confidence_level = 0.95;
   std::vector<double> lower;  // lower limit of the true density at confidence_level
   std::vector<double> upper;  // upper limit
+
+  // domain as its enum; nullopt for a string that names none.
+  std::optional<SpectrumDomain> domain_kind() const { return kSpectrumDomainNames.Parse(domain); }
 };
 
 }  // namespace trackride

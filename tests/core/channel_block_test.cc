@@ -1,13 +1,16 @@
 // The channel block both artefacts carry (core/channel_block): each artefact's members and
-// messages.
+// messages, and the names of a channel's format and axis and of a spectrum's domain.
 #include "core/channel_block.h"
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "core/error.h"
+#include "core/spectrum_io.h"
 #include "files.h"
 
 namespace trackride {
@@ -102,6 +105,8 @@ TEST(ChannelBlock, RefusesANameNoTableHas) {
   const std::vector<std::pair<std::string, std::string>> cases{
       {"quantity", "channel.quantity: expected " + AllQuantityNames()},
       {"instrument", "channel.instrument: expected " + AllInstrumentNames()},
+      {"format", "channel.format: expected chart | logged"},
+      {"source_axis", "channel.source_axis: expected distance | time"},
   };
   for (const auto& [key, message] : cases) {
     Json spoilt = j;
@@ -111,12 +116,79 @@ TEST(ChannelBlock, RefusesANameNoTableHas) {
       EXPECT_EQ(FieldRefused(spoilt, in), message);
     }
   }
-  // The names are checked once both members are read.
+  // Each pair of names is checked once both its members are read: quantity and instrument,
+  // then format and source_axis.
   Json spoilt = j;
   spoilt["quantity"] = "twist";
   spoilt.erase("instrument");
   EXPECT_EQ(FieldRefused(spoilt, ChannelBlockIn::kSpectrumArtefact),
             "channel.instrument: expected this member");
+  spoilt = j;
+  spoilt["format"] = "chrat";
+  spoilt.erase("source_axis");
+  EXPECT_EQ(FieldRefused(spoilt, ChannelBlockIn::kSpectrumArtefact),
+            "channel.source_axis: expected this member");
+  spoilt["source_axis"] = "time";
+  spoilt["instrument"] = "laser";
+  EXPECT_EQ(FieldRefused(spoilt, ChannelBlockIn::kSpectrumArtefact),
+            "channel.instrument: expected " + AllInstrumentNames());
+}
+
+// The artefacts' readers, which a misspelt format or axis once passed unnoticed.
+TEST(ChannelBlock, BothArtefactsRefuseAMisspeltFormatOrAxis) {
+  const std::filesystem::path dir = testing::FreshDir("channel_block");
+  const ChannelArtefact c = testing::TwoSegmentChart(10, 2);
+  SpectrumArtefact s{.survey = c.survey, .channel = c.channel};
+  s.spectrum = {.name = "cl",
+                .value_unit = "rad",
+                .frequency = {0, 0.5},
+                .density = {1e-6, 1e-6},
+                .dof = {2, 2},
+                .masked = {1, 0},
+                .bin_width = 0.5};
+  using Read = std::function<void(const std::filesystem::path&)>;
+  const std::vector<std::pair<std::string, Read>> artefacts{
+      {WriteChannelArtefact(dir, c) + ".json",
+       [](const std::filesystem::path& p) { ReadChannelArtefact(p); }},
+      {WriteSpectrumArtefact(dir, s),
+       [](const std::filesystem::path& p) { ReadSpectrumArtefact(p); }},
+  };
+  for (const auto& [name, read] : artefacts) {
+    const Json written = ReadJsonFile(dir / name);
+    for (const char* key : {"format", "source_axis"}) {
+      Json j = written;
+      j["channel"][key] = "Chart";
+      WriteFile(dir / name, j.dump(2) + "\n");
+      try {
+        read(dir / name);
+        ADD_FAILURE() << name << " read with " << key << " \"Chart\"";
+      } catch (const InputError& e) {
+        EXPECT_EQ(e.where().field, std::string("channel.") + key) << name;
+      }
+    }
+  }
+}
+
+TEST(ChannelBlock, FormatAxisAndDomainHaveTheirEnums) {
+  Channel c = BlockSample();
+  EXPECT_EQ(c.format_kind(), ChannelFormat::kChart);
+  EXPECT_EQ(c.source_axis_kind(), SourceAxis::kDistance);
+  c.format = "logged";
+  c.source_axis = "time";
+  EXPECT_EQ(c.format_kind(), ChannelFormat::kLogged);
+  EXPECT_EQ(c.source_axis_kind(), SourceAxis::kTime);
+  c.format = "";
+  EXPECT_FALSE(c.format_kind().has_value());
+  EXPECT_EQ(kChannelFormatNames.Name(ChannelFormat::kLogged), "logged");
+  EXPECT_EQ(kSourceAxisNames.Alternatives(), "distance | time");
+
+  Spectrum s;
+  EXPECT_EQ(s.domain_kind(), SpectrumDomain::kMeasured);
+  s.domain = "track";
+  EXPECT_EQ(s.domain_kind(), SpectrumDomain::kTrack);
+  s.domain = "Track";
+  EXPECT_FALSE(s.domain_kind().has_value());
+  EXPECT_EQ(kSpectrumDomainNames.Alternatives(), "measured | track");
 }
 
 }  // namespace
