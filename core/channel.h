@@ -104,10 +104,6 @@ struct Channel {
   std::vector<Gap> gaps;
   std::optional<ResamplingResponse> resampling;  // charts only
 
-  // format and source_axis as their enums; nullopt for a string that names none.
-  std::optional<ChannelFormat> format_kind() const { return kChannelFormatNames.Parse(format); }
-  std::optional<SourceAxis> source_axis_kind() const { return kSourceAxisNames.Parse(source_axis); }
-
   Dimension value_dimension() const { return MeasuredDimension(instrument); }
   std::string value_column() const { return MeasuredColumnName(instrument, quantity); }
   std::size_t total_samples() const;

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cstdint>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,9 +43,6 @@ struct Spectrum {
   double confidence_level = 0.95;
   std::vector<double> lower;  // lower limit of the true density at confidence_level
   std::vector<double> upper;  // upper limit
-
-  // domain as its enum; nullopt for a string that names none.
-  std::optional<SpectrumDomain> domain_kind() const { return kSpectrumDomainNames.Parse(domain); }
 };
 
 }  // namespace trackride

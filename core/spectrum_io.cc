@@ -156,7 +156,7 @@ std::uint64_t SpectrumFromJson(const Json& sp, const std::string& file, Spectrum
   s.quantity = *q;
   s.instrument = *ins;
   s.domain = JsonMember<std::string>(sp, "domain", file, "spectrum.");
-  if (!s.domain_kind()) {
+  if (!kSpectrumDomainNames.Parse(s.domain)) {
     throw InputError({.file = file, .field = "spectrum.domain"},
                      "expected \"measured\" or \"track\"");
   }

@@ -170,24 +170,19 @@ TEST(ChannelBlock, BothArtefactsRefuseAMisspeltFormatOrAxis) {
 }
 
 TEST(ChannelBlock, FormatAxisAndDomainHaveTheirEnums) {
-  Channel c = BlockSample();
-  EXPECT_EQ(c.format_kind(), ChannelFormat::kChart);
-  EXPECT_EQ(c.source_axis_kind(), SourceAxis::kDistance);
-  c.format = "logged";
-  c.source_axis = "time";
-  EXPECT_EQ(c.format_kind(), ChannelFormat::kLogged);
-  EXPECT_EQ(c.source_axis_kind(), SourceAxis::kTime);
-  c.format = "";
-  EXPECT_FALSE(c.format_kind().has_value());
+  const Channel c = BlockSample();
+  EXPECT_EQ(kChannelFormatNames.Parse(c.format), ChannelFormat::kChart);
+  EXPECT_EQ(kSourceAxisNames.Parse(c.source_axis), SourceAxis::kDistance);
+  EXPECT_EQ(kChannelFormatNames.Parse("logged"), ChannelFormat::kLogged);
+  EXPECT_EQ(kSourceAxisNames.Parse("time"), SourceAxis::kTime);
+  EXPECT_FALSE(kChannelFormatNames.Parse("").has_value());
   EXPECT_EQ(kChannelFormatNames.Name(ChannelFormat::kLogged), "logged");
   EXPECT_EQ(kSourceAxisNames.Alternatives(), "distance | time");
 
-  Spectrum s;
-  EXPECT_EQ(s.domain_kind(), SpectrumDomain::kMeasured);
-  s.domain = "track";
-  EXPECT_EQ(s.domain_kind(), SpectrumDomain::kTrack);
-  s.domain = "Track";
-  EXPECT_FALSE(s.domain_kind().has_value());
+  const Spectrum s;
+  EXPECT_EQ(kSpectrumDomainNames.Parse(s.domain), SpectrumDomain::kMeasured);
+  EXPECT_EQ(kSpectrumDomainNames.Parse("track"), SpectrumDomain::kTrack);
+  EXPECT_FALSE(kSpectrumDomainNames.Parse("Track").has_value());
   EXPECT_EQ(kSpectrumDomainNames.Alternatives(), "measured | track");
 }
 
