@@ -13,8 +13,8 @@ namespace trackride::app {
 // Reports `r`'s errors on stderr ("trackride COMMAND: error: ..."). If no item was written,
 // throws the first error (exit 2) after the others, and `folder` is not committed: the target
 // is left as it was. Otherwise commits `folder` and returns 0, or exit code 3 with a line saying
-// how many of the `nouns` failed.
+// how many of the `nouns` failed. An error about a quantity of `names` names its option.
 int FinishBatch(const std::string& command, const std::string& nouns, const pipeline::BatchOutcome& r,
-                OutputFolder& folder, const std::filesystem::path& out);
+                OutputFolder& folder, const std::filesystem::path& out, const OptionNames& names = {});
 
 }  // namespace trackride::app

@@ -31,10 +31,12 @@ int RunInvert(const std::vector<std::string>& args) {
     const std::filesystem::path out = cl.values["out"].as<std::string>();
     OutputFolder folder(out, {in});
     std::ostringstream warnings;
-    const pipeline::BatchOutcome r = pipeline::InvertStage(in, options, folder, &std::cout, &warnings);
+    const OptionNames names = InvertOptionNames();
+    const pipeline::BatchOutcome r =
+        WithOptionNames(names, [&] { return pipeline::InvertStage(in, options, folder, &std::cout, &warnings); });
     std::istringstream lines(warnings.str());
     for (std::string line; std::getline(lines, line);) std::cerr << "trackride invert: " << line << '\n';
-    return FinishBatch("invert", "spectra", r, folder, out);
+    return FinishBatch("invert", "spectra", r, folder, out, names);
   });
 }
 

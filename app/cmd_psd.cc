@@ -29,8 +29,10 @@ int RunPsd(const std::vector<std::string>& args) {
     const std::filesystem::path in = cl.values["input"].as<std::string>();
     const std::filesystem::path out = cl.values["out"].as<std::string>();
     OutputFolder folder(out, {in});
-    const pipeline::BatchOutcome r = pipeline::PsdStage(in, options, folder, &std::cout);
-    return FinishBatch("psd", "channels", r, folder, out);
+    const OptionNames names = PsdOptionNames();
+    const pipeline::BatchOutcome r =
+        WithOptionNames(names, [&] { return pipeline::PsdStage(in, options, folder, &std::cout); });
+    return FinishBatch("psd", "channels", r, folder, out, names);
   });
 }
 

@@ -67,7 +67,7 @@ int RunRun(const std::vector<std::string>& args) {
       }
       std::vector<fs::path> shards;
       for (const std::string& s : v["merge"].as<std::vector<std::string>>()) shards.emplace_back(s);
-      r = pipeline::MergeShards(shards, out, o, log);
+      r = WithOptionNames({{"shards", "--merge"}}, [&] { return pipeline::MergeShards(shards, out, o, log); });
     } else {
       if (!v.count("archive")) throw UsageError("the argument ARCHIVE is missing (or give --merge SHARD_DIR...)");
       r = pipeline::RunArchive(v["archive"].as<std::string>(), out, o, log);

@@ -56,13 +56,17 @@ int RunSpeeds(const std::vector<std::string>& args) {
     if (v.count("input-dir")) {
       std::optional<fs::path> ingest;
       if (v.count("ingest")) ingest = v["ingest"].as<std::string>();
-      a = pipeline::SpeedsFolderStage(v["input-dir"].as<std::string>(), ingest, o, *out);
+      a = WithOptionNames(SpeedsOptionNames(v), [&] {
+        return pipeline::SpeedsFolderStage(v["input-dir"].as<std::string>(), ingest, o, *out);
+      });
     } else {
       Json options = o.ToJson();
       options["design_inputs"] = v["input"].as<std::vector<std::string>>();
-      // A design study's only roughness is --input: the response library names it "input".
-      a = WithOptionNames({{"input", "--input"}}, [&] {
-        return pipeline::SpeedsDesignStage(design, o, options, out ? &*out : nullptr);
+      // A design study's only roughness is --input: the libraries name it "input" and "design".
+      OptionNames names = SpeedsOptionNames(v);
+      names.insert(names.end(), {{"input", "--input"}, {"design", "--input"}});
+      a = WithOptionNames(names, [&] {
+        return pipeline::SpeedsDesignStage(design, "--input", o, options, out ? &*out : nullptr);
       });
     }
     if (out) out->Commit();

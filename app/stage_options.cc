@@ -118,8 +118,15 @@ spectral::PsdOptions PsdOptionsFrom(const po::variables_map& v, const std::strin
   }
   o.overlap = v[n("overlap")].as<double>();
   o.confidence_level = v[n("confidence")].as<double>();
-  WithOptionPrefix(prefix, [&] { o.Validate(); });
+  WithOptionPrefix(prefix, [&] { WithOptionNames(PsdOptionNames(), [&] { o.Validate(); }); });
   return o;
+}
+
+OptionNames PsdOptionNames() {
+  return {{"segment_m", "--segment-m"},
+          {"segment_samples", "--segment-samples"},
+          {"overlap", "--overlap"},
+          {"confidence_level", "--confidence"}};
 }
 
 void AddInvertOptions(po::options_description& d, const std::string& prefix) {
@@ -163,8 +170,17 @@ inversion::InversionOptions InvertOptionsFrom(const po::variables_map& v, const 
     m.track_npm = v[n("axle-track-npm")].as<double>();
     o.axle_correction = m;
   }
-  WithOptionPrefix(prefix, [&] { o.Validate(); });
+  WithOptionPrefix(prefix, [&] { WithOptionNames(InvertOptionNames(), [&] { o.Validate(); }); });
   return o;
+}
+
+OptionNames InvertOptionNames() {
+  return {{"water_level", "--water-level"},
+          {"guard_bins", "--guard-bins"},
+          {"axle.wheel_mass_kg", "--axle-wheel-mass-kg"},
+          {"axle.half_body_mass_kg", "--axle-half-body-mass-kg"},
+          {"axle.suspension_npm", "--axle-suspension-npm"},
+          {"axle.track_npm", "--axle-track-npm"}};
 }
 
 void AddFitOptions(po::options_description& d, const std::string& prefix) {
@@ -290,20 +306,8 @@ pipeline::SpeedsStageOptions SpeedsOptionsFrom(const po::variables_map& v, const
     o.band_hi_hz = pair[1];
   }
   if (v.count(n("class"))) o.classes = v[n("class")].as<std::vector<std::string>>();
-  // The libraries' quantities as the options give them, without the prefix (WithOptionPrefix adds
-  // it). The walking pace's checks are stated in mph (0.5 mph, a multiple of the refinement), so
-  // they name its mph option whichever unit was typed.
-  const std::vector<OptionName> names = {
-      {"min_speed_mph", "--min-speed-mph"},
-      {"max_speed_mph",
-       std::string("--max-speed-") + (v.count(n("max-speed-kmh")) ? "kmh" : "mph")},
-      {"step_mph", "--step-mph"},
-      {"refine_mph", "--refine-mph"},
-      {"amax_step_mph", "--amax-step-mph"},
-      {"lo_hz", "--bands-hz"},
-      {"hi_hz", "--bands-hz"}};
   WithOptionPrefix(prefix, [&] {
-    WithOptionNames(names, [&] {
+    WithOptionNames(SpeedsOptionNames(v, prefix), [&] {
       o.Validate();
       // The bands hold a third-octave centre: refused here, before any survey run, by the check
       // of the library that builds them.
@@ -312,6 +316,22 @@ pipeline::SpeedsStageOptions SpeedsOptionsFrom(const po::variables_map& v, const
     });
   });
   return o;
+}
+
+OptionNames SpeedsOptionNames(const po::variables_map& v, const std::string& prefix) {
+  const Names n{prefix};
+  // The walking pace's checks are stated in mph (0.5 mph, a multiple of the refinement), so they
+  // name its mph option whichever unit was typed.
+  return {{"min_speed_mph", "--min-speed-mph"},
+          {"max_speed_mph", std::string("--max-speed-") + (v.count(n("max-speed-kmh")) ? "kmh" : "mph")},
+          {"step_mph", "--step-mph"},
+          {"refine_mph", "--refine-mph"},
+          {"amax_step_mph", "--amax-step-mph"},
+          {"lo_hz", "--bands-hz"},
+          {"hi_hz", "--bands-hz"},
+          {"bands_hz", "--bands-hz"},
+          {"points_per_band", "--points-per-band"},
+          {"classes", "--class"}};
 }
 
 void AddDataDirOption(po::options_description& d, const std::string& what) {
@@ -377,7 +397,10 @@ pipeline::ProcessOptions ProcessOptionsFrom(const po::variables_map& v) {
   if (v.count("section-m")) o.sections.length_m = v["section-m"].as<double>();
   if (v.count("section-overlap-m")) o.sections.overlap_m = v["section-overlap-m"].as<double>();
   if (v.count("section-train-m")) o.sections.train_m = v["section-train-m"].as<double>();
-  o.sections.Validate();
+  WithOptionNames({{"length_m", "--section-m"}, {"overlap_m", "--section-overlap-m"}, {"train_m", "--section-train-m"}},
+                  [&] { o.sections.Validate(); });
+  o.option_names.by_stage = {
+      {"psd", PsdOptionNames()}, {"invert", InvertOptionNames()}, {"speeds", SpeedsOptionNames(v, "speeds.")}};
   return o;
 }
 
@@ -451,7 +474,8 @@ pipeline::RunOptions RunOptionsFrom(const po::variables_map& v) {
                                                                   : LockWait{std::chrono::hours(1), ""};
     o.lock_wait.set_by = "--wait, TRACKRIDE_LOCK_WAIT_S, default 3600";
   }
-  o.Validate();
+  WithOptionNames({{"jobs", "--jobs"}, {"shard", "--shard"}, {"posted_limits_mph", "--trend.limits-mph"}},
+                  [&] { o.Validate(); });
   return o;
 }
 

@@ -31,9 +31,13 @@ ingest::IngestOptions IngestOptionsFrom(const po::variables_map& v, const std::s
 
 void AddPsdOptions(po::options_description& d, const std::string& prefix = "");
 spectral::PsdOptions PsdOptionsFrom(const po::variables_map& v, const std::string& prefix = "");
+// The option each of psd's quantities is read from, without a prefix (WithOptionNames).
+OptionNames PsdOptionNames();
 
 void AddInvertOptions(po::options_description& d, const std::string& prefix = "");
 inversion::InversionOptions InvertOptionsFrom(const po::variables_map& v, const std::string& prefix = "");
+// The option each of invert's quantities is read from, without a prefix (WithOptionNames).
+OptionNames InvertOptionNames();
 
 // fit's options, and the folder of reference spectra (--references; default the shipped data's).
 void AddFitOptions(po::options_description& d, const std::string& prefix = "");
@@ -43,6 +47,8 @@ std::filesystem::path ReferencesFrom(const po::variables_map& v, const std::stri
 // speeds' options (the scan, the bands, --class); --data-dir is the command's own.
 void AddSpeedsOptions(po::options_description& d, const std::string& prefix = "");
 pipeline::SpeedsStageOptions SpeedsOptionsFrom(const po::variables_map& v, const std::string& prefix = "");
+// The option each of speeds' quantities is read from, without the prefix (WithOptionNames).
+OptionNames SpeedsOptionNames(const po::variables_map& v, const std::string& prefix = "");
 
 // --data-dir (criteria/, classes/, vehicles/, references/), `what` naming which the command reads.
 void AddDataDirOption(po::options_description& d, const std::string& what);

@@ -57,7 +57,20 @@ InputError OptionError(const std::string& option, const std::string& problem) {
 }
 
 InputError ValueError(const std::string& quantity, const std::string& problem) {
-  return InputError(InputLocation{.field = quantity}, problem);
+  return InputError(InputLocation{.field = quantity, .quantity = true}, problem);
+}
+
+InputError NamedByOption(const InputError& e, const OptionNames& names) {
+  const InputLocation& at = e.where();
+  if (!at.quantity && !at.file.empty()) return e;
+  for (const OptionName& n : names) {
+    if (n.quantity != at.field) continue;
+    InputLocation where = at;
+    where.field = n.option;
+    where.quantity = false;
+    return InputError(where, e.problem());
+  }
+  return e;
 }
 
 }  // namespace trackride

@@ -25,6 +25,9 @@ struct InputLocation {
   std::int64_t line = 0;  // 1-based line in `file`
   int column = 0;         // 1-based column (CSV field index, or TOML character column)
   std::string field;      // manifest key, CSV column name or command-line option
+  // `field` is a library's quantity (ValueError), which a command names by its option
+  // (WithOptionNames) even where a stage has added the file the quantity was applied to.
+  bool quantity = false;
 };
 
 // Bad input data: a malformed file, an impossible value, an option out of range.
@@ -59,6 +62,12 @@ struct OptionName {
   std::string quantity;
   std::string option;
 };
+using OptionNames = std::vector<OptionName>;
+
+// `e` naming the option of `names` its quantity was read from, if it is about one: a ValueError
+// (with or without the file a stage added), or an error with no file whose field is the
+// quantity. Any other error is returned unchanged.
+InputError NamedByOption(const InputError& e, const OptionNames& names);
 
 // Formats a location as "file:line:column: field: " (parts that are unknown are omitted).
 std::string FormatLocation(const InputLocation& where);
@@ -88,22 +97,15 @@ auto WithOptionPrefix(const std::string& prefix, F f) -> decltype(f()) {
   }
 }
 
-// Runs `f`; an InputError with no file whose field is the quantity of one of `names` is
-// rethrown naming that option instead. Other errors pass unchanged: a quantity no option sets
-// keeps the library's name. Inside WithOptionPrefix, the options are given without the prefix.
+// Runs `f`; an InputError about the quantity of one of `names` (NamedByOption) is rethrown
+// naming that option instead. Other errors pass unchanged: a quantity no option sets keeps the
+// library's name. Inside WithOptionPrefix, the options are given without the prefix.
 template <typename F>
-auto WithOptionNames(const std::vector<OptionName>& names, F f) -> decltype(f()) {
+auto WithOptionNames(const OptionNames& names, F f) -> decltype(f()) {
   try {
     return f();
   } catch (const InputError& e) {
-    if (!e.where().file.empty()) throw;
-    for (const OptionName& n : names) {
-      if (n.quantity != e.where().field) continue;
-      InputLocation where = e.where();
-      where.field = n.option;
-      throw InputError(where, e.problem());
-    }
-    throw;
+    throw NamedByOption(e, names);
   }
 }
 

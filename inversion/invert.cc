@@ -10,9 +10,12 @@ namespace trackride::inversion {
 
 void InversionOptions::Validate() const {
   if (!(water_level >= 0 && water_level < 1)) {
-    throw OptionError("--water-level", "expected a relative floor on |H| with 0 <= level < 1");
+    throw ValueError("water_level",
+                     "expected a relative floor on |H| with 0 <= level < 1, got " + FormatDouble(water_level));
   }
-  if (guard_bins > 50) throw OptionError("--guard-bins", "expected 0 to 50 bins");
+  if (guard_bins > 50) {
+    throw ValueError("guard_bins", "expected 0 to 50 bins, got " + std::to_string(guard_bins));
+  }
   if (axle_correction) axle_correction->Validate();
 }
 

@@ -33,7 +33,7 @@ struct InversionOptions {
   bool compensate_resampling = true;  // divide out a chart's resampling gain where ingest allows it
   // The per-row data file each artefact is written with: HDF5 (binary) or CSV (docs/formats.md).
   DataFormat data_format = DataFormat::kHdf5;
-  void Validate() const;  // throws OptionError("--water-level" / "--guard-bins")
+  void Validate() const;  // throws ValueError("water_level" / "guard_bins" / the axle model's)
   Json ToJson() const;
 };
 

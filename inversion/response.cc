@@ -24,13 +24,15 @@ std::vector<double> Lattice(double p, double offset, double lo, double hi) {
 }  // namespace
 
 void AxleModel::Validate() const {
-  auto check = [](double v, const char* opt) {
-    if (!(std::isfinite(v) && v > 0)) throw OptionError(opt, "expected a value > 0");
+  auto check = [](double v, const char* quantity, const char* unit) {
+    if (!(std::isfinite(v) && v > 0)) {
+      throw ValueError(quantity, std::string("expected a value > 0 ") + unit + ", got " + FormatDouble(v));
+    }
   };
-  check(wheel_mass_kg, "--axle-wheel-mass-kg");
-  check(half_body_mass_kg, "--axle-half-body-mass-kg");
-  check(suspension_npm, "--axle-suspension-npm");
-  check(track_npm, "--axle-track-npm");
+  check(wheel_mass_kg, "axle.wheel_mass_kg", "kg");
+  check(half_body_mass_kg, "axle.half_body_mass_kg", "kg");
+  check(suspension_npm, "axle.suspension_npm", "N/m");
+  check(track_npm, "axle.track_npm", "N/m");
 }
 
 Json AxleModel::ToJson() const {

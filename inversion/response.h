@@ -23,7 +23,7 @@ struct AxleModel {
   double suspension_npm = 2e6;       // k, primary suspension
   double track_npm = 5e6;            // k_t, track stiffness
 
-  void Validate() const;  // all > 0; throws OptionError naming the option
+  void Validate() const;  // all > 0; throws ValueError naming the quantity ("axle.track_npm")
   Json ToJson() const;
   // |H_vp| = |z_axle / z_track| at freq_hz (eq 3.22-3.23, s = j omega):
   //   1 / |1 - (omega/omega_t)^2 + (omega_m/omega_t)^2 omega^2 / (omega^2 - omega_b^2)|,

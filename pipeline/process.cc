@@ -17,11 +17,13 @@ double Since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// A folder-to-folder stage's items must all succeed in a run: the others' errors first, then
-// the first one thrown.
-void RequireAll(const BatchOutcome& r, std::vector<InputError>* errors_before) {
+// A folder-to-folder stage's items must all succeed in a run: the others' errors first, naming
+// an option by `names`, then the first one thrown.
+void RequireAll(const BatchOutcome& r, const OptionNames& names, std::vector<InputError>* errors_before) {
   if (r.errors.empty()) return;
-  if (errors_before != nullptr) errors_before->insert(errors_before->end(), r.errors.begin() + 1, r.errors.end());
+  if (errors_before != nullptr) {
+    for (auto e = r.errors.begin() + 1; e != r.errors.end(); ++e) errors_before->push_back(NamedByOption(*e, names));
+  }
   throw r.errors.front();
 }
 
@@ -45,7 +47,7 @@ ProcessResult ProcessSurvey(const fs::path& survey, const ProcessOptions& o, Fol
     const auto t0 = std::chrono::steady_clock::now();
     if (progress) progress(name, -1);
     SubFolder sub(dir / kProcessStageFolders[k]);
-    WithOptionPrefix(std::string(name) + ".", [&] { run(sub); });
+    WithOptionPrefix(std::string(name) + ".", [&] { WithOptionNames(o.option_names.Of(name), [&] { run(sub); }); });
     sub.Finish();
     if (progress) progress(name, Since(t0));
     return sub.write_id();
@@ -67,11 +69,12 @@ ProcessResult ProcessSurvey(const fs::path& survey, const ProcessOptions& o, Fol
   }
   const auto folder = [&](int k) { return dir / kProcessStageFolders[k]; };
   ids.emplace_back(kProcessStageFolders[1], stage(1, "psd", [&](SubFolder& f) {
-                     RequireAll(PsdStage(folder(0), o.psd, f, nullptr), errors_before);
+                     RequireAll(PsdStage(folder(0), o.psd, f, nullptr), o.option_names.Of("psd"), errors_before);
                    }));
   ids.emplace_back(kProcessStageFolders[2], stage(2, "invert", [&](SubFolder& f) {
                      std::ostringstream warnings;
-                     RequireAll(InvertStage(folder(1), o.invert, f, nullptr, &warnings), errors_before);
+                     RequireAll(InvertStage(folder(1), o.invert, f, nullptr, &warnings), o.option_names.Of("invert"),
+                                errors_before);
                      std::istringstream lines(warnings.str());
                      for (std::string line; std::getline(lines, line);) r.warnings.push_back("invert: " + line);
                    }));
@@ -89,7 +92,7 @@ ProcessResult ProcessSurvey(const fs::path& survey, const ProcessOptions& o, Fol
       char num[24];  // room for any size_t, so that no compiler sees a truncation
       std::snprintf(num, sizeof num, "%02zu-", i + 1);
       const fs::path sdir = dir / kSectionsFolder / (num + SectionFolderName(planned[i].name));
-      SectionFit f = FitSection(r.ingest, planned[i], o.ingest, o.psd, o.invert, o.fit, o.references, sdir);
+      SectionFit f = FitSection(r.ingest, planned[i], o.ingest, o.psd, o.invert, o.fit, o.references, sdir, o.option_names);
       speeds::SectionSpeeds s{.section = f.section, .fits_file = "", .inputs = {}, .gap = f.gap, .classes = {}};
       if (f.fits) {
         s.fits_file = f.folder + "/4-fit/" + kFitsFileName;

@@ -540,14 +540,17 @@ bool InShard(const std::string& id, int index, int count) {
 }
 
 void RunOptions::Validate() const {
-  if (jobs > 1024) throw OptionError("--jobs", "expected 0 (the cores) to 1024, got " + std::to_string(jobs));
+  if (jobs > 1024) throw ValueError("jobs", "expected 0 (the cores) to 1024, got " + std::to_string(jobs));
   if (shard_count < 1 || shard_index < 1 || shard_index > shard_count) {
-    throw OptionError("--shard", "expected I/N with 1 <= I <= N");
+    throw ValueError("shard", "expected I/N with 1 <= I <= N, got " + std::to_string(shard_index) + "/" +
+                                  std::to_string(shard_count));
   }
-  if (posted_limits_mph.empty()) throw OptionError("--trend.limits-mph", "expected at least one speed");
+  if (posted_limits_mph.empty()) throw ValueError("posted_limits_mph", "expected at least one speed");
   for (std::size_t i = 0; i < posted_limits_mph.size(); ++i) {
     if (!(posted_limits_mph[i] > 0 && posted_limits_mph[i] < 200) || (i > 0 && !(posted_limits_mph[i] > posted_limits_mph[i - 1]))) {
-      throw OptionError("--trend.limits-mph", "expected rising speeds above 0 and below 200 mph");
+      throw ValueError("posted_limits_mph", "expected rising speeds above 0 and below 200 mph, got " +
+                                                FormatDouble(posted_limits_mph[i]) + " mph at place " +
+                                                std::to_string(i + 1));
     }
   }
   process.psd.Validate();
@@ -663,7 +666,7 @@ RunOutcome RunArchive(const fs::path& archive, const fs::path& out, const RunOpt
 
 RunOutcome MergeShards(const std::vector<fs::path>& shards, const fs::path& out, const RunOptions& o,
                        const RunLog& log) {
-  if (shards.empty()) throw OptionError("--merge", "expected the shard folders to merge");
+  if (shards.empty()) throw ValueError("shards", "expected the shard folders to merge");
   std::map<std::string, Json> runs;
   std::set<int> seen;
   int count = 0;
@@ -672,8 +675,7 @@ RunOutcome MergeShards(const std::vector<fs::path>& shards, const fs::path& out,
     const fs::path file = shard / kRunCurrentFolder / kRunStateFile;
     const Json s = ReadState(file);
     if (!s.is_object()) {
-      throw InputError({.file = file.string(), .field = "--merge"},
-                       "expected the state of a trackride run --shard of this version");
+      throw InputError({.file = file.string()}, "expected the state of a trackride run --shard of this version");
     }
     const int n = s.at("shard_count").get<int>(), i = s.at("shard_index").get<int>();
     if (count == 0) {
@@ -690,7 +692,10 @@ RunOutcome MergeShards(const std::vector<fs::path>& shards, const fs::path& out,
         std::to_string(s.at("runs").size()) + " survey runs");
   }
   for (int i = 1; i <= count; ++i) {
-    if (seen.count(i) == 0) throw OptionError("--merge", "expected every shard of " + std::to_string(count) + "; shard " + std::to_string(i) + " is missing");
+    if (seen.count(i) == 0) {
+      throw ValueError("shards", "expected every shard of " + std::to_string(count) + "; shard " + std::to_string(i) +
+                                     " is missing");
+    }
   }
   CheckRunFolder(out);
   std::vector<fs::path> inputs(shards.begin(), shards.end());

@@ -25,11 +25,16 @@ std::string SectionFolderName(const std::string& name) {
 }
 
 void SectionOptions::Validate() const {
-  if (!(length_m >= 0 && std::isfinite(length_m))) throw OptionError("--section-m", "expected a length >= 0 m (0: none)");
-  if (!(overlap_m >= 0 && (length_m == 0 ? overlap_m == 0 : overlap_m < length_m))) {
-    throw OptionError("--section-overlap-m", "expected 0 <= overlap < --section-m (and --section-m with it)");
+  if (!(length_m >= 0 && std::isfinite(length_m))) {
+    throw ValueError("length_m", "expected a length >= 0 m (0: none), got " + FormatDouble(length_m) + " m");
   }
-  if (!(train_m > 0 && std::isfinite(train_m))) throw OptionError("--section-train-m", "expected a train length > 0 m");
+  if (!(overlap_m >= 0 && (length_m == 0 ? overlap_m == 0 : overlap_m < length_m))) {
+    throw ValueError("overlap_m", "expected 0 <= overlap < the section length " + FormatDouble(length_m) +
+                                      " m (and a section length with it), got " + FormatDouble(overlap_m) + " m");
+  }
+  if (!(train_m > 0 && std::isfinite(train_m))) {
+    throw ValueError("train_m", "expected a train length > 0 m, got " + FormatDouble(train_m) + " m");
+  }
 }
 
 Json SectionOptions::ToJson() const {
@@ -113,7 +118,8 @@ ingest::IngestResult CutToSection(const ingest::IngestResult& road, const NamedS
 
 SectionFit FitSection(const ingest::IngestResult& road, const NamedSection& s, const ingest::IngestOptions& ingest,
                       const spectral::PsdOptions& psd, const inversion::InversionOptions& invert,
-                      const fit::StageOptions& fit, const fs::path& references, const fs::path& dir) {
+                      const fit::StageOptions& fit, const fs::path& references, const fs::path& dir,
+                      const StageOptionNames& option_names) {
   SectionFit r{.section = s};
   r.folder = dir.parent_path().filename().string() + "/" + dir.filename().string();
   const ingest::IngestResult cut = CutToSection(road, s, ingest.min_points);
@@ -122,16 +128,16 @@ SectionFit FitSection(const ingest::IngestResult& road, const NamedSection& s, c
     return r;
   }
   fs::create_directories(dir);
-  const auto stage = [&](const char* name, const std::function<void(SubFolder&)>& run) {
-    SubFolder sub(dir / name);
-    run(sub);
+  const auto stage = [&](const char* folder, const char* name, const std::function<void(SubFolder&)>& run) {
+    SubFolder sub(dir / folder);
+    WithOptionNames(option_names.Of(name), [&] { run(sub); });
     sub.Finish();
   };
   const auto all = [](const BatchOutcome& b) {
     if (!b.errors.empty()) throw b.errors.front();
   };
   try {
-    stage("1-ingest", [&](SubFolder& f) {
+    stage("1-ingest", "ingest", [&](SubFolder& f) {
       Json opts = ingest.ToJson();
       opts["section"] = {{"name", s.name}, {"from_m", s.from_m}, {"to_m", s.to_m}};
       Provenance basis{"ingest", opts, {{"survey.toml", cut.manifest_sha256}}};
@@ -139,9 +145,9 @@ SectionFit FitSection(const ingest::IngestResult& road, const NamedSection& s, c
       f.SetWriteBasis(basis);
       ingest::WriteIngestOutput(cut, ingest, f.staging(), f.write_id());
     });
-    stage("2-psd", [&](SubFolder& f) { all(PsdStage(dir / "1-ingest", psd, f, nullptr)); });
-    stage("3-invert", [&](SubFolder& f) { all(InvertStage(dir / "2-psd", invert, f, nullptr, nullptr)); });
-    stage("4-fit", [&](SubFolder& f) { r.fits = FitFolderStage(dir / "3-invert", fit, references, f); });
+    stage("2-psd", "psd", [&](SubFolder& f) { all(PsdStage(dir / "1-ingest", psd, f, nullptr)); });
+    stage("3-invert", "invert", [&](SubFolder& f) { all(InvertStage(dir / "2-psd", invert, f, nullptr, nullptr)); });
+    stage("4-fit", "fit", [&](SubFolder& f) { r.fits = FitFolderStage(dir / "3-invert", fit, references, f); });
   } catch (const InputError& e) {
     fs::remove_all(dir);
     r.fits.reset();

@@ -17,6 +17,7 @@
 #include "fit/stage.h"
 #include "ingest/ingest.h"
 #include "inversion/invert.h"
+#include "pipeline/stages.h"
 #include "spectral/psd.h"
 
 namespace trackride::pipeline {
@@ -57,10 +58,10 @@ struct SectionFit {
 
 // The section's psd -> invert -> fit in `dir` (the stage functions on the cut channels). An input
 // the stages refuse (too short for a segment, fewer bins than the fit needs) is a gap with the
-// stage's message, and the section's folder is removed.
+// stage's message (naming an option by `option_names`), and the section's folder is removed.
 SectionFit FitSection(const ingest::IngestResult& road, const NamedSection& s, const ingest::IngestOptions& ingest,
                       const spectral::PsdOptions& psd, const inversion::InversionOptions& invert,
                       const fit::StageOptions& fit, const std::filesystem::path& references,
-                      const std::filesystem::path& dir);
+                      const std::filesystem::path& dir, const StageOptionNames& option_names = {});
 
 }  // namespace trackride::pipeline

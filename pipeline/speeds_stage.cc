@@ -37,10 +37,10 @@ void GatherInputs(const SpeedsStageInput& in, speeds::SpeedsArtefact& a) {
     a.survey = in.fits->survey;
     for (const RoughnessFit& f : in.fits->fits) a.inputs.push_back(speeds::RoughnessFromFit(f, in.fits_file));
   }
-  for (const speeds::TrackInput& t : in.design) a.inputs.push_back(speeds::RoughnessFromDesign(t));
+  for (const speeds::TrackInput& t : in.design) a.inputs.push_back(speeds::RoughnessFromDesign(t, in.design_source));
   if (a.inputs.empty()) {
-    throw InputError(InputLocation{.file = in.fits ? in.fits_file : "", .field = in.fits ? "fits" : "--input"},
-                     "expected at least one roughness (a fit, or --input quantity:A:n)");
+    if (in.fits) throw InputError({.file = in.fits_file, .field = "fits"}, "expected at least one roughness");
+    throw ValueError("design", "expected at least one roughness (a fit, or a design power law quantity:A:n)");
   }
 }
 
@@ -49,7 +49,7 @@ std::vector<speeds::VehicleClass> ChooseClasses(const SpeedsStageOptions& o,
                                                 const speeds::CriteriaSet& criteria,
                                                 speeds::SpeedsArtefact& a) {
   std::vector<std::string> names;
-  std::string option = "--class";
+  std::string option = "classes";
   if (a.survey && !a.survey->vehicles.empty()) {
     names = a.survey->vehicles;
     option = "survey.vehicles";
@@ -175,11 +175,11 @@ void SortUnique(std::vector<InputFile>& files) {
 void SpeedsStageOptions::Validate() const {
   search.Validate();
   if (!(band_lo_hz >= 1 && band_lo_hz < band_hi_hz && band_hi_hz <= 80)) {
-    throw OptionError("--bands-hz",
-                      "expected 1 <= LOW < HIGH <= 80 Hz (the ride boundary's range)");
+    throw ValueError("bands_hz", "expected 1 <= LOW < HIGH <= 80 Hz (the ride boundary's range), got " +
+                                     FormatDouble(band_lo_hz) + " to " + FormatDouble(band_hi_hz) + " Hz");
   }
   if (points_per_band < 8 || points_per_band % 2 != 0 || points_per_band > 1024) {
-    throw OptionError("--points-per-band", "expected an even number in [8, 1024]");
+    throw ValueError("points_per_band", "expected an even number in [8, 1024], got " + std::to_string(points_per_band));
   }
 }
 

@@ -49,8 +49,9 @@ struct SpeedsStageInput {
   std::string fits_file = "fits.json";  // as shown in messages and rows
   std::vector<ChannelArtefact> channels;
   bool channels_given = false;
-  // A design study: power laws, no survey.
+  // A design study: power laws, no survey, and where they were given, as rows show it.
   std::vector<speeds::TrackInput> design;
+  std::string design_source = "design";
   SectionsInput sections;
 };
 

@@ -64,6 +64,12 @@ BatchOutcome RunItems(const std::string& stage, const std::string& noun, const f
 
 }  // namespace
 
+const OptionNames& StageOptionNames::Of(std::string_view stage) const {
+  static const OptionNames kNone;
+  const auto it = by_stage.find(stage);
+  return it == by_stage.end() ? kNone : it->second;
+}
+
 std::vector<InputFile> ArtefactFiles(const fs::path& dir, const StageIndex& index, const std::string& item) {
   const fs::path path = FileInFolder(dir, item, (dir / "index.json").string(), "items");
   const std::string file = path.string();
@@ -266,11 +272,13 @@ speeds::SpeedsArtefact SpeedsFolderStage(const fs::path& fit_dir, const std::opt
   return Speeds(in, o, prov, &out);
 }
 
-speeds::SpeedsArtefact SpeedsDesignStage(const std::vector<speeds::TrackInput>& inputs, const SpeedsStageOptions& o,
-                                         const Json& options_for_provenance, FolderWriter* out) {
+speeds::SpeedsArtefact SpeedsDesignStage(const std::vector<speeds::TrackInput>& inputs, const std::string& source,
+                                         const SpeedsStageOptions& o, const Json& options_for_provenance,
+                                         FolderWriter* out) {
   o.Validate();
   SpeedsStageInput in;
   in.design = inputs;
+  in.design_source = source;
   return Speeds(in, o, {.command = "speeds", .options = options_for_provenance, .inputs = {}}, out);
 }
 

@@ -5,13 +5,16 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/artefact.h"
 #include "core/channel_io.h"
+#include "core/error.h"
 #include "core/output_folder.h"
 #include "core/roughness.h"
 #include "fit/stage.h"
@@ -30,6 +33,15 @@ namespace trackride::pipeline {
 // the index's or a data file name leading out of `dir`.
 std::vector<InputFile> ArtefactFiles(const std::filesystem::path& dir, const StageIndex& index,
                                      const std::string& item);
+
+// The option each stage's quantities were read from, by stage name ("psd"), spelled without the
+// stage's prefix ({"segment_m", "--segment-m"}): a command fills it so that an error found while
+// a stage runs names the option the user typed (WithOptionNames). A stage not in it names its
+// quantities.
+struct StageOptionNames {
+  std::map<std::string, OptionNames, std::less<>> by_stage;
+  const OptionNames& Of(std::string_view stage) const;
+};
 
 // What a stage run over the items of its input folder (psd, invert) did: a bad item costs only
 // itself (its error is kept); the folder's index is written if any item was.
@@ -64,8 +76,10 @@ speeds::SpeedsArtefact SpeedsFolderStage(const std::filesystem::path& fit_dir,
                                          const std::optional<std::filesystem::path>& ingest_dir,
                                          const SpeedsStageOptions& o, FolderWriter& out,
                                          const SectionsInput& sections = {});
-// The speeds of a design study (no survey), written into `out` if it is given.
-speeds::SpeedsArtefact SpeedsDesignStage(const std::vector<speeds::TrackInput>& inputs, const SpeedsStageOptions& o,
-                                         const Json& options_for_provenance, FolderWriter* out);
+// The speeds of a design study (no survey), written into `out` if it is given; `source` says
+// where the inputs were given, as the rows show it.
+speeds::SpeedsArtefact SpeedsDesignStage(const std::vector<speeds::TrackInput>& inputs, const std::string& source,
+                                         const SpeedsStageOptions& o, const Json& options_for_provenance,
+                                         FolderWriter* out);
 
 }  // namespace trackride::pipeline

@@ -185,7 +185,7 @@ void VehicleResponseModel::RequireFinite(double v, const vr::InputSpectrum& inpu
   for (std::size_t i = 0; i < r.outputs.size(); ++i) {
     for (double b : r.outputs[i].band_rms) {
       if (!std::isfinite(b)) {
-        throw InputError({.file = vehicle_.file, .field = "--input"},
+        throw InputError({.file = vehicle_.file, .field = "input", .quantity = true},
                          "the response of \"" + names_[i] + "\" to " + input.Describe() + " at " + FormatDouble(v) +
                              " m/s is not a finite number");
       }

@@ -12,24 +12,25 @@ namespace trackride::spectral {
 
 void PsdOptions::Validate() const {
   if (segment_m && segment_samples) {
-    throw OptionError("--segment-m", "give the segment either in m or in samples (--segment-samples), not both");
+    throw ValueError("segment_m", "give the segment either in m or in samples, not both");
   }
   if (method == Method::kPeriodogram && (segment_m || segment_samples)) {
-    throw OptionError(segment_m ? "--segment-m" : "--segment-samples",
-                      "expected no segment length with --method periodogram (it spans the longest stretch)");
+    throw ValueError(segment_m ? "segment_m" : "segment_samples",
+                     "expected no segment length with the periodogram (it spans the longest stretch)");
   }
   if (segment_m && !(std::isfinite(*segment_m) && *segment_m > 0)) {
-    throw OptionError("--segment-m", "expected a segment length > 0 m");
+    throw ValueError("segment_m", "expected a segment length > 0 m, got " + FormatDouble(*segment_m) + " m");
   }
   if (segment_samples && *segment_samples < kMinSegmentSamples) {
-    throw OptionError("--segment-samples",
-                      "expected at least " + std::to_string(kMinSegmentSamples) + " samples");
+    throw ValueError("segment_samples", "expected at least " + std::to_string(kMinSegmentSamples) +
+                                            " samples, got " + std::to_string(*segment_samples));
   }
   if (!(overlap >= 0 && overlap < 1)) {
-    throw OptionError("--overlap", "expected a fraction 0 <= overlap < 1, got " + FormatDouble(overlap));
+    throw ValueError("overlap", "expected a fraction 0 <= overlap < 1, got " + FormatDouble(overlap));
   }
   if (!(confidence_level > 0 && confidence_level < 1)) {
-    throw OptionError("--confidence", "expected a level strictly between 0 and 1");
+    throw ValueError("confidence_level",
+                     "expected a level strictly between 0 and 1, got " + FormatDouble(confidence_level));
   }
 }
 
@@ -109,16 +110,16 @@ std::size_t ExplicitSegmentSamples(const Channel& channel, const PsdOptions& opt
   const std::size_t n =
       in_m ? static_cast<std::size_t>(std::llround(*options.segment_m / channel.spacing_m))
            : *options.segment_samples;
-  const std::string opt = in_m ? "--segment-m" : "--segment-samples";
+  const std::string quantity = in_m ? "segment_m" : "segment_samples";
   if (n < kMinSegmentSamples) {
-    throw OptionError(opt, "expected a segment of at least " + std::to_string(kMinSegmentSamples) +
+    throw ValueError(quantity, "expected a segment of at least " + std::to_string(kMinSegmentSamples) +
                                " samples (" + FormatDouble(kMinSegmentSamples * channel.spacing_m) +
                                " m at the " + FormatDouble(channel.spacing_m) + " m spacing of " +
                                who + ")");
   }
   if (n > longest) {
-    throw OptionError(
-        opt, "expected a segment no longer than the longest stretch of " + who + ": " +
+    throw ValueError(
+        quantity, "expected a segment no longer than the longest stretch of " + who + ": " +
                  std::to_string(longest) +
                  " samples = " + FormatDouble(static_cast<double>(longest) * channel.spacing_m) +
                  " m; the segment asked for is " + std::to_string(n) +

@@ -62,7 +62,7 @@ struct PsdOptions {
   // The per-row data file each artefact is written with: HDF5 (binary) or CSV (docs/formats.md).
   DataFormat data_format = DataFormat::kHdf5;
 
-  // Throws OptionError naming the option ("--segment-m", "--overlap", ...) and the range.
+  // Throws ValueError naming the quantity ("segment_m", "overlap", ...), the range and the value.
   void Validate() const;
   Json ToJson() const;
 };
@@ -87,7 +87,7 @@ struct PsdResult {
 // Estimates the one-sided density of the channel's stretches (Channel::segments; gaps that
 // split the record are never bridged). Frequencies k / (n d) for k = 0 .. n/2, with d the
 // spacing (m) or spacing / speed (s). Throws InputError naming the channel when it has
-// fewer than kMinSegmentSamples samples in its longest stretch, OptionError for a segment
+// fewer than kMinSegmentSamples samples in its longest stretch, ValueError for a segment
 // longer than every stretch or shorter than kMinSegmentSamples, and InputError (field
 // "channel.speed_mps") for a Hz axis without a positive speed.
 PsdResult EstimatePsd(const Channel& channel, const PsdOptions& options);

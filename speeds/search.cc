@@ -245,11 +245,11 @@ Roughness RoughnessFromFit(const RoughnessFit& f, const std::string& file) {
   return r;
 }
 
-Roughness RoughnessFromDesign(const TrackInput& t) {
+Roughness RoughnessFromDesign(const TrackInput& t, const std::string& source) {
   Roughness r;
   r.fitted = t;
   r.upper = {t};
-  r.source = "--input";
+  r.source = source;
   return r;
 }
 

@@ -92,8 +92,9 @@ struct Roughness {
   std::vector<std::string> quality_reasons;
 };
 Roughness RoughnessFromFit(const RoughnessFit& f, const std::string& file);
-// A design-study input, taken as exact (no interval).
-Roughness RoughnessFromDesign(const TrackInput& t);
+// A design-study input, taken as exact (no interval); `source` says where it was given (the
+// command's option), as rows and messages show it.
+Roughness RoughnessFromDesign(const TrackInput& t, const std::string& source = "design");
 
 struct SearchOptions {
   double min_speed_mph = 2;      // walking pace

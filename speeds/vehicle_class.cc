@@ -121,7 +121,7 @@ std::vector<std::string> ClassNames(const fs::path& dir) {
   return names;
 }
 
-VehicleClass LoadClass(const std::string& s, const fs::path& dir, const RideCriteria& ride, const std::string& option) {
+VehicleClass LoadClass(const std::string& s, const fs::path& dir, const RideCriteria& ride, const std::string& field) {
   std::error_code ec;
   if (fs::is_regular_file(s, ec)) return LoadClassFile(s, s, ride);
   const auto names = ClassNames(dir);
@@ -134,7 +134,7 @@ VehicleClass LoadClass(const std::string& s, const fs::path& dir, const RideCrit
   for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
   std::string problem = "\"" + s + "\" is neither a class file nor a vehicle class";
   if (const auto close = ClosestWord(s, names)) problem += "; did you mean \"" + *close + "\"?";
-  throw InputError(InputLocation{.field = option}, problem + " (classes: " + list + ")");
+  throw InputError(InputLocation{.field = field}, problem + " (classes: " + list + ")");
 }
 
 Json VehicleClass::ToJson() const {

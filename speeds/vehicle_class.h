@@ -87,8 +87,9 @@ VehicleClass LoadClassFile(const std::filesystem::path& path, const std::string&
 // Names of the classes in `dir` (file stems), sorted.
 std::vector<std::string> ClassNames(const std::filesystem::path& dir);
 // A path to an existing file is read as a class file; otherwise `name_or_path` must name a class
-// in `dir`. Throws InputError (field `option`) listing the classes, with the closest name.
+// in `dir`. Throws InputError (field `field`, "classes" where a command's option gave the name)
+// listing the classes, with the closest name.
 VehicleClass LoadClass(const std::string& name_or_path, const std::filesystem::path& dir,
-                       const RideCriteria& ride, const std::string& option = "--class");
+                       const RideCriteria& ride, const std::string& field = "classes");
 
 }  // namespace trackride::speeds

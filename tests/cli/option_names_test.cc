@@ -87,6 +87,53 @@ TEST(OptionNames, ALibraryErrorNamesTheOptionAsTyped) {
   EXPECT_FALSE(fs::exists(out)) << "refused before any work";
 }
 
+// The stages' checks (psd, invert, the sections, run's own) and those made while a stage runs
+// (a segment longer than the record, a class not known) name the option too.
+TEST(OptionNames, AStageErrorNamesTheOptionAsTyped) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "option_names_stages";
+  fs::remove_all(dir);
+  const std::string road = kSampleRoads + "/ellington-ballasted-road";
+  const std::string ingest = (dir / "ingest").string(), psd = (dir / "psd").string();
+  ASSERT_EQ(Trackride("ingest " + road + " --out " + ingest).code, 0);
+  ASSERT_EQ(Trackride("psd " + ingest + " --out " + psd).code, 0);
+  const fs::path out = dir / "out";
+  const std::string o = " --out " + out.string();
+  struct Case {
+    std::string args, expect;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"psd " + ingest + o + " --overlap 1", "--overlap: expected a fraction 0 <= overlap < 1, got 1"},
+           {"psd " + ingest + o + " --method periodogram --segment-samples 64",
+            "--segment-samples: expected no segment length with the periodogram"},
+           {"psd " + ingest + o + " --segment-m 100000",
+            "--segment-m: expected a segment no longer than the longest stretch"},
+           {"invert " + psd + o + " --water-level 1", "--water-level: expected a relative floor on |H|"},
+           {"invert " + psd + o + " --axle-correction --axle-track-npm 0",
+            "--axle-track-npm: expected a value > 0 N/m, got 0"},
+           {"process " + road + o + " --psd.confidence 1",
+            "--psd.confidence: expected a level strictly between 0 and 1, got 1"},
+           {"process " + road + o + " --invert.axle-correction --invert.axle-half-body-mass-kg -1",
+            "--invert.axle-half-body-mass-kg: expected a value > 0 kg, got -1"},
+           {"process " + road + o + " --section-m 30 --section-overlap-m 40",
+            "--section-overlap-m: expected 0 <= overlap < the section length 30 m"},
+           {"process " + road + o + " --speeds.class two_axle_cra",
+            "--speeds.class: \"two_axle_cra\" is neither a class file nor a vehicle class"},
+           {"speeds --input vertical_profile:5e-8:4 --class two_axle_cra", "--class: \"two_axle_cra\" is neither"},
+           {"speeds --input vertical_profile:5e-8:4 --bands-hz 0.5,4", "--bands-hz: expected 1 <= LOW < HIGH <= 80 Hz"},
+           {"run " + kSampleRoads + o + " --jobs 2000", "--jobs: expected 0 (the cores) to 1024, got 2000"},
+           {"run " + kSampleRoads + o + " --trend.limits-mph 5,3",
+            "--trend.limits-mph: expected rising speeds above 0 and below 200 mph, got 3 mph"},
+       }) {
+    SCOPED_TRACE(c.args);
+    const CommandRun r = Trackride(c.args);
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_THAT(r.out, HasSubstr(c.expect));
+    // No library's own name for the quantity reaches the user.
+    EXPECT_THAT(r.out, ::testing::Not(::testing::ContainsRegex("[a-z]_[a-z]+: ")));
+    EXPECT_FALSE(fs::exists(out)) << "nothing written";
+  }
+}
+
 TEST(OptionNames, TheTopSpeedACommandAcceptsIsComputed) {
   for (const char* args :
        {"respond two_axle_car --speed-mph 224 --transfer",

@@ -63,6 +63,21 @@ TEST(OptionNames, InsideAPrefixTheOptionIsSpelledAsProcessSpellsIt) {
             "max_iterations: expected [10, 10000]");
 }
 
+TEST(OptionNames, AQuantityIsNamedByItsOptionWhereAStageAddedItsInputFile) {
+  // A stage names the channel a value was applied to: the quantity is still the option's.
+  const InputError stage_error = [] {
+    const InputError e = ValueError("segment_m", "expected a segment no longer than 92 m");
+    InputLocation where = e.where();
+    where.file = "1-ingest/cross-level.json";
+    return InputError(where, e.problem());
+  }();
+  const InputError e = NamedByOption(stage_error, {{"segment_m", "--segment-m"}});
+  EXPECT_STREQ(e.what(), "1-ingest/cross-level.json: --segment-m: expected a segment no longer than 92 m");
+  EXPECT_FALSE(e.where().quantity);
+  // Once named, it is an option's error: WithOptionPrefix spells it as process does.
+  EXPECT_EQ(e.where().field, "--segment-m");
+}
+
 TEST(OptionNames, AValueIsReturnedThrough) {
   EXPECT_EQ(WithOptionNames({}, [] { return 42; }), 42);
 }

@@ -409,7 +409,7 @@ TEST(WelchPsd, ATimeRecordGivesADensityInHertz) {
   }
 }
 
-TEST(PsdOptions, RejectsBadValuesNamingTheOption) {
+TEST(PsdOptions, RejectsBadValuesNamingTheQuantity) {
   auto message_of = [](const PsdOptions& o, const Channel& c) -> std::string {
     try {
       EstimatePsd(c, o);
@@ -421,22 +421,22 @@ TEST(PsdOptions, RejectsBadValuesNamingTheOption) {
   const Channel c = MakeChannel({GaussianNoise(500, 1)}, 0.2);
   PsdOptions o;
   o.overlap = 1.0;
-  EXPECT_NE(message_of(o, c).find("--overlap"), std::string::npos);
+  EXPECT_NE(message_of(o, c).find("overlap: "), std::string::npos);
   o.overlap = -0.1;
-  EXPECT_NE(message_of(o, c).find("--overlap"), std::string::npos);
+  EXPECT_NE(message_of(o, c).find("overlap: "), std::string::npos);
   o = {};
   o.segment_m = 200.0;  // record is 100 m
-  EXPECT_NE(message_of(o, c).find("--segment-m"), std::string::npos);
+  EXPECT_NE(message_of(o, c).find("segment_m: "), std::string::npos);
   EXPECT_NE(message_of(o, c).find("longest stretch"), std::string::npos);
   o.segment_m = -1;
-  EXPECT_NE(message_of(o, c).find("--segment-m"), std::string::npos);
+  EXPECT_NE(message_of(o, c).find("segment_m: "), std::string::npos);
   o = {};
   o.segment_samples = 4;
-  EXPECT_NE(message_of(o, c).find("--segment-samples"), std::string::npos);
+  EXPECT_NE(message_of(o, c).find("segment_samples: "), std::string::npos);
   o = {};
   o.method = Method::kPeriodogram;
   o.segment_m = 50.0;
-  EXPECT_NE(message_of(o, c).find("--segment-m"), std::string::npos);
+  EXPECT_NE(message_of(o, c).find("segment_m: "), std::string::npos);
   o = {};
   const Channel tiny = MakeChannel({GaussianNoise(5, 1)}, 0.2);
   EXPECT_NE(message_of(o, tiny).find("channel test"), std::string::npos);

@@ -55,7 +55,7 @@ TEST(Classes, AnUnknownNameGetsTheClosestOne) {
     LoadClass("two_axle_cra", kClasses, Criteria().ride);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("--class"));
+    EXPECT_EQ(e.where().field, "classes");
     EXPECT_THAT(e.what(), HasSubstr("did you mean \"two_axle_car\""));
   }
 }
