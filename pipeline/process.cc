@@ -27,6 +27,21 @@ void RequireAll(const BatchOutcome& r, const OptionNames& names, std::vector<Inp
   throw r.errors.front();
 }
 
+// The stage folders are written in a staging folder that is gone once the run fails: an error about
+// one of their files names it within the run ("1-ingest/cross-level.json"), and an option's error
+// about it names the option as process spells it ("--psd.segment-m"), so that the message is the
+// same on every run and names what the user can change.
+InputError AboutTheRun(const InputError& e, const fs::path& staging, const std::string& prefix) {
+  const std::string root = staging.string() + "/";
+  if (e.where().file.rfind(root, 0) != 0) return e;
+  InputLocation where = e.where();
+  where.file.erase(0, root.size());
+  if (where.field.rfind("--", 0) == 0 && where.field != "--out" && where.field != "--data-dir") {
+    where.field = "--" + prefix + where.field.substr(2);
+  }
+  return InputError(where, e.problem());
+}
+
 std::string Slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -47,7 +62,20 @@ ProcessResult ProcessSurvey(const fs::path& survey, const ProcessOptions& o, Fol
     const auto t0 = std::chrono::steady_clock::now();
     if (progress) progress(name, -1);
     SubFolder sub(dir / kProcessStageFolders[k]);
-    WithOptionPrefix(std::string(name) + ".", [&] { WithOptionNames(o.option_names.Of(name), [&] { run(sub); }); });
+    const std::string prefix = std::string(name) + ".";
+    const std::size_t before = errors_before != nullptr ? errors_before->size() : 0;
+    try {
+      WithOptionPrefix(prefix, [&] { WithOptionNames(o.option_names.Of(name), [&] { run(sub); }); });
+    } catch (const ForeignFileError&) {
+      throw;
+    } catch (const InputError& e) {
+      if (errors_before != nullptr) {
+        for (std::size_t i = before; i < errors_before->size(); ++i) {
+          (*errors_before)[i] = AboutTheRun((*errors_before)[i], dir, prefix);
+        }
+      }
+      throw AboutTheRun(e, dir, prefix);
+    }
     sub.Finish();
     if (progress) progress(name, Since(t0));
     return sub.write_id();

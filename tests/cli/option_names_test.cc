@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <regex>
 #include <set>
 #include <string>
@@ -116,6 +117,8 @@ TEST(OptionNames, AStageErrorNamesTheOptionAsTyped) {
             "--invert.axle-half-body-mass-kg: expected a value > 0 kg, got -1"},
            {"process " + road + o + " --section-m 30 --section-overlap-m 40",
             "--section-overlap-m: expected 0 <= overlap < the section length 30 m"},
+           {"process " + road + o + " --psd.segment-m 100000",
+            "trackride process: error: 1-ingest/axle-accel.json: --psd.segment-m: expected a segment no longer"},
            {"process " + road + o + " --speeds.class two_axle_cra",
             "--speeds.class: \"two_axle_cra\" is neither a class file nor a vehicle class"},
            {"speeds --input vertical_profile:5e-8:4 --class two_axle_cra", "--class: \"two_axle_cra\" is neither"},
@@ -132,6 +135,26 @@ TEST(OptionNames, AStageErrorNamesTheOptionAsTyped) {
     EXPECT_THAT(r.out, ::testing::Not(::testing::ContainsRegex("[a-z]_[a-z]+: ")));
     EXPECT_FALSE(fs::exists(out)) << "nothing written";
   }
+}
+
+// A run that fails in a stage is reported naming the stage's file within the run and the option
+// as run spells it, never the staging folder it was written in: the summary is the same bytes on
+// every run.
+TEST(OptionNames, ARunsFailureNamesItsFileWithinTheRun) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "option_names_run";
+  fs::remove_all(dir);
+  std::string summaries[2];
+  for (std::string& summary : summaries) {
+    const CommandRun r =
+        Trackride("run " + kSampleRoads + " --out " + (dir / "out").string() + " --quiet --force --psd.segment-m 100000");
+    EXPECT_EQ(r.code, 2) << r.out;
+    std::ifstream in(dir / "out" / "summary.json");
+    summary.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  EXPECT_THAT(summaries[0], HasSubstr("\"file\": \"1-ingest/cross-level.json\""));
+  EXPECT_THAT(summaries[0], HasSubstr("\"field\": \"--psd.segment-m\""));
+  EXPECT_THAT(summaries[0], ::testing::Not(HasSubstr("trackride-new")));
+  EXPECT_EQ(summaries[0], summaries[1]);
 }
 
 TEST(OptionNames, TheTopSpeedACommandAcceptsIsComputed) {
