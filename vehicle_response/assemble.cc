@@ -8,19 +8,6 @@
 
 namespace trackride::vehicle_response {
 
-std::string_view PlaneName(Plane p) { return p == Plane::kVertical ? "vertical" : "lateral"; }
-
-std::string_view DofKindName(DofKind k) {
-  switch (k) {
-    case DofKind::kBounce: return "bounce";
-    case DofKind::kPitch: return "pitch";
-    case DofKind::kSway: return "sway";
-    case DofKind::kYaw: return "yaw";
-    case DofKind::kRoll: return "roll";
-  }
-  return "?";
-}
-
 namespace {
 
 struct Builder {
@@ -71,9 +58,10 @@ struct Builder {
     auto need = [&](DofKind k, const char* why) {
       const int d = DofOf(b, k);
       if (d < 0) {
+        const std::string dof(kDofKindNames.Name(k));
         Fail(line, field,
-             "body \"" + e.target + "\" has no " + std::string(DofKindName(k)) + " degree of " +
-                 "freedom (give it a " + std::string(DofKindName(k)) + " inertia) but " + why);
+             "body \"" + e.target + "\" has no " + dof + " degree of freedom (give it a " + dof +
+                 " inertia) but " + why);
       }
       return d;
     };
@@ -126,7 +114,7 @@ struct Builder {
     auto add = [&](DofKind k, const char* unit) {
       dof_index[{static_cast<int>(b), k}] = static_cast<int>(s.dofs.size());
       s.dofs.push_back(
-          Dof{body.name + "." + std::string(DofKindName(k)), static_cast<int>(b), k, unit});
+          Dof{body.name + "." + std::string(kDofKindNames.Name(k)), static_cast<int>(b), k, unit});
     };
     const bool translates = body.centre_input.empty();
     if (v.plane == Plane::kVertical) {

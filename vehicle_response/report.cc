@@ -221,7 +221,7 @@ std::string FormatText(const TransferTable& t) {
 Json ToJson(const LinearSystem& s, const ModesResult& m, const std::optional<CriticalSpeedResult>& c) {
   Json j;
   j["vehicle"] = s.vehicle;
-  j["plane"] = std::string(PlaneName(s.plane));
+  j["plane"] = std::string(kPlaneNames.Name(s.plane));
   Json dofs = Json::array();
   for (const Dof& d : s.dofs) dofs.push_back({{"name", d.name}, {"unit", d.unit}});
   j["dofs"] = dofs;
@@ -257,7 +257,7 @@ Json ToJson(const LinearSystem& s, const ModesResult& m, const std::optional<Cri
 
 std::string FormatText(const LinearSystem& s, const ModesResult& m, const std::optional<CriticalSpeedResult>& c) {
   std::ostringstream out;
-  out << "vehicle " << s.vehicle << " (" << PlaneName(s.plane) << ", " << s.n() << " DOF)";
+  out << "vehicle " << s.vehicle << " (" << kPlaneNames.Name(s.plane) << ", " << s.n() << " DOF)";
   if (m.speed_mps) out << " at " << P(MpsToMph(*m.speed_mps)) << " mph (" << P(MpsToKmh(*m.speed_mps)) << " km/h)";
   out << "\nmodes: eigenvalues of the first-order system (eq 5.44-5.46)\n";
   out << "damped_hz\tundamped_hz\tdamping_ratio\tdominant_dof (share)\n";
@@ -283,7 +283,7 @@ std::string FormatText(const LinearSystem& s, const ModesResult& m, const std::o
 Json VehicleSummaryJson(const Vehicle& v, const LinearSystem& s) {
   Json j;
   j["name"] = v.name;
-  j["plane"] = std::string(PlaneName(v.plane));
+  j["plane"] = std::string(kPlaneNames.Name(v.plane));
   j["input_quantity"] = v.input_quantity;
   j["description"] = v.description;
   j["source"] = v.source;

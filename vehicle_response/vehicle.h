@@ -10,15 +10,24 @@
 
 #include <Eigen/Core>
 
+#include "core/enum_names.h"
+
 namespace trackride::vehicle_response {
 
 enum class Plane { kVertical, kLateral };
+inline constexpr auto kPlaneNames =
+    MakeEnumNames<Plane>({{Plane::kVertical, "vertical"}, {Plane::kLateral, "lateral"}});
 
 // Degrees of freedom a body may carry. Vertical plane: bounce z [m] (always), pitch theta [rad]
 // (nose-up positive) if it has a pitch inertia. Lateral plane: sway y [m] (always), yaw psi [rad]
 // and roll phi [rad] if it has those inertias. A point x ahead of and h above the body centre
 // moves z + x*theta (vertical), y + x*psi + h*phi (lateral).
 enum class DofKind { kBounce, kPitch, kSway, kYaw, kRoll };
+inline constexpr auto kDofKindNames = MakeEnumNames<DofKind>({{DofKind::kBounce, "bounce"},
+                                                              {DofKind::kPitch, "pitch"},
+                                                              {DofKind::kSway, "sway"},
+                                                              {DofKind::kYaw, "yaw"},
+                                                              {DofKind::kRoll, "roll"}});
 
 struct Body {
   std::string name;
@@ -53,6 +62,11 @@ struct Endpoint {
 // Direction an element acts in: translational along the plane's axis (vertical or lateral), or
 // rotational about pitch, yaw or roll (then stiffness in N m/rad, damping in N m s/rad).
 enum class Direction { kTranslational, kPitch, kYaw, kRoll };
+inline constexpr auto kDirectionNames =
+    MakeEnumNames<Direction>({{Direction::kTranslational, "translational"},
+                              {Direction::kPitch, "pitch"},
+                              {Direction::kYaw, "yaw"},
+                              {Direction::kRoll, "roll"}});
 
 struct Element {
   std::string name;
@@ -87,6 +101,12 @@ struct Wheelset {
 };
 
 enum class OutputDirection { kVertical, kPitch, kLateral, kYaw, kRoll };
+inline constexpr auto kOutputDirectionNames =
+    MakeEnumNames<OutputDirection>({{OutputDirection::kVertical, "vertical"},
+                                    {OutputDirection::kPitch, "pitch"},
+                                    {OutputDirection::kLateral, "lateral"},
+                                    {OutputDirection::kYaw, "yaw"},
+                                    {OutputDirection::kRoll, "roll"}});
 
 // A named output: a point on a body, or a wheel input itself (a wheel that follows the rail).
 struct OutputPoint {
@@ -181,8 +201,5 @@ struct LinearSystem {
 // not make a system: an offset on a body without the rotation it needs, an element whose two
 // ends are the same, a DOF with no stiffness at all (singular K: the body floats).
 LinearSystem Assemble(const Vehicle& v);
-
-std::string_view PlaneName(Plane p);
-std::string_view DofKindName(DofKind k);
 
 }  // namespace trackride::vehicle_response

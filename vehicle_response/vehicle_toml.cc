@@ -153,13 +153,12 @@ void ReadHead(const Reader& r, const toml::table& root, Vehicle& v) {
   v.description = r.String(*head, "vehicle", "description", "");
   v.source = r.String(*head, "vehicle", "source", "");
   const std::string plane = r.String(*head, "vehicle", "plane");
-  if (plane == "vertical") {
-    v.plane = Plane::kVertical;
-  } else if (plane == "lateral") {
-    v.plane = Plane::kLateral;
-  } else {
-    r.Fail(head->get("plane"), "vehicle.plane", "got \"" + plane + "\"; expected vertical | lateral");
+  const std::optional<Plane> p = kPlaneNames.Parse(plane);
+  if (!p) {
+    r.Fail(head->get("plane"), "vehicle.plane",
+           "got \"" + plane + "\"; expected " + kPlaneNames.Alternatives());
   }
+  v.plane = *p;
   v.input_quantity = r.String(*head, "vehicle", "input_quantity",
                               v.plane == Plane::kVertical ? "vertical_profile" : "lateral_alignment");
   if (v.input_quantity != "vertical_profile" && v.input_quantity != "lateral_alignment" &&
@@ -238,17 +237,31 @@ WheelInput ReadInput(const Reader& r, const toml::table& t, PartNames& names) {
   return in;
 }
 
-// The directions an element may act in depend on the plane.
+// The key `direction` of t: a name of `names` that `in_plane` accepts, `fallback` if absent. The
+// message lists only the directions of the vehicle's plane, in the table's order.
+template <typename E, std::size_t N, typename InPlane>
+E ReadPlaneDirection(const Reader& r, const toml::table& t, const std::string& w,
+                     const EnumNames<E, N>& names, E fallback, InPlane in_plane) {
+  const std::string dir = r.String(t, w, "direction", std::string(names.Name(fallback)));
+  const std::optional<E> d = names.Parse(dir);
+  if (d && in_plane(*d)) return *d;
+  std::string expected;
+  for (const EnumName<E>& e : names) {
+    if (!in_plane(e.value)) continue;
+    expected += (expected.empty() ? "expected " : " | ") + std::string(e.name);
+  }
+  r.Fail(t.get("direction"), w + ".direction", expected);
+}
+
+// An element acts along the plane's axis, or about the rotations the plane has: pitch in the
+// vertical plane, yaw and roll in the lateral.
 Direction ReadElementDirection(const Reader& r, const toml::table& t, const std::string& w,
                                Plane plane) {
-  const std::string dir = r.String(t, w, "direction", "translational");
-  if (dir == "translational") return Direction::kTranslational;
-  if (dir == "pitch" && plane == Plane::kVertical) return Direction::kPitch;
-  if (dir == "yaw" && plane == Plane::kLateral) return Direction::kYaw;
-  if (dir == "roll" && plane == Plane::kLateral) return Direction::kRoll;
-  r.Fail(t.get("direction"), w + ".direction",
-         plane == Plane::kVertical ? "expected translational | pitch"
-                                   : "expected translational | yaw | roll");
+  return ReadPlaneDirection(r, t, w, kDirectionNames, Direction::kTranslational,
+                            [plane](Direction d) {
+                              if (d == Direction::kTranslational) return true;
+                              return (d == Direction::kPitch) == (plane == Plane::kVertical);
+                            });
 }
 
 Element ReadElement(const Reader& r, const toml::table& t, Plane plane, PartNames& names) {
@@ -331,18 +344,17 @@ Wheelset ReadWheelset(const Reader& r, const toml::table& t, PartNames& names) {
   return ws;
 }
 
-// The directions an output may be read in depend on the plane.
+// An output is read along the plane's axis (the default) or about its rotations: vertical or
+// pitch in the vertical plane, lateral, yaw or roll in the lateral.
 OutputDirection ReadOutputDirection(const Reader& r, const toml::table& t, const std::string& w,
                                     Plane plane) {
-  const std::string dir =
-      r.String(t, w, "direction", plane == Plane::kVertical ? "vertical" : "lateral");
-  if (plane == Plane::kVertical && dir == "vertical") return OutputDirection::kVertical;
-  if (plane == Plane::kVertical && dir == "pitch") return OutputDirection::kPitch;
-  if (plane == Plane::kLateral && dir == "lateral") return OutputDirection::kLateral;
-  if (plane == Plane::kLateral && dir == "yaw") return OutputDirection::kYaw;
-  if (plane == Plane::kLateral && dir == "roll") return OutputDirection::kRoll;
-  r.Fail(t.get("direction"), w + ".direction",
-         plane == Plane::kVertical ? "expected vertical | pitch" : "expected lateral | yaw | roll");
+  const bool vertical = plane == Plane::kVertical;
+  return ReadPlaneDirection(
+      r, t, w, kOutputDirectionNames,
+      vertical ? OutputDirection::kVertical : OutputDirection::kLateral,
+      [vertical](OutputDirection d) {
+        return (d == OutputDirection::kVertical || d == OutputDirection::kPitch) == vertical;
+      });
 }
 
 OutputPoint ReadOutput(const Reader& r, const toml::table& t, Plane plane,

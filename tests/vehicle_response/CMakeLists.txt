@@ -9,7 +9,8 @@ trackride_add_test_binary(vehicle_response_tests
   unit_train_lateral_test.cc
   command_test.cc
   quantity_errors_test.cc
-  step_input_errors_test.cc)
+  step_input_errors_test.cc
+  names_test.cc)
 target_link_libraries(vehicle_response_tests PRIVATE trackride_vehicle_response)
 # rcond_test.cc instantiates Eigen's LU, as response.cc does; the linker keeps one copy of
 # each, and a copy at the tests' -O0 would slow the library's sweeps in this binary fivefold.
