@@ -43,8 +43,10 @@ void AddIngestOptions(po::options_description& d, const std::string& prefix) {
   const Names n{prefix};
   const ingest::IngestOptions o;
   d.add_options()
-      (n("resample").c_str(), po::value<std::string>()->default_value(std::string(ingest::ResampleMethodName(o.resample))),
-       "how charts are resampled onto the grid: linear | pchip (monotone cubic)")
+      (n("resample").c_str(),
+       po::value<std::string>()->default_value(std::string(ingest::kResampleMethodNames.Name(o.resample))),
+       ("how charts are resampled onto the grid: " + ingest::kResampleMethodNames.Alternatives() +
+        " (monotone cubic)").c_str())
       (n("max-gap-samples").c_str(), po::value<int>()->default_value(o.max_gap_samples),
        "longest run of missing samples (grid steps) filled by linear interpolation; a longer "
        "one splits the record into segments [samples]")
@@ -58,13 +60,13 @@ ingest::IngestOptions IngestOptionsFrom(const po::variables_map& v, const std::s
   const Names n{prefix};
   ingest::IngestOptions o;
   const std::string resample = v[n("resample")].as<std::string>();
-  if (resample == "linear") {
-    o.resample = ingest::ResampleMethod::kLinear;
-  } else if (resample == "pchip") {
-    o.resample = ingest::ResampleMethod::kPchip;
-  } else {
-    throw OptionError(n.Flag("resample"), "expected linear | pchip, got \"" + resample + "\"");
+  const auto method = ingest::kResampleMethodNames.Parse(resample);
+  if (!method) {
+    throw OptionError(
+        n.Flag("resample"),
+        "expected " + ingest::kResampleMethodNames.Alternatives() + ", got \"" + resample + "\"");
   }
+  o.resample = *method;
   o.max_gap_samples = v[n("max-gap-samples")].as<int>();
   o.min_points = v[n("min-points")].as<int>();
   o.check_magnitudes = v.count(n("no-magnitude-check")) == 0;

@@ -94,7 +94,7 @@ Rows ReadRows(const Survey& survey, const ChannelSpec& spec, const IngestOptions
 ResamplingResponse ChartResamplingResponse(const LinearResamplingGain& gain, bool pchip, double median_m,
                                            double spacing_m) {
   ResamplingResponse r;
-  r.method = pchip ? "pchip" : "linear";
+  r.method = kResampleMethodNames.Name(pchip ? ResampleMethod::kPchip : ResampleMethod::kLinear);
   r.median_point_spacing_m = median_m;
   if (pchip) {
     r.note = "pchip interpolation has no closed-form response: the spectrum is not compensated for it";
@@ -297,10 +297,6 @@ void IngestLogged(Rows& rows, const ChannelSpec& spec, const IngestOptions& opti
 
 }  // namespace
 
-std::string_view ResampleMethodName(ResampleMethod m) {
-  return m == ResampleMethod::kPchip ? "pchip" : "linear";
-}
-
 void IngestOptions::Validate() const {
   if (max_gap_samples < 0 || max_gap_samples > 1000) {
     throw OptionError("--max-gap-samples", "expected 0 to 1000 samples, got " + std::to_string(max_gap_samples));
@@ -311,7 +307,7 @@ void IngestOptions::Validate() const {
 }
 
 Json IngestOptions::ToJson() const {
-  Json j{{"resample", std::string(ResampleMethodName(resample))},
+  Json j{{"resample", std::string(kResampleMethodNames.Name(resample))},
          {"max_gap_samples", max_gap_samples},
          {"min_points", min_points},
          {"check_magnitudes", check_magnitudes}};

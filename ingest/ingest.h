@@ -14,6 +14,7 @@
 
 #include "core/channel.h"
 #include "core/channel_io.h"
+#include "core/enum_names.h"
 #include "ingest/manifest.h"
 
 namespace trackride::ingest {
@@ -22,6 +23,9 @@ enum class ResampleMethod {
   kLinear,  // piecewise linear between digitised points (default)
   kPchip,   // monotone piecewise cubic Hermite (Fritsch-Carlson; Boost.Math pchip)
 };
+// Also the method a chart's resampling response names (ResamplingResponse::method).
+inline constexpr auto kResampleMethodNames = MakeEnumNames<ResampleMethod>(
+    {{ResampleMethod::kLinear, "linear"}, {ResampleMethod::kPchip, "pchip"}});
 
 struct IngestOptions {
   ResampleMethod resample = ResampleMethod::kLinear;
@@ -40,8 +44,6 @@ struct IngestOptions {
   void Validate() const;  // throws OptionError naming the option
   Json ToJson() const;
 };
-
-std::string_view ResampleMethodName(ResampleMethod m);
 
 // What ingest did to one channel: counts a user can check against the file.
 struct ChannelReport {
