@@ -20,7 +20,6 @@ inline constexpr double kMaxDistance_m = 1e6;
 inline constexpr double kMaxReadingSi = 1e6;
 inline constexpr double kMinSpacing_m = 1e-5;
 inline constexpr double kMaxSpacing_m = 100.0;
-inline constexpr double kMaxSpeed_mps = 50.0;  // 112 mph: no mine vehicle runs faster
 
 // A named stretch of the road ([[section]] of survey.toml): [from_m, to_m) of chainage.
 struct NamedSection {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/physical_ranges.h"
 
 namespace trackride {
 namespace {
@@ -122,10 +123,12 @@ void ReadChannelGeometry(const Json& ch, const std::string& file, const std::str
   c.spacing_m = JsonNumber(ch, "spacing_m", file, prefix, kMinSpacing_m, kMaxSpacing_m,
                            "a grid spacing in m");
   if (ch.contains("half_base_m")) {
-    c.half_base_m = JsonNumber(ch, "half_base_m", file, prefix, 1e-3, 20, "a half base in m");
+    c.half_base_m = JsonNumber(ch, "half_base_m", file, prefix, kHalfBase_m.min, kHalfBase_m.max,
+                               "a half base in m");
   }
   if (ch.contains("speed_mps")) {
-    c.speed_mps = JsonNumber(ch, "speed_mps", file, prefix, 1e-3, kMaxSpeed_mps, "a speed in m/s");
+    c.speed_mps = JsonNumber(ch, "speed_mps", file, prefix, kChannelSpeed_mps.min,
+                             kChannelSpeed_mps.max, "a speed in m/s");
   }
 }
 

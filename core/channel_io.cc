@@ -9,6 +9,7 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/huge_pages.h"
+#include "core/physical_ranges.h"
 
 namespace trackride {
 namespace {
@@ -63,7 +64,8 @@ SurveyInfo SurveyInfoFromJson(const Json& j, const std::string& file) {
   s.colliery = JsonMember<std::string>(j, "colliery", file);
   s.road = JsonMember<std::string>(j, "road", file);
   s.date = JsonMember<std::string>(j, "date", file);
-  s.gauge_m = JsonNumber(j, "gauge_m", file, "survey.", 0.3, 2.0, "a track gauge in m");
+  s.gauge_m = JsonNumber(j, "gauge_m", file, "survey.", kTrackGauge_m.min, kTrackGauge_m.max,
+                         "a track gauge in m");
   if (j.contains("bed")) s.bed = JsonMember<std::string>(j, "bed", file);
   if (j.contains("vehicles")) s.vehicles = JsonMember<std::vector<std::string>>(j, "vehicles", file, "survey.");
   return s;

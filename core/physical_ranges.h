@@ -24,14 +24,15 @@ struct PhysicalRange {
 
 // ---- track geometry ----
 
-// Track gauge 2a [m] (survey.toml gauge_m; synth specs). Wider than the span of the gauges in
-// use, from 15 in (0.381 m) minimum-gauge lines to 1.676 m broad gauge: a value outside is a
-// unit mistake (mm, ft).
+// Track gauge 2a [m] (survey.toml gauge_m; synth specs; an artefact's survey.gauge_m). Wider
+// than the span of the gauges in use, from 15 in (0.381 m) minimum-gauge lines to 1.676 m broad
+// gauge: a value outside is a unit mistake (mm, ft).
 inline constexpr PhysicalRange kTrackGauge_m{.min = 0.3, .max = 2.0};
 
-// Half base b of a measuring vehicle [m] (survey.toml half_base_m; synth specs): half the
-// distance between the wheels a tilt, gradient or mid-chord reading spans. Under 1 mm a chord
-// reads nothing at a track's wavelengths, over 20 m it is longer than any measuring vehicle.
+// Half base b of a measuring vehicle [m] (survey.toml half_base_m; synth specs; a channel
+// artefact's half_base_m): half the distance between the wheels a tilt, gradient or mid-chord
+// reading spans. Under 1 mm a chord reads nothing at a track's wavelengths, over 20 m it is
+// longer than any measuring vehicle.
 inline constexpr PhysicalRange kHalfBase_m{.min = 1e-3, .max = 20.0};
 
 // ---- speeds ----
@@ -44,6 +45,13 @@ inline constexpr double kMaxMineVehicleSpeed_mph = 100;
 // axle accelerometer; synth specs, where 0 means not given). Slower than 0.01 mph (16 m an
 // hour) is no run but a unit mistake.
 inline constexpr PhysicalRange kSurveySpeed_mph{.min = 0.01, .max = kMaxMineVehicleSpeed_mph};
+
+// The survey speed a channel artefact states [m/s] (speed_mps of a record against time or of an
+// axle accelerometer: survey.toml's speed_mph converted). Its reader allows a little more than
+// kSurveySpeed_mph, so that every channel ingest writes reads back: 1 mm/s to 50 m/s (112 mph).
+inline constexpr PhysicalRange kChannelSpeed_mps{.min = 1e-3, .max = 50.0};
+static_assert(kChannelSpeed_mps.Contains(MphToMps(kSurveySpeed_mph.min)) &&
+              kChannelSpeed_mps.Contains(MphToMps(kSurveySpeed_mph.max)));
 
 // The speed a vehicle response model is evaluated at [mph] (respond, modes --speed; the
 // library's band rms, transfer functions and step responses). The linear models are meant for
