@@ -29,7 +29,9 @@ struct SpeedsStageOptions {
   // The models to use and keep (trackride run shares one store over its survey runs); null:
   // the stage builds its own. Not an option of the result: no part of ToJson.
   ModelStore* models = nullptr;
-  void Validate() const;  // names the options --bands-hz, --min-speed-mph, ...
+  // Checks the search's options, 1 <= band_lo_hz < band_hi_hz <= 80 (the ride boundary's range)
+  // and points_per_band, even in [8, 1024].
+  void Validate() const;
   Json ToJson() const;
 };
 
