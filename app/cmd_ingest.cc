@@ -34,7 +34,9 @@ int RunIngest(const std::vector<std::string>& args) {
     const std::filesystem::path out = cl.values["out"].as<std::string>();
     OutputFolder folder(out, {std::filesystem::is_regular_file(survey) ? std::filesystem::absolute(survey).parent_path()
                                                                         : survey});
-    const auto result = pipeline::IngestStage(survey, options, folder);
+    OptionNames names = IngestOptionNames();
+    names.push_back({"out_dir", "--out"});
+    const auto result = WithOptionNames(names, [&] { return pipeline::IngestStage(survey, options, folder); });
     folder.Commit();
 
     const SurveyInfo& s = result.survey.info;

@@ -70,8 +70,12 @@ ingest::IngestOptions IngestOptionsFrom(const po::variables_map& v, const std::s
   o.max_gap_samples = v[n("max-gap-samples")].as<int>();
   o.min_points = v[n("min-points")].as<int>();
   o.check_magnitudes = v.count(n("no-magnitude-check")) == 0;
-  WithOptionPrefix(prefix, [&] { o.Validate(); });
+  WithOptionPrefix(prefix, [&] { WithOptionNames(IngestOptionNames(), [&] { o.Validate(); }); });
   return o;
+}
+
+OptionNames IngestOptionNames() {
+  return {{"max_gap_samples", "--max-gap-samples"}, {"min_points", "--min-points"}};
 }
 
 void AddPsdOptions(po::options_description& d, const std::string& prefix) {
@@ -402,7 +406,10 @@ pipeline::ProcessOptions ProcessOptionsFrom(const po::variables_map& v) {
   WithOptionNames({{"length_m", "--section-m"}, {"overlap_m", "--section-overlap-m"}, {"train_m", "--section-train-m"}},
                   [&] { o.sections.Validate(); });
   o.option_names.by_stage = {
-      {"psd", PsdOptionNames()}, {"invert", InvertOptionNames()}, {"speeds", SpeedsOptionNames(v, "speeds.")}};
+      {"ingest", IngestOptionNames()},
+      {"psd", PsdOptionNames()},
+      {"invert", InvertOptionNames()},
+      {"speeds", SpeedsOptionNames(v, "speeds.")}};
   return o;
 }
 

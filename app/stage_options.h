@@ -28,6 +28,8 @@ DataFormat DataFormatFrom(const po::variables_map& v);
 
 void AddIngestOptions(po::options_description& d, const std::string& prefix = "");
 ingest::IngestOptions IngestOptionsFrom(const po::variables_map& v, const std::string& prefix = "");
+// The option each of ingest's quantities is read from, without a prefix (WithOptionNames).
+OptionNames IngestOptionNames();
 
 void AddPsdOptions(po::options_description& d, const std::string& prefix = "");
 spectral::PsdOptions PsdOptionsFrom(const po::variables_map& v, const std::string& prefix = "");

@@ -299,10 +299,10 @@ void IngestLogged(Rows& rows, const ChannelSpec& spec, const IngestOptions& opti
 
 void IngestOptions::Validate() const {
   if (max_gap_samples < 0 || max_gap_samples > 1000) {
-    throw OptionError("--max-gap-samples", "expected 0 to 1000 samples, got " + std::to_string(max_gap_samples));
+    throw ValueError("max_gap_samples", "expected 0 to 1000 samples, got " + std::to_string(max_gap_samples));
   }
   if (min_points < 8) {
-    throw OptionError("--min-points", "expected at least 8 points, got " + std::to_string(min_points));
+    throw ValueError("min_points", "expected at least 8 points, got " + std::to_string(min_points));
   }
 }
 
@@ -355,9 +355,10 @@ IngestedChannel IngestChannel(const Survey& survey, const ChannelSpec& spec,
     }
   }
   if (longest < static_cast<std::size_t>(options.min_points)) {
-    throw InputError({.file = spec.file_display},
+    // The file is too short for the option's threshold: the command names the option.
+    throw InputError({.file = spec.file_display, .field = "min_points", .quantity = true},
                      "expected at least " + std::to_string(options.min_points) +
-                         " samples in a segment for a spectrum estimate (--min-points); the longest has " +
+                         " samples in a segment for a spectrum estimate; the longest has " +
                          std::to_string(longest) + " at " + FormatDouble(c.spacing_m) + " m spacing");
   }
   return out;
@@ -378,8 +379,8 @@ std::vector<std::string> WriteIngestOutput(const IngestResult& result, const Ing
                                            const fs::path& out_dir, const std::string& write_id) {
   std::error_code ec;
   if (fs::weakly_canonical(out_dir, ec) == fs::weakly_canonical(result.survey.dir, ec)) {
-    throw OptionError("--out", "expected a folder other than the survey folder " +
-                                   result.survey.dir.string() + " (its data files could be overwritten)");
+    throw ValueError("out_dir", "expected a folder other than the survey folder " + result.survey.dir.string() +
+                                    " (its data files could be overwritten)");
   }
   EnsureOutputDir(out_dir);
   // Channel names map to file stems; two names with the same stem would overwrite each other.

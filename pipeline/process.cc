@@ -17,14 +17,19 @@ double Since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// A folder-to-folder stage's items must all succeed in a run: the others' errors first, naming
-// an option by `names`, then the first one thrown.
-void RequireAll(const BatchOutcome& r, const OptionNames& names, std::vector<InputError>* errors_before) {
+// A folder-to-folder stage's items must all succeed in a run: the others' errors first, then
+// the first one thrown.
+void RequireAll(const BatchOutcome& r, std::vector<InputError>* errors_before) {
   if (r.errors.empty()) return;
-  if (errors_before != nullptr) {
-    for (auto e = r.errors.begin() + 1; e != r.errors.end(); ++e) errors_before->push_back(NamedByOption(*e, names));
-  }
+  if (errors_before != nullptr) errors_before->insert(errors_before->end(), r.errors.begin() + 1, r.errors.end());
   throw r.errors.front();
+}
+
+// `names` with each option spelled as process spells it: "--segment-m" as "--psd.segment-m".
+OptionNames Prefixed(const OptionNames& names, const std::string& prefix) {
+  OptionNames out = names;
+  for (OptionName& n : out) n.option = "--" + prefix + n.option.substr(2);
+  return out;
 }
 
 // The stage folders are written in a staging folder that is gone once the run fails: an error about
@@ -36,7 +41,8 @@ InputError AboutTheRun(const InputError& e, const fs::path& staging, const std::
   if (e.where().file.rfind(root, 0) != 0) return e;
   InputLocation where = e.where();
   where.file.erase(0, root.size());
-  if (where.field.rfind("--", 0) == 0 && where.field != "--out" && where.field != "--data-dir") {
+  if (where.field.rfind("--", 0) == 0 && where.field.rfind("--" + prefix, 0) != 0 && where.field != "--out" &&
+      where.field != "--data-dir") {
     where.field = "--" + prefix + where.field.substr(2);
   }
   return InputError(where, e.problem());
@@ -64,14 +70,16 @@ ProcessResult ProcessSurvey(const fs::path& survey, const ProcessOptions& o, Fol
     SubFolder sub(dir / kProcessStageFolders[k]);
     const std::string prefix = std::string(name) + ".";
     const std::size_t before = errors_before != nullptr ? errors_before->size() : 0;
+    // A quantity's error names its option with the prefix, whichever file the stage adds to it.
+    const OptionNames names = Prefixed(o.option_names.Of(name), prefix);
     try {
-      WithOptionPrefix(prefix, [&] { WithOptionNames(o.option_names.Of(name), [&] { run(sub); }); });
+      WithOptionNames(names, [&] { WithOptionPrefix(prefix, [&] { run(sub); }); });
     } catch (const ForeignFileError&) {
       throw;
     } catch (const InputError& e) {
       if (errors_before != nullptr) {
         for (std::size_t i = before; i < errors_before->size(); ++i) {
-          (*errors_before)[i] = AboutTheRun((*errors_before)[i], dir, prefix);
+          (*errors_before)[i] = AboutTheRun(NamedByOption((*errors_before)[i], names), dir, prefix);
         }
       }
       throw AboutTheRun(e, dir, prefix);
@@ -97,12 +105,11 @@ ProcessResult ProcessSurvey(const fs::path& survey, const ProcessOptions& o, Fol
   }
   const auto folder = [&](int k) { return dir / kProcessStageFolders[k]; };
   ids.emplace_back(kProcessStageFolders[1], stage(1, "psd", [&](SubFolder& f) {
-                     RequireAll(PsdStage(folder(0), o.psd, f, nullptr), o.option_names.Of("psd"), errors_before);
+                     RequireAll(PsdStage(folder(0), o.psd, f, nullptr), errors_before);
                    }));
   ids.emplace_back(kProcessStageFolders[2], stage(2, "invert", [&](SubFolder& f) {
                      std::ostringstream warnings;
-                     RequireAll(InvertStage(folder(1), o.invert, f, nullptr, &warnings), o.option_names.Of("invert"),
-                                errors_before);
+                     RequireAll(InvertStage(folder(1), o.invert, f, nullptr, &warnings), errors_before);
                      std::istringstream lines(warnings.str());
                      for (std::string line; std::getline(lines, line);) r.warnings.push_back("invert: " + line);
                    }));

@@ -24,7 +24,7 @@ struct ProcessOptions {
   std::filesystem::path references;  // folder of the reference spectra
   SpeedsStageOptions speeds;
   SectionOptions sections;  // fixed-length sections; the manifest's [[section]] tables otherwise
-  StageOptionNames option_names;  // by stage, for errors found while it runs (not in ToJson)
+  StageOptionNames option_names;  // by stage, unprefixed, for errors found while it runs (not in ToJson)
   Json ToJson() const;  // every stage's options, by stage (sections' only where sections are made)
 };
 

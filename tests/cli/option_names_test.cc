@@ -103,6 +103,10 @@ TEST(OptionNames, AStageErrorNamesTheOptionAsTyped) {
     std::string args, expect;
   };
   for (const Case& c : std::vector<Case>{
+           {"ingest " + road + o + " --min-points 100000000",
+            "--min-points: expected at least 100000000 samples in a segment"},
+           {"process " + road + o + " --ingest.min-points 100000000",
+            "--ingest.min-points: expected at least 100000000 samples in a segment"},
            {"psd " + ingest + o + " --overlap 1", "--overlap: expected a fraction 0 <= overlap < 1, got 1"},
            {"psd " + ingest + o + " --method periodogram --segment-samples 64",
             "--segment-samples: expected no segment length with the periodogram"},

@@ -89,7 +89,7 @@ std::vector<BadCase> Cases() {
       {"absolute path", Replace(kChannel, "\"cl.csv\"", "\"/etc/passwd\""), ok,
        "survey.toml:10:8: channel.file: expected a path relative to survey.toml, got \"/etc/passwd\""},
       {"fewer points than a spectrum needs", kChannel, "distance,roll\n0,0\n1,0\n2,0.1\n",
-       "cl.csv: expected at least 64 samples in a segment for a spectrum estimate (--min-points); the longest has 3 "
+       "cl.csv: min_points: expected at least 64 samples in a segment for a spectrum estimate; the longest has 3 "
        "at 1 m spacing"},
       {"a roll of 20 degrees", kChannel, ok + "91,20\n",
        "cl.csv:302:2: column \"roll\": expected a roll angle within 10 deg (no track has more), got 20 deg"},
