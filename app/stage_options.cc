@@ -90,7 +90,7 @@ void AddPsdOptions(po::options_description& d, const std::string& prefix) {
       (n("segment-samples").c_str(), po::value<long long>(), "Welch segment length [samples], instead of --segment-m")
       (n("overlap").c_str(), po::value<double>()->default_value(o.overlap, Text(o.overlap)),
        "fraction of a segment overlapping the next, [0, 1)")
-      (n("window").c_str(), po::value<std::string>()->default_value(std::string(spectral::WindowName(o.window))),
+      (n("window").c_str(), po::value<std::string>()->default_value(std::string(WindowName(o.window))),
        "rectangular | hann | hamming")
       (n("detrend").c_str(), po::value<std::string>()->default_value(std::string(spectral::DetrendName(o.detrend))),
        "per segment: none | mean | linear")
@@ -107,8 +107,8 @@ spectral::PsdOptions PsdOptionsFrom(const po::variables_map& v, const std::strin
   const auto method = spectral::ParseMethod(v[n("method")].as<std::string>());
   if (!method) throw OptionError(n.Flag("method"), "expected welch | periodogram");
   o.method = *method;
-  const auto window = spectral::ParseWindow(v[n("window")].as<std::string>());
-  if (!window) throw OptionError(n.Flag("window"), "expected " + spectral::AllWindowNames());
+  const auto window = ParseWindow(v[n("window")].as<std::string>());
+  if (!window) throw OptionError(n.Flag("window"), "expected " + AllWindowNames());
   o.window = *window;
   const auto detrend = spectral::ParseDetrend(v[n("detrend")].as<std::string>());
   if (!detrend) throw OptionError(n.Flag("detrend"), "expected " + spectral::AllDetrendNames());

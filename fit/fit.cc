@@ -573,31 +573,35 @@ RoughnessFit FitRoughness(const Spectrum& sp, const FitOptions& o, std::span<con
 namespace {
 
 // The DFT coefficients (-a1/2, a0, -a1/2) of a periodic cosine-sum window a0 - a1 cos(2 pi j / n).
-std::optional<std::array<double, 3>> CosineSumDft(std::string_view window) {
-  double a0 = 0, a1 = 0;
-  if (window == "rectangular") a0 = 1, a1 = 0;
-  else if (window == "hann") a0 = 0.5, a1 = 0.5;
-  else if (window == "hamming") a0 = 0.54, a1 = 0.46;
-  else return std::nullopt;
-  return std::array<double, 3>{-a1 / 2, a0, -a1 / 2};
+std::array<double, 3> CosineSumDft(Window window) {
+  const auto [a0, a1] = CosineSumOf(window);
+  return {-a1 / 2, a0, -a1 / 2};
 }
 
 }  // namespace
 
-std::optional<double> WindowBinVarianceInflation(std::string_view window) {
-  const auto w = CosineSumDft(window);
-  if (!w) return std::nullopt;
-  const auto [w0, w1, w2] = *w;
+double WindowBinVarianceInflation(Window window) {
+  const auto [w0, w1, w2] = CosineSumDft(window);
   const double r0 = w0 * w0 + w1 * w1 + w2 * w2;
   const double r1 = (w0 * w1 + w1 * w2) / r0, r2 = w0 * w2 / r0;
   return 1 + 2 * (r1 * r1 + r2 * r2);
 }
 
-std::optional<double> WindowNeighbourWeight(std::string_view window) {
-  const auto w = CosineSumDft(window);
+std::optional<double> WindowBinVarianceInflation(std::string_view window) {
+  const auto w = ParseWindow(window);
   if (!w) return std::nullopt;
-  const auto [w0, w1, w2] = *w;
+  return WindowBinVarianceInflation(*w);
+}
+
+double WindowNeighbourWeight(Window window) {
+  const auto [w0, w1, w2] = CosineSumDft(window);
   return w0 * w0 / (w0 * w0 + w1 * w1 + w2 * w2);
+}
+
+std::optional<double> WindowNeighbourWeight(std::string_view window) {
+  const auto w = ParseWindow(window);
+  if (!w) return std::nullopt;
+  return WindowNeighbourWeight(*w);
 }
 
 RoughnessFit EstimateLateralFromCrossLevel(const RoughnessFit& cl, double factor) {

@@ -17,6 +17,7 @@
 
 #include "core/roughness.h"
 #include "core/spectrum.h"
+#include "core/window.h"
 
 namespace trackride::fit {
 
@@ -110,14 +111,17 @@ RoughnessFit EstimateLateralFromCrossLevel(const RoughnessFit& cross_level, doub
 inline constexpr double kThesisLateralFactor = 100;  // section 3.4, amplitudes x 10
 
 // bin_variance_inflation for a spectrum estimated with a periodic cosine-sum window
-// ("rectangular", "hann", "hamming"; nullopt for another name): 1 + 2 sum_l rho_l^2, with
-// rho_l = sum_j W_j W_{j+l} / sum_j W_j^2 the correlation of bins l apart for a locally flat
-// spectrum, W the window's DFT coefficients (Hann: -1/4, 1/2, -1/4 -> 1.944; Hamming: -0.23,
-// 0.54, -0.23 -> 1.817; rectangular: 1).
+// (CosineSumOf, core/window.h): 1 + 2 sum_l rho_l^2, with rho_l = sum_j W_j W_{j+l} / sum_j W_j^2
+// the correlation of bins l apart for a locally flat spectrum, W the window's DFT coefficients
+// (Hann: -1/4, 1/2, -1/4 -> 1.944; Hamming: -0.23, 0.54, -0.23 -> 1.817; rectangular: 1).
+double WindowBinVarianceInflation(Window window);
+// The same for a window's name ("rectangular", "hann", "hamming"; nullopt for another name).
 std::optional<double> WindowBinVarianceInflation(std::string_view window);
 
-// window_neighbour_weight for a periodic cosine-sum window (nullopt for another name):
-// |W_1|^2 / (W_0^2 + 2 |W_1|^2), W the window's DFT coefficients (Hann: 1/16 / (3/8) = 1/6).
+// window_neighbour_weight for a periodic cosine-sum window: |W_1|^2 / (W_0^2 + 2 |W_1|^2), W the
+// window's DFT coefficients (Hann: 1/16 / (3/8) = 1/6).
+double WindowNeighbourWeight(Window window);
+// The same for a window's name (nullopt for another name).
 std::optional<double> WindowNeighbourWeight(std::string_view window);
 
 }  // namespace trackride::fit

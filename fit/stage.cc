@@ -98,20 +98,21 @@ Json StageOptions::ToJson() const {
   return j;
 }
 
-std::string FindEstimationWindow(const Json& e) {
+std::string EstimationWindowName(const Json& e) {
   if (!e.is_object()) return {};
   if (e.contains("window") && e["window"].is_string()) return e["window"].get<std::string>();
-  for (const auto& [key, value] : e.items()) {
-    if (value.is_object()) {
-      const std::string w = FindEstimationWindow(value);
-      if (!w.empty()) return w;
-    }
+  const auto psd = e.find("psd");
+  if (psd != e.end() && psd->is_object() && psd->contains("window") &&
+      (*psd)["window"].is_string()) {
+    return (*psd)["window"].get<std::string>();
   }
   return {};
 }
 
 InputSpectrum InputSpectrumFromArtefact(std::string source, SpectrumArtefact a) {
-  InputSpectrum in{std::move(source), std::move(a.spectrum), FindEstimationWindow(a.estimation)};
+  InputSpectrum in{std::move(source), std::move(a.spectrum)};
+  in.window_name = EstimationWindowName(a.estimation);
+  in.window = ParseWindow(in.window_name);
   in.chart = a.channel.format == "chart";
   const std::size_t n = in.spectrum.frequency.size();
   const SpectrumColumn* response = nullptr;
@@ -148,15 +149,16 @@ FitsArtefact FitStage(const std::vector<InputSpectrum>& inputs, const StageOptio
     FitOptions fo = OptionsFor(in.spectrum.quantity, options);
     std::string inflation_note;
     if (options.inflation_from_window) {
-      if (const auto inf = WindowBinVarianceInflation(in.window)) {
-        fo.bin_variance_inflation = *inf;
+      if (in.window) {
+        fo.bin_variance_inflation = WindowBinVarianceInflation(*in.window);
       } else {
-        inflation_note = "estimation window " + (in.window.empty() ? std::string("not stated") : "\"" + in.window + "\" unknown") +
+        inflation_note = "estimation window " +
+                         (in.window_name.empty() ? std::string("not stated") : "\"" + in.window_name + "\" unknown") +
                          ": bins taken as independent (bin_variance_inflation " +
                          FormatDouble(fo.bin_variance_inflation) + ")";
       }
     }
-    fo.window_neighbour_weight = WindowNeighbourWeight(in.window).value_or(0);
+    fo.window_neighbour_weight = in.window ? WindowNeighbourWeight(*in.window) : 0.0;
     const bool law_allows = fo.law == RoughnessLaw::kPower && fo.exponent_mode != ExponentMode::kFree;
     fo.noise_floor = options.noise_floor == "on"                             ? NoiseFloorMode::kAlways
                      : options.noise_floor == "auto" && in.chart && law_allows ? NoiseFloorMode::kIfSignificant

@@ -3,6 +3,7 @@
 // the end-to-end commands call this in-process.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "core/roughness.h"
 #include "core/spectrum.h"
 #include "core/spectrum_io.h"
+#include "core/window.h"
 #include "fit/fit.h"
 #include "fit/references.h"
 
@@ -47,7 +49,8 @@ FitOptions OptionsFor(Quantity q, const StageOptions& o);
 struct InputSpectrum {
   std::string source;  // artefact file name, relative to the input folder
   Spectrum spectrum;
-  std::string window;  // estimation window named in the artefact ("hann", ...), empty if unknown
+  std::optional<Window> window;  // estimation window the artefact names; nullopt: none, unknown
+  std::string window_name;       // as the artefact names it ("" if not), for the note
   bool chart = false;  // the channel was a digitised chart
   // Per bin: 1 / (|H|^2 G), the track-domain shape of a white measured-domain floor (empty:
   // unknown, no noise floor can be fitted), and the measured density unit (e.g. "rad2/cpm").
@@ -61,10 +64,10 @@ struct InputSpectrum {
 // empty where the columns are missing).
 InputSpectrum InputSpectrumFromArtefact(std::string source, SpectrumArtefact a);
 
-// The estimation window named in a spectrum artefact's `estimation` block: its "window"
-// member, or the first "window" string found in a nested object (an inverted spectrum may
-// carry its psd estimation inside). Empty if none.
-std::string FindEstimationWindow(const Json& estimation);
+// The estimation window's name in a spectrum artefact's `estimation` block: its "window" string
+// (trackride psd), else that of the psd estimation an inverted spectrum carries in its "psd"
+// member (trackride invert). Empty if neither states one.
+std::string EstimationWindowName(const Json& estimation);
 
 // Fits each spectrum (in the given order), then the lateral estimates; compares each with the
 // references and checks its magnitude against them (AssessPlausibility). A fit that is not

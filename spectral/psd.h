@@ -13,8 +13,8 @@
 #include "core/enum_names.h"
 #include "core/hdf5_table.h"
 #include "core/spectrum.h"
+#include "core/window.h"
 #include "spectral/welch.h"
-#include "spectral/window.h"
 
 namespace trackride::spectral {
 

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "core/enum_names.h"
-#include "spectral/window.h"
+#include "core/window.h"
 
 namespace trackride {
 class RealFft;

@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
   for (int r = 0; r < repeats; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
     // Plan lookup, window and buffers are part of the timed work (scipy builds its window too).
-    trackride::spectral::WelchAccumulator acc(n, n - n / 2, trackride::spectral::Window::kHann, *detrend);
+    trackride::spectral::WelchAccumulator acc(n, n - n / 2, trackride::Window::kHann, *detrend);
     acc.Add(x);
     density = acc.Density(dx);
     const auto t1 = std::chrono::steady_clock::now();

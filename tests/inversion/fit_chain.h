@@ -26,7 +26,7 @@ inline fit::InputSpectrum InputOf(const Channel& ch, const spectral::PsdResult& 
   fit::InputSpectrum in;
   in.source = ch.name + ".psd.json";
   in.spectrum = r.track;
-  in.window = std::string(spectral::WindowName(spectral::PsdOptions{}.window));
+  in.window = spectral::PsdOptions{}.window;
   in.chart = ch.format == "chart";
   in.noise_shape.resize(r.response_sq.size());
   for (std::size_t k = 0; k < r.response_sq.size(); ++k) {

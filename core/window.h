@@ -1,4 +1,6 @@
-// Data windows (tapers) for spectral estimation, and their figures of merit.
+// Data windows (tapers) for spectral estimation, and their figures of merit: the window psd
+// applies and names in its estimation record, and the fit reads back to know how the
+// estimate's neighbouring bins are correlated.
 #pragma once
 
 #include <cstddef>
@@ -9,7 +11,7 @@
 
 #include "core/enum_names.h"
 
-namespace trackride::spectral {
+namespace trackride {
 
 enum class Window { kRectangular, kHann, kHamming };
 
@@ -20,8 +22,24 @@ inline std::string_view WindowName(Window w) { return kWindowNames.Name(w); }
 inline std::optional<Window> ParseWindow(std::string_view s) { return kWindowNames.Parse(s); }
 inline std::string AllWindowNames() { return kWindowNames.Alternatives(); }
 
+// The coefficients of a two-term cosine-sum window w_j = a0 - a1 cos(2 pi j / n) (Harris 1978):
+// the one definition of each window, for MakeWindow and for what follows from its DFT (the
+// fit's bin correlation). Hamming's a1 is 1 - a0, as scipy.signal's general_hamming forms it.
+struct CosineSum {
+  double a0 = 1;
+  double a1 = 0;
+};
+constexpr CosineSum CosineSumOf(Window w) {
+  switch (w) {
+    case Window::kRectangular: return {1.0, 0.0};
+    case Window::kHann: return {0.5, 1.0 - 0.5};
+    case Window::kHamming: return {0.54, 1.0 - 0.54};
+  }
+  return {};
+}
+
 // The periodic ("DFT-even") window of length n >= 1, w_j for j < n (as scipy.signal.get_window
-// with fftbins=True, the form Welch's method uses; Harris 1978):
+// with fftbins=True, the form Welch's method uses; Harris 1978), from CosineSumOf:
 //   rectangular  w_j = 1
 //   hann         w_j = 0.5 - 0.5 cos(2 pi j / n)
 //   hamming      w_j = 0.54 - 0.46 cos(2 pi j / n)
@@ -41,4 +59,4 @@ WindowMerit MeritOf(const std::vector<double>& w);
 //   c(shift) = sum_j w_j w_{j+shift} / sum_j w_j^2   (hann at 50 % overlap: 1/6).
 double OverlapCorrelation(const std::vector<double>& w, std::size_t shift);
 
-}  // namespace trackride::spectral
+}  // namespace trackride

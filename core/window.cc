@@ -1,16 +1,14 @@
-#include "spectral/window.h"
+#include "core/window.h"
 
 #include <cmath>
 
 #include "core/units.h"
 
-namespace trackride::spectral {
+namespace trackride {
 
 std::vector<double> MakeWindow(Window w, std::size_t n) {
   std::vector<double> out(n, 1.0);
-  if (w == Window::kRectangular) return out;
-  const double a0 = w == Window::kHann ? 0.5 : 0.54;
-  const double a1 = 1.0 - a0;
+  const auto [a0, a1] = CosineSumOf(w);
   for (std::size_t j = 0; j < n; ++j) {
     out[j] = a0 - a1 * std::cos(2.0 * kPi * static_cast<double>(j) / static_cast<double>(n));
   }
@@ -39,4 +37,4 @@ double OverlapCorrelation(const std::vector<double>& w, std::size_t shift) {
   return num / den;
 }
 
-}  // namespace trackride::spectral
+}  // namespace trackride
