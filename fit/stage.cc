@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/spectrum_columns.h"
 
 namespace trackride::fit {
 namespace {
@@ -119,9 +120,9 @@ InputSpectrum InputSpectrumFromArtefact(std::string source, SpectrumArtefact a) 
   const SpectrumColumn* gain = nullptr;
   const SpectrumColumn* measured = nullptr;
   for (const SpectrumColumn& c : a.extra_columns) {
-    if (c.name == "response_sq") response = &c;
-    if (c.name == "resampling_gain") gain = &c;
-    if (c.name == "measured_density") measured = &c;
+    if (c.name == kResponseSqColumn) response = &c;
+    if (c.name == kResamplingGainColumn) gain = &c;
+    if (c.name == kMeasuredDensityColumn) measured = &c;
   }
   if (response == nullptr) {
     if (in.spectrum.domain == "measured") {

@@ -11,6 +11,7 @@
 #include "core/channel.h"
 #include "core/hdf5_table.h"
 #include "core/spectrum.h"
+#include "core/spectrum_columns.h"
 #include "inversion/response.h"
 
 namespace trackride::inversion {
@@ -37,14 +38,6 @@ struct InversionOptions {
   Json ToJson() const;
 };
 
-// Why a bin is masked (bit flags).
-enum MaskReason : std::uint8_t {
-  kMaskedInMeasured = 1,  // rule (a)
-  kNearZero = 2,          // rule (b)
-  kBelowWaterLevel = 4,   // rule (c), either side of the water level
-  kResamplingBelowWaterLevel = 8,  // rule (d)
-};
-
 struct InversionResult {
   Spectrum track;                    // domain "track", value_unit "m", cycles/m; NaN density
                                      // and limits at masked bins; dof and mask as measured + rule
@@ -52,7 +45,7 @@ struct InversionResult {
   std::vector<double> response_sq;   // |H(Omega_k)|^2 [response unit]
   std::vector<double> resampling_gain;  // a chart's resampling power gain at Omega_k, divided
                                         // out with |H|^2 (empty unless compensated)
-  std::vector<std::uint8_t> reason;  // MaskReason bits per bin (0: used)
+  std::vector<std::uint8_t> reason;  // MaskReason bits per bin (core/spectrum_columns.h; 0: used)
   std::vector<double> zeros_cpm;     // zeros of H within the band
   std::size_t bins_used = 0;
   std::size_t bins_masked = 0;

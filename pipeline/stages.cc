@@ -3,6 +3,7 @@
 #include <functional>
 
 #include "core/error.h"
+#include "core/spectrum_columns.h"
 #include "core/spectrum_io.h"
 #include "fit/references.h"
 #include "inversion/response.h"
@@ -164,12 +165,11 @@ BatchOutcome InvertStage(const fs::path& in, const inversion::InversionOptions& 
     // The diagnostic columns the fit reads (fit::InputSpectrumFromArtefact) and a user checks.
     std::vector<double> reason(r.reason.begin(), r.reason.end());
     a.extra_columns = {
-        {"measured_density", DensityUnitName(m.spectrum.value_unit, FrequencyUnit::kCyclesPerMetre), r.measured},
-        {"response_sq", response->SquaredUnit(), r.response_sq},
-        {"mask_reason", "bits: 1 measured, 2 near a zero, 4 water level, 8 resampling gain",
-         reason}};
+        {kMeasuredDensityColumn, DensityUnitName(m.spectrum.value_unit, FrequencyUnit::kCyclesPerMetre), r.measured},
+        {kResponseSqColumn, response->SquaredUnit(), r.response_sq},
+        {kMaskReasonColumn, kMaskReasonUnit, reason}};
     if (!r.resampling_gain.empty()) {
-      a.extra_columns.push_back({"resampling_gain", "1", r.resampling_gain});
+      a.extra_columns.push_back({kResamplingGainColumn, "1", r.resampling_gain});
     }
     const std::string name = WriteSpectrumArtefact(out.staging(), a, o.data_format);
     if (log != nullptr) {

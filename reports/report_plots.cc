@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 
+#include "core/spectrum_columns.h"
 #include "core/units.h"
 #include "reports/html.h"
 #include "reports/report_page.h"
@@ -155,7 +156,7 @@ Json TrackSpec(const ProcessedSurvey& p, const RoughnessFit& f, const SpectrumAr
   if (t != nullptr) {
     const Spectrum& s = t->spectrum;
     Json in = Json::array(), out = Json::array(), clo = Json::array(), chi = Json::array();
-    const SpectrumColumn* reason = Column(*t, "mask_reason");
+    const SpectrumColumn* reason = Column(*t, kMaskReasonColumn);
     std::map<int, int> reasons;
     int masked = 0;
     for (std::size_t k = 0; k < s.frequency.size(); ++k) {
@@ -167,7 +168,7 @@ Json TrackSpec(const ProcessedSurvey& p, const RoughnessFit& f, const SpectrumAr
         ++masked;
         if (reason != nullptr) {
           const int bits = static_cast<int>(reason->values[k]);
-          for (int b : {1, 2, 4, 8}) {
+          for (const MaskReason b : kMaskReasons) {
             if (bits & b) ++reasons[b];
           }
         }
@@ -193,10 +194,11 @@ Json TrackSpec(const ProcessedSurvey& p, const RoughnessFit& f, const SpectrumAr
     if (masked > 0) {
       series.push_back(LegendEntry("masked bin (not divided)", kMaskedFill));
       static const std::map<int, const char*> kWhy = {
-          {1, "masked in the measured spectrum"},
-          {2, "near a zero of the instrument's response"},
-          {4, "outside the water level"},
-          {8, "where the chart's resampling gain is below the water level"}};
+          {kMaskedInMeasured, "masked in the measured spectrum"},
+          {kNearZero, "near a zero of the instrument's response"},
+          {kBelowWaterLevel, "outside the water level"},
+          {kResamplingBelowWaterLevel,
+           "where the chart's resampling gain is below the water level"}};
       mask_text = std::to_string(masked) + " bin" + (masked == 1 ? "" : "s") + " masked";
       std::string why;
       for (const auto& [bit, n] : reasons) {
