@@ -196,7 +196,7 @@ void AddFitOptions(po::options_description& d, const std::string& prefix) {
       (n("band-cpm").c_str(), po::value<std::string>(),
        "fit band LOW,HIGH [cycles/m]; default: from the spectrum's third bin (a tapered estimate) to where the "
        "data's content ends (docs/fit.md); must lie within the spectrum")
-      (n("n").c_str(), po::value<std::string>()->default_value(o.n_rule),
+      (n("n").c_str(), po::value<std::string>()->default_value(std::string(fit::kExponentRuleNames.Name(o.n_rule))),
        "exponent: 2 | 3 | 4 (fixed), free (continuous ML), select (most likely of 2, 3, 4), or "
        "thesis (cross-level 2, vertical 4, lateral 2, gauge select)")
       (n("n-range").c_str(), po::value<std::string>()->default_value(Text(o.base.n_min) + "," + Text(o.base.n_max)),
@@ -215,7 +215,8 @@ void AddFitOptions(po::options_description& d, const std::string& prefix) {
       (n("no-lateral-estimate").c_str(), "do not estimate lateral alignment from cross-level")
       (n("references").c_str(), po::value<std::string>(),
        "folder of reference spectra (*.toml); default: the data's references/ (docs/formats.md)")
-      (n("noise-floor").c_str(), po::value<std::string>()->default_value(o.noise_floor),
+      (n("noise-floor").c_str(),
+       po::value<std::string>()->default_value(std::string(fit::kNoiseFloorRuleNames.Name(o.noise_floor))),
        "a white reading-noise floor with the law: auto (chart channels, power law of fixed or selected n: "
        "used where significant at 1 %, the other fit reported beside), on (always used), off (docs/fit.md)")
       (n("comparison-spread").c_str(), po::value<double>()->default_value(o.comparison_spread),
@@ -227,7 +228,6 @@ fit::StageOptions FitOptionsFrom(const po::variables_map& v, const std::string& 
   const Names n{prefix};
   fit::StageOptions o;
   if (v.count(n("band-cpm"))) o.base.band_cpm = ParseNumberPair(n.Flag("band-cpm"), v[n("band-cpm")].as<std::string>());
-  o.n_rule = v[n("n")].as<std::string>();
   const auto range = ParseNumberPair(n.Flag("n-range"), v[n("n-range")].as<std::string>());
   o.base.n_min = range[0];
   o.base.n_max = range[1];
@@ -259,7 +259,15 @@ fit::StageOptions FitOptionsFrom(const po::variables_map& v, const std::string& 
   o.lateral_factor = v[n("lateral-factor")].as<double>();
   o.estimate_lateral = v.count(n("no-lateral-estimate")) == 0;
   o.comparison_spread = v[n("comparison-spread")].as<double>();
-  o.noise_floor = v[n("noise-floor")].as<std::string>();
+  // The rules' names are checked here, where they are read, before the checks of Validate.
+  const std::string n_rule = v[n("n")].as<std::string>();
+  const auto rule = fit::kExponentRuleNames.Parse(n_rule);
+  if (!rule) throw OptionError(n.Flag("n"), "expected 2, 3, 4, free, select or thesis; got \"" + n_rule + "\"");
+  o.n_rule = *rule;
+  const std::string noise_floor = v[n("noise-floor")].as<std::string>();
+  const auto floor = fit::kNoiseFloorRuleNames.Parse(noise_floor);
+  if (!floor) throw OptionError(n.Flag("noise-floor"), "expected auto, on or off; got \"" + noise_floor + "\"");
+  o.noise_floor = *floor;
   WithOptionPrefix(prefix, [&] { o.Validate(); });
   return o;
 }

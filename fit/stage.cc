@@ -40,16 +40,9 @@ void Warn(const RoughnessFit& f, std::vector<std::string>& warnings) {
 }  // namespace
 
 void StageOptions::Validate() const {
-  if (n_rule != "2" && n_rule != "3" && n_rule != "4" && n_rule != "free" && n_rule != "select" &&
-      n_rule != "thesis") {
-    throw OptionError("--n", "expected 2, 3, 4, free, select or thesis; got \"" + n_rule + "\"");
-  }
   if (!(lateral_factor > 0) || !std::isfinite(lateral_factor)) {
     throw OptionError("--lateral-factor", "expected a factor > 0 (the thesis uses 100); got " +
                                               FormatDouble(lateral_factor));
-  }
-  if (noise_floor != "auto" && noise_floor != "on" && noise_floor != "off") {
-    throw OptionError("--noise-floor", "expected auto, on or off; got \"" + noise_floor + "\"");
   }
   if (!(comparison_spread > 1) || !std::isfinite(comparison_spread)) {
     throw OptionError("--comparison-spread", "expected a factor > 1; got " + FormatDouble(comparison_spread));
@@ -59,29 +52,29 @@ void StageOptions::Validate() const {
 
 FitOptions OptionsFor(Quantity q, const StageOptions& o) {
   FitOptions f = o.base;
-  std::string rule = o.n_rule;
-  if (rule == "thesis") {
+  ExponentRule rule = o.n_rule;
+  if (rule == ExponentRule::kThesis) {
     switch (q) {
-      case Quantity::kCrossLevel: rule = "2"; break;        // eq 3.35
-      case Quantity::kVerticalProfile: rule = "4"; break;   // eq 3.36
-      case Quantity::kLateralAlignment: rule = "2"; break;  // section 3.3.6
-      case Quantity::kGauge: rule = "select"; break;        // not given in the thesis
+      case Quantity::kCrossLevel: rule = ExponentRule::kTwo; break;        // eq 3.35
+      case Quantity::kVerticalProfile: rule = ExponentRule::kFour; break;  // eq 3.36
+      case Quantity::kLateralAlignment: rule = ExponentRule::kTwo; break;  // section 3.3.6
+      case Quantity::kGauge: rule = ExponentRule::kSelect; break;          // not given in the thesis
     }
   }
-  if (rule == "free") {
+  if (rule == ExponentRule::kFree) {
     f.exponent_mode = ExponentMode::kFree;
-  } else if (rule == "select") {
+  } else if (rule == ExponentRule::kSelect) {
     f.exponent_mode = ExponentMode::kSelected;
   } else {
     f.exponent_mode = ExponentMode::kFixed;
-    f.n = rule == "2" ? 2 : rule == "3" ? 3 : 4;
+    f.n = rule == ExponentRule::kTwo ? 2 : rule == ExponentRule::kThree ? 3 : 4;
   }
   return f;
 }
 
 Json StageOptions::ToJson() const {
   Json j{{"law", std::string(RoughnessLawName(base.law))},
-         {"n", n_rule},
+         {"n", std::string(kExponentRuleNames.Name(n_rule))},
          {"n_range", Json::array({base.n_min, base.n_max})},
          {"band_cpm", base.band_cpm ? Json::array({(*base.band_cpm)[0], (*base.band_cpm)[1]})
                                     : Json(base.stop_at_content_edge
@@ -92,7 +85,7 @@ Json StageOptions::ToJson() const {
          {"estimate_lateral", estimate_lateral},
          {"lateral_factor", lateral_factor},
          {"comparison_spread", comparison_spread},
-         {"noise_floor", noise_floor}};
+         {"noise_floor", std::string(kNoiseFloorRuleNames.Name(noise_floor))}};
   if (base.law == RoughnessLaw::kBroken) {
     j["break_cpm"] = base.fit_break ? Json("fit") : Json(base.break_cpm);
   }
@@ -161,19 +154,21 @@ FitsArtefact FitStage(const std::vector<InputSpectrum>& inputs, const StageOptio
     }
     fo.window_neighbour_weight = in.window ? WindowNeighbourWeight(*in.window) : 0.0;
     const bool law_allows = fo.law == RoughnessLaw::kPower && fo.exponent_mode != ExponentMode::kFree;
-    fo.noise_floor = options.noise_floor == "on"                             ? NoiseFloorMode::kAlways
-                     : options.noise_floor == "auto" && in.chart && law_allows ? NoiseFloorMode::kIfSignificant
-                                                                               : NoiseFloorMode::kOff;
+    const bool on = options.noise_floor == NoiseFloorRule::kOn;
+    const bool automatic = options.noise_floor == NoiseFloorRule::kAuto;
+    fo.noise_floor = on                                    ? NoiseFloorMode::kAlways
+                     : automatic && in.chart && law_allows ? NoiseFloorMode::kIfSignificant
+                                                           : NoiseFloorMode::kOff;
     std::string noise_note;
     if (fo.noise_floor != NoiseFloorMode::kOff && in.noise_shape.empty()) {
-      if (options.noise_floor == "on") {
+      if (on) {
         throw InputError({.file = in.source, .field = "columns"},
                          "expected the response_sq column of trackride invert to fit a noise floor (--noise-floor on)");
       }
       fo.noise_floor = NoiseFloorMode::kOff;
       noise_note = "no instrument response in the spectrum: the reading-noise floor is not fitted";
     }
-    if (options.noise_floor == "auto" && in.chart && !law_allows) {
+    if (automatic && in.chart && !law_allows) {
       noise_note = "a chart's reading-noise floor is fitted only with a power law of fixed or selected n";
     }
     RoughnessFit f = FitRoughness(in.spectrum, fo, in.noise_shape);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/artefact.h"
+#include "core/enum_names.h"
 #include "core/roughness.h"
 #include "core/spectrum.h"
 #include "core/spectrum_io.h"
@@ -17,12 +18,29 @@
 
 namespace trackride::fit {
 
+// The exponent rule of the stage: "2" | "3" | "4" (fixed for every quantity), "free", "select"
+// (the most likely of 2, 3, 4), or "thesis": cross-level 2 (eq 3.35), vertical profile 4
+// (eq 3.36), lateral alignment 2 (section 3.3.6), gauge "select" (the thesis gives no exponent
+// for gauge). OptionsFor turns it into each quantity's ExponentMode and n.
+enum class ExponentRule { kTwo, kThree, kFour, kFree, kSelect, kThesis };
+inline constexpr auto kExponentRuleNames =
+    MakeEnumNames<ExponentRule>({{ExponentRule::kTwo, "2"},
+                                 {ExponentRule::kThree, "3"},
+                                 {ExponentRule::kFour, "4"},
+                                 {ExponentRule::kFree, "free"},
+                                 {ExponentRule::kSelect, "select"},
+                                 {ExponentRule::kThesis, "thesis"}});
+
+// The stage's reading-noise floor rule, from which FitStage sets each spectrum's NoiseFloorMode:
+// kOn is kAlways for every spectrum; kAuto is kIfSignificant for a chart fitted with a power law
+// of fixed or selected n, kOff otherwise; kOff is kOff.
+enum class NoiseFloorRule { kAuto, kOn, kOff };
+inline constexpr auto kNoiseFloorRuleNames = MakeEnumNames<NoiseFloorRule>(
+    {{NoiseFloorRule::kAuto, "auto"}, {NoiseFloorRule::kOn, "on"}, {NoiseFloorRule::kOff, "off"}});
+
 struct StageOptions {
   FitOptions base;  // law, band, break, min_bins, n range, bin-variance inflation
-  // Exponent rule: "2" | "3" | "4" (fixed for every quantity), "free", "select" (the most likely
-  // of 2, 3, 4), or "thesis": cross-level 2 (eq 3.35), vertical profile 4 (eq 3.36), lateral
-  // alignment 2 (section 3.3.6), gauge "select" (the thesis gives no exponent for gauge).
-  std::string n_rule = "thesis";
+  ExponentRule n_rule = ExponentRule::kThesis;
   bool estimate_lateral = true;              // when no lateral-alignment spectrum is given
   double lateral_factor = kThesisLateralFactor;  // A multiplier (section 3.4)
   double comparison_spread = 2;  // see CompareWithReferences
@@ -34,7 +52,7 @@ struct StageOptions {
   // is divided by |H|^2 and the resampling gain: fitted with and without the floor, A from the
   // floor's fit only where its likelihood ratio is significant at 1 %; not with a free n or the
   // broken law), "on" (every spectrum, A always from the floor's fit), "off".
-  std::string noise_floor = "auto";
+  NoiseFloorRule noise_floor = NoiseFloorRule::kAuto;
 
   // Throws OptionError naming the option: --n, --lateral-factor, --comparison-spread, and
   // those of FitOptions::Validate.

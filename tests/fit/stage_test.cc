@@ -1,11 +1,13 @@
 // The fit stage's reading of a spectrum artefact's estimation window, and its note when the
-// window is not stated or not known.
+// window is not stated or not known; the exponent and noise-floor rules by name, as the options
+// and the provenance give them.
 #include "fit/stage.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 
+#include "tests/common/trackride_run.h"
 #include "tests/fit/synthetic.h"
 
 namespace trackride::fit {
@@ -68,6 +70,47 @@ TEST(FitStage, NotesAWindowNotStatedOrUnknownByItsName) {
   EXPECT_EQ(InflationNote(CrossLevelInput(std::nullopt, "kaiser")),
             "estimation window \"kaiser\" unknown: bins taken as independent (bin_variance_inflation 1)");
   EXPECT_EQ(InflationNote(CrossLevelInput(Window::kRectangular, "rectangular")), "");
+}
+
+TEST(FitStageRules, ReadBackByTheirNamesInTheProvenance) {
+  StageOptions o;
+  EXPECT_EQ(o.ToJson()["n"], "thesis");
+  EXPECT_EQ(o.ToJson()["noise_floor"], "auto");
+  for (const auto& e : kExponentRuleNames) {
+    o.n_rule = e.value;
+    EXPECT_EQ(o.ToJson()["n"], std::string(e.name));
+  }
+  for (const auto& e : kNoiseFloorRuleNames) {
+    o.noise_floor = e.value;
+    EXPECT_EQ(o.ToJson()["noise_floor"], std::string(e.name));
+  }
+  EXPECT_EQ(kExponentRuleNames.Alternatives(), "2 | 3 | 4 | free | select | thesis");
+  EXPECT_EQ(kNoiseFloorRuleNames.Alternatives(), "auto | on | off");
+}
+
+TEST(FitStageRules, TheThesisRuleFixesNPerQuantityAndSelectsForGauge) {
+  StageOptions o;
+  EXPECT_EQ(OptionsFor(Quantity::kCrossLevel, o).n, 2);        // eq 3.35
+  EXPECT_EQ(OptionsFor(Quantity::kVerticalProfile, o).n, 4);   // eq 3.36
+  EXPECT_EQ(OptionsFor(Quantity::kLateralAlignment, o).n, 2);  // section 3.3.6
+  EXPECT_EQ(OptionsFor(Quantity::kCrossLevel, o).exponent_mode, ExponentMode::kFixed);
+  EXPECT_EQ(OptionsFor(Quantity::kGauge, o).exponent_mode, ExponentMode::kSelected);
+  o.n_rule = ExponentRule::kThree;
+  EXPECT_EQ(OptionsFor(Quantity::kGauge, o).n, 3);
+  EXPECT_EQ(OptionsFor(Quantity::kGauge, o).exponent_mode, ExponentMode::kFixed);
+  o.n_rule = ExponentRule::kFree;
+  EXPECT_EQ(OptionsFor(Quantity::kCrossLevel, o).exponent_mode, ExponentMode::kFree);
+}
+
+TEST(FitStageRules, AnUnknownRuleIsRefusedNamingItsOption) {
+  const auto err = [](const std::string& options) {
+    return trackride::testing::Trackride("fit no-such-folder --out no-such-out " + options).out;
+  };
+  EXPECT_NE(err("--n 5").find("--n: expected 2, 3, 4, free, select or thesis; got \"5\""), std::string::npos)
+      << err("--n 5");
+  EXPECT_NE(err("--noise-floor always").find("--noise-floor: expected auto, on or off; got \"always\""),
+            std::string::npos)
+      << err("--noise-floor always");
 }
 
 }  // namespace
