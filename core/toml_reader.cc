@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/artefact.h"
 
@@ -28,6 +29,26 @@ std::size_t EditDistance(const std::string& a, const std::string& b) {
     }
   }
   return row[b.size()];
+}
+
+// A TOML integer or float as a double (nullopt for another node), and in `text` the value as a
+// message gives it. An integer beyond 2^53 has no exact double (none is a plausible value of any
+// key here): it is NaN, which every range refuses, with its digits as the text.
+std::optional<double> NumberOf(const toml::node& node, std::string& text) {
+  if (const auto* i = node.as_integer()) {
+    const std::int64_t x = i->get();
+    if (x > (std::int64_t{1} << 53) || x < -(std::int64_t{1} << 53)) {
+      text = std::to_string(x);
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+    text = FormatDouble(static_cast<double>(x));
+    return static_cast<double>(x);
+  }
+  if (const auto* f = node.as_floating_point()) {
+    text = FormatDouble(f->get());
+    return f->get();
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -148,23 +169,23 @@ std::optional<double> TomlTable::OptionalNumber(const std::string& key, double l
                                                 const std::string& what) const {
   const toml::node* node = Get(key);
   if (node == nullptr) return std::nullopt;
-  double v = 0;
-  if (const auto* i = node->as_integer()) {
-    // Integers beyond 2^53 have no exact double; none is a plausible value of any key here.
-    const std::int64_t x = i->get();
-    if (x > (std::int64_t{1} << 53) || x < -(std::int64_t{1} << 53)) {
-      throw Error(key, OutOfRangeProblem(what, lo, hi, std::to_string(x)));
-    }
-    v = static_cast<double>(x);
-  } else if (const auto* f = node->as_floating_point()) {
-    v = f->get();
-  } else {
-    throw Error(key, "expected a number (" + what + ")");
-  }
-  if (!std::isfinite(v) || v < lo || v > hi) {
-    throw Error(key, OutOfRangeProblem(what, lo, hi, FormatDouble(v)));
+  std::string text;
+  const auto v = NumberOf(*node, text);
+  if (!v) throw Error(key, "expected a number (" + what + ")");
+  if (!std::isfinite(*v) || *v < lo || *v > hi) {
+    throw Error(key, OutOfRangeProblem(what, lo, hi, text));
   }
   return v;
+}
+
+double TomlTable::PositiveNumber(const std::string& key, const std::string& what) const {
+  const toml::node* node = Get(key);
+  if (node == nullptr) throw Error(key, "expected this key (" + what + ")");
+  std::string text;
+  const auto v = NumberOf(*node, text);
+  if (!v) throw Error(key, "expected a number (" + what + ")");
+  if (!std::isfinite(*v) || !(*v > 0)) throw Error(key, "expected " + what + " > 0, got " + text);
+  return *v;
 }
 
 double TomlTable::Number(const std::string& key, double lo, double hi, const std::string& what) const {

@@ -6,6 +6,7 @@
 
 #include <toml++/toml.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <initializer_list>
@@ -14,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.h"
 #include "core/error.h"
 
 namespace trackride {
@@ -47,10 +49,22 @@ class TomlTable {
   double Number(const std::string& key, double lo, double hi, const std::string& what) const;
   std::optional<double> OptionalNumber(const std::string& key, double lo, double hi,
                                        const std::string& what) const;
+  // A finite number > 0 (TOML integer or float), for a value bounded only by its sign; `what`
+  // as for Number.
+  double PositiveNumber(const std::string& key, const std::string& what) const;
   // A TOML integer in [lo, hi] (never read through a double).
   std::int64_t Integer(const std::string& key, std::int64_t lo, std::int64_t hi) const;
   std::vector<double> NumberList(const std::string& key, double lo, double hi, const std::string& what) const;
   std::vector<std::string> StringList(const std::string& key) const;
+  // A name of one of `names`' values (core/enum_names.h), read as Name; another is refused with
+  // names.Unknown (its "did you mean" and the list of names).
+  template <typename E, std::size_t N>
+  E Enum(const std::string& key, const EnumNames<E, N>& names) const {
+    const std::string word = Name(key);
+    const auto value = names.Parse(word);
+    if (!value) throw Error(key, names.Unknown(key, word));
+    return *value;
+  }
   // A required sub-table, and an array of tables (empty if the key is absent and !required).
   TomlTable Table(const std::string& key, std::initializer_list<const char*> allowed) const;
   std::vector<const toml::table*> Tables(const std::string& key, bool required) const;

@@ -3,45 +3,48 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
-#include <toml++/toml.h>
 
 #include "core/data_dir.h"
 #include "core/error.h"
+#include "core/toml_reader.h"
 #include "core/units.h"
 
 namespace trackride::fit {
 namespace {
 
-InputLocation At(const std::string& file, const toml::node& node, const std::string& key) {
-  return {.file = file, .line = static_cast<std::int64_t>(node.source().begin.line),
-          .column = static_cast<int>(node.source().begin.column), .field = key};
-}
+// The keys of a [[reference]] table: those of every form, then each form's own.
+constexpr const char* kReferenceKeys[] = {
+    "id", "label", "quantity", "form", "citation", "confirmed", "estimate",
+    "n", "a", "a_unit",                                                         // power
+    "k", "a_source", "a_source_unit", "omega_c_source", "omega_c_source_unit"};  // fra_profile
 
-std::string RequireString(const toml::table& t, const std::string& file, const char* key) {
-  const auto v = t[key].value<std::string>();
-  if (!v || v->empty()) throw InputError(At(file, t, key), "expected a non-empty string");
-  return *v;
-}
-
-double RequireNumber(const toml::table& t, const std::string& file, const char* key) {
-  const auto v = t[key].value<double>();
-  if (!v || !std::isfinite(*v) || !(*v > 0)) throw InputError(At(file, t, key), "expected a number > 0");
-  return *v;
-}
-
-// A string naming one of `names`' values; throws "expected a | b" for another.
-template <typename E, std::size_t N>
-E RequireName(const toml::table& t, const std::string& file, const char* key,
-              const EnumNames<E, N>& names) {
-  const auto v = names.Parse(RequireString(t, file, key));
-  if (!v) throw InputError(At(file, t, key), "expected " + names.Alternatives());
-  return *v;
-}
-
-bool RequireBool(const toml::table& t, const std::string& file, const char* key) {
-  const auto v = t[key].value<bool>();
-  if (!v) throw InputError(At(file, t, key), "expected true or false");
-  return *v;
+ReferenceSpectrum ReadReference(const TomlTable& t, const std::string& name, std::set<std::string>& ids) {
+  ReferenceSpectrum r;
+  r.file = name;
+  r.id = t.String("id");
+  if (!ids.insert(r.id).second) throw t.Error("id", "expected a unique id, \"" + r.id + "\" repeats");
+  r.label = t.String("label");
+  r.citation = t.String("citation");
+  r.confirmed = t.Bool("confirmed");
+  r.estimate = t.Bool("estimate");
+  r.quantity = t.Enum("quantity", kQuantityNames);
+  r.form = t.Enum("form", kReferenceFormNames);
+  if (r.form == ReferenceForm::kPower) {
+    r.n = t.PositiveNumber("n", "exponent n");
+    r.a = t.PositiveNumber("a", "coefficient a in m^2 (cycles/m)^(n-1)");
+    // The unit is written out in the file so a reader sees it; it must agree with n.
+    const std::string unit = t.String("a_unit");
+    const std::string expected = "m^2 (cycles/m)^" + FormatDouble(r.n - 1);
+    if (unit != expected) throw t.Error("a_unit", "expected \"" + expected + "\" for n = " + FormatDouble(r.n));
+  } else {
+    r.fra_k = t.PositiveNumber("k", "factor k");
+    r.fra_a = t.PositiveNumber("a_source", "A in cm^2 rad/m");
+    r.fra_wc = t.PositiveNumber("omega_c_source", "w_c in rad/m");
+    if (t.String("a_source_unit") != "cm^2 rad/m" || t.String("omega_c_source_unit") != "rad/m") {
+      throw t.Error("a_source_unit", "expected a_source_unit \"cm^2 rad/m\" and omega_c_source_unit \"rad/m\"");
+    }
+  }
+  return r;
 }
 
 }  // namespace
@@ -75,47 +78,11 @@ ReferenceSet LoadReferences(const std::filesystem::path& dir) {
   for (const auto& path : paths) {
     const std::string name = path.filename().string();
     const std::string file = path.string();
-    toml::table doc;
-    try {
-      doc = toml::parse_file(file);
-    } catch (const toml::parse_error& e) {
-      throw InputError({.file = file, .line = static_cast<std::int64_t>(e.source().begin.line),
-                        .column = static_cast<int>(e.source().begin.column)},
-                       "expected valid TOML: " + std::string(e.description()));
-    }
+    const toml::table doc = ParseTomlFile(path, file);
     set.files.push_back({name, Sha256File(path)});
-    const toml::array* list = doc["reference"].as_array();
-    if (list == nullptr) throw InputError({.file = file, .field = "reference"}, "expected [[reference]] tables");
-    for (const toml::node& node : *list) {
-      const toml::table* t = node.as_table();
-      if (t == nullptr) throw InputError(At(file, node, "reference"), "expected a table");
-      ReferenceSpectrum r;
-      r.file = name;
-      r.id = RequireString(*t, file, "id");
-      if (!ids.insert(r.id).second) throw InputError(At(file, *t, "id"), "expected a unique id, \"" + r.id + "\" repeats");
-      r.label = RequireString(*t, file, "label");
-      r.citation = RequireString(*t, file, "citation");
-      r.confirmed = RequireBool(*t, file, "confirmed");
-      r.estimate = RequireBool(*t, file, "estimate");
-      r.quantity = RequireName(*t, file, "quantity", kQuantityNames);
-      r.form = RequireName(*t, file, "form", kReferenceFormNames);
-      if (r.form == ReferenceForm::kPower) {
-        r.n = RequireNumber(*t, file, "n");
-        r.a = RequireNumber(*t, file, "a");
-        // The unit is written out in the file so a reader sees it; it must agree with n.
-        const std::string unit = RequireString(*t, file, "a_unit");
-        const std::string expected = "m^2 (cycles/m)^" + FormatDouble(r.n - 1);
-        if (unit != expected) throw InputError(At(file, *t, "a_unit"), "expected \"" + expected + "\" for n = " + FormatDouble(r.n));
-      } else {
-        r.fra_k = RequireNumber(*t, file, "k");
-        r.fra_a = RequireNumber(*t, file, "a_source");
-        r.fra_wc = RequireNumber(*t, file, "omega_c_source");
-        if (RequireString(*t, file, "a_source_unit") != "cm^2 rad/m" ||
-            RequireString(*t, file, "omega_c_source_unit") != "rad/m") {
-          throw InputError(At(file, *t, "a_source_unit"), "expected a_source_unit \"cm^2 rad/m\" and omega_c_source_unit \"rad/m\"");
-        }
-      }
-      set.spectra.push_back(std::move(r));
+    const TomlTable top(doc, file, "", {"reference"});
+    for (const toml::table* t : top.Tables("reference", true)) {
+      set.spectra.push_back(ReadReference(TomlTable(*t, file, "", kReferenceKeys), name, ids));
     }
   }
   return set;

@@ -45,9 +45,9 @@ struct ReferenceSet {
   std::vector<InputFile> files;  // name (relative to the folder) and SHA-256, for provenance
 };
 
-// Reads every "*.toml" of `dir` in name order. Throws InputError with file, line and key for
-// a malformed file, an unknown quantity or form, a missing citation, a unit string of A that
-// does not match n, or a repeated id.
+// Reads every "*.toml" of `dir` in name order (core/toml_reader.h). Throws InputError with file,
+// line and key for a malformed file, a key the format does not have, an unknown quantity or
+// form, a missing citation, a unit string of A that does not match n, or a repeated id.
 ReferenceSet LoadReferences(const std::filesystem::path& dir);
 
 // The data's references/ (core/data_dir.h).
