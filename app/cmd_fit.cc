@@ -31,7 +31,8 @@ int RunFit(const std::vector<std::string>& args) {
     const std::filesystem::path out_dir = cl.values["out"].as<std::string>();
     const std::filesystem::path references = ReferencesFrom(cl.values);
     OutputFolder folder(out_dir, {in_dir, references});
-    const FitsArtefact fits = pipeline::FitFolderStage(in_dir, o, references, folder);
+    const FitsArtefact fits =
+        WithOptionNames(FitOptionNames(), [&] { return pipeline::FitFolderStage(in_dir, o, references, folder); });
     folder.Commit();
     const std::string name = kFitsFileName;
 

@@ -268,8 +268,20 @@ fit::StageOptions FitOptionsFrom(const po::variables_map& v, const std::string& 
   const auto floor = fit::kNoiseFloorRuleNames.Parse(noise_floor);
   if (!floor) throw OptionError(n.Flag("noise-floor"), "expected auto, on or off; got \"" + noise_floor + "\"");
   o.noise_floor = *floor;
-  WithOptionPrefix(prefix, [&] { o.Validate(); });
+  WithOptionPrefix(prefix, [&] { WithOptionNames(FitOptionNames(), [&] { o.Validate(); }); });
   return o;
+}
+
+OptionNames FitOptionNames() {
+  return {{"n", "--n"},
+          {"n_range", "--n-range"},
+          {"break_cpm", "--break-cpm"},
+          {"band_cpm", "--band-cpm"},
+          {"min_bins", "--min-bins"},
+          {"noise_floor", "--noise-floor"},
+          {"bin_variance_inflation", "--bin-variance-inflation"},
+          {"lateral_factor", "--lateral-factor"},
+          {"comparison_spread", "--comparison-spread"}};
 }
 
 std::filesystem::path ReferencesFrom(const po::variables_map& v, const std::string& prefix) {
@@ -417,6 +429,7 @@ pipeline::ProcessOptions ProcessOptionsFrom(const po::variables_map& v) {
       {"ingest", IngestOptionNames()},
       {"psd", PsdOptionNames()},
       {"invert", InvertOptionNames()},
+      {"fit", FitOptionNames()},
       {"speeds", SpeedsOptionNames(v, "speeds.")}};
   return o;
 }

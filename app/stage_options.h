@@ -44,6 +44,8 @@ OptionNames InvertOptionNames();
 // fit's options, and the folder of reference spectra (--references; default the shipped data's).
 void AddFitOptions(po::options_description& d, const std::string& prefix = "");
 fit::StageOptions FitOptionsFrom(const po::variables_map& v, const std::string& prefix = "");
+// The option each of fit's quantities is read from, without a prefix (WithOptionNames).
+OptionNames FitOptionNames();
 std::filesystem::path ReferencesFrom(const po::variables_map& v, const std::string& prefix = "");
 
 // speeds' options (the scan, the bands, --class); --data-dir is the command's own.

@@ -351,7 +351,7 @@ void FitLaw(const Bins& b, const FitOptions& o, RoughnessFit& f, Identification&
   f.method = "whittle_ml_broken_law_fixed_break";
   f.break_cpm = o.break_cpm;
   if (!(o.break_cpm > b.omega.front() && o.break_cpm < b.omega.back())) {
-    throw OptionError("--break-cpm", "expected the break " + Num(o.break_cpm) + " cycles/m inside the bins used, " +
+    throw ValueError("break_cpm", "expected the break " + Num(o.break_cpm) + " cycles/m inside the bins used, " +
                                          Num(b.omega.front()) + " .. " + Num(b.omega.back()) + " cycles/m");
   }
   f.a = AHat(b, g, o.break_cpm);
@@ -470,34 +470,34 @@ Fitted FitBins(const Spectrum& sp, const std::vector<std::size_t>& idx, const Fi
 
 void FitOptions::Validate() const {
   if (law == RoughnessLaw::kPower && exponent_mode == ExponentMode::kFixed && n != 2 && n != 3 && n != 4) {
-    throw OptionError("--n", "expected 2, 3 or 4 (the thesis's integer exponents), free or select; got " + Num(n));
+    throw ValueError("n", "expected 2, 3 or 4 (the thesis's integer exponents), free or select; got " + Num(n));
   }
   if (!(n_min > 0) || !(n_max > n_min) || !(n_max <= 10) || !(n_min <= 2) || !(n_max >= 4)) {
-    throw OptionError("--n-range", "expected 0 < min <= 2 and 4 <= max <= 10; got " + Num(n_min) + " .. " + Num(n_max));
+    throw ValueError("n_range", "expected 0 < min <= 2 and 4 <= max <= 10; got " + Num(n_min) + " .. " + Num(n_max));
   }
   if (law == RoughnessLaw::kBroken && !fit_break && !(break_cpm > 0 && std::isfinite(break_cpm))) {
-    throw OptionError("--break-cpm", "expected a break frequency > 0 cycles/m; got " + Num(break_cpm));
+    throw ValueError("break_cpm", "expected a break frequency > 0 cycles/m; got " + Num(break_cpm));
   }
   if (band_cpm) {
     const auto [lo, hi] = *band_cpm;
     if (!(lo >= 0) || !(hi > lo) || !std::isfinite(hi)) {
-      throw OptionError("--band-cpm", "expected 0 <= low < high cycles/m; got " + Num(lo) + " .. " + Num(hi));
+      throw ValueError("band_cpm", "expected 0 <= low < high cycles/m; got " + Num(lo) + " .. " + Num(hi));
     }
     if (law == RoughnessLaw::kBroken && !fit_break && !(break_cpm > lo && break_cpm < hi)) {
       // A fixed break outside the band makes the broken law a plain power law: say so.
-      throw OptionError("--break-cpm", "expected the break " + Num(break_cpm) + " cycles/m inside the band " +
+      throw ValueError("break_cpm", "expected the break " + Num(break_cpm) + " cycles/m inside the band " +
                                            Num(lo) + " .. " + Num(hi) + " cycles/m");
     }
   }
-  if (min_bins < 3) throw OptionError("--min-bins", "expected at least 3; got " + std::to_string(min_bins));
+  if (min_bins < 3) throw ValueError("min_bins", "expected at least 3; got " + std::to_string(min_bins));
   if (noise_floor != NoiseFloorMode::kOff && (law != RoughnessLaw::kPower || exponent_mode == ExponentMode::kFree)) {
-    throw OptionError("--noise-floor", "is fitted with a power law of fixed or selected n only");
+    throw ValueError("noise_floor", "is fitted with a power law of fixed or selected n only");
   }
   if (!(window_neighbour_weight >= 0) || !(window_neighbour_weight < 0.5)) {
     throw std::logic_error("FitOptions: window_neighbour_weight must lie in [0, 0.5)");
   }
   if (!(bin_variance_inflation >= 1) || !(bin_variance_inflation <= 10)) {
-    throw OptionError("--bin-variance-inflation", "expected 1 .. 10; got " + Num(bin_variance_inflation));
+    throw ValueError("bin_variance_inflation", "expected 1 .. 10; got " + Num(bin_variance_inflation));
   }
 }
 
@@ -507,7 +507,7 @@ std::vector<std::size_t> SelectBins(const Spectrum& sp, const FitOptions& o) {
   const double half = sp.bin_width > 0 ? sp.bin_width / 2 : 0;
   const std::string range = Num(sp.frequency.front()) + " .. " + Num(sp.frequency.back()) + " cycles/m";
   if (lo < sp.frequency.front() - half || hi > sp.frequency.back() + half) {
-    throw OptionError("--band-cpm", "band " + Num(lo) + " .. " + Num(hi) + " cycles/m lies outside the bins of " +
+    throw ValueError("band_cpm", "band " + Num(lo) + " .. " + Num(hi) + " cycles/m lies outside the bins of " +
                                         sp.name + " (" + range + ")");
   }
   std::vector<std::size_t> idx;
@@ -516,9 +516,9 @@ std::vector<std::size_t> SelectBins(const Spectrum& sp, const FitOptions& o) {
     if (f > 0 && f >= lo && f <= hi && !sp.masked[k] && sp.dof[k] > 0) idx.push_back(k);
   }
   if (static_cast<int>(idx.size()) < o.min_bins) {
-    throw OptionError("--band-cpm", "band " + Num(lo) + " .. " + Num(hi) + " cycles/m holds " +
+    throw ValueError("band_cpm", "band " + Num(lo) + " .. " + Num(hi) + " cycles/m holds " +
                                         std::to_string(idx.size()) + " unmasked bins of " + sp.name +
-                                        "; expected at least " + std::to_string(o.min_bins) + " (--min-bins)");
+                                        "; expected at least " + std::to_string(o.min_bins) + ", the fewest a band may hold");
   }
   return idx;
 }
@@ -606,7 +606,7 @@ std::optional<double> WindowNeighbourWeight(std::string_view window) {
 
 RoughnessFit EstimateLateralFromCrossLevel(const RoughnessFit& cl, double factor) {
   if (!(factor > 0) || !std::isfinite(factor)) {
-    throw OptionError("--lateral-factor", "expected a factor > 0 (the thesis uses 100); got " + Num(factor));
+    throw ValueError("lateral_factor", "expected a factor > 0 (the thesis uses 100); got " + Num(factor));
   }
   if (cl.quantity != Quantity::kCrossLevel || cl.estimated) {
     throw std::logic_error("EstimateLateralFromCrossLevel: expected a measured cross-level fit");

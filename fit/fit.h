@@ -79,13 +79,13 @@ struct FitOptions {
   // hold no roughness above: a band-limited or filtered record; docs/fit.md, "Default band").
   bool stop_at_content_edge = true;
 
-  // Throws OptionError naming the option ("--n", "--band-cpm", ...) and the allowed range.
+  // Throws ValueError naming the quantity ("n", "band_cpm", ...), the allowed range and the value.
   void Validate() const;
 };
 
 // Fits `spectrum` (a track-domain spectrum in cycles/m, m^2/(cycles/m)) and judges the fit: its
 // goodness of fit, verdict (quality, quality_reasons), residuals, and where the default band
-// stopped (content_edge). Throws OptionError ("--band-cpm") if the band lies outside the
+// stopped (content_edge). Throws ValueError ("band_cpm") if the band lies outside the
 // spectrum or holds fewer than min_bins unmasked bins, and InputError for an unusable spectrum
 // (wrong unit or domain, inconsistent sizes). The result's source is left empty (the command
 // fills it), and so is the plausibility (the stage's, against the references). With a noise
@@ -105,7 +105,8 @@ std::vector<std::size_t> SelectBins(const Spectrum& spectrum, const FitOptions& 
 // n): A and its interval are multiplied by `factor`, estimated = true. The interval is
 // conditional on the factor, which is a judgement, not a measurement (a note says so). The
 // verdict is the cross-level fit's; residuals are not copied.
-// Throws OptionError ("--lateral-factor") unless factor > 0 and the fit is of cross-level.
+// Throws ValueError ("lateral_factor") unless factor > 0; std::logic_error unless the fit is a
+// measured cross-level fit.
 RoughnessFit EstimateLateralFromCrossLevel(const RoughnessFit& cross_level, double factor);
 
 inline constexpr double kThesisLateralFactor = 100;  // section 3.4, amplitudes x 10

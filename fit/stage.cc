@@ -41,11 +41,11 @@ void Warn(const RoughnessFit& f, std::vector<std::string>& warnings) {
 
 void StageOptions::Validate() const {
   if (!(lateral_factor > 0) || !std::isfinite(lateral_factor)) {
-    throw OptionError("--lateral-factor", "expected a factor > 0 (the thesis uses 100); got " +
+    throw ValueError("lateral_factor", "expected a factor > 0 (the thesis uses 100); got " +
                                               FormatDouble(lateral_factor));
   }
   if (!(comparison_spread > 1) || !std::isfinite(comparison_spread)) {
-    throw OptionError("--comparison-spread", "expected a factor > 1; got " + FormatDouble(comparison_spread));
+    throw ValueError("comparison_spread", "expected a factor > 1; got " + FormatDouble(comparison_spread));
   }
   for (const auto& q : kQuantityNames) OptionsFor(q.value, *this).Validate();
 }

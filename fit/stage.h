@@ -54,8 +54,8 @@ struct StageOptions {
   // broken law), "on" (every spectrum, A always from the floor's fit), "off".
   NoiseFloorRule noise_floor = NoiseFloorRule::kAuto;
 
-  // Throws OptionError naming the option: --n, --lateral-factor, --comparison-spread, and
-  // those of FitOptions::Validate.
+  // Throws ValueError naming the quantity: lateral_factor, comparison_spread, and those of
+  // FitOptions::Validate.
   void Validate() const;
   // Every option that affects the result, for provenance.
   Json ToJson() const;
@@ -90,8 +90,8 @@ std::string EstimationWindowName(const Json& estimation);
 // Fits each spectrum (in the given order), then the lateral estimates; compares each with the
 // references and checks its magnitude against them (AssessPlausibility). A fit that is not
 // good, or not plausible, adds a warning with its reasons.
-// Any spectrum that cannot be fitted makes it throw (OptionError / InputError naming the band,
-// option and spectrum): a road's table is not produced from part of its spectra.
+// Any spectrum that cannot be fitted makes it throw (ValueError / InputError naming the band,
+// quantity and spectrum): a road's table is not produced from part of its spectra.
 FitsArtefact FitStage(const std::vector<InputSpectrum>& inputs, const StageOptions& options,
                       const ReferenceSet& references, const SurveyInfo& survey);
 

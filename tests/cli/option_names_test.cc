@@ -97,6 +97,8 @@ TEST(OptionNames, AStageErrorNamesTheOptionAsTyped) {
   const std::string ingest = (dir / "ingest").string(), psd = (dir / "psd").string();
   ASSERT_EQ(Trackride("ingest " + road + " --out " + ingest).code, 0);
   ASSERT_EQ(Trackride("psd " + ingest + " --out " + psd).code, 0);
+  const std::string invert = (dir / "invert").string();
+  ASSERT_EQ(Trackride("invert " + psd + " --out " + invert).code, 0);
   const fs::path out = dir / "out";
   const std::string o = " --out " + out.string();
   struct Case {
@@ -115,6 +117,12 @@ TEST(OptionNames, AStageErrorNamesTheOptionAsTyped) {
            {"invert " + psd + o + " --water-level 1", "--water-level: expected a relative floor on |H|"},
            {"invert " + psd + o + " --axle-correction --axle-track-npm 0",
             "--axle-track-npm: expected a value > 0 N/m, got 0"},
+           {"fit " + invert + o + " --band-cpm 5,6", "--band-cpm: band 5 .. 6 cycles/m lies outside the bins"},
+           {"fit " + invert + o + " --lateral-factor 0", "--lateral-factor: expected a factor > 0"},
+           {"process " + road + o + " --fit.band-cpm 0.1,0.11 --fit.min-bins 8",
+            "--fit.band-cpm: band 0.1 .. 0.11 cycles/m holds 1 unmasked bins of axle-accel; expected at least 8"},
+           {"process " + road + o + " --fit.law broken --fit.break-cpm 3",
+            "--fit.break-cpm: expected the break 3 cycles/m inside the bins used"},
            {"process " + road + o + " --psd.confidence 1",
             "--psd.confidence: expected a level strictly between 0 and 1, got 1"},
            {"process " + road + o + " --invert.axle-correction --invert.axle-half-body-mass-kg -1",

@@ -202,7 +202,7 @@ TEST(FitOptions, RejectsAnExponentOtherThanTwoThreeOrFour) {
     o.Validate();
     FAIL() << "expected OptionError";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.where().field, "--n");
+    EXPECT_EQ(e.where().field, "n");
     EXPECT_NE(std::string(e.what()).find("2, 3 or 4"), std::string::npos);
   }
 }
@@ -216,7 +216,7 @@ TEST(FitOptions, RejectsABandOutsideTheSpectrum) {
     FitRoughness(sp, o);
     FAIL() << "expected OptionError";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.where().field, "--band-cpm");
+    EXPECT_EQ(e.where().field, "band_cpm");
     EXPECT_NE(std::string(e.what()).find("outside"), std::string::npos);
   }
 }
@@ -231,7 +231,7 @@ TEST(FitOptions, RejectsABandWithTooFewUnmaskedBins) {
     FitRoughness(sp, o);
     FAIL() << "expected OptionError";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.where().field, "--band-cpm");
+    EXPECT_EQ(e.where().field, "band_cpm");
     EXPECT_NE(std::string(e.what()).find("at least 10"), std::string::npos);
   }
 }
@@ -451,7 +451,7 @@ TEST(NoiseFloor, IsRefusedWithAFreeExponent) {
     o.Validate();
     FAIL() << "expected OptionError";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.where().field, "--noise-floor");
+    EXPECT_EQ(e.where().field, "noise_floor");
   }
 }
 
