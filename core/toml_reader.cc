@@ -178,6 +178,26 @@ std::optional<double> TomlTable::OptionalNumber(const std::string& key, double l
   return v;
 }
 
+std::optional<double> TomlTable::OptionalNumber(const std::string& key, const std::string& what) const {
+  const toml::node* node = Get(key);
+  if (node == nullptr) return std::nullopt;
+  std::string text;
+  const auto v = NumberOf(*node, text);
+  if (!v) throw Error(key, "expected a number (" + what + ")");
+  if (!std::isfinite(*v)) {
+    // NumberOf gives NaN for an integer beyond 2^53 (no exact double): say which bound it broke.
+    const char* bound = node->is_integer() ? "a number within +-2^53" : "a finite number";
+    throw Error(key, std::string("expected ") + bound + " (" + what + "), got " + text);
+  }
+  return v;
+}
+
+double TomlTable::Number(const std::string& key, const std::string& what) const {
+  const auto v = OptionalNumber(key, what);
+  if (!v) throw Error(key, "expected this key (" + what + ")");
+  return *v;
+}
+
 double TomlTable::PositiveNumber(const std::string& key, const std::string& what) const {
   const toml::node* node = Get(key);
   if (node == nullptr) throw Error(key, "expected this key (" + what + ")");

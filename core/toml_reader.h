@@ -47,6 +47,9 @@ class TomlTable {
   std::optional<bool> OptionalBool(const std::string& key) const;
   // A finite number (TOML integer or float) in [lo, hi]; `what` says what it is, with its unit.
   double Number(const std::string& key, double lo, double hi, const std::string& what) const;
+  // A finite number whose range the reader checks afterwards, with others (synth's spec).
+  std::optional<double> OptionalNumber(const std::string& key, const std::string& what) const;
+  double Number(const std::string& key, const std::string& what) const;
   std::optional<double> OptionalNumber(const std::string& key, double lo, double hi,
                                        const std::string& what) const;
   // A finite number > 0 (TOML integer or float), for a value bounded only by its sign; `what`

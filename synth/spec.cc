@@ -3,6 +3,8 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -281,93 +283,17 @@ ChannelPlan PlanChannel(const SurveySpec& spec, std::size_t index) {
 // The TOML reader.
 namespace {
 
-class SpecReader {
+// Where each key of the spec was stated, so that a check of Validate, made after the whole spec
+// is read, is located at the key's line, or at its table's for a key left at its default.
+class KeyLines {
  public:
-  explicit SpecReader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void Fail(const toml::node* node, const std::string& field, const std::string& problem) const {
-    InputLocation where{.file = file_, .field = field};
-    if (node != nullptr) {
-      where.line = node->source().begin.line;
-      where.column = static_cast<int>(node->source().begin.column);
-    }
-    throw InputError(where, problem);
+  void Note(const toml::table& t, const std::string& prefix) {
+    for (auto&& [key, node] : t) lines_[prefix + std::string(key.str())] = node.source().begin.line;
   }
-
-  void CheckKeys(const toml::table& t, const std::string& prefix, const std::set<std::string>& allowed) {
-    for (auto&& [key, node] : t) {
-      const std::string k(key.str());
-      if (!allowed.contains(k)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        const std::string hint = DidYouMean(k, {allowed.begin(), allowed.end()});
-        Fail(&node, prefix + k, "unknown key" + (hint.empty() ? "; expected one of: " + list : hint));
-      }
-      lines_[prefix + k] = node.source().begin.line;
-    }
-  }
-
-  std::optional<std::string> String(const toml::table& t, const std::string& prefix, const char* key,
-                                    bool required) {
-    const toml::node* node = t.get(key);
-    if (node == nullptr) {
-      if (required) Fail(&t, prefix + key, "missing; expected a string");
-      return std::nullopt;
-    }
-    if (!node->is_string()) Fail(node, prefix + key, "expected a string");
-    std::string v(*node->value<std::string_view>());
-    if (HasControl(v)) Fail(node, prefix + key, "expected a string without control characters, got \"" + v + "\"");
-    return v;
-  }
-
-  std::optional<double> Number(const toml::table& t, const std::string& prefix, const char* key, bool required) {
-    const toml::node* node = t.get(key);
-    if (node == nullptr) {
-      if (required) Fail(&t, prefix + key, "missing; expected a number");
-      return std::nullopt;
-    }
-    double v = 0;
-    if (const auto* i = node->as_integer()) {
-      // toml++ gives no double for an integer beyond 2^53; none is a plausible value here.
-      constexpr std::int64_t kExact = std::int64_t{1} << 53;
-      if (i->get() > kExact || i->get() < -kExact) {
-        Fail(node, prefix + key, "expected a number within +-2^53, got " + std::to_string(i->get()));
-      }
-      v = static_cast<double>(i->get());
-    } else if (const auto* f = node->as_floating_point()) {
-      v = f->get();
-    } else {
-      Fail(node, prefix + key, "expected a number");
-    }
-    if (!std::isfinite(v)) Fail(node, prefix + key, "expected a finite number");
-    return v;
-  }
-
-  std::optional<std::int64_t> Integer(const toml::table& t, const std::string& prefix, const char* key) {
-    const toml::node* node = t.get(key);
-    if (node == nullptr) return std::nullopt;
-    if (!node->is_integer()) Fail(node, prefix + key, "expected an integer");
-    return *node->value<std::int64_t>();
-  }
-
-  std::optional<bool> Bool(const toml::table& t, const std::string& prefix, const char* key) {
-    const toml::node* node = t.get(key);
-    if (node == nullptr) return std::nullopt;
-    if (!node->is_boolean()) Fail(node, prefix + key, "expected true or false");
-    return *node->value<bool>();
-  }
-
-  int Count(const toml::table& t, const std::string& prefix, const char* key, int fallback) {
-    const auto v = Integer(t, prefix, key);
-    if (!v) return fallback;
-    if (*v < 0 || *v > 1000000) Fail(t.get(key), prefix + key, "expected a count in [0, 1000000]");
-    return static_cast<int>(*v);
-  }
-
+  void NoteTable(const std::string& field, const toml::table& t) { lines_[field] = t.source().begin.line; }
   std::int64_t LineOf(const std::string& field) const {
     const auto it = lines_.find(field);
     if (it != lines_.end()) return it->second;
-    // A key left at its default: point at the table it belongs in.
     const auto dot = field.find('.');
     if (dot != std::string::npos) {
       const auto table = lines_.find(field.substr(0, dot));
@@ -375,13 +301,20 @@ class SpecReader {
     }
     return 0;
   }
-  void NoteLine(const std::string& field, std::int64_t line) { lines_[field] = line; }
-  const std::string& file() const { return file_; }
 
  private:
-  std::string file_;
   std::map<std::string, std::int64_t> lines_;
 };
+
+// An optional number of the spec; its range is checked with the others by Validate.
+double NumberOr(const TomlTable& t, const char* key, const char* what, double fallback) {
+  return t.OptionalNumber(key, what).value_or(fallback);
+}
+
+// An optional count of the spec.
+int CountOr(const TomlTable& t, const char* key, int fallback) {
+  return t.Has(key) ? static_cast<int>(t.Integer(key, 0, 1000000)) : fallback;
+}
 
 // The keys of a spec's [[channel]] table (docs/synth.md); name, quantity, instrument and format
 // are those of survey.toml.
@@ -394,119 +327,95 @@ constexpr std::array<const char*, 31> kSpecChannelKeys{
     "x_column", "y_column", "x_resolution", "y_resolution", "random_amplitudes"};
 // clang-format on
 
-toml::table ParseSpec(const std::filesystem::path& toml_path) {
-  try {
-    return toml::parse_file(toml_path.string());
-  } catch (const toml::parse_error& e) {
-    InputLocation where{.file = toml_path.string(),
-                        .line = e.source().begin.line,
-                        .column = static_cast<int>(e.source().begin.column)};
-    throw InputError(where, "not valid TOML: " + std::string(e.description()));
-  }
-}
-
-std::uint64_t ReadSeed(SpecReader& r, const toml::table& root, std::uint64_t fallback) {
-  const auto seed = r.Integer(root, "", "seed");
-  if (!seed) return fallback;
-  if (*seed < 0) r.Fail(root.get("seed"), "seed", "expected an integer >= 0");
-  return static_cast<std::uint64_t>(*seed);
-}
-
 // [survey]: the table of survey.toml, whose date may also be a string "YYYY-MM-DD".
-SurveyInfo ReadSpecSurvey(SpecReader& r, const toml::table& root) {
-  const toml::table* survey = root["survey"].as_table();
-  if (survey == nullptr) r.Fail(root.get("survey"), "survey", "missing; expected a [survey] table");
-  r.NoteLine("survey", survey->source().begin.line);
-  return ReadSurvey(*survey, r.file(), DateForm::kTomlDateOrText);
+SurveyInfo ReadSpecSurvey(const TomlTable& root, KeyLines& lines) {
+  const toml::node* survey = root.Get("survey");
+  if (survey == nullptr || !survey->is_table()) throw root.Error("survey", "expected a [survey] table");
+  lines.NoteTable("survey", *survey->as_table());
+  return ReadSurvey(*survey->as_table(), root.file(), DateForm::kTomlDateOrText);
 }
 
 // The surveyed length and what the record is made of: a chart's points or a log's samples.
-void ReadRecordKeys(SpecReader& r, const toml::table& t, const std::string& prefix,
-                    ChannelSpec& c) {
-  c.length_m = r.Number(t, prefix, "length_m", false).value_or(c.length_m);
-  c.half_base_m = r.Number(t, prefix, "half_base_m", false).value_or(c.half_base_m);
-  c.speed_mph = r.Number(t, prefix, "speed_mph", false).value_or(c.speed_mph);
-  c.point_spacing_m = r.Number(t, prefix, "point_spacing_m", false).value_or(c.point_spacing_m);
-  c.jitter = r.Number(t, prefix, "jitter", false).value_or(c.jitter);
-  c.grid_spacing_m = r.Number(t, prefix, "grid_spacing_m", false).value_or(c.grid_spacing_m);
-  c.duplicates = r.Count(t, prefix, "duplicates", c.duplicates);
-  c.shuffled_runs = r.Count(t, prefix, "shuffled_runs", c.shuffled_runs);
-  c.shuffled_run_points = r.Count(t, prefix, "shuffled_run_points", c.shuffled_run_points);
-  c.by_time = r.Bool(t, prefix, "by_time").value_or(c.by_time);
-  c.sample_step = r.Number(t, prefix, "sample_step", false).value_or(c.sample_step);
-  c.missing_runs = r.Count(t, prefix, "missing_runs", c.missing_runs);
-  c.missing_run_samples = r.Count(t, prefix, "missing_run_samples", c.missing_run_samples);
+void ReadRecordKeys(const TomlTable& t, ChannelSpec& c) {
+  c.length_m = NumberOr(t, "length_m", "a surveyed length in m", c.length_m);
+  c.half_base_m = NumberOr(t, "half_base_m", "a half base in m", c.half_base_m);
+  c.speed_mph = NumberOr(t, "speed_mph", "a survey speed in mph", c.speed_mph);
+  c.point_spacing_m = NumberOr(t, "point_spacing_m", "a point spacing in m", c.point_spacing_m);
+  c.jitter = NumberOr(t, "jitter", "a fraction of the point spacing", c.jitter);
+  c.grid_spacing_m = NumberOr(t, "grid_spacing_m", "a grid spacing in m", c.grid_spacing_m);
+  c.duplicates = CountOr(t, "duplicates", c.duplicates);
+  c.shuffled_runs = CountOr(t, "shuffled_runs", c.shuffled_runs);
+  c.shuffled_run_points = CountOr(t, "shuffled_run_points", c.shuffled_run_points);
+  c.by_time = t.OptionalBool("by_time").value_or(c.by_time);
+  c.sample_step = NumberOr(t, "sample_step", "a sample step in m or s", c.sample_step);
+  c.missing_runs = CountOr(t, "missing_runs", c.missing_runs);
+  c.missing_run_samples = CountOr(t, "missing_run_samples", c.missing_run_samples);
 }
 
 // How the file is written (units, noise, names, rounding) and the band of the cosines.
-void ReadFileKeys(SpecReader& r, const toml::table& t, const std::string& prefix, ChannelSpec& c) {
-  c.x_units = r.String(t, prefix, "x_units", false).value_or(c.by_time ? "s" : "m");
-  c.y_units = r.String(t, prefix, "y_units", false).value_or("");
-  c.reading_noise = r.Number(t, prefix, "reading_noise", false).value_or(c.reading_noise);
-  c.omega_max_cpm = r.Number(t, prefix, "omega_max_cpm", false).value_or(c.omega_max_cpm);
-  c.omega_min_cpm = r.Number(t, prefix, "omega_min_cpm", false).value_or(c.omega_min_cpm);
-  c.period_m = r.Number(t, prefix, "period_m", false).value_or(c.period_m);
-  c.file = r.String(t, prefix, "file", false).value_or("");
-  if (!c.file.empty() &&
-      (c.file.find('/') != std::string::npos || c.file.find('\\') != std::string::npos ||
-       c.file.front() == '.' || HasControl(c.file) || c.file.size() > 255)) {
-    r.Fail(t.get("file"), prefix + "file",
-           "expected a plain file name inside the survey folder (at most 255 bytes, no control "
-           "characters)");
+void ReadFileKeys(const TomlTable& t, ChannelSpec& c) {
+  c.x_units = t.OptionalName("x_units").value_or(c.by_time ? "s" : "m");
+  c.y_units = t.OptionalName("y_units").value_or("");
+  c.reading_noise = NumberOr(t, "reading_noise", "a reading noise in the y unit", c.reading_noise);
+  c.omega_max_cpm = NumberOr(t, "omega_max_cpm", "a spatial frequency in cycles/m", c.omega_max_cpm);
+  c.omega_min_cpm = NumberOr(t, "omega_min_cpm", "a spatial frequency in cycles/m", c.omega_min_cpm);
+  c.period_m = NumberOr(t, "period_m", "a period in m", c.period_m);
+  c.file = t.OptionalName("file").value_or("");
+  if (!c.file.empty() && (c.file.find('/') != std::string::npos || c.file.find('\\') != std::string::npos ||
+                          c.file.front() == '.' || c.file.size() > 255)) {
+    throw t.Error("file", "expected a plain file name inside the survey folder (at most 255 bytes, no control "
+                          "characters)");
   }
-  c.x_column = r.String(t, prefix, "x_column", false).value_or("");
-  c.y_column = r.String(t, prefix, "y_column", false).value_or("");
-  c.x_resolution = r.Number(t, prefix, "x_resolution", false).value_or(c.x_resolution);
-  c.y_resolution = r.Number(t, prefix, "y_resolution", false).value_or(c.y_resolution);
-  c.random_amplitudes = r.Bool(t, prefix, "random_amplitudes").value_or(false);
+  c.x_column = t.OptionalName("x_column").value_or("");
+  c.y_column = t.OptionalName("y_column").value_or("");
+  c.x_resolution = NumberOr(t, "x_resolution", "a resolution in the x unit", c.x_resolution);
+  c.y_resolution = NumberOr(t, "y_resolution", "a resolution in the y unit", c.y_resolution);
+  c.random_amplitudes = t.OptionalBool("random_amplitudes").value_or(false);
 }
 
-ChannelSpec ReadSpecChannel(SpecReader& r, const toml::table& t, std::size_t index) {
+ChannelSpec ReadSpecChannel(const toml::table& t, const std::string& file, std::size_t index, KeyLines& lines) {
   const std::string prefix = "channel[" + std::to_string(index + 1) + "].";
-  r.NoteLine("channel[" + std::to_string(index + 1) + "]", t.source().begin.line);
-  r.CheckKeys(t, prefix, {kSpecChannelKeys.begin(), kSpecChannelKeys.end()});
-  const TomlTable stated(t, r.file(), prefix, kSpecChannelKeys);
+  lines.NoteTable("channel[" + std::to_string(index + 1) + "]", t);
+  const TomlTable stated(t, file, prefix, kSpecChannelKeys);
+  lines.Note(t, prefix);
   ChannelSpec c;
   c.name = stated.Name("name");
   c.quantity = ReadQuantity(stated);
   c.instrument = ReadInstrument(stated);
-  c.law.a = *r.Number(t, prefix, "a", true);
-  c.law.n = *r.Number(t, prefix, "n", true);
+  c.law.a = stated.Number("a", "a roughness A");
+  c.law.n = stated.Number("n", "an exponent n");
   if (stated.Has("format")) c.format = ReadFormat(stated);
-  ReadRecordKeys(r, t, prefix, c);
-  ReadFileKeys(r, t, prefix, c);
+  ReadRecordKeys(stated, c);
+  ReadFileKeys(stated, c);
   return c;
 }
 
-std::vector<ChannelSpec> ReadSpecChannels(SpecReader& r, const toml::table& root) {
-  const toml::node* channels_node = root.get("channel");
-  if (channels_node == nullptr) r.Fail(&root, "channel", "missing; expected at least one [[channel]]");
-  const toml::array* channels = channels_node->as_array();
-  if (channels == nullptr || !channels->is_array_of_tables()) {
-    r.Fail(channels_node, "channel", "expected an array of tables [[channel]]");
-  }
+std::vector<ChannelSpec> ReadSpecChannels(const TomlTable& root, KeyLines& lines) {
   std::vector<ChannelSpec> out;
-  for (const toml::node& node : *channels)
-    out.push_back(ReadSpecChannel(r, *node.as_table(), out.size()));
+  for (const toml::table* t : root.Tables("channel", true)) out.push_back(ReadSpecChannel(*t, root.file(), out.size(), lines));
   return out;
 }
 
 }  // namespace
 
 SurveySpec ReadSurveySpec(const std::filesystem::path& toml_path) {
-  SpecReader r(toml_path.string());
-  const toml::table root = ParseSpec(toml_path);
+  const std::string file = toml_path.string();
+  const toml::table root_table = ParseTomlFile(toml_path, file);
+  const TomlTable root(root_table, file, "", {"seed", "survey", "channel"});
+  KeyLines lines;
+  lines.Note(root_table, "");
   SurveySpec spec;
-  r.CheckKeys(root, "", {"seed", "survey", "channel"});
-  spec.seed = ReadSeed(r, root, spec.seed);
-  spec.survey = ReadSpecSurvey(r, root);
-  spec.channels = ReadSpecChannels(r, root);
+  if (root.Has("seed")) {
+    spec.seed = static_cast<std::uint64_t>(root.Integer("seed", 0, std::numeric_limits<std::int64_t>::max()));
+  }
+  spec.survey = ReadSpecSurvey(root, lines);
+  spec.channels = ReadSpecChannels(root, lines);
   try {
     spec.Validate();
   } catch (const InputError& e) {
     // At the key's line, or at its table's for a key left at its default.
     const std::string& field = e.where().field;
-    throw InputError(InputLocation{.file = r.file(), .line = r.LineOf(field), .field = field}, e.problem());
+    throw InputError(InputLocation{.file = file, .line = lines.LineOf(field), .field = field}, e.problem());
   }
   return spec;
 }
