@@ -281,7 +281,8 @@ OptionNames FitOptionNames() {
           {"noise_floor", "--noise-floor"},
           {"bin_variance_inflation", "--bin-variance-inflation"},
           {"lateral_factor", "--lateral-factor"},
-          {"comparison_spread", "--comparison-spread"}};
+          {"comparison_spread", "--comparison-spread"},
+          {"references", "--references"}};
 }
 
 std::filesystem::path ReferencesFrom(const po::variables_map& v, const std::string& prefix) {

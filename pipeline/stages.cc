@@ -186,7 +186,7 @@ BatchOutcome InvertStage(const fs::path& in, const inversion::InversionOptions& 
 FitsArtefact FitFolderStage(const fs::path& in, const fit::StageOptions& o, const fs::path& references,
                             FolderWriter& out) {
   o.Validate();
-  const fit::ReferenceSet refs = fit::LoadReferences(references);
+  const ReferenceSet refs = LoadReferences(references);
   const StageIndex index = ReadStageIndex(in, "invert");
   Provenance prov{.command = "fit", .options = o.ToJson(), .inputs = {}};
   std::vector<fit::InputSpectrum> inputs;

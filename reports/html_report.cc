@@ -619,7 +619,7 @@ std::vector<Notice> Notices(const ProcessedSurvey& p) {
       out.push_back({Level::kStop, "fit", "", who + ": IMPLAUSIBLE: " + f.plausibility_note});
     for (const std::string& n : f.notes) out.push_back({Level::kNote, "fit", "", who + ": " + n});
   }
-  for (const ReferenceCurve& r : p.references.curves) {
+  for (const ReferenceSpectrum& r : p.references.curves) {
     if (!r.confirmed) {
       out.push_back(
           {Level::kNote, "fit", r.label,

@@ -134,8 +134,8 @@ std::string ReferenceColour(const std::string& family, int index) {
   return kFra[index % std::size(kFra)];
 }
 
-const ReferenceCurve* Curve(const ProcessedSurvey& p, const std::string& id) {
-  for (const ReferenceCurve& c : p.references.curves) {
+const ReferenceSpectrum* Curve(const ProcessedSurvey& p, const std::string& id) {
+  for (const ReferenceSpectrum& c : p.references.curves) {
     if (c.id == id) return &c;
   }
   return nullptr;
@@ -237,7 +237,7 @@ Json TrackSpec(const ProcessedSurvey& p, const RoughnessFit& f, const SpectrumAr
   }
   std::map<std::string, int> family_count;
   for (const ReferenceComparison& c : f.comparisons) {
-    const ReferenceCurve* r = Curve(p, c.id);
+    const ReferenceSpectrum* r = Curve(p, c.id);
     if (r == nullptr) continue;
     const std::string family = FamilyOf(c.id);
     Json data = Json::array();

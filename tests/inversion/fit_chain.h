@@ -60,7 +60,7 @@ inline std::vector<Channel> IngestedChannels(const synth::SurveySpec& spec, cons
 // The fit stage on the inverted channels, with the shipped references.
 inline FitsArtefact FitChannels(const std::vector<Channel>& channels, const SurveyInfo& survey,
                                 const fit::StageOptions& options = {}) {
-  static const fit::ReferenceSet refs = fit::LoadReferences(std::filesystem::path(TRACKRIDE_SOURCE_DIR) / "data/references");
+  static const ReferenceSet refs = LoadReferences(std::filesystem::path(TRACKRIDE_SOURCE_DIR) / "data/references");
   return fit::FitStage(InvertChannels(channels, survey), options, refs, survey);
 }
 

@@ -72,7 +72,7 @@ TEST(ReferenceCurves, TheFraFormFollowsItsAsymptotesOnEitherSideOfTheBreak) {
                           missing);
   ASSERT_EQ(r.curves.size(), 2u);
   EXPECT_THAT(missing, ::testing::ElementsAre("thesis_mine.toml: no-such-reference"));
-  const ReferenceCurve& fra = r.curves[0];
+  const ReferenceSpectrum& fra = r.curves[0];
   EXPECT_NEAR(fra.DensityAt(0.001) * 0.001 * 0.001 / 4.817e-06, 1, 1e-3);
   EXPECT_NEAR(fra.DensityAt(10) * 1e4 / 8.295e-08, 1, 1e-3);
   EXPECT_DOUBLE_EQ(r.curves[1].DensityAt(0.5), 5e-8 / std::pow(0.5, 4));
