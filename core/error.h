@@ -105,7 +105,9 @@ auto WithOptionNames(const OptionNames& names, F f) -> decltype(f()) {
   try {
     return f();
   } catch (const InputError& e) {
-    throw NamedByOption(e, names);
+    InputError named = NamedByOption(e, names);
+    if (named.where().field == e.where().field) throw;  // unchanged: rethrown as it is (its type too)
+    throw named;
   }
 }
 

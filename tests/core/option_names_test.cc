@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/artefact.h"
 #include "core/error.h"
 
 namespace trackride {
@@ -76,6 +77,13 @@ TEST(OptionNames, AQuantityIsNamedByItsOptionWhereAStageAddedItsInputFile) {
   EXPECT_FALSE(e.where().quantity);
   // Once named, it is an option's error: WithOptionPrefix spells it as process does.
   EXPECT_EQ(e.where().field, "--segment-m");
+}
+
+TEST(OptionNames, AnErrorItDoesNotRenameKeepsItsType) {
+  // A folder refused as a whole (ForeignFileError) must stay one through the command's names.
+  EXPECT_THROW(WithOptionNames({{"segment_m", "--segment-m"}},
+                               [] { throw ForeignFileError({.file = "index.json", .field = "items"}, "another write"); }),
+               ForeignFileError);
 }
 
 TEST(OptionNames, AValueIsReturnedThrough) {
