@@ -44,8 +44,8 @@ void AddIngestOptions(po::options_description& d, const std::string& prefix) {
   const ingest::IngestOptions o;
   d.add_options()
       (n("resample").c_str(),
-       po::value<std::string>()->default_value(std::string(ingest::kResampleMethodNames.Name(o.resample))),
-       ("how charts are resampled onto the grid: " + ingest::kResampleMethodNames.Alternatives() +
+       po::value<std::string>()->default_value(std::string(kResampleMethodNames.Name(o.resample))),
+       ("how charts are resampled onto the grid: " + kResampleMethodNames.Alternatives() +
         " (monotone cubic)").c_str())
       (n("max-gap-samples").c_str(), po::value<int>()->default_value(o.max_gap_samples),
        "longest run of missing samples (grid steps) filled by linear interpolation; a longer "
@@ -60,11 +60,11 @@ ingest::IngestOptions IngestOptionsFrom(const po::variables_map& v, const std::s
   const Names n{prefix};
   ingest::IngestOptions o;
   const std::string resample = v[n("resample")].as<std::string>();
-  const auto method = ingest::kResampleMethodNames.Parse(resample);
+  const auto method = kResampleMethodNames.Parse(resample);
   if (!method) {
     throw OptionError(
         n.Flag("resample"),
-        "expected " + ingest::kResampleMethodNames.Alternatives() + ", got \"" + resample + "\"");
+        "expected " + kResampleMethodNames.Alternatives() + ", got \"" + resample + "\"");
   }
   o.resample = *method;
   o.max_gap_samples = v[n("max-gap-samples")].as<int>();

@@ -57,6 +57,15 @@ struct Gap {
   bool interpolated = false;
 };
 
+// How ingest puts a chart's digitised points on the grid: the resample option's value, and the
+// method a chart's resampling response names.
+enum class ResampleMethod {
+  kLinear,  // piecewise linear between digitised points (default)
+  kPchip,   // monotone piecewise cubic Hermite (Fritsch-Carlson; Boost.Math pchip)
+};
+inline constexpr auto kResampleMethodNames = MakeEnumNames<ResampleMethod>(
+    {{ResampleMethod::kLinear, "linear"}, {ResampleMethod::kPchip, "pchip"}});
+
 // What putting a chart's digitised points on the grid did to the spectrum (docs/spectral.md,
 // "Chart resampling"). A grid sample interpolated linearly at position t in a gap of length L
 // between two points passes a component of spatial frequency f with mean-square gain
@@ -66,7 +75,7 @@ struct Gap {
 // coherent part is |mean H|^2); dividing by it is right while the points are dense against the
 // grid (docs/spectral.md, "Chart resampling").
 struct ResamplingResponse {
-  std::string method;                  // "linear" | "pchip"
+  ResampleMethod method = ResampleMethod::kLinear;
   double median_point_spacing_m = 0;   // of the digitised points
   std::vector<double> frequency_cpm;   // uniform, 0 .. 1/(2 spacing_m); empty for pchip
   std::vector<double> power_gain;      // at frequency_cpm, in (0, 1]
@@ -94,8 +103,8 @@ struct Channel {
   std::string name;  // unique within a survey
   Quantity quantity = Quantity::kCrossLevel;
   Instrument instrument = Instrument::kDirect;
-  std::string format;                // a name of kChannelFormatNames: "chart" | "logged"
-  std::string source_axis;           // a name of kSourceAxisNames: "distance" | "time"
+  ChannelFormat format = ChannelFormat::kChart;
+  SourceAxis source_axis = SourceAxis::kDistance;
   double spacing_m = 0;              // grid step
   std::optional<double> half_base_m;  // b of the measuring vehicle, where the geometry needs it
   std::optional<double> speed_mps;    // speed of a record logged by time

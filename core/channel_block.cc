@@ -27,8 +27,8 @@ Json ChannelBlockToJson(const Channel& c, ChannelBlockIn in) {
   Json j{{"name", c.name},
          {"quantity", std::string(QuantityName(c.quantity))},
          {"instrument", std::string(InstrumentName(c.instrument))},
-         {"format", c.format},
-         {"source_axis", c.source_axis}};
+         {"format", std::string(kChannelFormatNames.Name(c.format))},
+         {"source_axis", std::string(kSourceAxisNames.Name(c.source_axis))}};
   if (in == ChannelBlockIn::kChannelArtefact) {  // what a reader of the data file alone needs
     j["value_column"] = c.value_column();
     j["value_unit"] = std::string(SiUnitName(c.value_dimension()));
@@ -50,11 +50,10 @@ Channel ChannelBlockFromJson(const Json& ch, const std::string& file, ChannelBlo
   const auto instrument = JsonMember<std::string>(ch, "instrument", file, member_prefix);
   c.quantity = ChannelBlockName(quantity, "quantity", file, kQuantityNames);
   c.instrument = ChannelBlockName(instrument, "instrument", file, kInstrumentNames);
-  c.format = JsonMember<std::string>(ch, "format", file, member_prefix);
-  c.source_axis = JsonMember<std::string>(ch, "source_axis", file, member_prefix);
-  // Checked; the members stay the strings the stages compare.
-  ChannelBlockName(c.format, "format", file, kChannelFormatNames);
-  ChannelBlockName(c.source_axis, "source_axis", file, kSourceAxisNames);
+  const auto format = JsonMember<std::string>(ch, "format", file, member_prefix);
+  const auto source_axis = JsonMember<std::string>(ch, "source_axis", file, member_prefix);
+  c.format = ChannelBlockName(format, "format", file, kChannelFormatNames);
+  c.source_axis = ChannelBlockName(source_axis, "source_axis", file, kSourceAxisNames);
   ReadChannelGeometry(ch, file, "channel.", c);
   if (ch.contains("resampling")) {
     c.resampling =
@@ -65,7 +64,7 @@ Channel ChannelBlockFromJson(const Json& ch, const std::string& file, ChannelBlo
 
 Json ToJson(const ResamplingResponse& r) {
   Json j{
-      {"method", r.method},
+      {"method", std::string(kResampleMethodNames.Name(r.method))},
       {"median_point_spacing_m", r.median_point_spacing_m},
       {"compensate", r.compensate},
       {"power_gain_rule",
@@ -80,16 +79,19 @@ Json ToJson(const ResamplingResponse& r) {
 ResamplingResponse ResamplingFromJson(const Json& j, const std::string& file,
                                       const std::string& prefix, double spacing_m) {
   ResamplingResponse r;
-  r.method = JsonMember<std::string>(j, "method", file, prefix);
+  const auto method = JsonMember<std::string>(j, "method", file, prefix);
   r.median_point_spacing_m = JsonNumber(j, "median_point_spacing_m", file, prefix, 0,
                                         kMaxDistance_m, "a point spacing in m");
   r.compensate = JsonMember<bool>(j, "compensate", file, prefix);
   r.frequency_cpm = JsonMember<std::vector<double>>(j, "frequency_cpm", file, prefix);
   r.power_gain = JsonMember<std::vector<double>>(j, "power_gain", file, prefix);
   if (j.contains("note")) r.note = JsonMember<std::string>(j, "note", file, prefix);
-  if (r.method != "linear" && r.method != "pchip") {
-    throw InputError({.file = file, .field = prefix + "method"}, "expected linear | pchip");
+  const std::optional<ResampleMethod> parsed = kResampleMethodNames.Parse(method);
+  if (!parsed) {
+    throw InputError({.file = file, .field = prefix + "method"},
+                     "expected " + kResampleMethodNames.Alternatives());
   }
+  r.method = *parsed;
   if (!(r.median_point_spacing_m > 0)) {
     throw InputError({.file = file, .field = prefix + "median_point_spacing_m"},
                      "expected a spacing > 0 m");

@@ -26,9 +26,9 @@ struct Spectrum {
   std::string name;  // channel name
   Quantity quantity = Quantity::kCrossLevel;
   Instrument instrument = Instrument::kDirect;
-  // What the density is of, a name of kSpectrumDomainNames: "measured" (the instrument's
-  // signal, in value_unit) or "track" (the track quantity after inversion, in m).
-  std::string domain = "measured";
+  // What the density is of: the instrument's signal as measured (in value_unit), or the track
+  // quantity after inversion (in m).
+  SpectrumDomain domain = SpectrumDomain::kMeasured;
   std::string value_unit;  // SI unit of the signal: "rad", "m", "m/s2"
   FrequencyUnit frequency_unit = FrequencyUnit::kCyclesPerMetre;
 

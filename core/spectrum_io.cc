@@ -155,11 +155,13 @@ std::uint64_t SpectrumFromJson(const Json& sp, const std::string& file, Spectrum
   }
   s.quantity = *q;
   s.instrument = *ins;
-  s.domain = JsonMember<std::string>(sp, "domain", file, "spectrum.");
-  if (!kSpectrumDomainNames.Parse(s.domain)) {
+  const std::string dn = JsonMember<std::string>(sp, "domain", file, "spectrum.");
+  const auto domain = kSpectrumDomainNames.Parse(dn);
+  if (!domain) {
     throw InputError({.file = file, .field = "spectrum.domain"},
                      "expected \"measured\" or \"track\"");
   }
+  s.domain = *domain;
   s.value_unit = JsonMember<std::string>(sp, "value_unit", file, "spectrum.");
   const std::string fu = JsonMember<std::string>(sp, "frequency_unit", file, "spectrum.");
   const auto unit = kFrequencyUnitNames.Parse(fu);
@@ -341,7 +343,7 @@ std::string WriteSpectrumArtefact(const std::filesystem::path& dir, const Spectr
   Json spectrum{{"name", s.name},
                 {"quantity", std::string(QuantityName(s.quantity))},
                 {"instrument", std::string(InstrumentName(s.instrument))},
-                {"domain", s.domain},
+                {"domain", std::string(kSpectrumDomainNames.Name(s.domain))},
                 {"one_sided", true},
                 {"value_unit", s.value_unit},
                 {"frequency_unit", FrequencyUnitName(s.frequency_unit)},

@@ -134,7 +134,7 @@ std::optional<std::string> HalfBaseRequired(const ChannelSpec& c) {
 }
 
 std::optional<std::string> SpacingApplies(const ChannelSpec& c) {
-  if (!c.spacing_m || c.format == "chart") return std::nullopt;
+  if (!c.spacing_m || c.format == ChannelFormat::kChart) return std::nullopt;
   return "applies to charts only; a logged record keeps its own sample step";
 }
 
@@ -149,6 +149,13 @@ std::optional<std::string> SpeedRequired(const ChannelSpec& c) {
            "(eq 3.19-3.20)";
   }
   return std::nullopt;
+}
+
+// A format that is not chart | logged, with "did you mean".
+std::optional<std::string> FormatProblem(const std::string& format) {
+  if (kChannelFormatNames.Parse(format)) return std::nullopt;
+  return "expected " + kChannelFormatNames.Alternatives() + ", got \"" + format + "\"" +
+         DidYouMean(format, kChannelFormatNames.Names());
 }
 
 std::optional<std::string> DelimiterProblem(const std::string& delimiter) {
@@ -282,7 +289,7 @@ std::string ChannelText(const ChannelSpec& c) {
   out += "file = " + TomlString(c.file_relative) + "\n";
   out += "quantity = " + TomlString(std::string(QuantityName(c.quantity))) + "\n";
   out += "instrument = " + TomlString(std::string(InstrumentName(c.instrument))) + "\n";
-  out += "format = " + TomlString(c.format) + "\n";
+  out += "format = " + TomlString(std::string(kChannelFormatNames.Name(c.format))) + "\n";
   out += "x = " + ColumnText(c.x) + "\n";
   out += "y = " + ColumnText(c.y) + "\n";
   if (c.half_base_m) out += "half_base_m = " + TomlFloat(*c.half_base_m) + "\n";
@@ -315,10 +322,10 @@ Instrument ReadInstrument(const TomlTable& c) {
   return ReadEnumerator(c, "instrument", kInstrumentNames);
 }
 
-std::string ReadFormat(const TomlTable& c) {
-  std::string format = c.Name("format");
+ChannelFormat ReadFormat(const TomlTable& c) {
+  const std::string format = c.Name("format");
   Refuse(c, "format", FormatProblem(format));
-  return format;
+  return *kChannelFormatNames.Parse(format);
 }
 
 ChannelSpec ReadChannel(const toml::table& table, const std::string& file,
@@ -367,12 +374,6 @@ std::optional<std::string> InstrumentProblem(const ChannelSpec& c) {
 std::optional<std::string> ColumnsProblem(const ChannelSpec& c) {
   if (c.x.column != c.y.column) return std::nullopt;
   return "expected x and y to name different columns";
-}
-
-std::optional<std::string> FormatProblem(const std::string& format) {
-  if (IsOneOf(format, kFormatNames)) return std::nullopt;
-  return "expected " + Alternatives(kFormatNames) + ", got \"" + format + "\"" +
-         DidYouMean(format, Words(kFormatNames));
 }
 
 std::optional<std::string> UnitProblem(const std::string& units, bool is_x, Dimension y_dim) {
@@ -424,7 +425,6 @@ std::optional<ManifestProblem> SurveyProblem(const SurveyInfo& s) {
 std::optional<ManifestProblem> ChannelProblem(const ChannelSpec& c) {
   if (auto p = At("name", NameProblem(c.name))) return p;
   if (auto p = At("instrument", InstrumentProblem(c))) return p;
-  if (auto p = At("format", FormatProblem(c.format))) return p;
   if (auto p = At("file", FileFormProblem(c.file_relative))) return p;
   if (auto p = ColumnSpecProblem("x", c.x, true, Dimension::kLength)) return p;
   if (auto p = ColumnSpecProblem("y", c.y, false, MeasuredDimension(c.instrument))) return p;

@@ -31,9 +31,8 @@ inline constexpr std::array<const char*, 11> kChannelKeys{
     "y",    "half_base_m", "spacing_m", "speed_mph",  "delimiter"};
 inline constexpr std::array<const char*, 2> kColumnKeys{"column", "units"};
 
-// The words a key takes.
+// The words a key takes (format's: kChannelFormatNames, core/channel.h).
 inline constexpr std::array<const char*, 3> kBedNames{"concrete", "ballast", "floor"};
-inline constexpr std::array<const char*, 2> kFormatNames{"chart", "logged"};
 inline constexpr std::array<const char*, 3> kDelimiters{",", ";", "\t"};
 
 // A number key, the range its values must lie in and what it is with its unit, for messages.
@@ -68,9 +67,9 @@ struct ChannelSpec {
   std::int64_t manifest_line = 0;  // line of the [[channel]] header, for messages
   Quantity quantity = Quantity::kCrossLevel;
   Instrument instrument = Instrument::kDirect;
-  std::string format;  // "chart" | "logged"
-  ColumnSpec x;        // length unit, or s (then speed_mph is required)
-  ColumnSpec y;        // dimension of MeasuredDimension(instrument)
+  ChannelFormat format = ChannelFormat::kChart;
+  ColumnSpec x;  // length unit, or s (then speed_mph is required)
+  ColumnSpec y;  // dimension of MeasuredDimension(instrument)
   std::optional<double> half_base_m;
   std::optional<double> spacing_m;  // charts only
   std::optional<double> speed_mph;
@@ -97,7 +96,7 @@ ChannelSpec ReadChannel(const toml::table& table, const std::string& file,
 // The keys a synthesis spec's [[channel]] table states as survey.toml does.
 Quantity ReadQuantity(const TomlTable& channel);
 Instrument ReadInstrument(const TomlTable& channel);
-std::string ReadFormat(const TomlTable& channel);
+ChannelFormat ReadFormat(const TomlTable& channel);
 
 // ---- the checks, of a survey or a channel built in code ----
 
@@ -119,8 +118,6 @@ std::optional<ManifestProblem> ChannelProblem(const ChannelSpec& channel);
 std::optional<std::string> InstrumentProblem(const ChannelSpec& channel);
 // That x and y name different columns (reported on "y.column").
 std::optional<std::string> ColumnsProblem(const ChannelSpec& channel);
-// A format that is not chart | logged, with "did you mean".
-std::optional<std::string> FormatProblem(const std::string& format);
 // The unit `units` of the x column (is_x: a distance or a time) or of the y column of an
 // instrument measuring `y_dim`: unknown ("did you mean"), or of another dimension.
 std::optional<std::string> UnitProblem(const std::string& units, bool is_x, Dimension y_dim);

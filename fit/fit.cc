@@ -155,10 +155,11 @@ void CheckSpectrum(const Spectrum& sp) {
   if (sp.frequency_unit != FrequencyUnit::kCyclesPerMetre) {
     throw InputError({.field = field}, "expected spatial frequency in cycles/m (a track spectrum), not Hz");
   }
-  if (sp.domain != "track" && !(sp.domain == "measured" && sp.instrument == Instrument::kDirect)) {
+  if (sp.domain != SpectrumDomain::kTrack &&
+      !(sp.domain == SpectrumDomain::kMeasured && sp.instrument == Instrument::kDirect)) {
     throw InputError({.field = field},
                      "expected a track-domain spectrum (domain \"track\", from trackride invert), found \"" +
-                         sp.domain + "\"");
+                         std::string(kSpectrumDomainNames.Name(sp.domain)) + "\"");
   }
   if (sp.value_unit != "m") {
     throw InputError({.field = field}, "expected a track quantity in m (value_unit \"m\"), found \"" +

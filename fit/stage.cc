@@ -107,7 +107,7 @@ InputSpectrum InputSpectrumFromArtefact(std::string source, SpectrumArtefact a) 
   InputSpectrum in{std::move(source), std::move(a.spectrum)};
   in.window_name = EstimationWindowName(a.estimation);
   in.window = ParseWindow(in.window_name);
-  in.chart = a.channel.format == "chart";
+  in.chart = a.channel.format == ChannelFormat::kChart;
   const std::size_t n = in.spectrum.frequency.size();
   const SpectrumColumn* response = nullptr;
   const SpectrumColumn* gain = nullptr;
@@ -118,7 +118,7 @@ InputSpectrum InputSpectrumFromArtefact(std::string source, SpectrumArtefact a) 
     if (c.name == kMeasuredDensityColumn) measured = &c;
   }
   if (response == nullptr) {
-    if (in.spectrum.domain == "measured") {
+    if (in.spectrum.domain == SpectrumDomain::kMeasured) {
       in.noise_shape.assign(n, 1.0);
       in.noise_unit = DensityUnitName(in.spectrum.value_unit, FrequencyUnit::kCyclesPerMetre);
     }

@@ -42,7 +42,7 @@ Rows ReadRows(const Survey& survey, const ChannelSpec& spec, const IngestOptions
                              : spec.x.unit.to_si;
   const PlausibilityLimit limit =
       PlausibilityLimitOf(spec.instrument, spec.quantity, survey.info.gauge_m);
-  const bool chart = spec.format == "chart";
+  const bool chart = spec.format == ChannelFormat::kChart;
   for (std::size_t r = 0; r < rows.x_m.size(); ++r) {
     auto where = [&](int slot) {
       return InputLocation{.file = file,
@@ -94,7 +94,7 @@ Rows ReadRows(const Survey& survey, const ChannelSpec& spec, const IngestOptions
 ResamplingResponse ChartResamplingResponse(const LinearResamplingGain& gain, bool pchip, double median_m,
                                            double spacing_m) {
   ResamplingResponse r;
-  r.method = kResampleMethodNames.Name(pchip ? ResampleMethod::kPchip : ResampleMethod::kLinear);
+  r.method = pchip ? ResampleMethod::kPchip : ResampleMethod::kLinear;
   r.median_point_spacing_m = median_m;
   if (pchip) {
     r.note = "pchip interpolation has no closed-form response: the spectrum is not compensated for it";
@@ -189,7 +189,7 @@ void IngestLogged(Rows& rows, const ChannelSpec& spec, const IngestOptions& opti
                   IngestedChannel& out) {
   Channel& c = out.channel;
   ChannelReport& report = out.report;
-  const std::string axis = spec.x.unit.dimension == Dimension::kTime ? "time" : "distance";
+  const std::string axis(kSourceAxisNames.Name(c.source_axis));
   const std::size_t n = rows.x_m.size();
   for (std::size_t r = 1; r < n; ++r) {
     if (!(rows.x_m[r] > rows.x_m[r - 1])) {
@@ -334,14 +334,15 @@ IngestedChannel IngestChannel(const Survey& survey, const ChannelSpec& spec,
   c.quantity = spec.quantity;
   c.instrument = spec.instrument;
   c.format = spec.format;
-  c.source_axis = spec.x.unit.dimension == Dimension::kTime ? "time" : "distance";
+  c.source_axis =
+      spec.x.unit.dimension == Dimension::kTime ? SourceAxis::kTime : SourceAxis::kDistance;
   c.half_base_m = spec.half_base_m;
   if (spec.speed_mph) c.speed_mps = MphToMps(*spec.speed_mph);
 
   Rows rows = ReadRows(survey, spec, options);
   out.input = {spec.file_relative, rows.csv.sha256};
   out.report.rows_read = static_cast<std::int64_t>(rows.x_m.size());
-  if (spec.format == "chart") {
+  if (spec.format == ChannelFormat::kChart) {
     IngestChart(rows, survey, spec, options, out);
   } else {
     IngestLogged(rows, spec, options, out);

@@ -14,18 +14,9 @@
 
 #include "core/channel.h"
 #include "core/channel_io.h"
-#include "core/enum_names.h"
 #include "ingest/manifest.h"
 
 namespace trackride::ingest {
-
-enum class ResampleMethod {
-  kLinear,  // piecewise linear between digitised points (default)
-  kPchip,   // monotone piecewise cubic Hermite (Fritsch-Carlson; Boost.Math pchip)
-};
-// Also the method a chart's resampling response names (ResamplingResponse::method).
-inline constexpr auto kResampleMethodNames = MakeEnumNames<ResampleMethod>(
-    {{ResampleMethod::kLinear, "linear"}, {ResampleMethod::kPchip, "pchip"}});
 
 struct IngestOptions {
   ResampleMethod resample = ResampleMethod::kLinear;

@@ -62,7 +62,7 @@ InversionResult StartResult(const Spectrum& measured, const Division& div) {
   t.name = measured.name;
   t.quantity = measured.quantity;
   t.instrument = measured.instrument;
-  t.domain = "track";
+  t.domain = SpectrumDomain::kTrack;
   t.value_unit = "m";
   t.frequency_unit = FrequencyUnit::kCyclesPerMetre;
   t.bin_width = measured.bin_width / div.to_omega;
@@ -177,7 +177,7 @@ Json InversionReport(const Spectrum& measured, const Response& response,
       {"water_level_value", options.water_level},
       {"guard_bins", options.guard_bins}};
   if (resampling) {
-    j["resampling"] = {{"method", resampling->method},
+    j["resampling"] = {{"method", std::string(kResampleMethodNames.Name(resampling->method))},
                        {"compensated", div.compensate},
                        {"rule",
                         "S_track = S_measured / (|H|^2 G): G the chart's resampling power gain "
@@ -201,11 +201,11 @@ InversionResult Invert(const Spectrum& measured, const Response& response,
                        const InversionOptions& options, std::optional<double> speed_mps,
                        const std::optional<ResamplingResponse>& resampling) {
   options.Validate();
-  if (measured.domain != "measured") {
+  if (measured.domain != SpectrumDomain::kMeasured) {
     throw InputError({.field = "spectrum.domain"},
                      "spectrum \"" + measured.name +
                          "\": expected a measured spectrum (from trackride psd), found \"" +
-                         measured.domain + "\"");
+                         std::string(kSpectrumDomainNames.Name(measured.domain)) + "\"");
   }
   const std::size_t n = measured.frequency.size();
   Division div;

@@ -147,7 +147,7 @@ BatchOutcome InvertStage(const fs::path& in, const inversion::InversionOptions& 
   const ItemFunction one = [&](const std::string& item, const std::vector<InputFile>& inputs) {
     const fs::path path = in / item;
     const SpectrumArtefact m = ReadSpectrumItem(in, index, item);
-    if (m.channel.format == "chart" && !m.channel.resampling && warnings != nullptr) {
+    if (m.channel.format == ChannelFormat::kChart && !m.channel.resampling && warnings != nullptr) {
       *warnings << "warning: " << item << ": a chart without its resampling response (ingested by an older "
                 << "trackride): its interpolation's attenuation is not compensated; ingest it again\n";
     }

@@ -208,22 +208,23 @@ std::string InstrumentText(const Channel& c) {
 std::string RecordText(const ChannelArtefact& a) {
   const Channel& c = a.channel;
   std::string s;
-  if (c.format == "chart") {
+  if (c.format == ChannelFormat::kChart) {
     s = "chart, digitised";
     if (a.report.contains("rows_read"))
       s += " (" + std::to_string(a.report.value("rows_read", 0)) + " points)";
-    if (c.resampling) s += "; " + c.resampling->method + " resampling";
+    if (c.resampling)
+      s += "; " + std::string(kResampleMethodNames.Name(c.resampling->method)) + " resampling";
   } else {
     s = "logged";
   }
-  if (c.source_axis == "time") {
+  if (c.source_axis == SourceAxis::kTime) {
     s += " by time";
     if (c.speed_mps)
       s += " at " + Num(MpsToMph(*c.speed_mps)) + " mph (" + Num(*c.speed_mps) + " m/s)";
-  } else if (c.format != "chart") {
+  } else if (c.format != ChannelFormat::kChart) {
     s += " by distance";
   }
-  if (c.speed_mps && c.source_axis != "time")
+  if (c.speed_mps && c.source_axis != SourceAxis::kTime)
     s += ", run at " + Num(MpsToMph(*c.speed_mps)) + " mph";
   return s;
 }

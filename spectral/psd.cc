@@ -62,7 +62,7 @@ SampleAxis ChooseSampleAxis(const Channel& channel, const PsdOptions& options,
   SampleAxis a;
   a.hertz = options.frequency == FrequencyAxis::kHertz;
   if (options.frequency == FrequencyAxis::kAuto) {
-    a.hertz = channel.source_axis == "time" && channel.speed_mps.has_value();
+    a.hertz = channel.source_axis == SourceAxis::kTime && channel.speed_mps.has_value();
   }
   if (a.hertz) {
     if (!channel.speed_mps || !(*channel.speed_mps > 0)) {
@@ -189,7 +189,7 @@ Spectrum DensityOf(const Channel& channel, const PsdOptions& options, const Samp
   sp.name = channel.name;
   sp.quantity = channel.quantity;
   sp.instrument = channel.instrument;
-  sp.domain = "measured";
+  sp.domain = SpectrumDomain::kMeasured;
   sp.value_unit = std::string(SiUnitName(channel.value_dimension()));
   sp.frequency_unit = axis.hertz ? FrequencyUnit::kHertz : FrequencyUnit::kCyclesPerMetre;
   sp.bin_width = 1.0 / (static_cast<double>(n) * axis.d);

@@ -64,7 +64,7 @@ std::string YUnitsOf(const ChannelSpec& c) {
 
 // The band top a record can carry: its grid's Nyquist frequency [cycles/m].
 double DefaultOmegaMax(const ChannelSpec& c, double step_m) {
-  return c.format == "chart" ? 0.5 / c.grid_spacing_m : 0.5 / step_m;
+  return c.format == ChannelFormat::kChart ? 0.5 / c.grid_spacing_m : 0.5 / step_m;
 }
 
 void CheckLaw(const ChannelSpec& c, std::size_t i) {
@@ -177,7 +177,7 @@ void CheckBand(const ChannelSpec& c, std::size_t i, double step_m) {
         "expected at most 2e7 harmonics (omega_max_cpm - omega_min_cpm) x period, got " +
             FormatDouble((top - bottom) * period));
   }
-  if (c.format == "logged" && top > 0.5 / step_m * (1 + 1e-12)) {
+  if (c.format == ChannelFormat::kLogged && top > 0.5 / step_m * (1 + 1e-12)) {
     throw OptionError(Key(i, "omega_max_cpm"), "expected at most the record's Nyquist frequency 1/(2 step) = " +
                                                    FormatDouble(0.5 / step_m) + " cycles/m");
   }
@@ -196,7 +196,7 @@ trackride::ChannelSpec ManifestChannel(const ChannelSpec& c) {
   m.y = {YColumnOf(c), FindUnit(YUnitsOf(c)).value_or(Unit{})};
   // 0 is "not given" in the spec.
   if (NeedsHalfBase(c.instrument) && c.half_base_m != 0) m.half_base_m = c.half_base_m;
-  if (c.format == "chart") m.spacing_m = c.grid_spacing_m;
+  if (c.format == ChannelFormat::kChart) m.spacing_m = c.grid_spacing_m;
   if ((c.by_time || c.instrument == Instrument::kAxleAccelerometer) && c.speed_mph != 0)
     m.speed_mph = c.speed_mph;
   return m;
@@ -204,8 +204,6 @@ trackride::ChannelSpec ManifestChannel(const ChannelSpec& c) {
 
 void ChannelSpec::Validate(const SurveyInfo& survey, std::size_t i) const {
   CheckLaw(*this, i);
-  // The record's checks depend on its format.
-  if (const auto problem = FormatProblem(format)) throw OptionError(Key(i, "format"), *problem);
   if (!PositiveFinite(length_m))
     throw OptionError(Key(i, "length_m"), "expected a surveyed length > 0 [m]");
   if (!(speed_mph == 0 || kSurveySpeed_mph.Contains(speed_mph))) {
@@ -216,7 +214,8 @@ void ChannelSpec::Validate(const SurveyInfo& survey, std::size_t i) const {
     throw OptionError("survey.gauge_m", "expected a track gauge 2a in " + kTrackGauge_m.Text() +
                                             " m for a tilt channel");
   }
-  const double step_m = format == "chart" ? CheckChart(*this, i) : CheckLogged(*this, i);
+  const double step_m =
+      format == ChannelFormat::kChart ? CheckChart(*this, i) : CheckLogged(*this, i);
   CheckUnits(*this, i);
   CheckBand(*this, i, step_m);
   // What ingest would refuse of survey.toml is not written.
@@ -258,7 +257,7 @@ ChannelPlan PlanChannel(const SurveySpec& spec, std::size_t index) {
   p.geometry.gauge_m = c.instrument == Instrument::kTilt ? spec.survey.gauge_m : 0;
   p.geometry.speed_mps = c.instrument == Instrument::kAxleAccelerometer ? MphToMps(c.speed_mph) : 0;
   const double period = c.period_m > 0 ? c.period_m : 2 * c.length_m;
-  if (c.format == "logged") {
+  if (c.format == ChannelFormat::kLogged) {
     const auto unit = FindUnit(c.x_units);
     const double to_m = (unit && unit->dimension == Dimension::kLength) ? unit->to_si : 1.0;
     p.step_m = c.by_time ? c.sample_step * MphToMps(c.speed_mph) : c.sample_step * to_m;

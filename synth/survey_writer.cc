@@ -274,8 +274,8 @@ Json ChannelTruth(const ChannelSpec& c, const ChannelPlan& p, const Irregularity
   t["file"] = p.file;
   t["quantity"] = QuantityName(c.quantity);
   t["instrument"] = InstrumentName(c.instrument);
-  t["format"] = c.format;
-  t["source_axis"] = c.by_time ? "time" : "distance";
+  t["format"] = kChannelFormatNames.Name(c.format);
+  t["source_axis"] = kSourceAxisNames.Name(c.by_time ? SourceAxis::kTime : SourceAxis::kDistance);
   t["law"] = Json{{"a", c.law.a},
                   {"a_units", AUnits(c.law.n)},
                   {"n", c.law.n},
@@ -319,9 +319,10 @@ ChannelOutput MakeChannel(const SurveySpec& spec, std::size_t index) {
   const ChannelPlan p = PlanChannel(spec, index);
   const Irregularity irregularity(p.irregularity);
   std::mt19937_64 engine(p.record_seed);
-  RowWriter rows(CsvHeader(spec, c, p, c.format == "chart"), c, FindUnit(p.y_units)->to_si, engine);
-  Record record = c.format == "chart" ? WriteChart(c, p, irregularity, engine, rows)
-                                      : WriteLogged(c, p, irregularity, engine, rows);
+  const bool chart = c.format == ChannelFormat::kChart;
+  RowWriter rows(CsvHeader(spec, c, p, chart), c, FindUnit(p.y_units)->to_si, engine);
+  Record record = chart ? WriteChart(c, p, irregularity, engine, rows)
+                        : WriteLogged(c, p, irregularity, engine, rows);
   const Summary reading_summary = Summarise(record.values);
   RefuseImplausible(spec, index, reading_summary);
   return {std::move(rows.csv()), ChannelTruth(c, p, irregularity, record, reading_summary)};

@@ -109,7 +109,7 @@ struct ChannelSpec {
   Quantity quantity = Quantity::kCrossLevel;
   Instrument instrument = Instrument::kTilt;
   PowerLaw law;                  // of the track quantity
-  std::string format = "chart";  // "chart" (digitised points) | "logged" (uniform samples)
+  ChannelFormat format = ChannelFormat::kChart;  // digitised points | uniform samples
   double length_m = 92.16;       // surveyed length
   double half_base_m = 0;
   double speed_mph = 0;          // > 0 for a record logged by time, and for the accelerometer

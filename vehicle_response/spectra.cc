@@ -26,7 +26,11 @@ InputSpectrum InputSpectrum::Broken(std::string quantity, double a, double break
 
 InputSpectrum InputSpectrum::Table(const Spectrum& sp, const std::string& path) {
   const InputLocation where{.file = path};
-  if (sp.domain != "track") throw InputError(where, "expected a spectrum of domain \"track\" (trackride invert or fit output), got \"" + sp.domain + "\"");
+  if (sp.domain != SpectrumDomain::kTrack) {
+    throw InputError(
+        where, "expected a spectrum of domain \"track\" (trackride invert or fit output), got \"" +
+                   std::string(kSpectrumDomainNames.Name(sp.domain)) + "\"");
+  }
   if (sp.frequency_unit != FrequencyUnit::kCyclesPerMetre) throw InputError(where, "expected frequencies in cycles/m");
   InputSpectrum s;
   s.quantity_ = std::string(QuantityName(sp.quantity));

@@ -21,7 +21,7 @@ Channel BlockSample() {
   Channel c = testing::TwoSegmentChart(10, 1).channel;
   c.speed_mps = 4.0;
   const double nyquist = 0.5 / c.spacing_m;
-  c.resampling = ResamplingResponse{.method = "linear",
+  c.resampling = ResamplingResponse{.method = ResampleMethod::kLinear,
                                     .median_point_spacing_m = 0.8,
                                     .frequency_cpm = {0, nyquist / 2, nyquist},
                                     .power_gain = {1, 0.9, 0.7},
@@ -171,8 +171,8 @@ TEST(ChannelBlock, BothArtefactsRefuseAMisspeltFormatOrAxis) {
 
 TEST(ChannelBlock, FormatAxisAndDomainHaveTheirEnums) {
   const Channel c = BlockSample();
-  EXPECT_EQ(kChannelFormatNames.Parse(c.format), ChannelFormat::kChart);
-  EXPECT_EQ(kSourceAxisNames.Parse(c.source_axis), SourceAxis::kDistance);
+  EXPECT_EQ(c.format, ChannelFormat::kChart);
+  EXPECT_EQ(c.source_axis, SourceAxis::kDistance);
   EXPECT_EQ(kChannelFormatNames.Parse("logged"), ChannelFormat::kLogged);
   EXPECT_EQ(kSourceAxisNames.Parse("time"), SourceAxis::kTime);
   EXPECT_FALSE(kChannelFormatNames.Parse("").has_value());
@@ -180,7 +180,7 @@ TEST(ChannelBlock, FormatAxisAndDomainHaveTheirEnums) {
   EXPECT_EQ(kSourceAxisNames.Alternatives(), "distance | time");
 
   const Spectrum s;
-  EXPECT_EQ(kSpectrumDomainNames.Parse(s.domain), SpectrumDomain::kMeasured);
+  EXPECT_EQ(s.domain, SpectrumDomain::kMeasured);
   EXPECT_EQ(kSpectrumDomainNames.Parse("track"), SpectrumDomain::kTrack);
   EXPECT_FALSE(kSpectrumDomainNames.Parse("Track").has_value());
   EXPECT_EQ(kSpectrumDomainNames.Alternatives(), "measured | track");

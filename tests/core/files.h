@@ -36,8 +36,8 @@ inline ChannelArtefact TwoSegmentChart(std::size_t second_samples, unsigned seed
   c.name = "cross level";
   c.quantity = Quantity::kCrossLevel;
   c.instrument = Instrument::kTilt;
-  c.format = "chart";
-  c.source_axis = "distance";
+  c.format = ChannelFormat::kChart;
+  c.source_axis = SourceAxis::kDistance;
   c.spacing_m = 0.36;
   c.half_base_m = 1.25;
   std::mt19937_64 rng(seed);

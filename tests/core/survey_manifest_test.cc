@@ -33,7 +33,7 @@ ChannelSpec StatedTiltChart() {
           .file_relative = "cl.csv",
           .quantity = Quantity::kCrossLevel,
           .instrument = Instrument::kTilt,
-          .format = "chart",
+          .format = ChannelFormat::kChart,
           .x = {"distance", *FindUnit("m")},
           .y = {"roll", *FindUnit("deg")},
           .half_base_m = 1.25,
@@ -47,7 +47,7 @@ ChannelSpec StatedAxleByTime() {
   c.file_relative = "data/axle.csv";
   c.quantity = Quantity::kVerticalProfile;
   c.instrument = Instrument::kAxleAccelerometer;
-  c.format = "logged";
+  c.format = ChannelFormat::kLogged;
   c.x = {"time", *FindUnit("s")};
   c.y = {"accel", *FindUnit("g")};
   c.half_base_m.reset();
@@ -142,13 +142,12 @@ TEST(SurveyManifest, TheChecksOfAChannelBuiltInCodeAreTheReadersOwn) {
   const std::vector<Spoilt<ChannelSpec>> cases = {
       {"name", [](ChannelSpec& c) { c.name = "cross\nlevel"; }},
       {"instrument", [](ChannelSpec& c) { c.instrument = Instrument::kGradient; }},
-      {"format", [](ChannelSpec& c) { c.format = "chrt"; }},
       {"file", [](ChannelSpec& c) { c.file_relative = "/etc/passwd"; }},
       {"y.units", [](ChannelSpec& c) { c.y.unit = *FindUnit("mm"); }},
       {"half_base_m", [](ChannelSpec& c) { c.half_base_m = 0; }},
       {"half_base_m", [](ChannelSpec& c) { c.half_base_m.reset(); }},
       {"spacing_m", [](ChannelSpec& c) { c.spacing_m = 1000; }},
-      {"spacing_m", [](ChannelSpec& c) { c.format = "logged"; }},
+      {"spacing_m", [](ChannelSpec& c) { c.format = ChannelFormat::kLogged; }},
       {"speed_mph", [](ChannelSpec& c) { c.speed_mph = 1e17; }},
       {"speed_mph", [](ChannelSpec& c) { c.x.unit = *FindUnit("s"); }},
   };

@@ -51,8 +51,8 @@ fs::path MakeInvertDir(const fs::path& root) {
   a.channel.name = "xl";
   a.channel.quantity = Quantity::kCrossLevel;
   a.channel.instrument = Instrument::kDirect;
-  a.channel.format = "chart";
-  a.channel.source_axis = "distance";
+  a.channel.format = ChannelFormat::kChart;
+  a.channel.source_axis = SourceAxis::kDistance;
   a.channel.spacing_m = 0.36;
   a.channel.segments.push_back({.start_m = 0, .values = std::vector<double>(256, 0.0)});
   const std::string item = WriteSpectrumArtefact(dir, a);

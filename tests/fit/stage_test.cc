@@ -16,7 +16,7 @@ namespace {
 SpectrumArtefact WithEstimation(Json estimation) {
   SpectrumArtefact a;
   a.spectrum = testing::EmptySpectrum(Quantity::kCrossLevel);
-  a.channel.format = "logged";
+  a.channel.format = ChannelFormat::kLogged;
   a.estimation = std::move(estimation);
   return a;
 }

@@ -41,7 +41,7 @@ inline Spectrum EmptySpectrum(Quantity q) {
   sp.name = "synthetic";
   sp.quantity = q;
   sp.instrument = Instrument::kDirect;
-  sp.domain = "track";
+  sp.domain = SpectrumDomain::kTrack;
   sp.value_unit = "m";
   return sp;
 }

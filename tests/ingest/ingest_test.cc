@@ -88,7 +88,7 @@ TEST(IngestChart, RecordsTheResamplingGainAndSaysWhenItOvershoots) {
   manifest.replace(manifest.find("\"ft\""), 4, "\"m\"");
   const Channel c = IngestSurvey(MakeSurvey("chart_gain", manifest, {{"data/cl.csv", csv}}), IngestOptions{}).channels[0].channel;
   ASSERT_TRUE(c.resampling.has_value());
-  EXPECT_EQ(c.resampling->method, "linear");
+  EXPECT_EQ(c.resampling->method, ResampleMethod::kLinear);
   EXPECT_TRUE(c.resampling->compensate);
   EXPECT_TRUE(c.resampling->note.empty());
   ASSERT_EQ(c.resampling->frequency_cpm.size(), 257u);
@@ -140,7 +140,7 @@ TEST(IngestLogged, TurnsTimeIntoDistanceAndHandlesGaps) {
   const double v = 20 * 0.44704;
   EXPECT_DOUBLE_EQ(*c.speed_mps, v);
   EXPECT_NEAR(c.spacing_m, v * dt, 1e-15);
-  EXPECT_EQ(c.source_axis, "time");
+  EXPECT_EQ(c.source_axis, SourceAxis::kTime);
   ASSERT_EQ(c.segments.size(), 2u);
   EXPECT_NEAR(c.segments[0].start_m, v * 1.0, 1e-12);
   EXPECT_EQ(c.segments[0].values.size(), 300u);

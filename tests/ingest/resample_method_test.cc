@@ -25,7 +25,7 @@ TEST(ResampleMethodNames, TheOptionsAndTheResponseNameTheMethodByTheTable) {
     for (const IngestedChannel& c : IngestSurvey(survey, o).channels) {
       if (!c.channel.resampling) continue;
       any_chart = true;
-      EXPECT_EQ(c.channel.resampling->method, name);
+      EXPECT_EQ(c.channel.resampling->method, m);
     }
     EXPECT_TRUE(any_chart);
   }

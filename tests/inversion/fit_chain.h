@@ -27,7 +27,7 @@ inline fit::InputSpectrum InputOf(const Channel& ch, const spectral::PsdResult& 
   in.source = ch.name + ".psd.json";
   in.spectrum = r.track;
   in.window = spectral::PsdOptions{}.window;
-  in.chart = ch.format == "chart";
+  in.chart = ch.format == ChannelFormat::kChart;
   in.noise_shape.resize(r.response_sq.size());
   for (std::size_t k = 0; k < r.response_sq.size(); ++k) {
     in.noise_shape[k] = 1.0 / (r.response_sq[k] * (r.resampling_gain.empty() ? 1.0 : r.resampling_gain[k]));

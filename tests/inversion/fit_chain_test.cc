@@ -43,8 +43,8 @@ Channel LoggedChannel(Instrument instrument, Quantity q, double a, double n, dou
   ch.name = std::string(InstrumentName(instrument));
   ch.quantity = q;
   ch.instrument = instrument;
-  ch.format = "logged";
-  ch.source_axis = "distance";
+  ch.format = ChannelFormat::kLogged;
+  ch.source_axis = SourceAxis::kDistance;
   ch.spacing_m = dx_m;
   if (NeedsHalfBase(instrument)) ch.half_base_m = 1.25;
   if (instrument == Instrument::kAxleAccelerometer) ch.speed_mps = g.speed_mps;

@@ -52,8 +52,8 @@ Channel SyntheticChannel(const Case& c, std::uint64_t seed, double omega_min_cpm
   ch.name = std::string(InstrumentName(c.instrument));
   ch.quantity = c.quantity;
   ch.instrument = c.instrument;
-  ch.format = "logged";
-  ch.source_axis = "distance";
+  ch.format = ChannelFormat::kLogged;
+  ch.source_axis = SourceAxis::kDistance;
   ch.spacing_m = kDx;
   if (NeedsHalfBase(c.instrument)) ch.half_base_m = kB;
   if (c.instrument == Instrument::kAxleAccelerometer) ch.speed_mps = kSpeed;
@@ -104,7 +104,7 @@ TEST(Inversion, EachInstrumentInvertsToTheTrackWithinItsLimits) {
                 std::string(InstrumentName(c.instrument)).c_str(), std::string(QuantityName(c.quantity)).c_str(),
                 cov, used);
     EXPECT_GT(used, 200u) << InstrumentName(c.instrument);
-    EXPECT_EQ(r.track.domain, "track");
+    EXPECT_EQ(r.track.domain, SpectrumDomain::kTrack);
     EXPECT_EQ(r.track.value_unit, "m");
   }
 }
@@ -114,7 +114,7 @@ TEST(Inversion, ATimeRecordOfAxleAccelerationGivesBackTheProfile) {
   // puts it back on Omega (eq 3.37) and applies eq 3.20, S_z(Omega) = V S_a(f) / (2 pi f)^4.
   const Case c{Instrument::kAxleAccelerometer, Quantity::kVerticalProfile, 2e-8, 4};
   Channel ch = SyntheticChannel(c, 23);
-  ch.source_axis = "time";
+  ch.source_axis = SourceAxis::kTime;
   const spectral::PsdResult psd = spectral::EstimatePsd(ch, {});
   ASSERT_EQ(psd.spectrum.frequency_unit, FrequencyUnit::kHertz);
   const auto h = MakeResponse(ch, Survey(), std::nullopt);
@@ -266,7 +266,7 @@ TEST(Inversion, AChartsResamplingGainIsDividedOutAndMaskedBelowTheWaterLevel) {
   const spectral::PsdResult psd = spectral::EstimatePsd(ch, {});
   const auto h = MakeResponse(ch, Survey(), std::nullopt);
   ResamplingResponse g;
-  g.method = "linear";
+  g.method = ResampleMethod::kLinear;
   g.compensate = true;
   for (int i = 0; i <= 100; ++i) {
     g.frequency_cpm.push_back(0.05 * i);
@@ -312,7 +312,7 @@ TEST(Inversion, AChartsResamplingGainIsDividedOutAndMaskedBelowTheWaterLevel) {
 TEST(ResamplingResponse, TheTopBinAnUlpAboveNyquistGetsTheLastGainAndFurtherOutIsAnError) {
   // psd's top bin (n/2) / (n dx) can exceed 0.5 / dx by an ulp (dx = 0.36 m, n = 102).
   ResamplingResponse g;
-  g.method = "linear";
+  g.method = ResampleMethod::kLinear;
   g.compensate = true;
   const double dx = 0.36, nyquist = 0.5 / dx;
   for (int i = 0; i <= 256; ++i) {

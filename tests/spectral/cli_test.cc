@@ -52,8 +52,8 @@ Channel TiltChannel(std::size_t samples, double half_base_m = 1.25) {
   c.name = "xl";
   c.quantity = Quantity::kCrossLevel;
   c.instrument = Instrument::kTilt;
-  c.format = "logged";
-  c.source_axis = "distance";
+  c.format = ChannelFormat::kLogged;
+  c.source_axis = SourceAxis::kDistance;
   c.spacing_m = 0.1;
   c.half_base_m = half_base_m;
   c.segments.push_back({0.0, spectral::testing::GaussianNoise(samples, 3, 1e-3)});
@@ -72,7 +72,7 @@ TEST(PsdCommand, WritesASpectrumPerChannelAndInvertReadsIt) {
   ASSERT_EQ(Trackride("invert " + psd + " --out " + inv, dir).code, 0);
   const StageIndex index2 = ReadStageIndex(inv, "invert");
   const SpectrumArtefact t = ReadSpectrumArtefact(fs::path(inv) / index2.items[0]);
-  EXPECT_EQ(t.spectrum.domain, "track");
+  EXPECT_EQ(t.spectrum.domain, SpectrumDomain::kTrack);
   ASSERT_EQ(t.extra_columns.size(), 3u);
   EXPECT_EQ(t.extra_columns[0].name, "measured_density");
   EXPECT_EQ(t.extra_columns[1].name, "response_sq");

@@ -25,8 +25,8 @@ SpectrumArtefact Sample() {
   a.channel.name = "cross level/1";
   a.channel.quantity = Quantity::kCrossLevel;
   a.channel.instrument = Instrument::kTilt;
-  a.channel.format = "chart";
-  a.channel.source_axis = "distance";
+  a.channel.format = ChannelFormat::kChart;
+  a.channel.source_axis = SourceAxis::kDistance;
   a.channel.spacing_m = 0.36;
   a.channel.half_base_m = 1.25;
   a.channel.segments.push_back({0.0, std::vector<double>(256, 0.0)});
@@ -78,7 +78,7 @@ TEST_P(EitherFormat, RoundTripsBitIdentically) {
   EXPECT_EQ(b.spectrum.bin_width, a.spectrum.bin_width);
   EXPECT_EQ(b.spectrum.name, a.spectrum.name);
   EXPECT_EQ(b.spectrum.value_unit, "rad");
-  EXPECT_EQ(b.spectrum.domain, "measured");
+  EXPECT_EQ(b.spectrum.domain, SpectrumDomain::kMeasured);
   EXPECT_EQ(b.channel.half_base_m, 1.25);
   EXPECT_EQ(b.survey.gauge_m, 0.762);
   ASSERT_EQ(b.extra_columns.size(), 1u);
@@ -99,7 +99,7 @@ TEST_P(EitherFormat, RoundTripsBitIdentically) {
 TEST_P(EitherFormat, AMaskedBinMayCarryNoValueButAnUnmaskedOneMust) {
   const auto dir = Dir("gaps");
   SpectrumArtefact a = Sample();
-  a.spectrum.domain = "track";
+  a.spectrum.domain = SpectrumDomain::kTrack;
   a.spectrum.density[90] = std::numeric_limits<double>::quiet_NaN();
   a.spectrum.lower[90] = a.spectrum.upper[90] = a.spectrum.density[90];
   const std::string name = WriteSpectrumArtefact(dir, a, GetParam());

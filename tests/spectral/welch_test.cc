@@ -23,8 +23,8 @@ Channel MakeChannel(std::vector<std::vector<double>> stretches, double spacing_m
   c.name = "test";
   c.quantity = Quantity::kVerticalProfile;
   c.instrument = Instrument::kDirect;
-  c.format = "logged";
-  c.source_axis = "distance";
+  c.format = ChannelFormat::kLogged;
+  c.source_axis = SourceAxis::kDistance;
   c.spacing_m = spacing_m;
   double start = 0;
   for (auto& s : stretches) {
@@ -393,7 +393,7 @@ TEST(WelchPsd, StretchesSplitByGapsAreAveragedNotBridged) {
 TEST(WelchPsd, ATimeRecordGivesADensityInHertz) {
   // A record logged by time at V: f = V Omega and S(f) = S(Omega) / V (eq 3.37).
   Channel c = MakeChannel({GaussianNoise(4000, 8)}, 0.05);
-  c.source_axis = "time";
+  c.source_axis = SourceAxis::kTime;
   c.speed_mps = 4.0;
   c.instrument = Instrument::kAxleAccelerometer;
   PsdOptions o;

@@ -25,7 +25,7 @@ ChannelSpec LoggedProfile(const std::string& name, Instrument instrument, PowerL
           .quantity = Quantity::kVerticalProfile,
           .instrument = instrument,
           .law = law,
-          .format = "logged",
+          .format = ChannelFormat::kLogged,
           .length_m = 120,
           .sample_step = step,
           .x_units = x_units,

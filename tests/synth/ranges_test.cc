@@ -21,7 +21,7 @@ SurveySpec RangesSpec() {
        .quantity = Quantity::kVerticalProfile,
        .instrument = Instrument::kAxleAccelerometer,
        .law = {.a = 5e-8, .n = 4},
-       .format = "logged",
+       .format = ChannelFormat::kLogged,
        .length_m = 100,
        .speed_mph = 21,
        .sample_step = 0.05,

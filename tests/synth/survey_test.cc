@@ -64,7 +64,7 @@ SurveySpec TwoChannelSpec() {
   axle.quantity = Quantity::kVerticalProfile;
   axle.instrument = Instrument::kAxleAccelerometer;
   axle.law = {.a = 5e-8, .n = 4};
-  axle.format = "logged";
+  axle.format = ChannelFormat::kLogged;
   axle.by_time = true;
   axle.speed_mph = 21;
   axle.sample_step = 0.01;
@@ -313,7 +313,7 @@ TEST(ReadSurveySpec, ReadsAGoodSpecWithItsDefaults) {
   EXPECT_EQ(s.seed, 5u);
   EXPECT_EQ(s.survey.date, "1982-08-03");
   ASSERT_EQ(s.channels.size(), 1u);
-  EXPECT_EQ(s.channels[0].format, "chart");
+  EXPECT_EQ(s.channels[0].format, ChannelFormat::kChart);
   EXPECT_DOUBLE_EQ(s.channels[0].grid_spacing_m, 0.36);
   EXPECT_EQ(s.channels[0].y_units, "deg");
   EXPECT_EQ(PlanChannel(s, 0).y_column, "roll");

@@ -145,7 +145,7 @@ TEST(BandRms, BandsTogetherGiveTheIntegralOverAllEdges) {
 
 TEST(BandRms, TabulatedSpectrumOutsideItsRangeIsNotCovered) {
   Spectrum sp;
-  sp.domain = "track";
+  sp.domain = SpectrumDomain::kTrack;
   sp.quantity = Quantity::kVerticalProfile;
   for (double om = 0.1; om <= 1.0; om += 0.1) {
     sp.frequency.push_back(om);
