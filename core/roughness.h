@@ -41,6 +41,16 @@ inline std::string_view ExponentModeName(ExponentMode m) { return kExponentModeN
 // The fitted spectrum, relative to A: S(Omega) / A  [(cycles/m)^-n].
 double RoughnessShape(RoughnessLaw law, double n, double break_cpm, double omega_cpm);
 
+// The Rao score test of a spectrum's shape against the fitted law (GoodnessOfFit::shape_test):
+// for a change of exponent (fixed, selected n, the broken law) or for curvature (free n).
+enum class ShapeTest { kSlope, kCurvature };
+inline constexpr auto kShapeTestNames =
+    MakeEnumNames<ShapeTest>({{ShapeTest::kSlope, "slope"}, {ShapeTest::kCurvature, "curvature"}});
+// The test's name; empty for none (a fit read from a file written before the verdict existed).
+inline std::string ShapeTestName(const std::optional<ShapeTest>& t) {
+  return t ? std::string(kShapeTestNames.Name(*t)) : std::string();
+}
+
 // How well the fitted law describes the bins: under the model the ratios r_k = S_k / S(Omega_k)
 // are chi2_nu_k / nu_k. docs/fit.md, "Goodness of fit" and "Verdict".
 struct GoodnessOfFit {
@@ -63,11 +73,12 @@ struct GoodnessOfFit {
   double dispersion_correlation_factor = 1;  // c
   double dispersion_p_above = 1;  // P(Z >= observed): bins scatter more than the law allows
   double dispersion_p_below = 1;  // P(Z <= observed): bins scatter less than their dof say
-  // Rao score test of the spectrum's shape against the law over the band: "slope" (a change of
-  // exponent; fixed, selected n, the broken law) or "curvature" (free n). shape_score is the
-  // standardised score (N(0, 1) under the law): > 0 the spectrum rises above the law towards
-  // the top of the band (curvature: bends up), < 0 it falls below it (bends down).
-  std::string shape_test;
+  // Rao score test of the spectrum's shape against the law over the band: slope (a change of
+  // exponent; fixed, selected n, the broken law) or curvature (free n); none in a fit read from
+  // a file written before the verdict existed. shape_score is the standardised score (N(0, 1)
+  // under the law): > 0 the spectrum rises above the law towards the top of the band
+  // (curvature: bends up), < 0 it falls below it (bends down).
+  std::optional<ShapeTest> shape_test;
   double shape_score = 0;
   double shape_p_value = 1;  // two-sided
   // The bin of largest |z_k|: its centre [cycles/m] and S_k / model there.
@@ -89,11 +100,17 @@ struct FitBin {
   double normal_score = 0;  // z_k
 };
 
+// Which rule chose whether A is the fit with the reading-noise floor: always (the fit's
+// --noise-floor on), or where the floor is significant.
+enum class NoiseFloorTestRule { kOn, kAuto };
+inline constexpr auto kNoiseFloorTestRuleNames = MakeEnumNames<NoiseFloorTestRule>(
+    {{NoiseFloorTestRule::kOn, "on"}, {NoiseFloorTestRule::kAuto, "auto"}});
+
 // The reading-noise floor (docs/fit.md, "Reading noise on charts"): the fit with the floor and
 // the fit without it, and which of them A is.
 struct NoiseFloorTest {
   bool used = false;      // A, its interval and the model are the fit with the floor
-  std::string rule;       // "on" (always used) | "auto" (used where significant)
+  NoiseFloorTestRule rule = NoiseFloorTestRule::kAuto;  // on: always used; auto: where significant
   double density = 0;     // N of the fit with the floor [unit], white in the measured domain
   std::string unit;       // e.g. "rad^2/(cycles/m)"
   double share_top = 0;   // N h / model at the highest bin, in the fit with the floor (0..1)

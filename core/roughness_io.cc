@@ -115,14 +115,14 @@ std::string RoughnessFit::BriefReport() const {
     out << "\n  band " << p(band_cpm[0]) << " .. " << p(band_cpm[1]) << " cycles/m";
     if (content_edge && content_edge->applied) out << " (stopped where the spectrum falls below the law)";
     out << ", " << bins << " bins, " << p(dof) << " dof; dispersion " << p(goodness.normal_score_dispersion)
-        << " per bin (1 expected), " << goodness.shape_test << " score " << p(goodness.shape_score)
+        << " per bin (1 expected), " << ShapeTestName(goodness.shape_test) << " score " << p(goodness.shape_score)
         << ", KS p " << p(goodness.ks_p_value);
   }
   if (noise_floor) {
     const NoiseFloorTest& t = *noise_floor;
     out << "\n  reading-noise floor: ";
     if (t.used) {
-      out << "used" << (t.rule == "on" ? " (--noise-floor on)" : "") << ", " << p(t.density) << " " << t.unit << " ("
+      out << "used" << (t.rule == NoiseFloorTestRule::kOn ? " (--noise-floor on)" : "") << ", " << p(t.density) << " " << t.unit << " ("
           << p(100 * t.share_top) << " % of the model at the top bin, likelihood ratio " << p(t.likelihood_ratio)
           << "); without it A = " << p(t.a_without) << " (" << ci(t.a_ci95_without) << ")";
       if (t.n_without != t.n_with) out << " with n = " << p(t.n_without);
@@ -203,7 +203,7 @@ Json ToJson(const RoughnessFit& f) {
   if (f.noise_floor) {
     const NoiseFloorTest& t = *f.noise_floor;
     j["noise_floor"] = {{"used", t.used},
-                        {"rule", t.rule == "on" ? "on: A is the fit with the floor"
+                        {"rule", t.rule == NoiseFloorTestRule::kOn ? "on: A is the fit with the floor"
                                                 : "auto: A is the fit with the floor where its likelihood ratio "
                                                   "reaches the threshold (1 %)"},
                         {"density", t.density},
@@ -238,7 +238,7 @@ Json ToJson(const RoughnessFit& f) {
                               {"dispersion_correlation_factor", f.goodness.dispersion_correlation_factor},
                               {"dispersion_p_above", f.goodness.dispersion_p_above},
                               {"dispersion_p_below", f.goodness.dispersion_p_below},
-                              {"shape_test", f.goodness.shape_test},
+                              {"shape_test", ShapeTestName(f.goodness.shape_test)},
                               {"shape_score", f.goodness.shape_score},
                               {"shape_p_value", f.goodness.shape_p_value},
                               {"largest_departure_cpm", f.goodness.largest_departure_cpm},
@@ -266,7 +266,10 @@ std::optional<NoiseFloorTest> NoiseFloorFromJson(const Json& j, const std::strin
   const std::string wn = w + "noise_floor.";
   NoiseFloorTest t;
   t.used = JsonMember<bool>(nf, "used", file, wn);
-  t.rule = JsonMember<std::string>(nf, "rule", file, wn).rfind("on", 0) == 0 ? "on" : "auto";
+  // The rule is written with its explanation ("on: A is the fit with the floor"): text starting
+  // with "on" reads as on and any other as auto, as fits.json has always been read.
+  const bool on = JsonMember<std::string>(nf, "rule", file, wn).rfind("on", 0) == 0;
+  t.rule = on ? NoiseFloorTestRule::kOn : NoiseFloorTestRule::kAuto;
   t.density = JsonMember<double>(nf, "density", file, wn);
   t.unit = JsonMember<std::string>(nf, "unit", file, wn);
   t.share_top = JsonMember<double>(nf, "share_at_top_bin", file, wn);
@@ -312,7 +315,7 @@ GoodnessOfFit GoodnessFromJson(const Json& j, const std::string& file, const std
         JsonMember<double>(g, "dispersion_correlation_factor", file, wg);
     goodness.dispersion_p_above = JsonMember<double>(g, "dispersion_p_above", file, wg);
     goodness.dispersion_p_below = JsonMember<double>(g, "dispersion_p_below", file, wg);
-    goodness.shape_test = JsonMember<std::string>(g, "shape_test", file, wg);
+    goodness.shape_test = JsonEnum(g, "shape_test", file, wg, kShapeTestNames);
     goodness.shape_score = JsonMember<double>(g, "shape_score", file, wg);
     goodness.shape_p_value = JsonMember<double>(g, "shape_p_value", file, wg);
     goodness.largest_departure_cpm = JsonMember<double>(g, "largest_departure_cpm", file, wg);

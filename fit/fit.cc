@@ -393,7 +393,7 @@ Fitted FitBins(const Spectrum& sp, const std::vector<std::size_t>& idx, const Fi
   if (floor) {
     const FloorFit ff = FitFloor(b, o);
     NoiseFloorTest t;
-    t.rule = o.noise_floor == NoiseFloorMode::kAlways ? "on" : "auto";
+    t.rule = o.noise_floor == NoiseFloorMode::kAlways ? NoiseFloorTestRule::kOn : NoiseFloorTestRule::kAuto;
     const Shape plain = [](double n, double om) { return std::pow(om, -n); };
     t.likelihood_ratio = std::max(0.0, 2 * (ff.l - ProfileLogLik(b, plain, ff.n)));
     t.threshold = kNoiseFloorThreshold;
@@ -434,11 +434,11 @@ Fitted FitBins(const Spectrum& sp, const std::vector<std::size_t>& idx, const Fi
   if (f.law == RoughnessLaw::kPower && f.exponent_mode == ExponentMode::kFree) {
     // n is fitted: the test looks for curvature in log-log, d ln model / d (ln Omega)^2.
     jb.nuisance.push_back(ln_omega);
-    jb.shape_test = "curvature";
+    jb.shape_test = ShapeTest::kCurvature;
     for (double x : ln_omega) jb.shape_direction.push_back(x * x);
   } else {
     // A change of the law's exponent: d ln model / d(-n) = (law / model) ln Omega.
-    jb.shape_test = "slope";
+    jb.shape_test = ShapeTest::kSlope;
     std::vector<double> share(k_bins);
     for (std::size_t k = 0; k < k_bins; ++k) {
       jb.shape_direction.push_back(law[k] / jb.model[k] * ln_omega[k]);

@@ -162,8 +162,8 @@ void Judge(RoughnessFit& f, const Identification& id) {
         "unit, which put the instrument's zeros in the wrong place); or a band beyond the data's content");
   }
   if (g.shape_p_value < flag) {
-    const std::string stat = g.shape_test + " score " + P(g.shape_score) + ", " + PText(g.shape_p_value);
-    if (g.shape_test == "curvature") {
+    const std::string stat = ShapeTestName(g.shape_test) + " score " + P(g.shape_score) + ", " + PText(g.shape_p_value);
+    if (g.shape_test == ShapeTest::kCurvature) {
       f.quality_reasons.push_back(
           g.shape_score > 0
               ? "the spectrum bends upwards against the fitted law (" + stat +

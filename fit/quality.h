@@ -24,7 +24,7 @@ struct JudgedBins {
   // fitted), and the direction the shape test looks in (d ln model_k / d n for a slope).
   std::vector<std::vector<double>> nuisance;
   std::vector<double> shape_direction;
-  std::string shape_test;  // "slope" | "curvature"
+  ShapeTest shape_test = ShapeTest::kSlope;
 };
 
 // Statistics of r_k = S_k / model_k (core/roughness.h, GoodnessOfFit):

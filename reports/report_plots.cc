@@ -298,10 +298,13 @@ std::string FitTable(const RoughnessFit& f) {
              SciHtml(ci[1]) + ")";
     };
     row("Reading-noise floor",
-        std::string(nf.used ? "used" : "tried, not used") + " (" + Esc(nf.rule) +
-            "): likelihood ratio " + Num(nf.likelihood_ratio, 3) +
-            (nf.rule == "auto" ? " against " + Num(nf.threshold, 4) : std::string()) + "; N = " +
-            SciHtml(nf.density) + " " + UnitHtml(nf.unit) + ", " + Num(100 * nf.share_top, 3) +
+        std::string(nf.used ? "used" : "tried, not used") + " (" +
+            Esc(kNoiseFloorTestRuleNames.Name(nf.rule)) + "): likelihood ratio " +
+            Num(nf.likelihood_ratio, 3) +
+            (nf.rule == NoiseFloorTestRule::kAuto ? " against " + Num(nf.threshold, 4)
+                                                  : std::string()) +
+            "; N = " + SciHtml(nf.density) + " " + UnitHtml(nf.unit) + ", " +
+            Num(100 * nf.share_top, 3) +
             " % of the model at the top bin.<br><span class=\"small\">With the floor " +
             fit(nf.n_with, nf.a_with, nf.a_ci95_with) + "; without it " +
             fit(nf.n_without, nf.a_without, nf.a_ci95_without) + ".</span>");
@@ -317,11 +320,11 @@ std::string FitTable(const RoughnessFit& f) {
     const GoodnessOfFit& g = f.goodness;
     row("Verdict's tests", "normal-score dispersion " + Num(g.normal_score_dispersion, 3) +
                                " (1 under the law, p above " + Num(g.dispersion_p_above, 3) +
-                               "); " + Esc(g.shape_test) + " score " + Num(g.shape_score, 3) +
-                               " (p " + Num(g.shape_p_value, 3) + "); largest departure at " +
-                               Num(g.largest_departure_cpm) + " cycles/m (\u00d7" +
-                               Num(g.largest_departure_ratio, 3) + "); verdict p " +
-                               Num(g.verdict_p_value, 3));
+                               "); " + Esc(ShapeTestName(g.shape_test)) + " score " +
+                               Num(g.shape_score, 3) + " (p " + Num(g.shape_p_value, 3) +
+                               "); largest departure at " + Num(g.largest_departure_cpm) +
+                               " cycles/m (\u00d7" + Num(g.largest_departure_ratio, 3) +
+                               "); verdict p " + Num(g.verdict_p_value, 3));
   }
   std::string verdict = "<span class=\"verdict-" + std::string(FitQualityName(f.quality)) + "\">" +
                         std::string(FitQualityName(f.quality)) + "</span>";

@@ -46,7 +46,7 @@ FitsArtefact Sample() {
   f.goodness.ks_p_value = 0.4;
   NoiseFloorTest t;
   t.used = true;
-  t.rule = "auto";
+  t.rule = NoiseFloorTestRule::kAuto;
   t.density = 1.1e-9;
   t.unit = "rad^2/(cycles/m)";
   t.share_top = 0.705;
@@ -59,7 +59,7 @@ FitsArtefact Sample() {
   f.quality = FitQuality::kDoubtful;
   f.quality_reasons = {"the spectrum falls below the law"};
   f.goodness.verdict_p_value = 0.004;
-  f.goodness.shape_test = "slope";
+  f.goodness.shape_test = ShapeTest::kSlope;
   f.plausible = false;
   f.plausibility_note = "too smooth";
   f.plausibility_factor = 10;
