@@ -588,21 +588,9 @@ double WindowBinVarianceInflation(Window window) {
   return 1 + 2 * (r1 * r1 + r2 * r2);
 }
 
-std::optional<double> WindowBinVarianceInflation(std::string_view window) {
-  const auto w = ParseWindow(window);
-  if (!w) return std::nullopt;
-  return WindowBinVarianceInflation(*w);
-}
-
 double WindowNeighbourWeight(Window window) {
   const auto [w0, w1, w2] = CosineSumDft(window);
   return w0 * w0 / (w0 * w0 + w1 * w1 + w2 * w2);
-}
-
-std::optional<double> WindowNeighbourWeight(std::string_view window) {
-  const auto w = ParseWindow(window);
-  if (!w) return std::nullopt;
-  return WindowNeighbourWeight(*w);
 }
 
 RoughnessFit EstimateLateralFromCrossLevel(const RoughnessFit& cl, double factor) {

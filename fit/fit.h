@@ -12,7 +12,6 @@
 #include <array>
 #include <optional>
 #include <span>
-#include <string_view>
 #include <vector>
 
 #include "core/roughness.h"
@@ -116,13 +115,9 @@ inline constexpr double kThesisLateralFactor = 100;  // section 3.4, amplitudes 
 // the correlation of bins l apart for a locally flat spectrum, W the window's DFT coefficients
 // (Hann: -1/4, 1/2, -1/4 -> 1.944; Hamming: -0.23, 0.54, -0.23 -> 1.817; rectangular: 1).
 double WindowBinVarianceInflation(Window window);
-// The same for a window's name ("rectangular", "hann", "hamming"; nullopt for another name).
-std::optional<double> WindowBinVarianceInflation(std::string_view window);
 
 // window_neighbour_weight for a periodic cosine-sum window: |W_1|^2 / (W_0^2 + 2 |W_1|^2), W the
 // window's DFT coefficients (Hann: 1/16 / (3/8) = 1/6).
 double WindowNeighbourWeight(Window window);
-// The same for a window's name (nullopt for another name).
-std::optional<double> WindowNeighbourWeight(std::string_view window);
 
 }  // namespace trackride::fit

@@ -271,11 +271,10 @@ namespace {
 TEST(BinVarianceInflation, FollowsFromTheWindowsDftCoefficients) {
   // Independent closed forms (tests/fit/synthetic.h for Hann): Hamming W = (-0.23, 0.54, -0.23),
   // sum W^2 = 0.3974, rho_1 = -0.2484 / 0.3974, rho_2 = 0.0529 / 0.3974.
-  EXPECT_NEAR(*WindowBinVarianceInflation("hann"), testing::kHannBinVarianceInflation, 1e-15);
+  EXPECT_NEAR(WindowBinVarianceInflation(Window::kHann), testing::kHannBinVarianceInflation, 1e-15);
   const double r1 = 0.2484 / 0.3974, r2 = 0.0529 / 0.3974;
-  EXPECT_NEAR(*WindowBinVarianceInflation("hamming"), 1 + 2 * (r1 * r1 + r2 * r2), 1e-12);
-  EXPECT_EQ(*WindowBinVarianceInflation("rectangular"), 1.0);
-  EXPECT_FALSE(WindowBinVarianceInflation("kaiser").has_value());
+  EXPECT_NEAR(WindowBinVarianceInflation(Window::kHamming), 1 + 2 * (r1 * r1 + r2 * r2), 1e-12);
+  EXPECT_EQ(WindowBinVarianceInflation(Window::kRectangular), 1.0);
 }
 
 }  // namespace

@@ -196,10 +196,9 @@ TEST(Verdict, BinsSmootherThanTheirDofIsANoteNotADoubt) {
 
 TEST(WindowNeighbourWeight, FollowsFromTheWindowsDftCoefficients) {
   // Hann (-1/4, 1/2, -1/4): (1/16) / (1/4 + 2/16) = 1/6; Hamming (-0.23, 0.54, -0.23): 0.0529 / 0.3974.
-  EXPECT_NEAR(*WindowNeighbourWeight("hann"), 1.0 / 6, 1e-15);
-  EXPECT_NEAR(*WindowNeighbourWeight("hamming"), 0.0529 / 0.3974, 1e-12);
-  EXPECT_EQ(*WindowNeighbourWeight("rectangular"), 0.0);
-  EXPECT_FALSE(WindowNeighbourWeight("kaiser").has_value());
+  EXPECT_NEAR(WindowNeighbourWeight(Window::kHann), 1.0 / 6, 1e-15);
+  EXPECT_NEAR(WindowNeighbourWeight(Window::kHamming), 0.0529 / 0.3974, 1e-12);
+  EXPECT_EQ(WindowNeighbourWeight(Window::kRectangular), 0.0);
 }
 
 TEST(WhittleFit, TheWindowsMainLobeIsInTheModel) {
