@@ -27,7 +27,8 @@ Json ChannelBlockToJson(const Channel& c, ChannelBlockIn in);
 
 // Reads the block `ch` of `file` back, without segments or gaps (the artefact's to read). The
 // names are checked against their tables (format and source_axis too), the numbers against the
-// bounds of core/channel.h, a resampling response as ResamplingFromJson does. Throws InputError
+// bounds of core/channel.h (the grid) and core/physical_ranges.h (half base, speed), a
+// resampling response as ResamplingFromJson does. Throws InputError
 // naming the field ("channel.spacing_m") otherwise.
 Channel ChannelBlockFromJson(const Json& ch, const std::string& file, ChannelBlockIn in);
 
@@ -37,7 +38,8 @@ Json ToJson(const ResamplingResponse& r);
 ResamplingResponse ResamplingFromJson(const Json& j, const std::string& file,
                                       const std::string& prefix, double spacing_m);
 // Reads spacing_m, half_base_m and speed_mps of the channel object `ch` (fields `prefix` + key)
-// into `c`, each within the bounds of core/channel.h. Throws InputError otherwise.
+// into `c`, the spacing within the bounds of core/channel.h, the half base and the speed within
+// their entries of core/physical_ranges.h. Throws InputError otherwise.
 void ReadChannelGeometry(const Json& ch, const std::string& file, const std::string& prefix,
                          Channel& c);
 
