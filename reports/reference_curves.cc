@@ -11,7 +11,9 @@ ReferenceCurves LoadReferenceCurves(const std::filesystem::path& dir,
                                     std::vector<std::string>& missing) {
   ReferenceCurves out;
   std::map<std::string, std::vector<ReferenceSpectrum>> files;  // file name -> its references
-  for (const auto& [file, id] : wanted) {
+  for (const auto& want : wanted) {
+    const std::string& file = want.first;
+    const std::string& id = want.second;
     const std::filesystem::path path = dir / file;
     if (!files.count(file)) {
       std::error_code ec;
