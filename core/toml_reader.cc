@@ -165,16 +165,25 @@ bool TomlTable::Bool(const std::string& key) const {
   return *v;
 }
 
+namespace {
+
+// The number `node` of `t`'s `key` holds (NumberOf), its text in `text`; throws if it is none.
+double NumberIn(const TomlTable& t, const std::string& key, const toml::node& node, const std::string& what,
+                std::string& text) {
+  const auto v = NumberOf(node, text);
+  if (!v) throw t.Error(key, "expected a number (" + what + ")");
+  return *v;
+}
+
+}  // namespace
+
 std::optional<double> TomlTable::OptionalNumber(const std::string& key, double lo, double hi,
                                                 const std::string& what) const {
   const toml::node* node = Get(key);
   if (node == nullptr) return std::nullopt;
   std::string text;
-  const auto v = NumberOf(*node, text);
-  if (!v) throw Error(key, "expected a number (" + what + ")");
-  if (!std::isfinite(*v) || *v < lo || *v > hi) {
-    throw Error(key, OutOfRangeProblem(what, lo, hi, text));
-  }
+  const double v = NumberIn(*this, key, *node, what, text);
+  if (!std::isfinite(v) || v < lo || v > hi) throw Error(key, OutOfRangeProblem(what, lo, hi, text));
   return v;
 }
 
@@ -182,9 +191,8 @@ std::optional<double> TomlTable::OptionalNumber(const std::string& key, const st
   const toml::node* node = Get(key);
   if (node == nullptr) return std::nullopt;
   std::string text;
-  const auto v = NumberOf(*node, text);
-  if (!v) throw Error(key, "expected a number (" + what + ")");
-  if (!std::isfinite(*v)) {
+  const double v = NumberIn(*this, key, *node, what, text);
+  if (!std::isfinite(v)) {
     // NumberOf gives NaN for an integer beyond 2^53 (no exact double): say which bound it broke.
     const char* bound = node->is_integer() ? "a number within +-2^53" : "a finite number";
     throw Error(key, std::string("expected ") + bound + " (" + what + "), got " + text);
@@ -202,10 +210,9 @@ double TomlTable::PositiveNumber(const std::string& key, const std::string& what
   const toml::node* node = Get(key);
   if (node == nullptr) throw Error(key, "expected this key (" + what + ")");
   std::string text;
-  const auto v = NumberOf(*node, text);
-  if (!v) throw Error(key, "expected a number (" + what + ")");
-  if (!std::isfinite(*v) || !(*v > 0)) throw Error(key, "expected " + what + " > 0, got " + text);
-  return *v;
+  const double v = NumberIn(*this, key, *node, what, text);
+  if (!std::isfinite(v) || !(v > 0)) throw Error(key, "expected " + what + " > 0, got " + text);
+  return v;
 }
 
 double TomlTable::Number(const std::string& key, double lo, double hi, const std::string& what) const {

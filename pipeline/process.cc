@@ -32,22 +32,6 @@ OptionNames Prefixed(const OptionNames& names, const std::string& prefix) {
   return out;
 }
 
-// The stage folders are written in a staging folder that is gone once the run fails: an error about
-// one of their files names it within the run ("1-ingest/cross-level.json"), and an option's error
-// about it names the option as process spells it ("--psd.segment-m"), so that the message is the
-// same on every run and names what the user can change.
-InputError AboutTheRun(const InputError& e, const fs::path& staging, const std::string& prefix) {
-  const std::string root = staging.string() + "/";
-  if (e.where().file.rfind(root, 0) != 0) return e;
-  InputLocation where = e.where();
-  where.file.erase(0, root.size());
-  if (where.field.rfind("--", 0) == 0 && where.field.rfind("--" + prefix, 0) != 0 && where.field != "--out" &&
-      where.field != "--data-dir") {
-    where.field = "--" + prefix + where.field.substr(2);
-  }
-  return InputError(where, e.problem());
-}
-
 std::string Slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -79,10 +63,10 @@ ProcessResult ProcessSurvey(const fs::path& survey, const ProcessOptions& o, Fol
     } catch (const InputError& e) {
       if (errors_before != nullptr) {
         for (std::size_t i = before; i < errors_before->size(); ++i) {
-          (*errors_before)[i] = AboutTheRun(NamedByOption((*errors_before)[i], names), dir, prefix);
+          (*errors_before)[i] = WithinFolder(NamedByOption((*errors_before)[i], names), dir);
         }
       }
-      throw AboutTheRun(e, dir, prefix);
+      throw WithinFolder(e, dir);
     }
     sub.Finish();
     if (progress) progress(name, Since(t0));

@@ -152,10 +152,7 @@ SectionFit FitSection(const ingest::IngestResult& road, const NamedSection& s, c
     fs::remove_all(dir);
     r.fits.reset();
     // The message names the section's own folder, not the run's staging folder.
-    std::string m = e.what();
-    const std::string staging = dir.parent_path().parent_path().string() + "/";
-    for (std::size_t at; (at = m.find(staging)) != std::string::npos;) m.erase(at, staging.size());
-    r.gap = "not fitted: " + m;
+    r.gap = "not fitted: " + std::string(WithinFolder(e, dir.parent_path().parent_path()).what());
   }
   return r;
 }

@@ -71,6 +71,17 @@ const OptionNames& StageOptionNames::Of(std::string_view stage) const {
   return it == by_stage.end() ? kNone : it->second;
 }
 
+InputError WithinFolder(const InputError& e, const fs::path& folder) {
+  const std::string root = folder.string() + "/";
+  const auto strip = [&](std::string text) {
+    for (std::size_t at; (at = text.find(root)) != std::string::npos;) text.erase(at, root.size());
+    return text;
+  };
+  InputLocation where = e.where();
+  where.file = strip(where.file);
+  return InputError(where, strip(e.problem()));
+}
+
 std::vector<InputFile> ArtefactFiles(const fs::path& dir, const StageIndex& index, const std::string& item) {
   const fs::path path = FileInFolder(dir, item, (dir / "index.json").string(), "items");
   const std::string file = path.string();

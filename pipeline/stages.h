@@ -43,6 +43,11 @@ struct StageOptionNames {
   const OptionNames& Of(std::string_view stage) const;
 };
 
+// `e` with `folder` + "/" taken out of its file and its text. A run writes its stage folders in
+// a staging folder that is gone once the run fails: an error about one of their files names it
+// within the run ("1-ingest/cross-level.json"), the same on every run.
+InputError WithinFolder(const InputError& e, const std::filesystem::path& folder);
+
 // What a stage run over the items of its input folder (psd, invert) did: a bad item costs only
 // itself (its error is kept); the folder's index is written if any item was.
 struct BatchOutcome {
