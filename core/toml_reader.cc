@@ -31,10 +31,9 @@ std::size_t EditDistance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-// A TOML integer or float as a double (nullopt for another node), and in `text` the value as a
-// message gives it. An integer beyond 2^53 has no exact double (none is a plausible value of any
-// key here): it is NaN, which every range refuses, with its digits as the text.
-std::optional<double> NumberOf(const toml::node& node, std::string& text) {
+}  // namespace
+
+std::optional<double> TomlNumber(const toml::node& node, std::string& text) {
   if (const auto* i = node.as_integer()) {
     const std::int64_t x = i->get();
     if (x > (std::int64_t{1} << 53) || x < -(std::int64_t{1} << 53)) {
@@ -50,8 +49,6 @@ std::optional<double> NumberOf(const toml::node& node, std::string& text) {
   }
   return std::nullopt;
 }
-
-}  // namespace
 
 std::string OutOfRangeProblem(const std::string& what, double lo, double hi,
                               const std::string& got) {
@@ -86,14 +83,30 @@ std::string DidYouMean(const std::string& word, const std::vector<std::string>& 
   return close ? "; did you mean \"" + *close + "\"?" : "";
 }
 
+namespace {
+
+// The table `parse` gives, or an InputError at the place the TOML parser stopped.
+template <typename Parse>
+toml::table ParsedOrThrow(const std::string& display, Parse parse) {
+  try {
+    return parse();
+  } catch (const toml::parse_error& e) {
+    throw InputError(At(display, e.source(), ""),
+                     "expected valid TOML: " + std::string(e.description()));
+  }
+}
+
+}  // namespace
+
 toml::table ParseTomlFile(const std::filesystem::path& path, const std::string& display) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError({.file = display}, "expected a TOML file");
-  try {
-    return toml::parse_file(path.string());
-  } catch (const toml::parse_error& e) {
-    throw InputError(At(display, e.source(), ""), "expected valid TOML: " + std::string(e.description()));
-  }
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError({.file = display}, "expected a TOML file");
+  return ParsedOrThrow(display, [&] { return toml::parse_file(path.string()); });
+}
+
+toml::table ParseTomlText(std::string_view text, const std::string& display) {
+  return ParsedOrThrow(display, [&] { return toml::parse(text, display); });
 }
 
 TomlTable::TomlTable(const toml::table& table, std::string file, std::string prefix,
@@ -122,6 +135,18 @@ TomlTable::TomlTable(const toml::table& table, std::string file, std::string pre
 InputError TomlTable::Error(const std::string& key, const std::string& problem) const {
   const toml::node* node = table_.get(key);
   return InputError(At(file_, node ? node->source() : table_.source(), prefix_ + key), problem);
+}
+
+InputError TomlTable::TableError(const std::string& problem) const {
+  std::string name = prefix_;
+  if (!name.empty() && name.back() == '.') name.pop_back();
+  return InputError(At(file_, table_.source(), name), problem);
+}
+
+TomlTable TomlTable::WithPrefix(std::string prefix) const {
+  TomlTable t = *this;
+  t.prefix_ = std::move(prefix);
+  return t;
 }
 
 std::optional<std::string> TomlTable::OptionalString(const std::string& key) const {
@@ -167,10 +192,10 @@ bool TomlTable::Bool(const std::string& key) const {
 
 namespace {
 
-// The number `node` of `t`'s `key` holds (NumberOf), its text in `text`; throws if it is none.
+// The number `node` of `t`'s `key` holds (TomlNumber), its text in `text`; throws if it is none.
 double NumberIn(const TomlTable& t, const std::string& key, const toml::node& node, const std::string& what,
                 std::string& text) {
-  const auto v = NumberOf(node, text);
+  const auto v = TomlNumber(node, text);
   if (!v) throw t.Error(key, "expected a number (" + what + ")");
   return *v;
 }
@@ -193,7 +218,7 @@ std::optional<double> TomlTable::OptionalNumber(const std::string& key, const st
   std::string text;
   const double v = NumberIn(*this, key, *node, what, text);
   if (!std::isfinite(v)) {
-    // NumberOf gives NaN for an integer beyond 2^53 (no exact double): say which bound it broke.
+    // TomlNumber gives NaN for an integer beyond 2^53 (no exact double): say which bound it broke.
     const char* bound = node->is_integer() ? "a number within +-2^53" : "a finite number";
     throw Error(key, std::string("expected ") + bound + " (" + what + "), got " + text);
   }

@@ -13,6 +13,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/enum_names.h"
@@ -23,6 +24,13 @@ namespace trackride {
 // Parses a whole TOML file. Throws InputError (file, line, column) if it cannot be read or
 // is not TOML. `display` is the path used in messages.
 toml::table ParseTomlFile(const std::filesystem::path& path, const std::string& display);
+// The same for a file's bytes already read (a vehicle file, whose text is also hashed).
+toml::table ParseTomlText(std::string_view text, const std::string& display);
+
+// A TOML integer or float as a double, nullopt for another node; `text` is the value as a
+// message gives it. An integer beyond 2^53 has no exact double (none is a plausible value of any
+// key here): it is NaN, which every range refuses, with its digits as the text.
+std::optional<double> TomlNumber(const toml::node& node, std::string& text);
 
 class TomlTable {
  public:
@@ -33,7 +41,14 @@ class TomlTable {
   TomlTable(const toml::table& table, std::string file, std::string prefix,
             std::span<const char* const> allowed);
 
+  // An error about `key`, at its value, or at the table if the key is absent.
   InputError Error(const std::string& key, const std::string& problem) const;
+  // An error about the table as a whole (a combination of keys), at the table, named by the
+  // prefix without its final ".".
+  InputError TableError(const std::string& problem) const;
+  // The same table, its keys already checked, with another prefix: a part's name once it is
+  // read ("body.", then "body B1.").
+  TomlTable WithPrefix(std::string prefix) const;
   const toml::node* Get(const std::string& key) const { return table_.get(key); }
   bool Has(const std::string& key) const { return table_.contains(key); }
 

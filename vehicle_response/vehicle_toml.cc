@@ -1,7 +1,9 @@
 // Reading a vehicle file (format in docs/vehicles.md).
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include <toml++/toml.h>
@@ -47,202 +49,161 @@ constexpr Range kForceMass{0, 1e6, false, "a mass in kg"};
 constexpr std::size_t kMaxBodies = 50;
 constexpr std::size_t kMaxParts = 500;  // inputs, elements, wheelsets, outputs each
 
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+// The vehicle file's wording, on the shared layer (core/toml_reader.h), which locates each error
+// and checks each table's keys: a missing key is "missing; expected X", a value out of its range
+// "got V; expected X in [lo, hi]".
 
-  [[noreturn]] void Fail(const toml::node* node, const std::string& field,
-                         const std::string& problem) const {
-    InputLocation where{.file = file_, .field = field};
-    if (node != nullptr) {
-      where.line = node->source().begin.line;
-      where.column = static_cast<int>(node->source().begin.column);
-    }
-    throw InputError(where, problem);
+// A string; `fallback` if the key is absent (required if there is none). An empty string is a
+// value: a part's name is checked for it where it is claimed.
+std::string Text(const TomlTable& t, const std::string& key,
+                 std::optional<std::string> fallback = std::nullopt) {
+  const toml::node* n = t.Get(key);
+  if (n == nullptr) {
+    if (fallback) return *fallback;
+    throw t.Error(key, "missing; expected a string");
   }
-  [[noreturn]] void FailLine(int line, const std::string& field, const std::string& problem) const {
-    throw InputError(InputLocation{.file = file_, .line = line, .field = field}, problem);
+  if (!n->is_string()) throw t.Error(key, "expected a string");
+  std::string v = n->as_string()->get();
+  if (HasControl(v))
+    throw t.Error(key, "expected a string without control characters, got \"" + v + "\"");
+  return v;
+}
+
+// A finite number (integer or float) within `range`; `fallback` if the key is absent.
+double Quantity(const TomlTable& t, const std::string& key, std::optional<double> fallback,
+                const Range& range) {
+  const toml::node* n = t.Get(key);
+  const std::string expected = "expected " + range.Text();
+  if (n == nullptr) {
+    if (fallback) return *fallback;
+    throw t.Error(key, "missing; " + expected);
   }
+  std::string text;
+  const std::optional<double> v = TomlNumber(*n, text);
+  if (!v) throw t.Error(key, expected);
+  if (!range.Contains(*v)) throw t.Error(key, "got " + text + "; " + expected);
+  return *v;
+}
 
-  // Rejects keys outside `allowed` (typos must not be silently ignored).
-  void CheckKeys(const toml::table& t, const std::string& where,
-                 const std::set<std::string>& allowed) const {
-    for (const auto& [key, node] : t) {
-      const std::string k(key.str());
-      if (!allowed.count(k)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        const std::string hint = DidYouMean(k, {allowed.begin(), allowed.end()});
-        Fail(&node, (where.empty() ? "" : where + ".") + k,
-             "unknown key" + (hint.empty() ? "; expected one of " + list : hint));
-      }
-    }
+// The array of tables `key` of the file's root, nullptr if it is absent and not `required`.
+const toml::array* Parts(const TomlTable& root, const std::string& key, bool required) {
+  const toml::node* n = root.Get(key);
+  if (n == nullptr) {
+    if (required) throw root.Error(key, "missing; expected at least one [[" + key + "]] table");
+    return nullptr;
   }
-
-  std::string String(const toml::table& t, const std::string& where, const std::string& key,
-                     std::optional<std::string> fallback = std::nullopt) const {
-    const toml::node* n = t.get(key);
-    if (n == nullptr) {
-      if (fallback) return *fallback;
-      Fail(&t, where + "." + key, "missing; expected a string");
-    }
-    if (!n->is_string()) Fail(n, where + "." + key, "expected a string");
-    std::string v = n->as_string()->get();
-    if (HasControl(v)) Fail(n, where + "." + key, "expected a string without control characters, got \"" + v + "\"");
-    return v;
+  if (!n->is_array_of_tables())
+    throw root.Error(key, "expected an array of tables [[" + key + "]]");
+  const std::size_t cap = key == "body" ? kMaxBodies : kMaxParts;
+  if (n->as_array()->size() > cap) {
+    throw root.Error(key, "expected at most " + std::to_string(cap) + " [[" + key +
+                              "]] tables, found " + std::to_string(n->as_array()->size()));
   }
+  return n->as_array();
+}
 
-  // A finite number (integer or float) within `range`.
-  double Number(const toml::table& t, const std::string& where, const std::string& key,
-                std::optional<double> fallback, const Range& range) const {
-    const toml::node* n = t.get(key);
-    const std::string expected = "expected " + range.Text();
-    if (n == nullptr) {
-      if (fallback) return *fallback;
-      Fail(&t, where + "." + key, "missing; " + expected);
-    }
-    double v = 0;
-    if (n->is_integer()) {
-      v = static_cast<double>(n->as_integer()->get());
-    } else if (n->is_floating_point()) {
-      v = n->as_floating_point()->get();
-    } else {
-      Fail(n, where + "." + key, expected);
-    }
-    if (!range.Contains(v)) Fail(n, where + "." + key, "got " + FormatDouble(v) + "; " + expected);
-    return v;
-  }
+int Line(const TomlTable& t) { return static_cast<int>(t.table().source().begin.line); }
 
-  const toml::array* Array(const toml::table& root, const std::string& key, bool required) const {
-    const toml::node* n = root.get(key);
-    if (n == nullptr) {
-      if (required) Fail(&root, key, "missing; expected at least one [[" + key + "]] table");
-      return nullptr;
-    }
-    if (!n->is_array_of_tables()) Fail(n, key, "expected an array of tables [[" + key + "]]");
-    const std::size_t cap = key == "body" ? kMaxBodies : kMaxParts;
-    if (n->as_array()->size() > cap) {
-      Fail(n, key, "expected at most " + std::to_string(cap) + " [[" + key + "]] tables, found " +
-                       std::to_string(n->as_array()->size()));
-    }
-    return n->as_array();
-  }
-
-  int Line(const toml::node& n) const { return static_cast<int>(n.source().begin.line); }
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-};
-
-Endpoint ReadEndpoint(const Reader& r, const toml::table& t, const std::string& where,
-                      const std::string& side) {
+Endpoint ReadEndpoint(const TomlTable& t, const std::string& side) {
   Endpoint e;
-  e.target = r.String(t, where, side);
-  e.x_m = r.Number(t, where, side + "_x_m", 0.0, kOffset);
-  e.h_m = r.Number(t, where, side + "_h_m", 0.0, kOffset);
+  e.target = Text(t, side);
+  e.x_m = Quantity(t, side + "_x_m", 0.0, kOffset);
+  e.h_m = Quantity(t, side + "_h_m", 0.0, kOffset);
   return e;
 }
 
 // The [vehicle] table: name, texts, plane and the track quantity the inputs follow.
-void ReadHead(const Reader& r, const toml::table& root, Vehicle& v) {
-  const toml::table* head = root.get_as<toml::table>("vehicle");
-  if (head == nullptr) r.Fail(&root, "vehicle", "missing [vehicle] table (name, plane)");
-  r.CheckKeys(*head, "vehicle", {"name", "description", "source", "plane", "input_quantity"});
-  v.name = r.String(*head, "vehicle", "name");
-  v.description = r.String(*head, "vehicle", "description", "");
-  v.source = r.String(*head, "vehicle", "source", "");
-  const std::string plane = r.String(*head, "vehicle", "plane");
+void ReadHead(const TomlTable& root, Vehicle& v) {
+  const toml::table* table = root.table().get_as<toml::table>("vehicle");
+  if (table == nullptr) throw root.Error("vehicle", "missing [vehicle] table (name, plane)");
+  const TomlTable head(*table, root.file(), "vehicle.",
+                       {"name", "description", "source", "plane", "input_quantity"});
+  v.name = Text(head, "name");
+  v.description = Text(head, "description", "");
+  v.source = Text(head, "source", "");
+  const std::string plane = Text(head, "plane");
   const std::optional<Plane> p = kPlaneNames.Parse(plane);
-  if (!p) {
-    r.Fail(head->get("plane"), "vehicle.plane",
-           "got \"" + plane + "\"; expected " + kPlaneNames.Alternatives());
-  }
+  if (!p)
+    throw head.Error("plane", "got \"" + plane + "\"; expected " + kPlaneNames.Alternatives());
   v.plane = *p;
-  v.input_quantity = r.String(*head, "vehicle", "input_quantity",
-                              v.plane == Plane::kVertical ? "vertical_profile" : "lateral_alignment");
+  v.input_quantity = Text(head, "input_quantity",
+                          v.plane == Plane::kVertical ? "vertical_profile" : "lateral_alignment");
   if (v.input_quantity != "vertical_profile" && v.input_quantity != "lateral_alignment" &&
       v.input_quantity != "cross_level") {
-    r.Fail(head->get("input_quantity"), "vehicle.input_quantity",
-           "expected vertical_profile | lateral_alignment | cross_level");
+    throw head.Error("input_quantity",
+                     "expected vertical_profile | lateral_alignment | cross_level");
   }
 }
 
 // Bodies, inputs, elements and wheelsets share one namespace, with "ground" reserved.
 class PartNames {
  public:
-  explicit PartNames(const Reader& r) : r_(r) {}
-
-  void Claim(const toml::table& t, const std::string& where, const std::string& name) {
-    if (name.empty()) r_.Fail(&t, where + ".name", "expected a non-empty name");
+  // Reads the name of the part `t` and claims it; returns `t` named by it ("body B1.").
+  TomlTable Claim(const TomlTable& t, const std::string& kind) {
+    const std::string name = Text(t, "name");
+    if (name.empty()) throw t.Error("name", "expected a non-empty name");
     if (!names_.insert(name).second) {
-      r_.Fail(t.get("name"), where + ".name",
-              "\"" + name +
-                  "\" is already used (body, input and element names must be unique; "
-                  "\"ground\" is reserved)");
+      throw t.Error("name", "\"" + name +
+                                "\" is already used (body, input and element names must be unique; "
+                                "\"ground\" is reserved)");
     }
+    return t.WithPrefix(kind + " " + name + ".");
   }
 
  private:
-  const Reader& r_;
   std::set<std::string> names_{"ground"};
 };
 
-Body ReadBody(const Reader& r, const toml::table& t, Plane plane, PartNames& names) {
-  const std::string w = "body";
-  r.CheckKeys(t, w,
-              {"name", "mass_kg", "pitch_inertia_kgm2", "yaw_inertia_kgm2", "roll_inertia_kgm2",
-               "centre_on_input", "source"});
+Body ReadBody(const TomlTable& part, Plane plane, PartNames& names) {
+  const TomlTable t = names.Claim(part, "body");
   Body b;
-  b.name = r.String(t, w, "name");
-  names.Claim(t, w, b.name);
-  const std::string wb = "body " + b.name;
-  b.centre_input = r.String(t, wb, "centre_on_input", "");
+  b.name = Text(t, "name");
+  b.centre_input = Text(t, "centre_on_input", "");
   if (b.centre_input.empty()) {
-    b.mass_kg = r.Number(t, wb, "mass_kg", std::nullopt, kMass);
-  } else if (t.get("mass_kg") != nullptr) {
+    b.mass_kg = Quantity(t, "mass_kg", std::nullopt, kMass);
+  } else if (t.Has("mass_kg")) {
     // Its translation is prescribed by the track: the mass would enter nothing.
-    r.Fail(t.get("mass_kg"), wb + ".mass_kg",
-           "a body whose centre follows an input (centre_on_input) has no bounce or sway degree "
-           "of freedom, so its mass enters nothing; expected no mass_kg");
+    throw t.Error(
+        "mass_kg",
+        "a body whose centre follows an input (centre_on_input) has no bounce or sway degree "
+        "of freedom, so its mass enters nothing; expected no mass_kg");
   }
-  b.pitch_inertia_kgm2 = r.Number(t, wb, "pitch_inertia_kgm2", 0.0, kInertia);
-  b.yaw_inertia_kgm2 = r.Number(t, wb, "yaw_inertia_kgm2", 0.0, kInertia);
-  b.roll_inertia_kgm2 = r.Number(t, wb, "roll_inertia_kgm2", 0.0, kInertia);
+  b.pitch_inertia_kgm2 = Quantity(t, "pitch_inertia_kgm2", 0.0, kInertia);
+  b.yaw_inertia_kgm2 = Quantity(t, "yaw_inertia_kgm2", 0.0, kInertia);
+  b.roll_inertia_kgm2 = Quantity(t, "roll_inertia_kgm2", 0.0, kInertia);
   if (!b.centre_input.empty() &&
       b.pitch_inertia_kgm2 + b.yaw_inertia_kgm2 + b.roll_inertia_kgm2 == 0) {
-    r.Fail(&t, wb + ".centre_on_input",
-           "a body whose centre follows an input keeps only its rotations; expected a pitch, "
-           "yaw or roll inertia > 0");
+    throw t.Error(
+        "centre_on_input",
+        "a body whose centre follows an input keeps only its rotations; expected a pitch, "
+        "yaw or roll inertia > 0");
   }
   if (plane == Plane::kVertical && (b.yaw_inertia_kgm2 > 0 || b.roll_inertia_kgm2 > 0)) {
-    r.Fail(&t, wb, "yaw and roll inertias belong to a lateral vehicle (plane = \"lateral\")");
+    throw t.TableError("yaw and roll inertias belong to a lateral vehicle (plane = \"lateral\")");
   }
   if (plane == Plane::kLateral && b.pitch_inertia_kgm2 > 0) {
-    r.Fail(&t, wb, "a pitch inertia belongs to a vertical vehicle (plane = \"vertical\")");
+    throw t.TableError("a pitch inertia belongs to a vertical vehicle (plane = \"vertical\")");
   }
-  b.line = r.Line(t);
+  b.line = Line(t);
   return b;
 }
 
-WheelInput ReadInput(const Reader& r, const toml::table& t, PartNames& names) {
-  r.CheckKeys(t, "input", {"name", "distance_m", "track_stiffness_n_per_m", "source"});
+WheelInput ReadInput(const TomlTable& part, PartNames& names) {
+  const TomlTable t = names.Claim(part, "input");
   WheelInput in;
-  in.name = r.String(t, "input", "name");
-  names.Claim(t, "input", in.name);
-  in.distance_m = r.Number(t, "input " + in.name, "distance_m", std::nullopt, kDistance);
-  in.track_stiffness_n_per_m =
-      r.Number(t, "input " + in.name, "track_stiffness_n_per_m", 0.0, kStiffness);
-  in.line = r.Line(t);
+  in.name = Text(t, "name");
+  in.distance_m = Quantity(t, "distance_m", std::nullopt, kDistance);
+  in.track_stiffness_n_per_m = Quantity(t, "track_stiffness_n_per_m", 0.0, kStiffness);
+  in.line = Line(t);
   return in;
 }
 
 // The key `direction` of t: a name of `names` that `in_plane` accepts, `fallback` if absent. The
 // message lists only the directions of the vehicle's plane, in the table's order.
 template <typename E, std::size_t N, typename InPlane>
-E ReadPlaneDirection(const Reader& r, const toml::table& t, const std::string& w,
-                     const EnumNames<E, N>& names, E fallback, InPlane in_plane) {
-  const std::string dir = r.String(t, w, "direction", std::string(names.Name(fallback)));
+E ReadPlaneDirection(const TomlTable& t, const EnumNames<E, N>& names, E fallback,
+                     InPlane in_plane) {
+  const std::string dir = Text(t, "direction", std::string(names.Name(fallback)));
   const std::optional<E> d = names.Parse(dir);
   if (d && in_plane(*d)) return *d;
   std::string expected;
@@ -250,196 +211,190 @@ E ReadPlaneDirection(const Reader& r, const toml::table& t, const std::string& w
     if (!in_plane(e.value)) continue;
     expected += (expected.empty() ? "expected " : " | ") + std::string(e.name);
   }
-  r.Fail(t.get("direction"), w + ".direction", expected);
+  throw t.Error("direction", expected);
 }
 
 // An element acts along the plane's axis, or about the rotations the plane has: pitch in the
 // vertical plane, yaw and roll in the lateral.
-Direction ReadElementDirection(const Reader& r, const toml::table& t, const std::string& w,
-                               Plane plane) {
-  return ReadPlaneDirection(r, t, w, kDirectionNames, Direction::kTranslational,
-                            [plane](Direction d) {
-                              if (d == Direction::kTranslational) return true;
-                              return (d == Direction::kPitch) == (plane == Plane::kVertical);
-                            });
+Direction ReadElementDirection(const TomlTable& t, Plane plane) {
+  return ReadPlaneDirection(t, kDirectionNames, Direction::kTranslational, [plane](Direction d) {
+    if (d == Direction::kTranslational) return true;
+    return (d == Direction::kPitch) == (plane == Plane::kVertical);
+  });
 }
 
-Element ReadElement(const Reader& r, const toml::table& t, Plane plane, PartNames& names) {
-  r.CheckKeys(t, "element",
-              {"name", "from", "from_x_m", "from_h_m", "to", "to_x_m", "to_h_m", "direction",
-               "stiffness", "damping", "inertance", "source"});
+Element ReadElement(const TomlTable& part, Plane plane, PartNames& names) {
+  const TomlTable t = names.Claim(part, "element");
   Element e;
-  e.name = r.String(t, "element", "name");
-  names.Claim(t, "element", e.name);
-  const std::string w = "element " + e.name;
-  e.from = ReadEndpoint(r, t, w, "from");
-  e.to = ReadEndpoint(r, t, w, "to");
-  e.direction = ReadElementDirection(r, t, w, plane);
-  e.stiffness = r.Number(t, w, "stiffness", 0.0, kStiffness);
-  e.damping = r.Number(t, w, "damping", 0.0, kDamping);
-  e.inertance = r.Number(t, w, "inertance", 0.0, kInertance);
+  e.name = Text(t, "name");
+  e.from = ReadEndpoint(t, "from");
+  e.to = ReadEndpoint(t, "to");
+  e.direction = ReadElementDirection(t, plane);
+  e.stiffness = Quantity(t, "stiffness", 0.0, kStiffness);
+  e.damping = Quantity(t, "damping", 0.0, kDamping);
+  e.inertance = Quantity(t, "inertance", 0.0, kInertance);
   if (e.stiffness == 0 && e.damping == 0 && e.inertance == 0) {
-    r.Fail(&t, w,
-           "expected stiffness > 0, damping > 0 or inertance > 0 (an element that does nothing)");
+    throw t.TableError(
+        "expected stiffness > 0, damping > 0 or inertance > 0 (an element that does nothing)");
   }
-  e.line = r.Line(t);
+  e.line = Line(t);
   return e;
 }
 
 // Creep: explicit f11/f22, or the thesis's rule f = factor * 2000 W^(2/3) N (eq 5.19, 7.5).
-void ReadCreep(const Reader& r, const toml::table& t, const std::string& w, Wheelset& ws) {
-  const bool rule = t.get("creep_rule_factor") != nullptr;
-  if (rule && (t.get("f11_n") || t.get("f22_n"))) {
-    r.Fail(&t, w, "give either creep_rule_factor or f11_n/f22_n, not both");
+void ReadCreep(const TomlTable& t, Wheelset& ws) {
+  const bool rule = t.Has("creep_rule_factor");
+  if (rule && (t.Has("f11_n") || t.Has("f22_n"))) {
+    throw t.TableError("give either creep_rule_factor or f11_n/f22_n, not both");
   }
   if (rule) {
-    const double factor = r.Number(t, w, "creep_rule_factor", std::nullopt, kCreepFactor);
+    const double factor = Quantity(t, "creep_rule_factor", std::nullopt, kCreepFactor);
     ws.f22_n = factor * 2000.0 * std::pow(ws.axle_load_n, 2.0 / 3.0);
     ws.f11_n = ws.f22_n;
   } else {
-    ws.f11_n = r.Number(t, w, "f11_n", std::nullopt, kCreepCoefficient);
-    ws.f22_n = r.Number(t, w, "f22_n", std::nullopt, kCreepCoefficient);
-    if (!(ws.f22_n > 0))
-      r.Fail(t.get("f22_n"), w + ".f22_n", "expected a lateral creep coefficient > 0 N");
+    ws.f11_n = Quantity(t, "f11_n", std::nullopt, kCreepCoefficient);
+    ws.f22_n = Quantity(t, "f22_n", std::nullopt, kCreepCoefficient);
+    if (!(ws.f22_n > 0)) throw t.Error("f22_n", "expected a lateral creep coefficient > 0 N");
   }
-  if (const auto* ind = t.get("independent_wheels")) {
-    if (!ind->is_boolean()) r.Fail(ind, w + ".independent_wheels", "expected true | false");
+  if (const toml::node* ind = t.Get("independent_wheels")) {
+    if (!ind->is_boolean()) throw t.Error("independent_wheels", "expected true | false");
     if (ind->as_boolean()->get()) ws.f11_n = 0;  // no steering couple (§2.3.4, eq 5.2)
   }
 }
 
 // Wheel-rail geometry and the tread and flange contact stiffnesses.
-void ReadContact(const Reader& r, const toml::table& t, const std::string& w, Wheelset& ws) {
-  ws.conicity = r.Number(t, w, "conicity", 0.0, kConicity);
-  ws.rolling_radius_m = r.Number(t, w, "rolling_radius_m", std::nullopt, kRadius);
-  ws.semi_gauge_m = r.Number(t, w, "semi_gauge_m", std::nullopt, kRadius);
-  ws.kg_tread_n_per_m = r.Number(t, w, "kg_tread_n_per_m", std::nullopt, kStiffness);
-  ws.kg_flange_n_per_m = r.Number(t, w, "kg_flange_n_per_m", 0.0, kStiffness);
-  ws.flange_clearance_m = r.Number(t, w, "flange_clearance_m", 0.0, kClearance);
+void ReadContact(const TomlTable& t, Wheelset& ws) {
+  ws.conicity = Quantity(t, "conicity", 0.0, kConicity);
+  ws.rolling_radius_m = Quantity(t, "rolling_radius_m", std::nullopt, kRadius);
+  ws.semi_gauge_m = Quantity(t, "semi_gauge_m", std::nullopt, kRadius);
+  ws.kg_tread_n_per_m = Quantity(t, "kg_tread_n_per_m", std::nullopt, kStiffness);
+  ws.kg_flange_n_per_m = Quantity(t, "kg_flange_n_per_m", 0.0, kStiffness);
+  ws.flange_clearance_m = Quantity(t, "flange_clearance_m", 0.0, kClearance);
   if ((ws.kg_flange_n_per_m > 0) != (ws.flange_clearance_m > 0)) {
-    r.Fail(&t, w, "flange contact needs both kg_flange_n_per_m > 0 and flange_clearance_m > 0");
+    throw t.TableError(
+        "flange contact needs both kg_flange_n_per_m > 0 and flange_clearance_m > 0");
   }
   if (ws.kg_flange_n_per_m > 0 && ws.kg_flange_n_per_m < ws.kg_tread_n_per_m) {
-    r.Fail(t.get("kg_flange_n_per_m"), w + ".kg_flange_n_per_m",
-           "expected >= kg_tread_n_per_m (the flange is the stiffer contact)");
+    throw t.Error("kg_flange_n_per_m",
+                  "expected >= kg_tread_n_per_m (the flange is the stiffer contact)");
   }
 }
 
-Wheelset ReadWheelset(const Reader& r, const toml::table& t, PartNames& names) {
-  r.CheckKeys(t, "wheelset",
-              {"name", "body", "x_m", "input", "axle_load_n", "f11_n", "f22_n", "creep_rule_factor",
-               "independent_wheels", "conicity", "rolling_radius_m", "semi_gauge_m",
-               "kg_tread_n_per_m", "kg_flange_n_per_m", "flange_clearance_m", "source"});
+Wheelset ReadWheelset(const TomlTable& part, PartNames& names) {
+  const TomlTable t = names.Claim(part, "wheelset");
   Wheelset ws;
-  ws.name = r.String(t, "wheelset", "name");
-  names.Claim(t, "wheelset", ws.name);
-  const std::string w = "wheelset " + ws.name;
-  ws.body = r.String(t, w, "body");
-  ws.x_m = r.Number(t, w, "x_m", 0.0, kOffset);
-  ws.input = r.String(t, w, "input");
-  ws.axle_load_n = r.Number(t, w, "axle_load_n", std::nullopt, kLoad);
-  ReadCreep(r, t, w, ws);
-  ReadContact(r, t, w, ws);
-  ws.line = r.Line(t);
+  ws.name = Text(t, "name");
+  ws.body = Text(t, "body");
+  ws.x_m = Quantity(t, "x_m", 0.0, kOffset);
+  ws.input = Text(t, "input");
+  ws.axle_load_n = Quantity(t, "axle_load_n", std::nullopt, kLoad);
+  ReadCreep(t, ws);
+  ReadContact(t, ws);
+  ws.line = Line(t);
   return ws;
 }
 
 // An output is read along the plane's axis (the default) or about its rotations: vertical or
 // pitch in the vertical plane, lateral, yaw or roll in the lateral.
-OutputDirection ReadOutputDirection(const Reader& r, const toml::table& t, const std::string& w,
-                                    Plane plane) {
+OutputDirection ReadOutputDirection(const TomlTable& t, Plane plane) {
   const bool vertical = plane == Plane::kVertical;
   return ReadPlaneDirection(
-      r, t, w, kOutputDirectionNames,
-      vertical ? OutputDirection::kVertical : OutputDirection::kLateral,
+      t, kOutputDirectionNames, vertical ? OutputDirection::kVertical : OutputDirection::kLateral,
       [vertical](OutputDirection d) {
         return (d == OutputDirection::kVertical || d == OutputDirection::kPitch) == vertical;
       });
 }
 
-OutputPoint ReadOutput(const Reader& r, const toml::table& t, Plane plane,
-                       std::set<std::string>& out_names) {
-  r.CheckKeys(t, "output",
-              {"name", "body", "input", "x_m", "h_m", "direction", "force_mass_kg", "wheel_load_n",
-               "source"});
+OutputPoint ReadOutput(const TomlTable& part, Plane plane, std::set<std::string>& out_names) {
   OutputPoint o;
-  o.name = r.String(t, "output", "name");
-  if (!out_names.insert(o.name).second) r.Fail(t.get("name"), "output.name", "duplicate output");
-  const std::string w = "output " + o.name;
-  o.body = r.String(t, w, "body", "");
-  o.input = r.String(t, w, "input", "");
+  o.name = Text(part, "name");
+  if (!out_names.insert(o.name).second) throw part.Error("name", "duplicate output");
+  const TomlTable t = part.WithPrefix("output " + o.name + ".");
+  o.body = Text(t, "body", "");
+  o.input = Text(t, "input", "");
   if (o.body.empty() == o.input.empty()) {
-    r.Fail(&t, w, "expected exactly one of body = \"...\" or input = \"...\"");
+    throw t.TableError("expected exactly one of body = \"...\" or input = \"...\"");
   }
-  o.x_m = r.Number(t, w, "x_m", 0.0, kOffset);
-  o.h_m = r.Number(t, w, "h_m", 0.0, kOffset);
-  o.direction = ReadOutputDirection(r, t, w, plane);
-  o.force_mass_kg = r.Number(t, w, "force_mass_kg", 0.0, kForceMass);
-  o.wheel_load_n = r.Number(t, w, "wheel_load_n", 0.0, kWheelLoad);
-  o.line = r.Line(t);
+  o.x_m = Quantity(t, "x_m", 0.0, kOffset);
+  o.h_m = Quantity(t, "h_m", 0.0, kOffset);
+  o.direction = ReadOutputDirection(t, plane);
+  o.force_mass_kg = Quantity(t, "force_mass_kg", 0.0, kForceMass);
+  o.wheel_load_n = Quantity(t, "wheel_load_n", 0.0, kWheelLoad);
+  o.line = Line(t);
   return o;
 }
 
-ThesisResonance ReadThesisResonance(const Reader& r, const toml::table& t) {
-  r.CheckKeys(t, "thesis_resonance", {"table", "label", "dof", "freq_hz", "note"});
+ThesisResonance ReadThesisResonance(const TomlTable& t) {
   ThesisResonance tr;
-  tr.table = r.String(t, "thesis_resonance", "table");
-  tr.label = r.String(t, "thesis_resonance", "label");
-  tr.dof = r.String(t, "thesis_resonance", "dof");
-  if (t.get("freq_hz"))
-    tr.freq_hz = r.Number(t, "thesis_resonance", "freq_hz", std::nullopt, kFrequency);
-  tr.note = r.String(t, "thesis_resonance", "note", "");
+  tr.table = Text(t, "table");
+  tr.label = Text(t, "label");
+  tr.dof = Text(t, "dof");
+  if (t.Has("freq_hz")) tr.freq_hz = Quantity(t, "freq_hz", std::nullopt, kFrequency);
+  tr.note = Text(t, "note", "");
   return tr;
 }
 
-// Reads each table of `arr` (none when it is absent) with `read` and appends it to `out`.
+// The keys each kind of part may have.
+// clang-format off
+constexpr const char* kBodyKeys[] = {"name", "mass_kg", "pitch_inertia_kgm2", "yaw_inertia_kgm2",
+                                     "roll_inertia_kgm2", "centre_on_input", "source"};
+constexpr const char* kInputKeys[] = {"name", "distance_m", "track_stiffness_n_per_m", "source"};
+constexpr const char* kElementKeys[] = {"name", "from", "from_x_m", "from_h_m", "to", "to_x_m",
+                                        "to_h_m", "direction", "stiffness", "damping", "inertance",
+                                        "source"};
+constexpr const char* kWheelsetKeys[] = {"name", "body", "x_m", "input", "axle_load_n", "f11_n",
+                                         "f22_n", "creep_rule_factor", "independent_wheels",
+                                         "conicity", "rolling_radius_m", "semi_gauge_m",
+                                         "kg_tread_n_per_m", "kg_flange_n_per_m",
+                                         "flange_clearance_m", "source"};
+constexpr const char* kOutputKeys[] = {"name", "body", "input", "x_m", "h_m", "direction",
+                                       "force_mass_kg", "wheel_load_n", "source"};
+constexpr const char* kThesisResonanceKeys[] = {"table", "label", "dof", "freq_hz", "note"};
+// clang-format on
+
+// Reads each table of the root's array `key` (none when it is absent and not `required`), its
+// keys checked against `allowed` and named "key.", with `read`, and appends it to `out`.
 template <typename T, typename ReadOne>
-void ReadEach(const toml::array* arr, std::vector<T>& out, ReadOne read) {
+void ReadEach(const TomlTable& root, const std::string& key, bool required,
+              std::span<const char* const> allowed, std::vector<T>& out, ReadOne read) {
+  const toml::array* arr = Parts(root, key, required);
   if (arr == nullptr) return;
-  for (const auto& node : *arr) out.push_back(read(*node.as_table()));
+  for (const toml::node& node : *arr)
+    out.push_back(read(TomlTable(*node.as_table(), root.file(), key + ".", allowed)));
 }
 
-Vehicle Parse(const toml::table& root, const std::string& file) {
-  Reader r(file);
-  r.CheckKeys(root, "",
-              {"vehicle", "body", "input", "element", "wheelset", "output", "thesis_resonance"});
+Vehicle Parse(const toml::table& table, const std::string& file) {
+  const TomlTable root(
+      table, file, "",
+      {"vehicle", "body", "input", "element", "wheelset", "output", "thesis_resonance"});
   Vehicle v;
   v.file = file;
-  ReadHead(r, root, v);
+  ReadHead(root, v);
   const Plane plane = v.plane;
-  PartNames names(r);
-  ReadEach(r.Array(root, "body", true), v.bodies,
-           [&](const toml::table& t) { return ReadBody(r, t, plane, names); });
-  ReadEach(r.Array(root, "input", true), v.inputs,
-           [&](const toml::table& t) { return ReadInput(r, t, names); });
-  ReadEach(r.Array(root, "element", false), v.elements,
-           [&](const toml::table& t) { return ReadElement(r, t, plane, names); });
-  const toml::array* wheelsets = r.Array(root, "wheelset", false);
-  if (wheelsets != nullptr && plane != Plane::kLateral) {
-    r.Fail(wheelsets, "wheelset", "wheelsets belong to a lateral vehicle (plane = \"lateral\")");
+  PartNames names;
+  ReadEach(root, "body", true, kBodyKeys, v.bodies,
+           [&](const TomlTable& t) { return ReadBody(t, plane, names); });
+  ReadEach(root, "input", true, kInputKeys, v.inputs,
+           [&](const TomlTable& t) { return ReadInput(t, names); });
+  ReadEach(root, "element", false, kElementKeys, v.elements,
+           [&](const TomlTable& t) { return ReadElement(t, plane, names); });
+  if (Parts(root, "wheelset", false) != nullptr && plane != Plane::kLateral) {
+    throw root.Error("wheelset", "wheelsets belong to a lateral vehicle (plane = \"lateral\")");
   }
-  ReadEach(wheelsets, v.wheelsets, [&](const toml::table& t) { return ReadWheelset(r, t, names); });
+  ReadEach(root, "wheelset", false, kWheelsetKeys, v.wheelsets,
+           [&](const TomlTable& t) { return ReadWheelset(t, names); });
   std::set<std::string> out_names;
-  ReadEach(r.Array(root, "output", true), v.outputs,
-           [&](const toml::table& t) { return ReadOutput(r, t, plane, out_names); });
-  ReadEach(r.Array(root, "thesis_resonance", false), v.thesis_resonances,
-           [&](const toml::table& t) { return ReadThesisResonance(r, t); });
+  ReadEach(root, "output", true, kOutputKeys, v.outputs,
+           [&](const TomlTable& t) { return ReadOutput(t, plane, out_names); });
+  ReadEach(root, "thesis_resonance", false, kThesisResonanceKeys, v.thesis_resonances,
+           [&](const TomlTable& t) { return ReadThesisResonance(t); });
   return v;
 }
 
 }  // namespace
 
 Vehicle ParseVehicleToml(const std::string& text, const std::string& display_path) {
-  toml::table root;
-  try {
-    root = toml::parse(text, display_path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(InputLocation{.file = display_path,
-                                   .line = static_cast<std::int64_t>(e.source().begin.line),
-                                   .column = static_cast<int>(e.source().begin.column)},
-                     "not valid TOML: " + std::string(e.description()));
-  }
-  return Parse(root, display_path);
+  return Parse(ParseTomlText(text, display_path), display_path);
 }
 
 std::string ReadVehicleFileText(const std::string& path, const std::string& display_path) {

@@ -1,9 +1,13 @@
-// The shared TOML reader's positive numbers and names of an enum: located at the key, with the
-// message of each way a value can be wrong.
+// The shared TOML reader's positive numbers, names of an enum, parts named once their name is
+// read, and the parse of a file's bytes: located at the key, with the message of each way a value
+// can be wrong.
 #include "core/toml_reader.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "core/enum_names.h"
@@ -48,6 +52,60 @@ TEST(TomlTable, AnEnumIsOneOfItsNamesWithTheClosestOneForASlip) {
             "f.toml:1:10: colour: unknown colour \"gren\"; did you mean \"green\"?; expected red | green");
   EXPECT_EQ(Problem("colour = 3", colour), "f.toml:1:10: colour: expected a non-empty string");
   EXPECT_EQ(Problem("x = 1", colour), "f.toml:1:1: colour: expected this key (a string)");
+}
+
+TEST(TomlTable, APartIsNamedByItsPrefixOnceItsNameIsRead) {
+  const toml::table doc = toml::parse("[[part]]\nname = \"b1\"\nmass = 0\n");
+  const TomlTable part(*doc["part"].as_array()->front().as_table(), "f.toml", "part.",
+                       {"name", "mass"});
+  const TomlTable named = part.WithPrefix("part b1.");
+  EXPECT_EQ(named.prefix(), "part b1.");
+  EXPECT_EQ(&named.table(), &part.table());  // the same table, not a copy
+  EXPECT_STREQ(part.Error("name", "taken").what(), "f.toml:2:8: part.name: taken");
+  EXPECT_STREQ(named.Error("mass", "too light").what(), "f.toml:3:8: part b1.mass: too light");
+  // An absent key is located at its table; so is an error about the table as a whole.
+  EXPECT_STREQ(named.Error("spring", "missing").what(), "f.toml:1:1: part b1.spring: missing");
+  EXPECT_STREQ(named.TableError("does nothing").what(), "f.toml:1:1: part b1: does nothing");
+  // The root's prefix is empty, and so is its name.
+  const TomlTable root(doc, "f.toml", "", {"part"});
+  EXPECT_EQ(root.TableError("empty").where().field, "");
+}
+
+TEST(TomlTable, AFilesBytesParseAsTheFileDoes) {
+  const std::string text = "x = 1\ny = = 2\n";
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "trackride_toml_reader_test.toml";
+  std::ofstream(path, std::ios::binary) << text;
+  std::string from_file, from_text;
+  try {
+    ParseTomlFile(path, "f.toml");
+  } catch (const InputError& e) {
+    from_file = e.what();
+  }
+  try {
+    ParseTomlText(text, "f.toml");
+  } catch (const InputError& e) {
+    from_text = e.what();
+  }
+  std::filesystem::remove(path);
+  EXPECT_EQ(from_text.rfind("f.toml:2:5: expected valid TOML: ", 0), 0u) << from_text;
+  EXPECT_EQ(from_text, from_file);
+  EXPECT_EQ(ParseTomlText("x = 1\n", "f.toml")["x"].value<int>(), 1);
+}
+
+TEST(TomlNumber, AnIntegerBeyondTwoToThe53IsNaNWithItsDigits) {
+  const toml::table doc =
+      toml::parse("a = 9007199254740992\nb = -9007199254740993\nc = 0.25\nd = \"1\"\n");
+  std::string text;
+  EXPECT_EQ(TomlNumber(*doc.get("a"), text), 9007199254740992.0);  // 2^53 is exact
+  EXPECT_EQ(text, "9007199254740992");
+  const auto b = TomlNumber(*doc.get("b"), text);
+  ASSERT_TRUE(b.has_value());
+  EXPECT_TRUE(std::isnan(*b));
+  EXPECT_EQ(text, "-9007199254740993");
+  EXPECT_EQ(TomlNumber(*doc.get("c"), text), 0.25);
+  EXPECT_EQ(text, "0.25");
+  EXPECT_FALSE(TomlNumber(*doc.get("d"), text).has_value());
 }
 
 }  // namespace

@@ -72,5 +72,22 @@ TEST(VehicleNames, AnOutputsDirectionOutsideItsPlaneListsThoseOfThePlane) {
             "bad.toml:18:13: output o.direction: expected lateral | yaw | roll");
 }
 
+// A vehicle file is read by the reader every data file shares (core/toml_reader.h): a key is
+// located where it is written, a name at its value, and a file that is not TOML is refused in
+// the same words.
+TEST(VehicleNames, AVehicleFileIsCheckedAsEveryDataFileIs) {
+  const std::string rest = kWheel + Spring("") + Output("");
+  EXPECT_EQ(ErrorOf(Head("vertical") + "[[body]]\nname = \"car\"\nmasss_kg = 1000\n" + rest),
+            "bad.toml:6:1: body.masss_kg: unknown key; did you mean \"mass_kg\"?");
+  EXPECT_EQ(
+      ErrorOf("stray = 1\n" + Head("vertical") + kCar + rest),
+      "bad.toml:1:1: stray: unknown key; expected one of vehicle, body, input, element, wheelset, "
+      "output, thesis_resonance");
+  EXPECT_EQ(ErrorOf(Head("vertical") + "[[body]]\nname = \"\"\nmass_kg = 1000\n" + rest),
+            "bad.toml:5:8: body.name: expected a non-empty name");
+  EXPECT_THAT(ErrorOf(Head("vertical") + "x = = 1\n"),
+              ::testing::StartsWith("bad.toml:4:5: expected valid TOML: "));
+}
+
 }  // namespace
 }  // namespace trackride::vehicle_response
