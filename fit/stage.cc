@@ -163,7 +163,8 @@ FitsArtefact FitStage(const std::vector<InputSpectrum>& inputs, const StageOptio
     if (fo.noise_floor != NoiseFloorMode::kOff && in.noise_shape.empty()) {
       if (on) {
         throw InputError({.file = in.source, .field = "columns"},
-                         "expected the response_sq column of trackride invert to fit a noise floor (--noise-floor on)");
+                         "expected the response_sq column of trackride invert, which fitting a noise floor needs "
+                         "(the noise floor is on)");
       }
       fo.noise_floor = NoiseFloorMode::kOff;
       noise_note = "no instrument response in the spectrum: the reading-noise floor is not fitted";
