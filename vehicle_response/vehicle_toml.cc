@@ -10,6 +10,7 @@
 
 #include "core/artefact.h"
 #include "core/error.h"
+#include "core/physical_ranges.h"
 #include "core/toml_reader.h"
 #include "vehicle_response/vehicle.h"
 
@@ -19,32 +20,30 @@ namespace {
 // The physical range of a parameter: wide enough for any rail vehicle and
 // for the idealisations the catalogue uses (a rigid spring of 1e15 N/m), narrow enough that a
 // slip of units or of exponent (a mass of 1e300 kg) is refused before it reaches the solver.
+// Only the vehicle file states these quantities, so their ranges live here rather than in
+// core/physical_ranges.h, whose type they share.
 struct Range {
-  double lo, hi;
-  bool lo_open;
+  PhysicalRange bounds;
   const char* what;  // with its unit
 
-  bool Contains(double v) const { return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi; }
-  std::string Text() const {
-    return std::string(what) + " in " + (lo_open ? "(" : "[") + FormatDouble(lo) + ", " + FormatDouble(hi) + "]";
-  }
+  std::string Text() const { return std::string(what) + " in " + bounds.Text(); }
 };
-constexpr Range kMass{1e-2, 1e6, false, "a mass in kg"};
-constexpr Range kInertia{0, 1e8, false, "an inertia in kg m2"};
-constexpr Range kDistance{0, 200, false, "a distance along the vehicle in m"};
-constexpr Range kOffset{-100, 100, false, "a position on the body in m"};
-constexpr Range kStiffness{0, 1e16, false, "a stiffness in N/m (N m/rad for a rotation)"};
-constexpr Range kDamping{0, 1e12, false, "a damping coefficient in N s/m (N m s/rad)"};
-constexpr Range kInertance{0, 1e8, false, "an inertance in kg (kg m2)"};
-constexpr Range kLoad{0, 1e7, true, "a load in N"};
-constexpr Range kWheelLoad{0, 1e7, false, "a load in N"};
-constexpr Range kCreepCoefficient{0, 1e10, false, "a creep coefficient in N"};
-constexpr Range kCreepFactor{0, 10, true, "a factor on the creep rule"};
-constexpr Range kConicity{0, 1, false, "an effective conicity"};
-constexpr Range kRadius{0, 2, true, "a wheel radius or semi-gauge in m"};
-constexpr Range kClearance{0, 0.1, false, "a flange clearance in m"};
-constexpr Range kFrequency{0, 1000, true, "a frequency in Hz"};
-constexpr Range kForceMass{0, 1e6, false, "a mass in kg"};
+constexpr Range kMass{{.min = 1e-2, .max = 1e6}, "a mass in kg"};
+constexpr Range kInertia{{.min = 0, .max = 1e8}, "an inertia in kg m2"};
+constexpr Range kDistance{{.min = 0, .max = 200}, "a distance along the vehicle in m"};
+constexpr Range kOffset{{.min = -100, .max = 100}, "a position on the body in m"};
+constexpr Range kStiffness{{.min = 0, .max = 1e16}, "a stiffness in N/m (N m/rad for a rotation)"};
+constexpr Range kDamping{{.min = 0, .max = 1e12}, "a damping coefficient in N s/m (N m s/rad)"};
+constexpr Range kInertance{{.min = 0, .max = 1e8}, "an inertance in kg (kg m2)"};
+constexpr Range kLoad{{.min = 0, .max = 1e7, .min_open = true}, "a load in N"};
+constexpr Range kWheelLoad{{.min = 0, .max = 1e7}, "a load in N"};
+constexpr Range kCreepCoefficient{{.min = 0, .max = 1e10}, "a creep coefficient in N"};
+constexpr Range kCreepFactor{{.min = 0, .max = 10, .min_open = true}, "a factor on the creep rule"};
+constexpr Range kConicity{{.min = 0, .max = 1}, "an effective conicity"};
+constexpr Range kRadius{{.min = 0, .max = 2, .min_open = true}, "a wheel radius or semi-gauge in m"};
+constexpr Range kClearance{{.min = 0, .max = 0.1}, "a flange clearance in m"};
+constexpr Range kFrequency{{.min = 0, .max = 1000, .min_open = true}, "a frequency in Hz"};
+constexpr Range kForceMass{{.min = 0, .max = 1e6}, "a mass in kg"};
 // A model beyond these is no rail vehicle, and its eigen-solution would take minutes.
 constexpr std::size_t kMaxBodies = 50;
 constexpr std::size_t kMaxParts = 500;  // inputs, elements, wheelsets, outputs each
@@ -81,7 +80,7 @@ double Quantity(const TomlTable& t, const std::string& key, std::optional<double
   std::string text;
   const std::optional<double> v = TomlNumber(*n, text);
   if (!v) throw t.Error(key, expected);
-  if (!range.Contains(*v)) throw t.Error(key, "got " + text + "; " + expected);
+  if (!range.bounds.Contains(*v)) throw t.Error(key, "got " + text + "; " + expected);
   return *v;
 }
 
