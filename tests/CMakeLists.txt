@@ -1,5 +1,9 @@
 # One GoogleTest binary per stage, discovered by CTest. Test data written by tests goes to
 # the build tree; inputs the tests read live beside them or in samples/.
+# The tests' scratch folders (std::filesystem::temp_directory_path) are this build's own, so two
+# builds' suites can run at once without sharing a folder.
+set(TRACKRIDE_TEST_TMPDIR ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+file(MAKE_DIRECTORY ${TRACKRIDE_TEST_TMPDIR})
 function(trackride_add_test_binary name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock)
@@ -30,7 +34,7 @@ function(trackride_add_test_binary name)
       target_precompile_headers(${name} REUSE_FROM core_tests)
     endif()
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name} ENVIRONMENT TMPDIR=${TRACKRIDE_TEST_TMPDIR})
 endfunction()
 
 add_subdirectory(core)
