@@ -266,15 +266,13 @@ std::vector<double> TomlTable::NumberList(const std::string& key, double lo, dou
   if (a == nullptr || a->empty()) throw Error(key, "expected a non-empty list of " + what);
   std::vector<double> out;
   for (const toml::node& e : *a) {
-    double v = 0;
-    if (const auto* i = e.as_integer()) v = static_cast<double>(i->get());
-    else if (const auto* f = e.as_floating_point()) v = f->get();
-    else throw InputError(At(file_, e.source(), prefix_ + key), "expected numbers (" + what + ")");
-    if (!std::isfinite(v) || v < lo || v > hi) {
-      throw InputError(At(file_, e.source(), prefix_ + key),
-                       OutOfRangeProblem(what, lo, hi, FormatDouble(v)));
+    std::string text;
+    const std::optional<double> v = TomlNumber(e, text);
+    if (!v) throw InputError(At(file_, e.source(), prefix_ + key), "expected numbers (" + what + ")");
+    if (!std::isfinite(*v) || *v < lo || *v > hi) {
+      throw InputError(At(file_, e.source(), prefix_ + key), OutOfRangeProblem(what, lo, hi, text));
     }
-    out.push_back(v);
+    out.push_back(*v);
   }
   return out;
 }

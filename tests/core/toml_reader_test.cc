@@ -108,5 +108,20 @@ TEST(TomlNumber, AnIntegerBeyondTwoToThe53IsNaNWithItsDigits) {
   EXPECT_FALSE(TomlNumber(*doc.get("d"), text).has_value());
 }
 
+TEST(TomlTable, AListsNumbersAreReadAsEveryNumberIs) {
+  const toml::table doc = toml::parse("x = [1, 9007199254740993]\n");
+  const TomlTable t(doc, "f.toml", "", kKeys);
+  EXPECT_THROW(
+      {
+        try {
+          t.NumberList("x", 0, 1e30, "speeds in m/s");
+        } catch (const InputError& e) {
+          EXPECT_STREQ(e.what(), "f.toml:1:9: x: expected speeds in m/s in [0, 1e+30], got 9007199254740993");
+          throw;
+        }
+      },
+      InputError);
+}
+
 }  // namespace
 }  // namespace trackride
